@@ -1,0 +1,3 @@
+from hsrwalk.cli import app
+
+app(prog_name="hsrwalk")

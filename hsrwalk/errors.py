@@ -1,0 +1,41 @@
+"""The domain exception hierarchy. Every error hsrwalk raises on purpose derives from HsrwalkError.
+
+Messages are one line and exact; the CLI prints them as they are and exits with code 2.
+"""
+
+from __future__ import annotations
+
+
+class HsrwalkError(Exception):
+    """Root of all hsrwalk errors."""
+
+
+class SpecError(HsrwalkError):
+    """A spec file or value is malformed: the message names the YAML path and the bad value."""
+
+
+class WorkspaceBoundaryError(HsrwalkError):
+    """A leg target lies at or beyond the knee-stretch workspace boundary (minus the spec's margin).
+
+    Attributes:
+        leg: ``"left"`` or ``"right"``.
+        distance: Hip-to-ankle distance asked for [m].
+        limit: The largest admissible hip-to-ankle distance [m].
+    """
+
+    def __init__(self, leg: str, distance: float, limit: float) -> None:
+        self.leg = leg
+        self.distance = distance
+        self.limit = limit
+        super().__init__(
+            f"{leg} leg: target at the workspace boundary (knee-stretch singularity): "
+            f"hip-ankle distance {distance:.6f} m >= limit {limit:.6f} m"
+        )
+
+
+class InfeasibleCommandError(HsrwalkError):
+    """A command state cannot be realised even after replacing it by the nearest feasible one."""
+
+
+class RunDirError(HsrwalkError):
+    """A path is not a run directory, or a file in it is missing or corrupt."""

@@ -1,0 +1,85 @@
+"""The pinocchio model of the generated URDF: whole-body COM, sole frames and their Jacobians.
+
+The model has a free-flyer root (pinocchio ignores the inertia of a fixed root link in the COM), held
+at the identity: the torso pose is applied outside, so that
+``com_world = p_torso + R_torso @ com_local(q)``. Joint vectors everywhere in hsrwalk are in the
+order of :func:`hsrwalk.robot.urdf.joint_names` (left hip yaw ... left ankle roll, then the right leg).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import NDArray
+
+from hsrwalk.robot.urdf import generate_urdf, joint_names
+from hsrwalk.spec.robot import RobotSpec
+
+Vec = NDArray[np.float64]
+
+
+class RobotModel:
+    """Pinocchio kinematics of a robot spec.
+
+    Args:
+        spec: The robot spec; the URDF is generated from it.
+
+    Attributes:
+        model: The pinocchio model (free-flyer root at the identity).
+        sole_frames: Pinocchio frame ids of the left and right sole frames (sole centre, bottom face).
+    """
+
+    def __init__(self, spec: RobotSpec) -> None:
+        self.spec = spec
+        self.model = pin.buildModelFromXML(generate_urdf(spec), pin.JointModelFreeFlyer())
+        self.data = self.model.createData()
+        names = joint_names()
+        # pinocchio's q index of each of our joints
+        self._idx = np.array([self.model.joints[self.model.getJointId(n)].idx_q for n in names])
+        foot = spec.legs.foot
+        placement = pin.SE3(
+            np.eye(3), np.array([foot.ankle_x_offset, 0.0, -spec.legs.ankle_height])
+        )
+        self.sole_frames: dict[str, int] = {}
+        for side in ("l", "r"):
+            parent_joint = self.model.getJointId(f"{side}_ankle_roll")
+            parent_frame = self.model.getFrameId(f"{side}_foot")
+            frame = pin.Frame(
+                f"{side}_sole", parent_joint, parent_frame, placement, pin.FrameType.OP_FRAME
+            )
+            self.sole_frames[side] = self.model.addFrame(frame)
+        self.data = self.model.createData()
+        self.mass = float(sum(inertia.mass for inertia in self.model.inertias))
+
+    def to_pin(self, q: Vec) -> Vec:
+        """Our joint order to pinocchio's configuration vector."""
+        out = np.zeros(self.model.nq)
+        out[6] = 1.0  # identity quaternion of the free flyer
+        out[self._idx] = q
+        return out
+
+    def com_local(self, q: Vec) -> Vec:
+        """Whole-body COM in the torso frame [m]."""
+        return np.asarray(pin.centerOfMass(self.model, self.data, self.to_pin(q), False)).copy()
+
+    def sole_pose(self, q: Vec, side: str) -> tuple[Vec, NDArray[np.float64]]:
+        """Sole frame position [m] and rotation in the torso frame."""
+        pin.framesForwardKinematics(self.model, self.data, self.to_pin(q))
+        placement = self.data.oMf[self.sole_frames[side]]
+        return placement.translation.copy(), placement.rotation.copy()
+
+    def sole_jacobian(self, q: Vec, side: str) -> NDArray[np.float64]:
+        """6x12 Jacobian of the sole frame (LOCAL_WORLD_ALIGNED, linear then angular), our joint order."""
+        qp = self.to_pin(q)
+        pin.computeJointJacobians(self.model, self.data, qp)
+        pin.framesForwardKinematics(self.model, self.data, qp)
+        J = pin.getFrameJacobian(
+            self.model, self.data, self.sole_frames[side], pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+        )
+        vidx = np.array([self.model.joints[self.model.getJointId(n)].idx_v for n in joint_names()])
+        return np.asarray(J[:, vidx])
+
+    def height(self) -> float:
+        """Sole bottom to torso top with all joints at zero (straight legs) [m]."""
+        p, _ = self.sole_pose(np.zeros(12), "l")
+        return float(self.spec.torso_height - p[2])

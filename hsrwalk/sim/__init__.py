@@ -1,0 +1,1 @@
+"""The PyBullet world, its FSR-like sensors, and the 5 ms walking loop."""

@@ -1,0 +1,79 @@
+"""FSR-like sole sensing: four force-sensing resistors per sole, CoP per foot and the total ZMP.
+
+HSR-IX measures the GRF and ZMP with four FSRs per sole (paper, section 3). The simulated FSRs sit at
+the sole's corners; every contact point's normal force is shared among them bilinearly, which keeps
+the force sum and the first moments, so the CoP computed from the four readings is the contact CoP.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+Vec = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class FootReading:
+    """One sole's sensing at one sample.
+
+    Attributes:
+        force: Total normal force F [N].
+        fsr: The four FSR readings, order (front-left, front-right, back-left, back-right) [N].
+        cop: Centre of pressure in the world (z on the ground) [m]; NaN while not in contact.
+        contact: Whether the sole touches the ground.
+    """
+
+    force: float
+    fsr: Vec
+    cop: Vec
+    contact: bool
+
+
+def fsr_split(u: Vec, v: Vec, f: Vec, length: float, width: float) -> Vec:
+    """Share normal forces ``f`` at sole coordinates (u, v) among the four corner FSRs.
+
+    Args:
+        u: Contact x in the sole frame [m].
+        v: Contact y in the sole frame [m].
+        f: Normal forces [N].
+        length: Sole length [m].
+        width: Sole width [m].
+
+    Returns:
+        Readings (front-left, front-right, back-left, back-right) [N].
+    """
+    a = np.clip(0.5 + u / length, 0.0, 1.0)  # towards the front
+    b = np.clip(0.5 + v / width, 0.0, 1.0)  # towards the left
+    return np.array(
+        [
+            np.sum(f * a * b),
+            np.sum(f * a * (1 - b)),
+            np.sum(f * (1 - a) * b),
+            np.sum(f * (1 - a) * (1 - b)),
+        ]
+    )
+
+
+def cop_from_fsr(fsr: Vec, centre: Vec, R: NDArray[np.float64], length: float, width: float) -> Vec:
+    """CoP in the world from the four corner readings of a sole centred at ``centre`` [m]."""
+    total = float(np.sum(fsr))
+    if total <= 0.0:
+        return np.full(3, np.nan)
+    u = length / 2 * (fsr[0] + fsr[1] - fsr[2] - fsr[3]) / total
+    v = width / 2 * (fsr[0] - fsr[1] + fsr[2] - fsr[3]) / total
+    return centre + R @ np.array([u, v, 0.0])
+
+
+def zmp(left: FootReading, right: FootReading) -> Vec:
+    """Total ZMP from the two feet's CoPs, weighted by their normal forces [m]; NaN in flight."""
+    total = left.force + right.force
+    if total <= 0.0:
+        return np.full(3, np.nan)
+    acc = np.zeros(3)
+    for foot in (left, right):
+        if foot.force > 0.0:
+            acc += foot.force * foot.cop
+    return acc / total

@@ -1,0 +1,238 @@
+"""Spec plumbing shared by every spec family: the frozen base model, safe YAML loading, exact errors.
+
+Every spec model derives from :class:`SpecModel` (frozen, ``extra="forbid"``, no NaN or infinity) and
+declares its fields with :func:`field`, which puts the unit into the description and the JSON Schema.
+:func:`load_yaml` reads a file with ``yaml.safe_load`` semantics only, refusing object-constructing tags
+and alias bombs; :func:`validate` turns a pydantic ``ValidationError`` into a one-line
+:class:`~hsrwalk.errors.SpecError` naming the YAML path and the bad value.
+"""
+
+from __future__ import annotations
+
+import math
+import types
+import typing
+from pathlib import Path
+from typing import Any, TypeVar
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from hsrwalk.errors import SpecError
+
+M = TypeVar("M", bound=BaseModel)
+
+#: Files larger than this are refused before parsing [bytes].
+MAX_SPEC_BYTES = 1 << 20
+#: YAML documents with more alias references than this are refused (billion-laughs guard).
+MAX_ALIASES = 64
+
+
+class SpecModel(BaseModel):
+    """Base of all spec models: frozen, unknown keys forbidden, NaN and infinity refused."""
+
+    model_config = ConfigDict(
+        frozen=True, extra="forbid", allow_inf_nan=False, validate_default=True
+    )
+
+
+def field(description: str, unit: str | None = None, **kwargs: Any) -> Any:
+    """A pydantic ``Field`` whose description ends with its unit, e.g. ``"Thigh length [m]."``.
+
+    Args:
+        description: What the field means, one sentence.
+        unit: SI unit (``"m"``, ``"kg"``, ``"s"``, ``"N*m"``, ``"rad"``, ``"1"`` for dimensionless).
+        **kwargs: Passed to ``pydantic.Field`` (``default``, ``gt``, ``ge``, ...).
+    """
+    text = f"{description} [{unit}]." if unit else f"{description}."
+    extra: dict[str, Any] | None = {"unit": unit} if unit else None
+    return Field(description=text, json_schema_extra=extra, **kwargs)
+
+
+class _BoundedSafeLoader(yaml.SafeLoader):
+    """SafeLoader that counts alias references, so that a "billion laughs" document is refused."""
+
+    def __init__(self, stream: str) -> None:
+        super().__init__(stream)
+        self._aliases = 0
+
+    def compose_node(self, parent: Any, index: Any) -> Any:
+        if self.check_event(yaml.AliasEvent):
+            self._aliases += 1
+            if self._aliases > MAX_ALIASES:
+                raise SpecError(f"more than {MAX_ALIASES} YAML aliases: refused (alias bomb?)")
+        return super().compose_node(parent, index)
+
+
+def load_yaml(path: str | Path) -> dict[str, Any]:
+    """Read a YAML mapping from ``path`` safely.
+
+    Args:
+        path: The file.
+
+    Returns:
+        The top-level mapping.
+
+    Raises:
+        SpecError: The file is missing, a directory, unreadable, binary, too large, not YAML,
+            empty, not a mapping, or uses object-constructing tags or too many aliases.
+    """
+    p = Path(path)
+    if not p.exists():
+        raise SpecError(f"{p}: no such file")
+    if p.is_dir():
+        raise SpecError(f"{p}: is a directory, not a YAML file")
+    try:
+        raw = p.read_bytes()
+    except OSError as exc:
+        raise SpecError(f"{p}: cannot read: {exc.strerror}") from None
+    if len(raw) > MAX_SPEC_BYTES:
+        raise SpecError(
+            f"{p}: {len(raw)} bytes, larger than the {MAX_SPEC_BYTES} allowed for a spec"
+        )
+    if b"\x00" in raw:
+        raise SpecError(f"{p}: binary file, not YAML")
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise SpecError(f"{p}: not UTF-8 text") from None
+    try:
+        loader = _BoundedSafeLoader(text)
+        try:
+            data = loader.get_single_data()
+        finally:
+            loader.dispose()
+    except SpecError as exc:
+        raise SpecError(f"{p}: {exc}") from None
+    except yaml.constructor.ConstructorError as exc:
+        tag = getattr(exc, "problem", "") or "unsupported tag"
+        raise SpecError(f"{p}: refused YAML tag: {tag.strip()}") from None
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(exc, "problem", None) or "invalid syntax"
+        raise SpecError(f"{p}: not valid YAML{where}: {problem}") from None
+    if data is None:
+        raise SpecError(f"{p}: empty file, expected a mapping")
+    if not isinstance(data, dict):
+        raise SpecError(f"{p}: expected a mapping at the top level, got {type(data).__name__}")
+    return data
+
+
+def _fmt_value(value: Any) -> str:
+    if isinstance(value, float) and math.isnan(value):
+        return "nan"
+    text = repr(value) if isinstance(value, str) else str(value)
+    if isinstance(value, dict | list):
+        text = yaml.safe_dump(value, default_flow_style=True, width=10_000).strip()
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _num(x: Any) -> str:
+    return str(int(x)) if isinstance(x, float) and x.is_integer() else str(x)
+
+
+def _is_model(t: Any) -> bool:
+    return isinstance(t, type) and issubclass(t, BaseModel)
+
+
+def _next_type(annotation: Any) -> Any:
+    """The model class or container inside an annotation (Optional/Union/Annotated unpacked)."""
+    origin = typing.get_origin(annotation)
+    if origin in (typing.Union, types.UnionType):
+        for arg in typing.get_args(annotation):
+            t = _next_type(arg)
+            if _is_model(t) or typing.get_origin(t) in (list, tuple, dict):
+                return t
+        return None
+    if origin is typing.Annotated:
+        return _next_type(typing.get_args(annotation)[0])
+    return annotation
+
+
+def _walk(model: type[BaseModel], loc: tuple[Any, ...]) -> tuple[Any, Any]:
+    """Follow ``loc`` through ``model``: (the type reached, the FieldInfo of the last key or None)."""
+    cur: Any = model
+    info = None
+    for key in loc:
+        if typing.get_origin(cur) in (list, tuple, dict):
+            args = typing.get_args(cur)
+            cur = _next_type(args[-1]) if args else None
+            continue
+        if not _is_model(cur) or not isinstance(key, str) or key not in cur.model_fields:
+            return None, None
+        info = cur.model_fields[key]
+        cur = _next_type(info.annotation)
+    return cur, info
+
+
+def _unit_of(model: type[BaseModel], loc: tuple[Any, ...]) -> str:
+    _, info = _walk(model, loc)
+    extra = getattr(info, "json_schema_extra", None)
+    if isinstance(extra, dict) and extra.get("unit") and extra["unit"] != "1":
+        return f" {extra['unit']}"
+    return ""
+
+
+def format_validation_error(exc: ValidationError, model: type[BaseModel], prefix: str = "") -> str:
+    """One line for the first error of ``exc``: ``path.to.field: message, got value``.
+
+    Args:
+        exc: The pydantic error.
+        model: The model that was validated (to find units and allowed keys).
+        prefix: YAML path of the model's root, e.g. ``"robot"``.
+    """
+    errors = exc.errors(include_url=False)
+    err = errors[0]
+    loc = tuple(err["loc"])
+    path = ".".join(str(p) for p in ((prefix,) if prefix else ()) + loc) or "<root>"
+    kind = err["type"]
+    ctx = err.get("ctx", {}) or {}
+    value = err.get("input")
+    unit = _unit_of(model, loc)
+    got = f", got {_fmt_value(value)}"
+    if kind == "greater_than":
+        msg = f"must be > {_num(ctx['gt'])}{unit}{got}"
+    elif kind == "greater_than_equal":
+        msg = f"must be >= {_num(ctx['ge'])}{unit}{got}"
+    elif kind == "less_than":
+        msg = f"must be < {_num(ctx['lt'])}{unit}{got}"
+    elif kind == "less_than_equal":
+        msg = f"must be <= {_num(ctx['le'])}{unit}{got}"
+    elif kind == "extra_forbidden":
+        owner, _ = _walk(model, loc[:-1])
+        allowed = ", ".join(owner.model_fields) if _is_model(owner) else ""
+        msg = f"unknown key{got}" + (f" (allowed: {allowed})" if allowed else "")
+    elif kind == "missing":
+        msg = "required key is missing"
+    elif kind == "finite_number":
+        msg = f"must be a finite number{unit}{got}"
+    elif kind in ("float_parsing", "float_type", "int_parsing", "int_type", "int_from_float"):
+        what = "an integer" if kind.startswith("int") else "a number"
+        msg = f"must be {what}{unit}{got}"
+    elif kind in ("model_type", "dict_type", "model_attributes_type"):
+        msg = f"must be a mapping{got}"
+    elif kind in ("list_type", "tuple_type"):
+        msg = f"must be a list{got}"
+    elif kind == "value_error":
+        msg = str(ctx.get("error", err["msg"])).removeprefix("Value error, ")
+        if "got" not in msg:
+            msg += got
+    else:
+        text = err["msg"]
+        msg = text[0].lower() + text[1:] + got
+    more = f" (and {len(errors) - 1} more errors)" if len(errors) > 1 else ""
+    return f"{path}: {msg}{more}"
+
+
+def validate(model: type[M], data: Any, prefix: str = "") -> M:
+    """Validate ``data`` against ``model``, raising a one-line :class:`SpecError` on failure."""
+    try:
+        return model.model_validate(data)
+    except ValidationError as exc:
+        raise SpecError(format_validation_error(exc, model, prefix)) from None
+
+
+def to_yaml(model: BaseModel) -> str:
+    """The model as YAML, in field order (what a resolved spec looks like on disk)."""
+    return yaml.safe_dump(model.model_dump(mode="json"), sort_keys=False, width=100)

@@ -1,0 +1,42 @@
+"""FSR model: the four corner readings keep the total force and the CoP of the contact forces."""
+
+from __future__ import annotations
+
+import numpy as np
+from hypothesis import given
+from hypothesis import strategies as st
+
+from hsrwalk.robot.rotations import rot_z
+from hsrwalk.sim.sensors import FootReading, cop_from_fsr, fsr_split, zmp
+
+L, W = 0.10, 0.06
+
+
+@given(
+    st.lists(
+        st.tuples(st.floats(-L / 2, L / 2), st.floats(-W / 2, W / 2), st.floats(0.1, 50.0)),
+        min_size=1,
+        max_size=8,
+    ),
+    st.floats(-np.pi, np.pi),
+)
+def test_fsr_keeps_force_and_cop(points, yaw):
+    """Sum of readings = sum of forces; CoP from the readings = force-weighted contact position."""
+    u, v, f = (np.array(c) for c in zip(*points, strict=True))
+    fsr = fsr_split(u, v, f, L, W)
+    assert np.isclose(fsr.sum(), f.sum())
+    centre = np.array([0.3, -0.1, 0.0])
+    R = rot_z(yaw)
+    cop = cop_from_fsr(fsr, centre, R, L, W)
+    expected = centre + R @ np.array([np.sum(f * u) / f.sum(), np.sum(f * v) / f.sum(), 0.0])
+    assert np.allclose(cop, expected, atol=1e-12)
+
+
+def test_zmp_is_force_weighted_cops():
+    """The total ZMP of two feet is the force-weighted mean of their CoPs."""
+    a = FootReading(30.0, np.zeros(4), np.array([0.0, 0.05, 0.0]), True)
+    b = FootReading(10.0, np.zeros(4), np.array([0.04, -0.05, 0.0]), True)
+    assert np.allclose(zmp(a, b), [0.01, 0.025, 0.0])
+    none = FootReading(0.0, np.zeros(4), np.full(3, np.nan), False)
+    assert np.all(np.isnan(zmp(none, none)))
+    assert np.allclose(zmp(a, none), a.cop)

@@ -1,0 +1,52 @@
+"""The PyBullet world: standing still, determinism, and an unreachable nominal posture."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hsrwalk.errors import SpecError
+from hsrwalk.sim.stand import stand
+from hsrwalk.sim.world import World
+from hsrwalk.spec import RobotSpec, SimSpec, validate
+
+
+def test_stands_ten_seconds(robot_spec):
+    """10 s in the nominal posture: |F_l + F_r - m g| < 1 N after 1 s, ZMP inside, no drift."""
+    report = stand(robot_spec, SimSpec(), duration=10.0, settle=1.0)
+    assert report.outcome is None
+    assert report.max_grf_error < 1.0
+    assert report.zmp_inside
+    assert report.drift < 1e-3
+
+
+def test_bit_identical_sensor_traces(robot_spec):
+    """Two worlds from the same spec give bit-identical sensor traces."""
+    runs = [stand(robot_spec, SimSpec(), duration=0.5, settle=0.1) for _ in range(2)]
+    assert np.array_equal(runs[0].grf_error, runs[1].grf_error)
+    assert np.array_equal(runs[0].zmp, runs[1].zmp)
+
+
+def test_unreachable_nominal_posture(robot_data):
+    """A Zc the legs cannot reach is a one-line SpecError naming robot.nominal.com_height."""
+    robot_data["nominal"]["com_height"] = 0.30
+    spec = validate(RobotSpec, robot_data, "robot")
+    with pytest.raises(SpecError) as info:
+        World(spec, SimSpec())
+    assert str(info.value).startswith("robot.nominal.com_height: unreachable posture (")
+    assert str(info.value).endswith("got 0.3")
+
+
+def test_fall_detected_as_outcome(robot_spec):
+    """A robot whose knees are dropped falls, and that is an outcome, not an exception."""
+    with World(robot_spec, SimSpec()) as world:
+        q = world.nominal.q.copy()
+        q[3] = q[9] = 2.3
+        q[2] = q[8] = -1.5
+        out = None
+        for _ in range(600):
+            world.step(q)
+            out = world.outcome(world.sense())
+            if out:
+                break
+    assert out == "fall"
