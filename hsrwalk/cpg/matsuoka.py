@@ -1,0 +1,113 @@
+"""Two coupled Matsuoka neural oscillators (paper eq. 3 and 4), integrated once per control sample.
+
+For oscillator i with extensor e, flexor f and the other oscillator j::
+
+    tau u_i^e' = c - u_i^e - beta v_i^e - w_fe [u_i^f]+ - (w_ee [u_j^e]+ + w_fe' [u_j^f]+) + feed_i^e
+    tau u_i^f' = c - u_i^f - beta v_i^f - w_fe [u_i^e]+ - (w_ef [u_j^e]+ + w_ff [u_j^f]+) + feed_i^f
+    tau' v'    = [u]+ - v
+    o_i        = [u_i^e]+ - [u_i^f]+
+
+While o_i < 0 the oscillator uses a*tau and a*tau' (the asymmetric time constants). The robot runs the
+CPG as a discrete-time system at its 5 ms sample (forward Euler); the method notes show that this is
+what gives Table 3 its 0.8 s / 0.4 s halves with a constant amplitude, while a fine integrator of the
+continuous system decays [reconstructed, checked]. ``dt`` is therefore part of the model.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hsrwalk.spec.cpg import CpgParams
+
+Vec = NDArray[np.float64]
+
+
+class MatsuokaCpg:
+    """The two-oscillator CPG as a stateful discrete-time system.
+
+    Args:
+        params: CPG parameters.
+        dt: Sample time [s] (the paper's 5 ms).
+        state: Initial state (u1e, u1f, v1e, v1f, u2e, u2f, v2e, v2f); default Table 1's.
+
+    Attributes:
+        state: The current state vector.
+    """
+
+    def __init__(self, params: CpgParams, dt: float = 0.005, state: Vec | None = None) -> None:
+        self.p = params
+        self.dt = dt
+        if state is None:
+            i1, i2 = params.init1, params.init2
+            state = np.array([i1.u_e, i1.u_f, i1.v_e, i1.v_f, i2.u_e, i2.u_f, i2.v_e, i2.v_f])
+        self.state = np.array(state, dtype=float)
+
+    @property
+    def outputs(self) -> tuple[float, float]:
+        """(o1, o2) at the current state."""
+        s = self.state
+        return max(s[0], 0.0) - max(s[1], 0.0), max(s[4], 0.0) - max(s[5], 0.0)
+
+    def step(self, feed1: float = 0.0, feed2: float = 0.0) -> tuple[float, float]:
+        """Advance one sample with extensor feedback ``feed1``/``feed2`` (flexors get the negative).
+
+        Args:
+            feed1: feed_1^e, eq. (7) (k_com |F_l + F_r - m g|).
+            feed2: feed_2^e, eq. (7) (k_foot |F_l + F_r - m g|).
+
+        Returns:
+            (o1, o2) after the step.
+        """
+        p = self.p
+        u1e, u1f, v1e, v1f, u2e, u2f, v2e, v2f = self.state
+        r1e, r1f, r2e, r2f = max(u1e, 0.0), max(u1f, 0.0), max(u2e, 0.0), max(u2f, 0.0)
+        cw = p.cross
+        dt = self.dt
+        k1 = dt / (p.tau * (p.a if r1e - r1f < 0 else 1.0))
+        k1p = dt / (p.tau_prime * (p.a if r1e - r1f < 0 else 1.0))
+        k2 = dt / (p.tau * (p.a if r2e - r2f < 0 else 1.0))
+        k2p = dt / (p.tau_prime * (p.a if r2e - r2f < 0 else 1.0))
+        c, b, w = p.c, p.beta, p.w_fe
+        du1e = c - u1e - b * v1e - w * r1f - (cw.ee * r2e + cw.fe * r2f) + feed1
+        du1f = c - u1f - b * v1f - w * r1e - (cw.ef * r2e + cw.ff * r2f) - feed1
+        du2e = c - u2e - b * v2e - w * r2f - (cw.ee * r1e + cw.fe * r1f) + feed2
+        du2f = c - u2f - b * v2f - w * r2e - (cw.ef * r1e + cw.ff * r1f) - feed2
+        self.state = np.array(
+            [
+                u1e + k1 * du1e,
+                u1f + k1 * du1f,
+                v1e + k1p * (r1e - v1e),
+                v1f + k1p * (r1f - v1f),
+                u2e + k2 * du2e,
+                u2f + k2 * du2f,
+                v2e + k2p * (r2e - v2e),
+                v2f + k2p * (r2f - v2f),
+            ]
+        )
+        return self.outputs
+
+
+def run_open_loop(
+    params: CpgParams, duration: float, dt: float = 0.005, state: Vec | None = None
+) -> Vec:
+    """Outputs of the CPG without feedback: array (n, 3) of (t [s], o1, o2), t = dt, 2 dt, ..."""
+    cpg = MatsuokaCpg(params, dt, state)
+    n = round(duration / dt)
+    out = np.empty((n, 3))
+    for k in range(n):
+        o1, o2 = cpg.step()
+        out[k] = ((k + 1) * dt, o1, o2)
+    return out
+
+
+def z_com(o1: float, com_height: float, params: CpgParams) -> float:
+    """Vertical COM, eq. (5) in the chosen reading [m]."""
+    if params.com_reading == "centred":
+        return com_height + params.a_com * o1
+    return com_height + params.a_com * (o1 - 1.0)
+
+
+def z_foot(o2: float, params: CpgParams) -> float:
+    """Swing-foot height, eq. (6): A_foot [o2]+ [m]."""
+    return params.a_foot * max(o2, 0.0)

@@ -1,0 +1,80 @@
+"""Swing-foot trajectories: cubic horizontal motion and pluggable vertical profiles (paper sec. 2.4).
+
+The sagittal and lateral motion of the swing foot is a cubic (Hermite) spline from lift-off to
+touch-down; its vertical motion is a cycloid in the constant-COM-height condition, and the CPG's
+z_foot = A_foot [o2]^+ in the CPG conditions (eq. 6), which plugs in through :class:`VerticalProfile`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+from numpy.typing import NDArray
+
+Vec = NDArray[np.float64]
+
+
+def hermite(p0: Vec, v0: Vec, p1: Vec, v1: Vec, duration: float, t: float) -> tuple[Vec, Vec]:
+    """Cubic Hermite spline from (p0, v0) to (p1, v1) over ``duration``: (position, velocity) at t."""
+    s = min(max(t / duration, 0.0), 1.0)
+    h00, h10, h01, h11 = (
+        2 * s**3 - 3 * s**2 + 1,
+        s**3 - 2 * s**2 + s,
+        -2 * s**3 + 3 * s**2,
+        s**3 - s**2,
+    )
+    d00, d10, d01, d11 = 6 * s**2 - 6 * s, 3 * s**2 - 4 * s + 1, -6 * s**2 + 6 * s, 3 * s**2 - 2 * s
+    pos = h00 * p0 + h10 * duration * v0 + h01 * p1 + h11 * duration * v1
+    vel = (d00 * p0 + d10 * duration * v0 + d01 * p1 + d11 * duration * v1) / duration
+    return pos, vel
+
+
+class VerticalProfile(Protocol):
+    """Height of the swing foot above the ground as a function of the swing progress."""
+
+    def __call__(self, s: float) -> float:
+        """Height [m] at progress ``s`` in [0, 1] of the single support."""
+        ...
+
+
+@dataclass(frozen=True)
+class Cycloid:
+    """Cycloid lift z = H (1 - cos(2 pi s)) / 2: zero height and zero vertical speed at both ends.
+
+    Attributes:
+        height: Peak lift H [m].
+    """
+
+    height: float
+
+    def __call__(self, s: float) -> float:
+        return self.height * (1.0 - math.cos(2.0 * math.pi * min(max(s, 0.0), 1.0))) / 2.0
+
+
+def quintic(
+    p0: float, v0: float, a0: float, p1: float, v1: float, a1: float, T: float
+) -> np.ndarray:
+    """Coefficients c0..c5 of the quintic with the given end positions, velocities, accelerations."""
+    A = np.array(
+        [
+            [1, 0, 0, 0, 0, 0],
+            [0, 1, 0, 0, 0, 0],
+            [0, 0, 2, 0, 0, 0],
+            [1, T, T**2, T**3, T**4, T**5],
+            [0, 1, 2 * T, 3 * T**2, 4 * T**3, 5 * T**4],
+            [0, 0, 2, 6 * T, 12 * T**2, 20 * T**3],
+        ],
+        dtype=float,
+    )
+    return np.linalg.solve(A, np.array([p0, v0, a0, p1, v1, a1]))
+
+
+def eval_quintic(c: np.ndarray, t: float) -> tuple[float, float, float]:
+    """(position, velocity, acceleration) of the quintic ``c`` at time t."""
+    pos = c[0] + t * (c[1] + t * (c[2] + t * (c[3] + t * (c[4] + t * c[5]))))
+    vel = c[1] + t * (2 * c[2] + t * (3 * c[3] + t * (4 * c[4] + t * 5 * c[5])))
+    acc = 2 * c[2] + t * (6 * c[3] + t * (12 * c[4] + t * 20 * c[5]))
+    return float(pos), float(vel), float(acc)

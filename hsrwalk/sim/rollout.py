@@ -1,0 +1,353 @@
+"""One walk in PyBullet at the paper's 5 ms sample: pattern -> CPG -> COM-tracking IK -> physics -> sensors.
+
+:func:`rollout` is pure apart from its own PyBullet client: given a :class:`~hsrwalk.spec.walk.WalkSpec`
+it returns the per-sample trace and the metrics, the same in a worker process or a Ray task. A fall,
+a numerical blow-up or the knee-stretch singularity ends the walk and is reported in the metrics,
+never raised. Joint targets come only from the pattern and the IK: there is no stabiliser that the
+paper does not have.
+
+The CPG conditions [reconstructed, method notes sec. 3]: the CPG is run open loop from Table 1's
+initial states for ``cpg_warmup`` seconds, and the walk starts it at the last upward zero crossing of
+o1 found there, so that its positive half coincides with the first single support. During the weight
+shift the COM height moves by a quintic from Zc to the CPG's first z_com (matching its vertical
+velocity); after the closing step it returns to Zc the same way. z_foot lifts the swing leg during
+single support only. The sagittal and lateral COM still come from the MWPG at the constant Zc: the
+mismatch is the disturbance that the feedback compensates, and it is not hidden.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+from numpy.typing import NDArray
+
+from hsrwalk.cpg.matsuoka import MatsuokaCpg, z_com, z_foot
+from hsrwalk.errors import HsrwalkError, InfeasibleCommandError, WorkspaceBoundaryError
+from hsrwalk.gait.mwpg import Command, CommandEvent, Mwpg
+from hsrwalk.gait.swing import Cycloid, eval_quintic, quintic
+from hsrwalk.robot.rotations import rot_z
+from hsrwalk.robot.urdf import joint_names
+from hsrwalk.sim.world import World
+from hsrwalk.spec.cpg import CpgParams
+from hsrwalk.spec.walk import WalkSpec
+
+Vec = NDArray[np.float64]
+PHASES = ("init", "single", "double", "final", "rest")
+SUPPORTS = ("both", "left", "right")
+
+
+@dataclass
+class Rollout:
+    """The result of one walk.
+
+    Attributes:
+        metrics: Scalar results (see :func:`metrics_of`).
+        trace: Per-sample columns (see :data:`TRACE_COLUMNS`), or None when not kept.
+        events: Command changes and what became of them.
+    """
+
+    metrics: dict[str, object]
+    trace: pd.DataFrame | None
+    events: list[CommandEvent] = field(default_factory=list)
+
+
+class _Lift:
+    """Swing-foot height profile whose value the rollout sets each sample (the CPG's z_foot)."""
+
+    def __init__(self) -> None:
+        self.value = 0.0
+
+    def __call__(self, s: float) -> float:
+        return self.value
+
+
+def cpg_start_state(params: CpgParams, warmup: float, dt: float) -> Vec:
+    """The CPG state at the last upward zero crossing of o1 within ``warmup`` seconds of open loop.
+
+    Falls back to Table 1's initial state when o1 never crosses zero upwards.
+    """
+    cpg = MatsuokaCpg(params, dt)
+    best = cpg.state.copy()
+    prev = cpg.outputs[0]
+    for _ in range(round(warmup / dt)):
+        o1, _ = cpg.step()
+        if prev <= 0 < o1:
+            best = cpg.state.copy()
+        prev = o1
+    return best
+
+
+def command_of(spec: WalkSpec) -> Command:
+    """The initial MWPG command from the gait spec (L defaults to the robot's foot spacing)."""
+    c = spec.gait.command
+    lateral = c.lateral_step if c.lateral_step is not None else spec.robot.foot_spacing
+    return Command(c.step_length, lateral, c.turn, c.single_support, c.double_support)
+
+
+def make_pattern(spec: WalkSpec, vertical: Callable[[float], float] | None = None) -> Mwpg:
+    """The MWPG for a walk spec."""
+    g = spec.gait
+    foot = spec.robot.legs.foot
+    return Mwpg(
+        command_of(spec),
+        spec.robot.nominal.com_height,
+        foot.length,
+        foot.width,
+        n_steps=g.n_steps,
+        dt=spec.sim.control_period,
+        gravity=spec.sim.gravity,
+        start_time=g.start_time,
+        stop_time=g.stop_time,
+        rest_time=g.rest_time,
+        first_swing=g.first_swing,
+        zmp_margin=g.zmp_margin,
+        zmp_family=g.zmp_family,
+        min_replan_time=g.min_replan_time,
+        vertical=vertical or Cycloid(g.foot_height),
+    )
+
+
+_SCALARS = (
+    "t", "phase", "support", "step",
+    "com_plan_x", "com_plan_y", "com_plan_z", "com_x", "com_y", "com_z",
+    "zmp_plan_x", "zmp_plan_y", "zmp_x", "zmp_y",
+    "cop_l_x", "cop_l_y", "cop_r_x", "cop_r_y",
+    "F_l", "F_r", "grf_error",
+    "o1", "o2", "feed1", "feed2", "z_com_plan", "z_foot_plan",
+    "foot_l_x", "foot_l_y", "foot_l_z", "foot_l_yaw", "foot_r_x", "foot_r_y", "foot_r_z", "foot_r_yaw",
+    "base_x", "base_y", "base_z", "base_qx", "base_qy", "base_qz", "base_qw",
+    "stretch",
+)  # fmt: skip
+#: Columns of a rollout trace, SI units (phase and support as integer codes into PHASES/SUPPORTS).
+TRACE_COLUMNS: tuple[str, ...] = (
+    *_SCALARS,
+    *(f"fsr_l_{i}" for i in range(4)),
+    *(f"fsr_r_{i}" for i in range(4)),
+    *(f"qref_{n}" for n in joint_names()),
+    *(f"q_{n}" for n in joint_names()),
+)
+
+
+def rollout(spec: WalkSpec, keep_trace: bool = True, world: World | None = None) -> Rollout:
+    """Walk once and score it.
+
+    Args:
+        spec: The walk.
+        keep_trace: Build the per-sample trace (the metrics need only a few columns).
+        world: An existing world for this robot and sim spec to reuse (it is reset); default a new one.
+
+    Returns:
+        The metrics, trace and command events.
+    """
+    own = world is None
+    w = world or World(spec.robot, spec.sim)
+    try:
+        return _walk(spec, w, keep_trace)
+    finally:
+        if own:
+            w.close()
+
+
+def _walk(spec: WalkSpec, w: World, keep_trace: bool) -> Rollout:
+    sim = spec.sim
+    dt = sim.control_period
+    w.reset()
+    settle = round(sim.settle_time / dt)
+    for _ in range(settle):
+        w.step(w.nominal.q)
+    mg = w.mass * sim.gravity
+    zc = spec.robot.nominal.com_height
+    use_cpg = spec.condition != "constant"
+    lift = _Lift()
+    pattern = make_pattern(spec, lift if use_cpg else None)
+    changes = sorted(spec.gait.changes, key=lambda c: c.time)
+    cpg: MatsuokaCpg | None = None
+    params = spec.cpg
+    k_com = k_foot = 0.0
+    z_init = z_final = None
+    if use_cpg:
+        assert params is not None
+        start = cpg_start_state(params, spec.cpg_warmup, dt)
+        cpg = MatsuokaCpg(params, dt, start)
+        if spec.condition == "cpg-feedback":
+            k_com, k_foot = params.k_com, params.k_foot
+        probe = MatsuokaCpg(params, dt, start)
+        o_start = probe.outputs[0]
+        o_next = probe.step()[0]
+        z0 = z_com(o_start, zc, params)
+        dz0 = (z_com(o_next, zc, params) - z0) / dt
+        z_init = quintic(zc, 0.0, 0.0, z0, dz0, 0.0, spec.gait.start_time)
+
+    n_max = round(pattern.duration / dt) + 10
+    buf = np.full((n_max, len(TRACE_COLUMNS)), np.nan) if keep_trace else None
+    grf = np.zeros(n_max)
+    dev = np.full((n_max, 2), np.nan)
+    scored = np.zeros(n_max, dtype=bool)
+    outcome: str | None = None
+    singular: dict[str, object] | None = None
+    p_guess = w.nominal.p_torso
+    s_prev = w.sense()
+    o1 = o2 = feed1 = feed2 = 0.0
+    z_last = (zc, 0.0)
+    k = 0
+    error: str | None = None
+    while not pattern.done and k < n_max:
+        while changes and changes[0].time <= pattern.t + 1e-12:
+            ch = changes.pop(0)
+            cur = pattern.command
+            pattern.set_command(
+                Command(
+                    cur.step_length if ch.step_length is None else ch.step_length,
+                    cur.lateral_step if ch.lateral_step is None else ch.lateral_step,
+                    cur.turn if ch.turn is None else ch.turn,
+                    cur.t_ss if ch.single_support is None else ch.single_support,
+                    cur.t_ds if ch.double_support is None else ch.double_support,
+                )
+            )
+        phase_before = pattern.phase
+        in_walk = phase_before in ("single", "double") or (
+            phase_before == "init" and pattern.phase_time + dt >= spec.gait.start_time - 1e-9
+        )
+        if cpg is not None and in_walk:
+            err = abs(s_prev.left.force + s_prev.right.force - mg)
+            feed1, feed2 = k_com * err, k_foot * err
+            o1, o2 = cpg.step(feed1, feed2)
+            lift.value = z_foot(o2, params) if params is not None else 0.0
+        try:
+            smp = pattern.next()
+        except InfeasibleCommandError as exc:
+            error = str(exc)
+            break
+        if cpg is not None and params is not None:
+            if smp.phase == "init":
+                zc_t = eval_quintic(z_init, smp.t)[0] if z_init is not None else zc
+            elif smp.phase in ("single", "double"):
+                zc_t = z_com(o1, zc, params)
+                z_last = (zc_t, (zc_t - z_last[0]) / dt)
+            else:
+                if z_final is None:
+                    z_final = quintic(z_last[0], z_last[1], 0.0, zc, 0.0, 0.0, spec.gait.stop_time)
+                    t_final0 = smp.t - dt
+                tau = min(smp.t - t_final0, spec.gait.stop_time)
+                zc_t = eval_quintic(z_final, tau)[0]
+        else:
+            zc_t = zc
+        com = np.array([smp.com[0], smp.com[1], zc_t])
+        feet = {
+            "l": (smp.left.pos, rot_z(smp.left.yaw)),
+            "r": (smp.right.pos, rot_z(smp.right.yaw)),
+        }
+        R_torso = rot_z((smp.left.yaw + smp.right.yaw) / 2)
+        try:
+            sol = w.ik.solve(com, R_torso, feet, p_guess)
+        except WorkspaceBoundaryError as exc:
+            singular = {"time_s": smp.t, "step": smp.step, "leg": exc.leg, "phase": smp.phase}
+            break
+        except HsrwalkError as exc:
+            error = str(exc)
+            break
+        p_guess = sol.p_torso
+        w.step(sol.q)
+        s = w.sense()
+        s_prev = s
+        grf[k] = s.left.force + s.right.force - mg
+        window = spec.metrics.window == "walk" or smp.phase in ("single", "double")
+        scored[k] = window and smp.phase != "rest" if spec.metrics.window == "walk" else window
+        if np.all(np.isfinite(s.zmp[:2])):
+            dev[k] = s.zmp[:2] - smp.zmp[:2]
+        if buf is not None:
+            com_meas = _measured_com(w, s)
+            row = [
+                smp.t, PHASES.index(smp.phase), SUPPORTS.index(smp.support), smp.step,
+                *com, *com_meas, smp.zmp[0], smp.zmp[1], s.zmp[0], s.zmp[1],
+                s.left.cop[0], s.left.cop[1], s.right.cop[0], s.right.cop[1],
+                s.left.force, s.right.force, grf[k],
+                o1, o2, feed1, feed2, zc_t, lift.value if use_cpg else (
+                    smp.left.pos[2] if smp.swing == "left" else smp.right.pos[2] if smp.swing == "right" else 0.0
+                ),
+                *smp.left.pos, smp.left.yaw, *smp.right.pos, smp.right.yaw,
+                *s.base_pos, *s.base_quat, sol.stretch,
+                *s.left.fsr, *s.right.fsr, *sol.q, *s.q,
+            ]  # fmt: skip
+            buf[k] = row
+        k += 1
+        outcome = w.outcome(s)
+        if outcome is not None:
+            break
+    metrics = metrics_of(
+        grf[:k], dev[:k], scored[:k], outcome, singular, error, pattern, spec, dt, k
+    )
+    trace = None
+    if buf is not None:
+        trace = pd.DataFrame(buf[:k], columns=list(TRACE_COLUMNS))
+        for col in ("phase", "support", "step"):
+            trace[col] = trace[col].astype("int8" if col != "step" else "int16")
+    return Rollout(metrics, trace, list(pattern.events))
+
+
+def _measured_com(w: World, s: object) -> Vec:
+    from hsrwalk.sim.world import Sensing
+
+    assert isinstance(s, Sensing)
+    R = np.array(w.client.getMatrixFromQuaternion(s.base_quat.tolist())).reshape(3, 3)
+    return np.asarray(s.base_pos + R @ w.model.com_local(s.q))
+
+
+def metrics_of(
+    grf: Vec,
+    dev: Vec,
+    scored: NDArray[np.bool_],
+    outcome: str | None,
+    singular: dict[str, object] | None,
+    error: str | None,
+    pattern: Mwpg,
+    spec: WalkSpec,
+    dt: float,
+    k: int,
+) -> dict[str, object]:
+    """The walk's scalar results.
+
+    Keys: ``fell`` (fall or blow-up), ``fall_time_s``, ``outcome`` (``completed``, ``fall``,
+    ``blowup``, ``singularity``, ``infeasible``), ``f_N`` (paper eq. 8's sum over the scored samples
+    of |F_l + F_r - m g|), ``zmp_var_x_cm2``/``zmp_var_y_cm2`` (variance of measured minus planned
+    ZMP over the scored samples with a ZMP, cm^2), ``zmp_rms_cm``, ``n_steps`` (single supports
+    completed), ``singularity`` and where, ``samples_scored``, ``step_length_cm``.
+    """
+    d = dev[scored]
+    d = d[np.all(np.isfinite(d), axis=1)]
+    var = (d * 100.0).var(axis=0) if len(d) > 1 else np.array([math.nan, math.nan])
+    rms = float(np.sqrt(np.mean(np.sum((d * 100.0) ** 2, axis=1)))) if len(d) else math.nan
+    fell = outcome in ("fall", "blowup")
+    completed_steps = pattern.step + (1 if pattern.phase not in ("init", "single") else 0)
+    if pattern.phase == "single" and outcome is None and singular is None and error is None:
+        completed_steps += 1
+    status = (
+        outcome
+        if outcome
+        else "singularity"
+        if singular
+        else "infeasible"
+        if error
+        else "completed"
+    )
+    return {
+        "condition": spec.condition,
+        "step_length_cm": 100.0 * spec.gait.command.step_length,
+        "outcome": status,
+        "fell": bool(fell),
+        "fall_time_s": float(k * dt) if fell else None,
+        "f_N": float(np.sum(np.abs(grf[scored]))),
+        "zmp_var_x_cm2": float(var[0]),
+        "zmp_var_y_cm2": float(var[1]),
+        "zmp_rms_cm": rms,
+        "n_steps": int(max(completed_steps, 0)),
+        "singularity": singular is not None,
+        "singularity_at": singular,
+        "error": error,
+        "samples_scored": int(np.sum(scored)),
+        "duration_s": float(k * dt),
+    }

@@ -1,0 +1,80 @@
+"""The walk spec: one walking run (robot, simulation, gait, condition, CPG) as `hsrwalk simulate` takes it."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Literal
+
+from pydantic import model_validator
+
+from hsrwalk.spec.base import SpecModel, field, load_yaml, validate
+from hsrwalk.spec.cpg import CpgParams
+from hsrwalk.spec.gait import GaitSpec
+from hsrwalk.spec.robot import RobotSpec
+from hsrwalk.spec.sim import SimSpec
+
+Condition = Literal["constant", "cpg", "cpg-feedback"]
+CONDITIONS: tuple[str, ...] = ("constant", "cpg", "cpg-feedback")
+
+
+class MetricsSpec(SpecModel):
+    """How a walk is scored."""
+
+    window: Literal["steps", "walk"] = field(
+        "Samples scored: 'steps' from the first single support to the end of the closing step "
+        "(the paper's seven walking steps, default), 'walk' everything from the weight shift on",
+        default="steps",
+    )
+
+
+class WalkSpec(SpecModel):
+    """One walking run: the paper's three conditions differ only in ``condition``."""
+
+    robot: RobotSpec = field("The robot (or a path to its YAML, relative to this file)")
+    sim: SimSpec = field("PyBullet settings", default_factory=SimSpec)
+    gait: GaitSpec = field(
+        "The MWPG's command state and the walk around it", default_factory=GaitSpec
+    )
+    condition: Condition = field(
+        "'constant' (constant COM height, cycloid foot), 'cpg' (CPG vertical COM and foot, no "
+        "feedback), 'cpg-feedback' (with the GRF feedback of eq. 7)",
+        default="constant",
+    )
+    cpg: CpgParams | None = field(
+        "CPG parameters (or a path to a CPG file such as data/cpg/paper-table3.yaml); needed by the "
+        "CPG conditions",
+        default=None,
+    )
+    cpg_warmup: float = field(
+        "The CPG runs open loop this long from Table 1's initial states before the walk, which then "
+        "starts it at the last start of a positive half (the limit-cycle phase of single support)",
+        "s",
+        default=3.6,
+        ge=0,
+    )
+    metrics: MetricsSpec = field("Scoring", default_factory=MetricsSpec)
+    seed: int = field(
+        "Seed of every random choice (kept in the run's provenance)", "1", default=0, ge=0
+    )
+
+    @model_validator(mode="after")
+    def _cpg_needed(self) -> WalkSpec:
+        if self.condition != "constant" and self.cpg is None:
+            raise ValueError(f"condition {self.condition!r} needs cpg parameters, got cpg=None")
+        return self
+
+
+def load_walk(path: str | Path, overrides: dict[str, object] | None = None) -> WalkSpec:
+    """Load a walk spec, resolving ``robot:`` and ``cpg:`` paths relative to the file.
+
+    Args:
+        path: The YAML file.
+        overrides: Top-level keys to replace after loading (e.g. from the command line).
+    """
+    from hsrwalk.spec import resolve_includes
+
+    p = Path(path)
+    data = resolve_includes(load_yaml(p), p.resolve().parent, ("robot", "cpg"))
+    if overrides:
+        data.update(overrides)
+    return validate(WalkSpec, data)
