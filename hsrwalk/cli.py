@@ -62,7 +62,7 @@ def main(
     """hsrwalk command line."""
 
 
-SCHEMAS = ("robot", "sim")
+SCHEMAS = ("robot", "sim", "walk", "cpg")
 
 
 @app.command()
@@ -75,8 +75,15 @@ def schema(
     Example: hsrwalk schema robot > robot.schema.json
     """
     from hsrwalk.spec import RobotSpec, SimSpec
+    from hsrwalk.spec.cpg import CpgParams
+    from hsrwalk.spec.walk import WalkSpec
 
-    models: dict[str, Any] = {"robot": RobotSpec, "sim": SimSpec}
+    models: dict[str, Any] = {
+        "robot": RobotSpec,
+        "sim": SimSpec,
+        "walk": WalkSpec,
+        "cpg": CpgParams,
+    }
     if kind not in models:
         raise HsrwalkError(
             f"schema: unknown spec family {kind!r} (choose from {', '.join(models)})"
@@ -138,6 +145,140 @@ def robot(
     table.add_row("standing: torso drift [mm]", f"{1000 * report.drift:.3f}")
     table.add_row("standing: outcome", report.outcome or "stood")
     Console().print(table, markup=False)
+
+
+@app.command()
+@handles_errors
+def cpg(
+    params_file: Annotated[
+        Path, typer.Argument(help="CPG parameter YAML, e.g. data/cpg/paper-table3.yaml.")
+    ],
+    as_json: Annotated[bool, typer.Option("--json", help="Print the analysis as JSON.")] = False,
+    plot: Annotated[
+        Path | None, typer.Option(help="Draw z_com and z_foot (Fig. 9) to this PNG.")
+    ] = None,
+    duration: Annotated[float, typer.Option(help="Open-loop time [s].", min=0.1)] = 8.4,
+    t_ss: Annotated[
+        float, typer.Option("--tss", help="Single-support time Tss [s].", min=0.01)
+    ] = 0.8,
+    t_ds: Annotated[
+        float, typer.Option("--tds", help="Double-support time Tds [s].", min=0.01)
+    ] = 0.4,
+    com_height: Annotated[
+        float, typer.Option("--zc", help="COM height Zc [m] for the plot.")
+    ] = 0.2395,
+) -> None:
+    """Run the CPG open loop and print its periods, amplitudes and the constraints c1..c12.
+
+    Examples:
+
+      hsrwalk cpg data/cpg/paper-table3.yaml
+
+      hsrwalk cpg data/cpg/paper-table3.yaml --json --plot fig9.png
+    """
+    from hsrwalk.cpg.analysis import analyze
+    from hsrwalk.cpg.matsuoka import run_open_loop
+    from hsrwalk.spec import load_yaml, validate
+    from hsrwalk.spec.cpg import CpgParams
+
+    params = validate(CpgParams, load_yaml(params_file), prefix="cpg")
+    trace = run_open_loop(params, duration)
+    result = analyze(trace, t_ss, t_ds)
+    if plot is not None:
+        from hsrwalk.cpg.plot import plot_fig9
+
+        plot_fig9(trace, params, com_height, t_ss, plot)
+    if as_json:
+        typer.echo(json.dumps(result.to_dict(), indent=2))
+        return
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table(title=f"CPG open loop, {duration:g} s", highlight=False)
+    table.add_column("quantity")
+    table.add_column("o1 (COM)", justify="right")
+    table.add_column("o2 (foot)", justify="right")
+    table.add_column("target", justify="right")
+    rows = [
+        ("positive half [s]", "positive_half_s", t_ss),
+        ("negative half [s]", "negative_half_s", t_ds),
+        ("start to maximum [s]", "time_to_max_s", t_ss / 2),
+        ("start to minimum [s]", "time_to_min_s", t_ds / 2),
+        ("amplitude, first period", "amplitude_first", 1.0),
+        ("amplitude, final period", "amplitude_final", 1.0),
+    ]
+    for label, key, target in rows:
+        table.add_row(
+            label, f"{getattr(result.o1, key):.4f}", f"{getattr(result.o2, key):.4f}", f"{target:g}"
+        )
+    Console().print(table, markup=False)
+    cons = "  ".join(f"c{i + 1}={v:+.4f}" for i, v in enumerate(result.constraints))
+    typer.echo(f"constraints: {cons}")
+    if plot is not None:
+        typer.echo(f"wrote {plot}")
+
+
+@app.command()
+@handles_errors
+def simulate(
+    spec_file: Annotated[Path, typer.Argument(help="Walk spec YAML, e.g. experiments/walk.yaml.")],
+    condition: Annotated[
+        str | None, typer.Option(help="constant | cpg | cpg-feedback (overrides the spec).")
+    ] = None,
+    step_length: Annotated[
+        float | None, typer.Option("--step-length", help="Step length S [cm] (overrides the spec).")
+    ] = None,
+    out: Annotated[
+        Path | None, typer.Option(help="Run directory (default: runs/<time>-walk).")
+    ] = None,
+    record: Annotated[bool, typer.Option(help="Write the rerun recording run.rrd.")] = True,
+) -> None:
+    """Walk once in PyBullet and write metrics.json, trace.parquet, run.rrd and the resolved spec.
+
+    Examples:
+
+      hsrwalk simulate experiments/walk.yaml
+
+      hsrwalk simulate experiments/walk.yaml --condition cpg-feedback --step-length 5 --out runs/fb
+    """
+    from hsrwalk.experiment.runs import default_run_dir
+    from hsrwalk.spec.walk import load_walk
+
+    overrides: dict[str, Any] = {}
+    if condition is not None:
+        overrides["condition"] = condition
+    if step_length is not None:
+        if not step_length >= 0:
+            raise HsrwalkError(f"--step-length: must be >= 0 cm, got {step_length:g}")
+        overrides["gait.command.step_length"] = step_length / 100.0
+    spec = load_walk(spec_file, overrides)
+    target = out if out is not None else default_run_dir("walk")
+    from hsrwalk.experiment.walk import run_walk
+
+    result = run_walk(spec, target, record=record)
+    _print_metrics(result.metrics, target)
+
+
+def _print_metrics(m: dict[str, Any], where: Path) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table(title=f"{m['condition']} walk, S = {m['step_length_cm']:g} cm", highlight=False)
+    table.add_column("metric")
+    table.add_column("value", justify="right")
+    rows = [
+        ("outcome", str(m["outcome"])),
+        ("steps completed", str(m["n_steps"])),
+        ("f = sum |F_l + F_r - m g| [N]", f"{m['f_N']:.2f}"),
+        ("ZMP variance x (vs planned) [cm^2]", f"{m['zmp_var_x_cm2']:.4f}"),
+        ("ZMP variance y (vs planned) [cm^2]", f"{m['zmp_var_y_cm2']:.4f}"),
+        ("fell", str(m["fell"])),
+        ("singularity", str(m["singularity"])),
+    ]
+    for k, v in rows:
+        table.add_row(k, v)
+    Console().print(table, markup=False)
+    typer.echo(f"run directory: {where}")
 
 
 def run() -> None:  # pragma: no cover - console entry for `python -m hsrwalk`

@@ -20,6 +20,7 @@ that its violations are large and finite, never NaN.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
@@ -79,7 +80,7 @@ def oscillator_stats(t: Vec, o: Vec) -> OscillatorStats:
     ups = _crossings(t, o, True)
     downs = _crossings(t, o, False)
     periods = []
-    for start, end in zip(ups[:-1], ups[1:], strict=True):
+    for start, end in itertools.pairwise(ups):
         mid = downs[(downs > start) & (downs < end)]
         if len(mid) != 1:
             continue

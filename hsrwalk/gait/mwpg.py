@@ -21,7 +21,8 @@ Frames: world x forward, y left, z up; each single support is solved in its supp
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
@@ -36,7 +37,7 @@ from hsrwalk.gait.lipm import (
     solve_two_level,
     time_constant,
 )
-from hsrwalk.gait.swing import Cycloid, VerticalProfile, eval_quintic, hermite, quintic
+from hsrwalk.gait.swing import Cycloid, eval_quintic, hermite, quintic
 
 Vec = NDArray[np.float64]
 Phase = Literal["init", "single", "double", "final", "rest"]
@@ -195,7 +196,7 @@ class Mwpg:
         zmp_margin: float = 0.005,
         zmp_family: str = "two-level",
         min_replan_time: float = 0.1,
-        vertical: VerticalProfile | None = None,
+        vertical: Callable[[float], float] | None = None,
     ) -> None:
         self.command = command
         self.zc = com_height
@@ -207,7 +208,7 @@ class Mwpg:
         self.start_time, self.stop_time, self.rest_time = start_time, stop_time, rest_time
         self.zmp_family = zmp_family
         self.min_replan_time = min_replan_time
-        self.vertical: VerticalProfile = vertical or Cycloid(0.01)
+        self.vertical: Callable[[float], float] = vertical or Cycloid(0.01)
         half = command.lateral_step / 2
         self.feet = {
             "left": FootPose(np.array([0.0, half, 0.0]), 0.0),
@@ -216,6 +217,7 @@ class Mwpg:
         self.first_support = "left" if first_swing == "right" else "right"
         self.events: list[CommandEvent] = []
         self._pending: Command | None = None
+        self._deferred: Command | None = None
         self._pending_time = 0.0
         self.t = 0.0
         self.k = 0  # sample index
@@ -257,7 +259,7 @@ class Mwpg:
         self.k += 1
         self.t = self.k * self.dt
         self.phase_time += self.dt
-        while self.phase_time >= self._phase_duration() - 1e-9 and not (self.phase == "rest"):
+        while self.phase != "rest" and self.phase_time >= self._phase_duration() - 1e-9:
             self.phase_time -= self._phase_duration()
             self._advance_phase()
         return self._sample()
@@ -445,32 +447,21 @@ class Mwpg:
 
     def _take_command(self, new: Command) -> None:
         self._pending = None
-        old = self.command
-        remaining = (self._ss.duration - self.phase_time) if self.phase == "single" else 0.0
-        if (
-            self.phase != "single"
-            or new.t_ss - self.phase_time < self.min_replan_time
-            or remaining < self.min_replan_time
-        ):
-            self.command = replace(new, t_ss=new.t_ss if self.phase != "single" else new.t_ss)
-            reason = (
-                "in double support"
-                if self.phase != "single"
-                else "too little single-support time left"
-            )
-            self.events.append(CommandEvent(self.t, new, new, 1.0, "deferred", reason))
+        if self.phase != "single":
+            self._defer(new, "given outside single support")
             return
-        swing = "right" if self._ss.support == "left" else "left"
-        _, _, _ = self._single_state(self.phase_time)
+        if min(self._ss.duration, new.t_ss) - self.phase_time < self.min_replan_time:
+            self._defer(new, "too little single-support time left")
+            return
         pos, vel, _ = self._single_state(self.phase_time)
         sw_pos, sw_vel, sw_yaw = self._swing_state(self.phase_time)
-        del swing
+        ss = self._ss
 
         def attempt(cmd: Command) -> _SinglePlan:
             return self._plan_single(
                 cmd,
                 self.step,
-                self._ss.support,
+                ss.support,
                 self.phase_time,
                 pos,
                 vel,
@@ -480,29 +471,34 @@ class Mwpg:
                 cmd.t_ss,
             )
 
+        self._apply(new, attempt, self._pending_time)
+
+    def _defer(self, new: Command, reason: str) -> None:
+        self._deferred = new
+        self.events.append(
+            CommandEvent(self._pending_time, new, self.command, 0.0, "deferred", reason)
+        )
+
+    def _apply(self, new: Command, attempt: Callable[[Command], _SinglePlan], when: float) -> None:
+        """Plan with ``new``, or with the nearest feasible command between the current one and it."""
+        old = self.command
         try:
-            plan = attempt(new)
-            self._ss, self.command = plan, new
-            self.events.append(CommandEvent(self.t, new, new, 1.0, "applied"))
+            self._ss, self.command = attempt(new), new
+            self.events.append(CommandEvent(when, new, new, 1.0, "applied"))
             return
         except ValueError as exc:
             reason = str(exc)
         lo, hi = 0.0, 1.0
-        best = None
+        plan = attempt(old)  # the command in force is feasible: the walk got here with it
         for _ in range(30):
             mid = (lo + hi) / 2
             try:
-                best = (attempt(old.blend(new, mid)), mid)
-                lo = mid
+                plan, lo = attempt(old.blend(new, mid)), mid
             except ValueError:
                 hi = mid
-        if best is None:
-            self.events.append(CommandEvent(self.t, new, old, 0.0, "replaced", reason))
-            return
-        plan, lam = best
-        applied = old.blend(new, lam)
+        applied = old.blend(new, lo)
         self._ss, self.command = plan, applied
-        self.events.append(CommandEvent(self.t, new, applied, lam, "replaced", reason))
+        self.events.append(CommandEvent(when, new, applied, lo, "replaced", reason))
 
     # ----- evaluation -------------------------------------------------------------------------------
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Literal
+from typing import Any, Literal
 
 from pydantic import model_validator
 
@@ -69,12 +69,28 @@ def load_walk(path: str | Path, overrides: dict[str, object] | None = None) -> W
 
     Args:
         path: The YAML file.
-        overrides: Top-level keys to replace after loading (e.g. from the command line).
+        overrides: Values to set after loading, by dotted YAML path (e.g. from the command line:
+            ``{"gait.command.step_length": 0.05}``).
     """
     from hsrwalk.spec import resolve_includes
 
     p = Path(path)
     data = resolve_includes(load_yaml(p), p.resolve().parent, ("robot", "cpg"))
-    if overrides:
-        data.update(overrides)
+    for key, value in (overrides or {}).items():
+        set_path(data, key.split("."), value)
     return validate(WalkSpec, data)
+
+
+def set_path(data: dict[str, Any], path: list[str], value: object) -> None:
+    """Set ``data[path[0]][path[1]]... = value``, creating missing mappings.
+
+    A non-mapping met on the way is left as it is, so that validation names it.
+    """
+    node: Any = data
+    for key in path[:-1]:
+        if node.get(key) is None:
+            node[key] = {}
+        node = node[key]
+        if not isinstance(node, dict):
+            return
+    node[path[-1]] = value

@@ -1,0 +1,1 @@
+"""Experiments: run directories with provenance, conditions, maximum-step search, metrics."""

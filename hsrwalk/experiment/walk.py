@@ -1,0 +1,80 @@
+"""One walk as a run: `hsrwalk simulate` without the command line."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from hsrwalk.errors import HsrwalkError, SpecError
+from hsrwalk.io import atomic_write_json
+from hsrwalk.record.rerun import record_walk
+from hsrwalk.record.trace import write_trace
+from hsrwalk.robot.ik import ComTrackingIK
+from hsrwalk.robot.model import RobotModel
+from hsrwalk.sim.rollout import Rollout, command_of, rollout
+from hsrwalk.spec.walk import WalkSpec
+
+from .runs import init_run_dir
+
+
+def check_reachable(spec: WalkSpec) -> None:
+    """Refuse a step the legs cannot reach even standing still in the double-support stance.
+
+    The stance has the rear foot at x = 0, the front foot at x = S, the feet L apart, and the COM
+    midway at the lowest height the condition plans in double support (Zc for constant height;
+    Zc - 2 A_com for the CPG's 'dip' reading, Zc - A_com for 'centred'). A step that fails here is a
+    bad spec; one that passes may still meet the singularity while walking, which is a scored outcome.
+
+    Raises:
+        SpecError: Naming ``gait.command.step_length``.
+    """
+    cmd = command_of(spec)
+    robot = spec.robot
+    z = robot.nominal.com_height
+    if spec.condition != "constant" and spec.cpg is not None:
+        z -= spec.cpg.a_com * (2.0 if spec.cpg.com_reading == "dip" else 1.0)
+    ik = ComTrackingIK(robot, RobotModel(robot))
+    half = cmd.lateral_step / 2
+    feet = {
+        "l": (np.array([0.0, half, 0.0]), np.eye(3)),
+        "r": (np.array([cmd.step_length, -half, 0.0]), np.eye(3)),
+    }
+    try:
+        ik.solve(np.array([cmd.step_length / 2, 0.0, z]), np.eye(3), feet)
+    except HsrwalkError as exc:
+        raise SpecError(
+            f"gait.command.step_length: the legs cannot reach a {100 * cmd.step_length:g} cm step "
+            f"with the COM at {100 * z:g} cm ({exc}), got {cmd.step_length}"
+        ) from None
+
+
+def run_walk(spec: WalkSpec, out: Path, record: bool = True) -> Rollout:
+    """Walk once and write the run directory.
+
+    Writes ``metrics.json``, ``trace.parquet``, ``run.rrd`` (unless ``record`` is False),
+    ``spec.resolved.yaml`` and ``provenance.json`` into ``out``.
+    """
+    check_reachable(spec)
+    init_run_dir(out, spec, spec.seed)
+    result = rollout(spec)
+    metrics = dict(result.metrics)
+    metrics["events"] = [
+        {"time_s": e.time, "status": e.status, "fraction": e.fraction, "reason": e.reason,
+         "requested_step_length_m": e.requested.step_length, "applied_step_length_m": e.applied.step_length}
+        for e in result.events
+    ]  # fmt: skip
+    assert result.trace is not None
+    write_trace(result.trace, out / "trace.parquet")
+    if record:
+        mg = spec.robot.mass * spec.sim.gravity
+        record_walk(
+            result.trace,
+            spec.robot,
+            out / "run.rrd",
+            name=out.name,
+            cpg=spec.condition != "constant",
+            mg=mg,
+        )
+    atomic_write_json(out / "metrics.json", metrics)
+    return result

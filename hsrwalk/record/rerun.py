@@ -1,0 +1,228 @@
+"""Rerun recordings of walks. Every rerun call of hsrwalk lives in this module.
+
+A recording holds the robot (the generated URDF through rerun's URDF support) animated from the
+simulated joint angles and torso pose, planned and measured COM and ZMP, the footprints and the
+support polygon, and time series of F_l, F_r, F_l + F_r - m g, the phase, and for the CPG
+conditions o1, o2, the feedback signals (Fig. 14) and the planned z_com and z_foot. Columns are sent in
+bulk (``send_columns``), never one call per sample. Time is the ``time`` timeline, in seconds.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from hsrwalk.io import atomic_write
+from hsrwalk.robot.urdf import generate_urdf, joint_names
+from hsrwalk.spec.robot import RobotSpec
+
+os.environ.setdefault("RERUN_ANALYTICS", "0")
+
+import rerun as rr
+from rerun.urdf import UrdfTree
+
+WORLD = "world"
+WORLD_FRAME = "tf#/world"
+
+SERIES = {
+    "grf/F_l": "F_l",
+    "grf/F_r": "F_r",
+    "grf/F_l+F_r-mg": "grf_error",
+    "zmp/x/measured": "zmp_x",
+    "zmp/x/planned": "zmp_plan_x",
+    "zmp/y/measured": "zmp_y",
+    "zmp/y/planned": "zmp_plan_y",
+    "com/z/planned": "z_com_plan",
+    "foot/z_foot_planned": "z_foot_plan",
+    "phase": "phase",
+}
+CPG_SERIES = {"cpg/o1": "o1", "cpg/o2": "o2", "cpg/feed1": "feed1", "cpg/feed2": "feed2"}
+
+
+def _rect(cx: float, cy: float, yaw: float, length: float, width: float) -> np.ndarray:
+    c, s = np.cos(yaw), np.sin(yaw)
+    corners = np.array([[1, 1], [1, -1], [-1, -1], [-1, 1], [1, 1]]) * [length / 2, width / 2]
+    rot = np.array([[c, -s], [s, c]])
+    xy = corners @ rot.T + [cx, cy]
+    return np.column_stack([xy, np.full(len(xy), 0.001)])
+
+
+def record_walk(
+    trace: pd.DataFrame,
+    robot: RobotSpec,
+    path: str | Path,
+    *,
+    name: str = "walk",
+    cpg: bool = False,
+    mg: float | None = None,
+) -> Path:
+    """Write a rerun recording of one walk to ``path`` (atomically).
+
+    Args:
+        trace: A rollout trace (:data:`hsrwalk.sim.rollout.TRACE_COLUMNS`).
+        robot: The robot spec (its URDF is generated and embedded).
+        path: Output ``.rrd`` file.
+        name: Recording name shown in the viewer.
+        cpg: Also record the CPG outputs and feedback signals.
+        mg: Robot weight m g [N], drawn as a reference line on the GRF plot.
+    """
+    path = Path(path)
+
+    def write(tmp: Path) -> None:
+        with tempfile.TemporaryDirectory(prefix="hsrwalk-rrd-") as d:
+            urdf = Path(d) / f"{robot.name}.urdf"
+            urdf.write_text(generate_urdf(robot), encoding="utf-8")
+            rec = rr.RecordingStream(application_id="hsrwalk", recording_id=name)
+            rec.save(tmp)
+            _log(rec, trace, robot, urdf, cpg, mg)
+            rec.flush()
+            rec.disconnect()
+
+    return atomic_write(path, write)
+
+
+def _log(
+    rec: rr.RecordingStream,
+    trace: pd.DataFrame,
+    robot: RobotSpec,
+    urdf: Path,
+    cpg: bool,
+    mg: float | None,
+) -> None:
+    t = trace["t"].to_numpy()
+    n = len(t)
+    idx = [rr.TimeColumn("time", duration=t)]
+    rec.log(WORLD, rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+    tree = UrdfTree.from_file_path(urdf, entity_path_prefix="robot")
+    tree.log_urdf_to_recording(rec)
+    # Torso pose, then the 12 joints from the measured angles
+    rec.send_columns(
+        "transforms/base",
+        indexes=idx,
+        columns=rr.Transform3D.columns(
+            translation=trace[["base_x", "base_y", "base_z"]].to_numpy(),
+            quaternion=trace[["base_qx", "base_qy", "base_qz", "base_qw"]].to_numpy(),
+            parent_frame=[WORLD_FRAME] * n,
+            child_frame=[tree.root_link().name] * n,
+        ),
+    )
+    for jname in joint_names():
+        joint = tree.get_joint_by_name(jname)
+        assert joint is not None, jname
+        values = trace[f"q_{jname}"].to_numpy()
+        rec.send_columns(
+            f"transforms/{jname}",
+            indexes=idx,
+            columns=joint.compute_transform_columns(values.tolist(), clamp=False),
+        )
+    # COM and ZMP, planned and measured, as moving points in the world
+    points = {
+        "com/planned": (
+            trace[["com_plan_x", "com_plan_y", "com_plan_z"]].to_numpy(),
+            [40, 120, 255],
+        ),
+        "com/measured": (trace[["com_x", "com_y", "com_z"]].to_numpy(), [255, 140, 0]),
+        "zmp/planned": (
+            np.column_stack([trace["zmp_plan_x"], trace["zmp_plan_y"], np.zeros(n)]),
+            [40, 200, 80],
+        ),
+        "zmp/measured": (
+            np.column_stack([trace["zmp_x"], trace["zmp_y"], np.zeros(n)]),
+            [230, 30, 30],
+        ),
+    }
+    for ent, (xyz, color) in points.items():
+        ok = np.all(np.isfinite(xyz), axis=1)
+        rec.log(
+            f"{WORLD}/{ent}", rr.Points3D.from_fields(colors=[color], radii=[0.004]), static=True
+        )
+        rec.send_columns(
+            f"{WORLD}/{ent}",
+            indexes=[rr.TimeColumn("time", duration=t[ok])],
+            columns=rr.Points3D.columns(positions=xyz[ok]),
+        )
+    # Footprints (every landing), static, and the support polygon per phase change
+    foot = robot.legs.foot
+    prints: list[np.ndarray] = []
+    for side in ("l", "r"):
+        poses = trace[
+            [f"foot_{side}_x", f"foot_{side}_y", f"foot_{side}_z", f"foot_{side}_yaw"]
+        ].to_numpy()
+        grounded = poses[np.abs(poses[:, 2]) < 1e-9]
+        uniq = np.unique(np.round(grounded[:, [0, 1, 3]], 6), axis=0)
+        prints.extend(_rect(x, y, yaw, foot.length, foot.width) for x, y, yaw in uniq)
+    rec.log(
+        f"{WORLD}/footprints",
+        rr.LineStrips3D(prints, colors=[[150, 150, 150]], radii=[0.0008]),
+        static=True,
+    )
+    support = trace["support"].to_numpy()
+    changes = np.flatnonzero(np.diff(support, prepend=-1))
+    strips, lengths = [], []
+    for k in changes:
+        row = trace.iloc[k]
+        sides = {0: ("l", "r"), 1: ("l",), 2: ("r",)}[int(row["support"])]
+        rects = [
+            _rect(
+                row[f"foot_{s}_x"],
+                row[f"foot_{s}_y"],
+                row[f"foot_{s}_yaw"],
+                foot.length,
+                foot.width,
+            )
+            for s in sides
+        ]
+        pts = np.vstack([r[:-1] for r in rects])
+        hull = _hull(pts[:, :2])
+        strip = np.column_stack([hull, np.full(len(hull), 0.002)])
+        strips.append(np.vstack([strip, strip[:1]]))
+        lengths.append(1)
+    rec.log(
+        f"{WORLD}/support_polygon",
+        rr.LineStrips3D.from_fields(colors=[[60, 60, 220]], radii=[0.001]),
+        static=True,
+    )
+    rec.send_columns(
+        f"{WORLD}/support_polygon",
+        indexes=[rr.TimeColumn("time", duration=t[changes])],
+        columns=rr.LineStrips3D.columns(strips=strips).partition(lengths),
+    )
+    # Time series
+    series = dict(SERIES)
+    if cpg:
+        series.update(CPG_SERIES)
+    for ent, col in series.items():
+        rec.send_columns(
+            ent, indexes=idx, columns=rr.Scalars.columns(scalars=trace[col].to_numpy(dtype=float))
+        )
+    if mg is not None:
+        rec.send_columns("grf/mg", indexes=idx, columns=rr.Scalars.columns(scalars=np.full(n, mg)))
+
+
+def _hull(points: np.ndarray) -> np.ndarray:
+    """Convex hull of 2-D points (monotone chain), counter-clockwise."""
+    pts = sorted(map(tuple, np.round(points, 9)))
+    if len(pts) <= 2:
+        return np.array(pts)
+
+    def cross(o: tuple, a: tuple, b: tuple) -> float:
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    lower: list[tuple] = []
+    for p in pts:
+        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
+            lower.pop()
+        lower.append(p)
+    upper: list[tuple] = []
+    for p in reversed(pts):
+        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0:
+            upper.pop()
+        upper.append(p)
+    return np.array(lower[:-1] + upper[:-1])
+
+
+__all__ = ["joint_names", "record_walk"]
