@@ -6,6 +6,7 @@ import json
 import subprocess
 import sys
 
+import pytest
 from typer.testing import CliRunner
 
 from hsrwalk import __version__
@@ -58,4 +59,131 @@ def test_unknown_schema_family():
     """An unknown schema family is named, exit code 2."""
     result = runner.invoke(app, ["schema", "nope"])
     assert result.exit_code == 2
-    assert "error: schema: unknown spec family 'nope' (choose from robot, sim)" in result.output
+    assert (
+        "error: schema: unknown spec family 'nope' (choose from robot, sim, walk, cpg)"
+        in result.output
+    )
+
+
+def _run(*args: str):
+    return subprocess.run([sys.executable, "-m", "hsrwalk", *args], capture_output=True, text=True)
+
+
+WALK = ROBOT_YAML.parents[2] / "experiments" / "walk.yaml"
+TABLE3 = ROBOT_YAML.parents[1] / "cpg" / "paper-table3.yaml"
+
+
+def test_simulate_writes_run_directory(tmp_path):
+    """`simulate` writes metrics.json (with the issue's keys), trace.parquet, run.rrd, spec and provenance."""
+    out = tmp_path / "run"
+    result = runner.invoke(app, ["simulate", str(WALK), "--out", str(out), "--step-length", "3"])
+    assert result.exit_code == 0, result.output
+    m = json.loads((out / "metrics.json").read_text())
+    for key in (
+        "fell",
+        "fall_time_s",
+        "f_N",
+        "zmp_var_x_cm2",
+        "zmp_var_y_cm2",
+        "n_steps",
+        "singularity",
+    ):
+        assert key in m
+    assert m["step_length_cm"] == 3.0 and m["n_steps"] == 7
+    prov = json.loads((out / "provenance.json").read_text())
+    assert prov["seed"] == 0 and "pybullet" in prov["packages"]
+    assert "step_length: 0.03" in (out / "spec.resolved.yaml").read_text()
+    assert (out / "trace.parquet").stat().st_size > 0 and (out / "run.rrd").stat().st_size > 0
+    assert "f = sum |F_l + F_r - m g| [N]" in result.output
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (
+            ["--condition", "fly"],
+            "error: condition: input should be 'constant', 'cpg' or 'cpg-feedback', got 'fly'\n",
+        ),
+        (["--step-length", "-1"], "error: --step-length: must be >= 0 cm, got -1\n"),
+        (
+            ["--step-length", "25"],
+            "error: gait.command.step_length: the legs cannot reach a 25 cm step with the COM at 23.95 cm "
+            "(left leg: target at the workspace boundary (knee-stretch singularity): hip-ankle distance "
+            "0.220470 m >= limit 0.198000 m), got 0.25\n",
+        ),
+    ],
+)
+def test_simulate_bad_input(tmp_path, args, message):
+    """Bad conditions and step lengths: one line, exit 2, no run directory left behind."""
+    out = tmp_path / "run"
+    proc = _run("simulate", str(WALK), "--out", str(out), *args)
+    assert proc.returncode == 2
+    assert proc.stderr == message
+    assert not out.exists()
+
+
+def test_simulate_bad_tss(tmp_path):
+    """Tss <= 0 in the spec names the field."""
+    spec = tmp_path / "walk.yaml"
+    spec.write_text(
+        WALK.read_text()
+        .replace("../data/robots/hsrix.yaml", str(ROBOT_YAML))
+        .replace("../data/cpg/paper-table3.yaml", str(TABLE3))
+        .replace("single_support: 0.8", "single_support: 0")
+    )
+    proc = _run("simulate", str(spec), "--out", str(tmp_path / "r"))
+    assert proc.returncode == 2
+    assert proc.stderr == "error: gait.command.single_support: must be > 0 s, got 0\n"
+
+
+def test_cpg_json_reproduces_paper():
+    """`cpg --json` prints per oscillator the six quantities and c1..c12."""
+    result = runner.invoke(app, ["cpg", str(TABLE3), "--json"])
+    assert result.exit_code == 0
+    doc = json.loads(result.output)
+    for osc in ("o1", "o2"):
+        assert abs(doc[osc]["positive_half_s"] - 0.8) < 0.02
+        assert abs(doc[osc]["negative_half_s"] - 0.4) < 0.02
+    assert sorted(doc["constraints"], key=lambda k: int(k[1:])) == [f"c{i}" for i in range(1, 13)]
+
+
+def test_cpg_plot(tmp_path):
+    """`cpg --plot` writes a PNG."""
+    png = tmp_path / "fig9.png"
+    result = runner.invoke(app, ["cpg", str(TABLE3), "--plot", str(png)])
+    assert result.exit_code == 0
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        (
+            "c: 2.9\ntau: 0\ntau_prime: 0.2\na: 0.5\nk_com: 0\nk_foot: 0\n",
+            "error: cpg.tau: must be > 0 s, got 0\n",
+        ),
+        (
+            "c: 2.9\ntau: 0.3\ntau_prime: 0.2\na: -1\nk_com: 0\nk_foot: 0\n",
+            "error: cpg.a: must be > 0, got -1\n",
+        ),
+        (
+            "c: 2.9\ntau: 0.3\ntau_prime: 0.2\na: 0.5\nk_com: 0\n",
+            "error: cpg.k_foot: required key is missing\n",
+        ),
+        (
+            "c: many\ntau: 0.3\ntau_prime: 0.2\na: 0.5\nk_com: 0\nk_foot: 0\n",
+            "error: cpg.c: must be a number, got 'many'\n",
+        ),
+        (
+            "c: 2.9\ntau: 0.3\ntau_prime: 0.2\na: 0.5\nk_com: 0\nk_foot: 0\ncross: {ee: 0, ef: 0.5, fe: 0.5}\n",
+            "error: cpg.cross.ff: required key is missing\n",
+        ),
+    ],
+)
+def test_cpg_bad_params(tmp_path, text, message):
+    """Bad CPG parameters: the one-line error and exit code 2."""
+    f = tmp_path / "p.yaml"
+    f.write_text(text)
+    proc = _run("cpg", str(f))
+    assert proc.returncode == 2
+    assert proc.stderr == message

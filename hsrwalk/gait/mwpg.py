@@ -412,9 +412,9 @@ class Mwpg:
         support = self._support(step)
         swing = "right" if support == "left" else "left"
         sw = self.feet[swing]
-        cmd = self.command
-        try:
-            self._ss = self._plan_single(
+
+        def attempt(cmd: Command) -> _SinglePlan:
+            return self._plan_single(
                 cmd,
                 step,
                 support,
@@ -426,8 +426,14 @@ class Mwpg:
                 sw.yaw,
                 cmd.t_ss,
             )
+
+        try:
+            self._ss = attempt(self.command)
         except ValueError as exc:
             raise InfeasibleCommandError(f"step {step}: {exc}") from None
+        if self._deferred is not None:
+            new, self._deferred = self._deferred, None
+            self._apply(new, attempt, self.t)
 
     def _enter_final(self) -> None:
         self.phase = "final"

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from hsrwalk.geometry import convex_hull, sole_corners
 from hsrwalk.io import atomic_write
 from hsrwalk.robot.urdf import generate_urdf, joint_names
 from hsrwalk.spec.robot import RobotSpec
@@ -31,7 +32,7 @@ WORLD_FRAME = "tf#/world"
 SERIES = {
     "grf/F_l": "F_l",
     "grf/F_r": "F_r",
-    "grf/F_l+F_r-mg": "grf_error",
+    "grf/F_sum_minus_mg": "grf_error",
     "zmp/x/measured": "zmp_x",
     "zmp/x/planned": "zmp_plan_x",
     "zmp/y/measured": "zmp_y",
@@ -44,10 +45,9 @@ CPG_SERIES = {"cpg/o1": "o1", "cpg/o2": "o2", "cpg/feed1": "feed1", "cpg/feed2":
 
 
 def _rect(cx: float, cy: float, yaw: float, length: float, width: float) -> np.ndarray:
-    c, s = np.cos(yaw), np.sin(yaw)
-    corners = np.array([[1, 1], [1, -1], [-1, -1], [-1, 1], [1, 1]]) * [length / 2, width / 2]
-    rot = np.array([[c, -s], [s, c]])
-    xy = corners @ rot.T + [cx, cy]
+    """A closed sole outline (5 points) slightly above the ground."""
+    xy = sole_corners(cx, cy, yaw, length, width)
+    xy = np.vstack([xy, xy[:1]])
     return np.column_stack([xy, np.full(len(xy), 0.001)])
 
 
@@ -177,7 +177,7 @@ def _log(
             for s in sides
         ]
         pts = np.vstack([r[:-1] for r in rects])
-        hull = _hull(pts[:, :2])
+        hull = convex_hull(pts[:, :2])
         strip = np.column_stack([hull, np.full(len(hull), 0.002)])
         strips.append(np.vstack([strip, strip[:1]]))
         lengths.append(1)
@@ -203,26 +203,50 @@ def _log(
         rec.send_columns("grf/mg", indexes=idx, columns=rr.Scalars.columns(scalars=np.full(n, mg)))
 
 
-def _hull(points: np.ndarray) -> np.ndarray:
-    """Convex hull of 2-D points (monotone chain), counter-clockwise."""
-    pts = sorted(map(tuple, np.round(points, 9)))
-    if len(pts) <= 2:
-        return np.array(pts)
+def rerun_cli() -> str:
+    """Path of the ``rerun`` executable installed with rerun-sdk."""
+    import shutil
+    import sys
 
-    def cross(o: tuple, a: tuple, b: tuple) -> float:
-        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+    beside = Path(sys.executable).parent / "rerun"
+    if beside.exists():
+        return str(beside)
+    found = shutil.which("rerun")
+    if found is None:
+        from hsrwalk.errors import HsrwalkError
 
-    lower: list[tuple] = []
-    for p in pts:
-        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
-            lower.pop()
-        lower.append(p)
-    upper: list[tuple] = []
-    for p in reversed(pts):
-        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0:
-            upper.pop()
-        upper.append(p)
-    return np.array(lower[:-1] + upper[:-1])
+        raise HsrwalkError("the rerun executable (from rerun-sdk) is not on PATH")
+    return found
 
 
-__all__ = ["joint_names", "record_walk"]
+def verify(path: str | Path) -> bool:
+    """Whether ``rerun rrd verify`` accepts the recording."""
+    import subprocess
+
+    env = {**os.environ, "RERUN_ANALYTICS": "0"}
+    proc = subprocess.run(
+        [rerun_cli(), "rrd", "verify", str(path)], capture_output=True, text=True, env=env
+    )
+    return proc.returncode == 0
+
+
+def entity_rows(path: str | Path) -> dict[str, int]:
+    """Rows per entity path in a recording (from ``rerun rrd print``)."""
+    import re
+    import subprocess
+
+    env = {**os.environ, "RERUN_ANALYTICS": "0"}
+    out = subprocess.run(
+        [rerun_cli(), "rrd", "print", str(path)],
+        capture_output=True,
+        text=True,
+        env=env,
+        check=True,
+    ).stdout
+    rows: dict[str, int] = {}
+    for m in re.finditer(r"with (\d+) rows \([^)]*\) - (\S+) - data columns", out):
+        rows[m.group(2)] = rows.get(m.group(2), 0) + int(m.group(1))
+    return rows
+
+
+__all__ = ["entity_rows", "joint_names", "record_walk", "verify"]

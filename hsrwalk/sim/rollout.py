@@ -29,6 +29,7 @@ from hsrwalk.cpg.matsuoka import MatsuokaCpg, z_com, z_foot
 from hsrwalk.errors import HsrwalkError, InfeasibleCommandError, WorkspaceBoundaryError
 from hsrwalk.gait.mwpg import Command, CommandEvent, Mwpg
 from hsrwalk.gait.swing import Cycloid, eval_quintic, quintic
+from hsrwalk.geometry import outside_support
 from hsrwalk.robot.rotations import rot_z
 from hsrwalk.robot.urdf import joint_names
 from hsrwalk.sim.world import World
@@ -36,6 +37,10 @@ from hsrwalk.spec.cpg import CpgParams
 from hsrwalk.spec.walk import WalkSpec
 
 Vec = NDArray[np.float64]
+#: A planned sole this close to the ground counts as support (FSRs touch before the plan lands) [m].
+GROUND_TOL = 1e-3
+#: A measured ZMP further than this outside the planned support polygon counts as outside [m].
+ZMP_TOL = 5e-4
 PHASES = ("init", "single", "double", "final", "rest")
 SUPPORTS = ("both", "left", "right")
 
@@ -186,6 +191,8 @@ def _walk(spec: WalkSpec, w: World, keep_trace: bool) -> Rollout:
     buf = np.full((n_max, len(TRACE_COLUMNS)), np.nan) if keep_trace else None
     grf = np.zeros(n_max)
     dev = np.full((n_max, 2), np.nan)
+    outside = np.zeros(n_max)
+    foot = spec.robot.legs.foot
     scored = np.zeros(n_max, dtype=bool)
     outcome: str | None = None
     singular: dict[str, object] | None = None
@@ -259,6 +266,11 @@ def _walk(spec: WalkSpec, w: World, keep_trace: bool) -> Rollout:
         scored[k] = window and smp.phase != "rest" if spec.metrics.window == "walk" else window
         if np.all(np.isfinite(s.zmp[:2])):
             dev[k] = s.zmp[:2] - smp.zmp[:2]
+            if scored[k]:
+                on_ground = [f for f in (smp.left, smp.right) if f.pos[2] <= GROUND_TOL]
+                outside[k] = outside_support(
+                    s.zmp, [(f.pos[0], f.pos[1], f.yaw) for f in on_ground], foot.length, foot.width
+                )
         if buf is not None:
             com_meas = _measured_com(w, s)
             row = [
@@ -281,6 +293,10 @@ def _walk(spec: WalkSpec, w: World, keep_trace: bool) -> Rollout:
     metrics = metrics_of(
         grf[:k], dev[:k], scored[:k], outcome, singular, error, pattern, spec, dt, k
     )
+    n_zmp = int(np.sum(scored[:k] & np.all(np.isfinite(dev[:k]), axis=1)))
+    n_out = int(np.sum(outside[:k] > ZMP_TOL))
+    metrics["zmp_outside_frac"] = float(n_out / n_zmp) if n_zmp else float("nan")
+    metrics["zmp_max_outside_cm"] = float(100 * np.max(outside[:k])) if k else 0.0
     trace = None
     if buf is not None:
         trace = pd.DataFrame(buf[:k], columns=list(TRACE_COLUMNS))
@@ -315,7 +331,9 @@ def metrics_of(
     ``blowup``, ``singularity``, ``infeasible``), ``f_N`` (paper eq. 8's sum over the scored samples
     of |F_l + F_r - m g|), ``zmp_var_x_cm2``/``zmp_var_y_cm2`` (variance of measured minus planned
     ZMP over the scored samples with a ZMP, cm^2), ``zmp_rms_cm``, ``n_steps`` (single supports
-    completed), ``singularity`` and where, ``samples_scored``, ``step_length_cm``.
+    completed), ``singularity`` and where, ``samples_scored``, ``step_length_cm``; the rollout adds
+    ``zmp_outside_frac`` (fraction of scored samples whose measured ZMP lies more than ZMP_TOL outside
+    the planned support polygon) and ``zmp_max_outside_cm``.
     """
     d = dev[scored]
     d = d[np.all(np.isfinite(d), axis=1)]

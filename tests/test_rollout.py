@@ -1,0 +1,114 @@
+"""Walking in PyBullet: seven steps in all three conditions, determinism, outcomes as results."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hsrwalk.sim.rollout import TRACE_COLUMNS, cpg_start_state, rollout
+from hsrwalk.spec.walk import load_walk
+
+from .conftest import ROOT
+
+WALK = ROOT / "experiments" / "walk.yaml"
+
+
+@pytest.fixture(scope="module")
+def walks():
+    return {
+        c: rollout(load_walk(WALK, {"condition": c})) for c in ("constant", "cpg", "cpg-feedback")
+    }
+
+
+@pytest.mark.parametrize("condition", ["constant", "cpg", "cpg-feedback"])
+def test_seven_steps_without_falling(walks, condition):
+    """At S = 4 cm the robot walks seven steps, its measured ZMP inside the planned support polygon."""
+    m = walks[condition].metrics
+    assert m["outcome"] == "completed"
+    assert m["fell"] is False
+    assert m["n_steps"] == 7
+    assert m["zmp_outside_frac"] == 0.0
+    assert (
+        m["zmp_max_outside_cm"] < 0.05 + 0.5
+    )  # within ZMP_TOL (0.05 cm) of the polygon, 5 mm at most
+
+
+def test_robot_advances_seven_steps(walks):
+    """The torso ends about 6 S ahead: the walk really moved the robot, not just its feet."""
+    tr = walks["constant"].trace
+    assert tr["base_x"].iloc[-1] - tr["base_x"].iloc[0] == pytest.approx(0.24, abs=0.03)
+
+
+def test_f_is_sum_of_grf_error(walks):
+    """f_N is the sum over the scored samples (single and double support) of |F_l + F_r - m g|."""
+    r = walks["cpg"]
+    tr = r.trace
+    scored = tr["phase"].isin([1, 2])
+    assert r.metrics["f_N"] == pytest.approx(float(np.abs(tr.loc[scored, "grf_error"]).sum()))
+    assert r.metrics["samples_scored"] == int(scored.sum()) == 7 * 160 + 6 * 80
+
+
+def test_cpg_sets_the_com_height(walks):
+    """In the CPG conditions the planned COM height is Zc + A (o1 - 1): Zc at most, Zc - 2 cm at least."""
+    tr = walks["cpg"].trace
+    walk = tr[tr["phase"].isin([1, 2])]
+    assert np.allclose(walk["z_com_plan"], 0.2395 + 0.01 * (walk["o1"] - 1.0))
+    assert walk["z_com_plan"].max() <= 0.2395 + 1e-12
+    assert walk["z_com_plan"].min() < 0.2395 - 0.019
+    const = walks["constant"].trace
+    assert np.allclose(const["com_plan_z"], 0.2395)
+
+
+def test_feedback_signals(walks):
+    """With feedback, feed1 = k_com |F_l + F_r - m g| from the previous sample; without, zero."""
+    tr = walks["cpg-feedback"].trace
+    walk = tr[tr["phase"].isin([1, 2])]
+    assert np.allclose(walk["feed1"] / walk["feed2"], -0.001959 / -0.000165)
+    prev = np.abs(tr["grf_error"].shift(1))
+    rows = walk.index[1:]
+    assert np.allclose(tr.loc[rows, "feed1"], -0.001959 * prev[rows])
+    assert np.all(walks["cpg"].trace["feed1"] == 0.0)
+
+
+def test_walks_start_at_single_support_phase(walks):
+    """The CPG's o1 crosses zero upwards at the first single support's start (within a sample)."""
+    tr = walks["cpg"].trace
+    first = tr.index[tr["phase"] == 1][0]
+    assert tr.loc[first - 1, "o1"] <= 0.02
+    assert tr.loc[first + 1, "o1"] > 0
+
+
+def test_bit_identical(walks):
+    """The same spec gives a bit-identical trace."""
+    again = rollout(load_walk(WALK, {"condition": "cpg-feedback"}))
+    a, b = walks["cpg-feedback"].trace, again.trace
+    assert list(a.columns) == list(TRACE_COLUMNS)
+    assert a.equals(b)
+
+
+def test_singularity_is_an_outcome():
+    """A 12 cm step reaches the knee-stretch singularity: reported in the metrics, not raised."""
+    m = rollout(load_walk(WALK, {"gait.command.step_length": 0.12}), keep_trace=False).metrics
+    assert m["outcome"] == "singularity"
+    assert m["singularity"] is True
+    assert m["singularity_at"]["leg"] in ("left", "right")
+    assert m["fell"] is False
+
+
+def test_blowup_is_an_outcome():
+    """An absurd position gain makes PyBullet diverge or the robot fall: a scored outcome, no crash."""
+    spec = load_walk(WALK, {"sim.position_gain": 50.0, "gait.n_steps": 2})
+    m = rollout(spec, keep_trace=False).metrics
+    assert m["outcome"] in ("fall", "blowup")
+    assert m["fell"] is True
+    assert m["fall_time_s"] is not None
+
+
+def test_cpg_start_state_is_upward_crossing():
+    """The start state lies right after an upward zero crossing of o1."""
+    spec = load_walk(WALK, {"condition": "cpg"})
+    from hsrwalk.cpg.matsuoka import MatsuokaCpg
+
+    st = cpg_start_state(spec.cpg, 3.6, 0.005)
+    o1 = MatsuokaCpg(spec.cpg, 0.005, st).outputs[0]
+    assert 0.0 < o1 < 0.05
