@@ -1,0 +1,57 @@
+"""Run the benchmarks and write bench/results.json: `python -m bench [--only NAME ...]`."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import time
+from pathlib import Path
+from typing import Any
+
+from hsrwalk.io import atomic_write_json
+
+from . import optimizers
+
+
+def _machine() -> dict[str, Any]:
+    import os
+
+    return {
+        "platform": platform.platform(),
+        "python": platform.python_version(),
+        "cpus": os.cpu_count(),
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(prog="python -m bench", description=__doc__)
+    parser.add_argument("--only", nargs="*", default=None, help="benchmarks to run (default: all)")
+    parser.add_argument("--out", type=Path, default=Path(__file__).parent / "results.json")
+    args = parser.parse_args()
+    suites = {"optimizers": lambda: optimizers.run()}
+    try:
+        from . import performance
+
+        suites.update(performance.SUITES)
+    except ImportError:
+        pass
+    results: dict[str, Any] = json.loads(args.out.read_text()) if args.out.exists() else {}
+    results["machine"] = _machine()
+    for name, fn in suites.items():
+        if args.only and name not in args.only:
+            continue
+        t0 = time.perf_counter()
+        out = fn()
+        results[name] = out
+        print(f"\n## {name} ({time.perf_counter() - t0:.1f} s)\n")
+        if name == "optimizers":
+            print(optimizers.table(out))
+        else:
+            print(json.dumps(out, indent=2))
+        atomic_write_json(args.out, results)
+    print(f"\nwrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,1 @@
+"""Constrained optimisation: TPEP (two-phase evolutionary programming), evaluation backends, checkpoints."""

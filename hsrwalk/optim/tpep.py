@@ -1,0 +1,417 @@
+"""Two-phase evolutionary programming (TPEP) for constrained optimisation (Kim & Myung, IEEE TEC 1997).
+
+Phase 1 is standard evolutionary programming on a penalised objective
+``F(x) = f(x) + r * (sum h_i^2 + sum max(0, g_j)^2)``. Phase 2 starts from phase 1's best individuals
+and runs EP on the augmented Lagrangian
+
+    L(x) = f(x) + sum_i (lambda_i h_i + s_i/2 h_i^2)
+                + sum_j s_j/2 (max(0, g_j + lambda_j/s_j)^2 - (lambda_j/s_j)^2),
+
+updating the multipliers from the best individual, ``lambda_i += s_i h_i``,
+``lambda_j = max(0, lambda_j + s_j g_j)``, and raising the penalty ``s`` of a constraint by
+``penalty_growth`` while its violation does not fall below a quarter of what it was.
+
+Reconstructed details (the paper's text is not available here; method notes section 4), each an option:
+- Gaussian mutation with self-adaptive step sizes (log-normal, tau = 1/sqrt(2 sqrt(n)),
+  tau' = 1/sqrt(2n)), children reflected into the box bounds;
+- (mu + mu) stochastic tournament selection with ``tournament`` opponents per individual;
+- the switch to phase 2 after ``phase1_fraction`` of the evaluation budget;
+- phase 2's schedule: an outer loop of multiplier updates, each after ``inner_generations`` EP
+  generations at fixed multipliers (markedly more robust than updating every generation).
+
+Reproducibility: generation k draws all its random numbers from ``numpy.random.default_rng([seed, k])``
+and a population is evaluated as a whole, its results placed by index, so that the result is
+bit-identical whatever the backend or the number of workers. With ``checkpoint`` set, the complete
+state is written atomically after every generation, and ``resume=True`` continues from it to the same
+result as an uninterrupted run.
+"""
+
+from __future__ import annotations
+
+import math
+import pickle
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hsrwalk.errors import HsrwalkError
+from hsrwalk.io import atomic_write
+from hsrwalk.optim.evaluators import Evaluator, SerialEvaluator
+from hsrwalk.optim.problem import Evaluation, FunctionProblem, Problem, Vec
+
+CHECKPOINT_VERSION = 1
+
+
+@dataclass(frozen=True)
+class TpepOptions:
+    """TPEP settings (see the module docstring for the reconstructed ones)."""
+
+    population: int = 30
+    tournament: int = 10
+    phase1_fraction: float = 0.4
+    penalty: float = 1e3
+    phase2_population: int = 15
+    inner_generations: int = 15
+    penalty2_init: float = 10.0
+    penalty_growth: float = 10.0
+    penalty_max: float = 1e10
+    sigma_init: float = 0.1
+    sigma_min: float = 1e-12
+    feasibility_tol: float = 1e-6
+    phase2_sigma: str = "spread"
+
+    def __post_init__(self) -> None:
+        if self.population < 2:
+            raise HsrwalkError(f"population: must be >= 2, got {self.population}")
+        if self.phase2_population < 2:
+            raise HsrwalkError(f"phase2_population: must be >= 2, got {self.phase2_population}")
+        if self.tournament < 1:
+            raise HsrwalkError(f"tournament: must be >= 1, got {self.tournament}")
+        if not 0.0 <= self.phase1_fraction <= 1.0:
+            raise HsrwalkError(f"phase1_fraction: must be in [0, 1], got {self.phase1_fraction}")
+        if self.phase2_sigma not in ("spread", "inherit"):
+            raise HsrwalkError(
+                f"phase2_sigma: must be 'spread' or 'inherit', got {self.phase2_sigma!r}"
+            )
+        if self.inner_generations < 1:
+            raise HsrwalkError(f"inner_generations: must be >= 1, got {self.inner_generations}")
+
+
+@dataclass
+class TpepResult:
+    """The outcome of :func:`minimize`.
+
+    Attributes:
+        x: Best decision vector (feasible within ``feasibility_tol`` if any was; else least violating).
+        fun: Its objective.
+        max_violation: Its largest constraint violation.
+        n_evals: Evaluations used (never more than ``max_evals``).
+        history: Per generation: generation, phase, n_evals, best_f, max_violation, lambdas.
+        evaluation: The best individual's full evaluation (constraint values, extras).
+        failures: Evaluations that failed twice: generation, index, reason.
+        multipliers: Final Lagrange multipliers (equality then inequality).
+    """
+
+    x: Vec
+    fun: float
+    max_violation: float
+    n_evals: int
+    history: list[dict[str, Any]]
+    evaluation: Evaluation
+    failures: list[dict[str, Any]] = field(default_factory=list)
+    multipliers: Vec = field(default_factory=lambda: np.zeros(0))
+
+    @property
+    def success(self) -> bool:
+        """Whether a feasible individual (within ``feasibility_tol``) was found."""
+        return bool(self.history) and self.history[-1].get("feasible", False)
+
+
+@dataclass
+class _State:
+    seed: int
+    max_evals: int
+    options: dict[str, Any]
+    bounds: NDArray[np.float64]
+    generation: int = 0
+    phase: int = 1
+    n_evals: int = 0
+    X: NDArray[np.float64] = field(default_factory=lambda: np.zeros((0, 0)))
+    S: NDArray[np.float64] = field(default_factory=lambda: np.zeros((0, 0)))
+    E: list[Evaluation] = field(default_factory=list)
+    lam: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
+    pen: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
+    prev_viol: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
+    inner: int = 0
+    best_x: NDArray[np.float64] | None = None
+    best_e: Evaluation | None = None
+    history: list[dict[str, Any]] = field(default_factory=list)
+    failures: list[dict[str, Any]] = field(default_factory=list)
+    version: int = CHECKPOINT_VERSION
+
+
+def _penalised(e: Evaluation, r: float) -> float:
+    if e.failed is not None or not math.isfinite(e.f):
+        return math.inf
+    v = sum(h * h for h in e.h) + sum(max(0.0, g) ** 2 for g in e.g)
+    out = e.f + r * v
+    return out if math.isfinite(out) else math.inf
+
+
+def _lagrangian(e: Evaluation, lam: Vec, pen: Vec, n_eq: int) -> float:
+    if e.failed is not None or not math.isfinite(e.f):
+        return math.inf
+    out = e.f
+    for i, h in enumerate(e.h):
+        out += lam[i] * h + 0.5 * pen[i] * h * h
+    for j, g in enumerate(e.g):
+        k = n_eq + j
+        ratio = lam[k] / pen[k]
+        out += 0.5 * pen[k] * (max(0.0, g + ratio) ** 2 - ratio * ratio)
+    return out if math.isfinite(out) else math.inf
+
+
+def _violations(e: Evaluation) -> Vec:
+    """Per-constraint violation |h_i|, max(0, g_j)."""
+    return np.array([abs(h) for h in e.h] + [max(0.0, g) for g in e.g], dtype=float)
+
+
+def _better(a: Evaluation, b: Evaluation | None, tol: float) -> bool:
+    """Feasibility rule: feasible beats infeasible, lower f among feasible, lower violation otherwise."""
+    if b is None:
+        return True
+    va, vb = a.violation(), b.violation()
+    fa, fb = va <= tol, vb <= tol
+    if fa and fb:
+        return a.f < b.f
+    if fa != fb:
+        return fa
+    return va < vb
+
+
+def _reflect(x: Vec, lo: Vec, hi: Vec) -> Vec:
+    x = np.where(x < lo, 2 * lo - x, x)
+    x = np.where(x > hi, 2 * hi - x, x)
+    return np.clip(x, lo, hi)
+
+
+def _tournament(fitness: Vec, keep: int, q: int, rng: np.random.Generator) -> NDArray[np.int64]:
+    """(mu + mu) stochastic tournament: indices of the ``keep`` individuals with the most wins."""
+    n = len(fitness)
+    opponents = rng.integers(0, n, size=(n, q))
+    fit = np.where(np.isfinite(fitness), fitness, np.inf)
+    wins = np.sum(fit[:, None] <= fit[opponents], axis=1)
+    # most wins first; ties by fitness, then by index (deterministic)
+    order = np.lexsort((np.arange(n), fit, -wins))
+    return np.asarray(order[:keep])
+
+
+def minimize(
+    fun: Callable[[Vec], float],
+    bounds: Sequence[tuple[float, float]],
+    *,
+    eq_constraints: Sequence[Callable[[Vec], float]] = (),
+    ineq_constraints: Sequence[Callable[[Vec], float]] = (),
+    seed: int = 0,
+    max_evals: int = 20_000,
+    evaluator: Evaluator | None = None,
+    checkpoint: str | Path | None = None,
+    resume: bool = False,
+    callback: Callable[[dict[str, Any]], None] | None = None,
+    **options: Any,
+) -> TpepResult:
+    """Minimise ``fun(x)`` subject to h(x) = 0 and g(x) <= 0 within box bounds, by TPEP.
+
+    Args:
+        fun: Scalar objective of a 1-D array.
+        bounds: (low, high) per variable.
+        eq_constraints: Callables h with h(x) = 0 at feasibility.
+        ineq_constraints: Callables g with g(x) <= 0 at feasibility.
+        seed: Seed of every random choice.
+        max_evals: Evaluation budget; never exceeded.
+        evaluator: Backend (default serial); see :mod:`hsrwalk.optim.evaluators`.
+        checkpoint: File for the state after every generation.
+        resume: Continue from ``checkpoint`` if it exists.
+        callback: Called after every generation with its history row.
+        **options: :class:`TpepOptions` fields.
+
+    Returns:
+        The best individual and the run's history.
+    """
+    problem = FunctionProblem(fun, tuple(eq_constraints), tuple(ineq_constraints))
+    return minimize_problem(
+        problem, bounds, seed=seed, max_evals=max_evals, evaluator=evaluator,
+        checkpoint=checkpoint, resume=resume, callback=callback, **options,
+    )  # fmt: skip
+
+
+def minimize_problem(
+    problem: Problem,
+    bounds: Sequence[tuple[float, float]],
+    *,
+    seed: int = 0,
+    max_evals: int = 20_000,
+    evaluator: Evaluator | None = None,
+    checkpoint: str | Path | None = None,
+    resume: bool = False,
+    callback: Callable[[dict[str, Any]], None] | None = None,
+    **options: Any,
+) -> TpepResult:
+    """:func:`minimize` for a batch :class:`~hsrwalk.optim.problem.Problem` (one evaluation gives f, h, g)."""
+    opts = TpepOptions(**options)
+    b = np.asarray(bounds, dtype=float)
+    if b.ndim != 2 or b.shape[1] != 2 or len(b) == 0:
+        raise HsrwalkError(f"bounds: must be a sequence of (low, high) pairs, got {bounds!r}")
+    for i, (lo, hi) in enumerate(b):
+        if not (math.isfinite(lo) and math.isfinite(hi)) or lo >= hi:
+            raise HsrwalkError(f"bounds[{i}]: low must be < high and both finite, got ({lo}, {hi})")
+    if max_evals < opts.population:
+        raise HsrwalkError(f"max_evals: must be >= population ({opts.population}), got {max_evals}")
+    ev = evaluator or SerialEvaluator()
+    path = Path(checkpoint) if checkpoint is not None else None
+    state = (
+        _load(path, seed, max_evals, opts, b)
+        if (resume and path is not None and path.exists())
+        else None
+    )
+    if state is None:
+        state = _State(seed, max_evals, asdict(opts), b)
+    n_con = problem.n_eq + problem.n_ineq
+    if not state.history:  # a fresh run (a checkpoint always holds generation 0's row)
+        _init(state, problem, ev, opts, n_con)
+        _after_generation(state, problem, opts, path, callback)
+    while state.n_evals < state.max_evals:
+        _generation(state, problem, ev, opts)
+        _after_generation(state, problem, opts, path, callback)
+    assert state.best_x is not None and state.best_e is not None
+    return TpepResult(
+        state.best_x.copy(), state.best_e.f, state.best_e.violation(), state.n_evals,
+        list(state.history), state.best_e, list(state.failures), state.lam.copy(),
+    )  # fmt: skip
+
+
+def _load(path: Path, seed: int, max_evals: int, opts: TpepOptions, bounds: Vec) -> _State:
+    try:
+        with open(path, "rb") as fh:
+            state = pickle.load(fh)
+    except (OSError, pickle.UnpicklingError, EOFError, AttributeError) as exc:
+        raise HsrwalkError(f"{path}: not a readable TPEP checkpoint ({exc})") from None
+    if not isinstance(state, _State) or state.version != CHECKPOINT_VERSION:
+        raise HsrwalkError(f"{path}: not a TPEP checkpoint of version {CHECKPOINT_VERSION}")
+    if (
+        state.seed != seed
+        or state.options != asdict(opts)
+        or not np.array_equal(state.bounds, bounds)
+    ):
+        raise HsrwalkError(f"{path}: checkpoint is of another run (seed, options or bounds differ)")
+    state.max_evals = max_evals
+    return state
+
+
+def _save(path: Path, state: _State) -> None:
+    def write(tmp: Path) -> None:
+        with open(tmp, "wb") as fh:
+            pickle.dump(state, fh, protocol=pickle.HIGHEST_PROTOCOL)
+
+    atomic_write(path, write)
+
+
+def _evaluate(state: _State, problem: Problem, ev: Evaluator, X: Vec) -> list[Evaluation]:
+    out = ev.evaluate(problem, [x for x in X])
+    for i, e in enumerate(out):
+        if e.failed is not None:
+            state.failures.append({"generation": state.generation, "index": i, "reason": e.failed})
+    state.n_evals += len(X)
+    return out
+
+
+def _track_best(state: _State, X: Vec, E: list[Evaluation], tol: float) -> None:
+    for x, e in zip(X, E, strict=True):
+        if _better(e, state.best_e, tol):
+            state.best_x, state.best_e = np.array(x), e
+
+
+def _init(state: _State, problem: Problem, ev: Evaluator, opts: TpepOptions, n_con: int) -> None:
+    rng = np.random.default_rng([state.seed, 0])
+    lo, hi = state.bounds[:, 0], state.bounds[:, 1]
+    X = lo + rng.random((opts.population, len(lo))) * (hi - lo)
+    state.X = X
+    state.S = np.tile(opts.sigma_init * (hi - lo), (opts.population, 1))
+    state.E = _evaluate(state, problem, ev, X)
+    state.lam = np.zeros(n_con)
+    state.pen = np.full(n_con, opts.penalty2_init)
+    state.prev_viol = np.full(n_con, np.inf)
+    _track_best(state, X, state.E, opts.feasibility_tol)
+    if opts.phase1_fraction == 0.0:
+        _enter_phase2(state, problem, opts)
+
+
+def _fitness(state: _State, E: list[Evaluation], problem: Problem, opts: TpepOptions) -> Vec:
+    if state.phase == 1:
+        return np.array([_penalised(e, opts.penalty) for e in E])
+    return np.array([_lagrangian(e, state.lam, state.pen, problem.n_eq) for e in E])
+
+
+def _enter_phase2(state: _State, problem: Problem, opts: TpepOptions) -> None:
+    fit = _fitness(state, state.E, problem, opts)
+    order = np.lexsort((np.arange(len(fit)), fit))[: opts.phase2_population]
+    if state.best_x is not None and state.best_e is not None:
+        # start from phase 1's best individual (it may have been replaced in the population)
+        state.X = np.vstack([state.best_x[None, :], state.X[order[:-1]]])
+        state.S = np.vstack([state.S[order[:1]], state.S[order[:-1]]])
+        state.E = [state.best_e, *[state.E[i] for i in order[:-1]]]
+    if opts.phase2_sigma == "spread":
+        lo, hi = state.bounds[:, 0], state.bounds[:, 1]
+        spread = np.maximum(np.std(state.X, axis=0), opts.sigma_min * (hi - lo))
+        state.S = np.tile(spread, (len(state.X), 1))
+    state.phase = 2
+    state.inner = 0
+
+
+def _generation(state: _State, problem: Problem, ev: Evaluator, opts: TpepOptions) -> None:
+    state.generation += 1
+    rng = np.random.default_rng([state.seed, state.generation])
+    lo, hi = state.bounds[:, 0], state.bounds[:, 1]
+    mu, d = state.X.shape
+    n_child = min(mu, state.max_evals - state.n_evals)
+    tau, tau_p = 1.0 / math.sqrt(2.0 * math.sqrt(d)), 1.0 / math.sqrt(2.0 * d)
+    parents = np.arange(n_child)
+    common = rng.standard_normal((n_child, 1))
+    own = rng.standard_normal((n_child, d))
+    S = state.S[parents] * np.exp(tau_p * common + tau * own)
+    S = np.maximum(S, opts.sigma_min * (hi - lo))
+    X = _reflect(state.X[parents] + S * rng.standard_normal((n_child, d)), lo, hi)
+    E = _evaluate(state, problem, ev, X)
+    _track_best(state, X, E, opts.feasibility_tol)
+    allX = np.vstack([state.X, X])
+    allS = np.vstack([state.S, S])
+    allE = [*state.E, *E]
+    keep = _tournament(_fitness(state, allE, problem, opts), mu, opts.tournament, rng)
+    state.X, state.S, state.E = allX[keep], allS[keep], [allE[i] for i in keep]
+    if state.phase == 1:
+        if state.n_evals >= opts.phase1_fraction * state.max_evals:
+            _enter_phase2(state, problem, opts)
+        return
+    state.inner += 1
+    if state.inner % opts.inner_generations == 0:
+        fit = _fitness(state, state.E, problem, opts)
+        best = state.E[int(np.lexsort((np.arange(len(fit)), fit))[0])]
+        if best.failed is None and math.isfinite(best.f):
+            viol = _violations(best)
+            vals = np.array([*best.h, *best.g], dtype=float)
+            n_eq = problem.n_eq
+            state.lam[:n_eq] += state.pen[:n_eq] * vals[:n_eq]
+            state.lam[n_eq:] = np.maximum(0.0, state.lam[n_eq:] + state.pen[n_eq:] * vals[n_eq:])
+            grow = viol > 0.25 * state.prev_viol
+            state.pen = np.where(
+                grow, np.minimum(state.pen * opts.penalty_growth, opts.penalty_max), state.pen
+            )
+            state.prev_viol = viol
+
+
+def _after_generation(
+    state: _State,
+    problem: Problem,
+    opts: TpepOptions,
+    path: Path | None,
+    callback: Callable[[dict[str, Any]], None] | None,
+) -> None:
+    assert state.best_e is not None
+    row = {
+        "generation": state.generation,
+        "phase": state.phase,
+        "n_evals": state.n_evals,
+        "best_f": state.best_e.f,
+        "max_violation": state.best_e.violation(),
+        "feasible": bool(state.best_e.violation() <= opts.feasibility_tol),
+        "lambdas": state.lam.tolist(),
+    }
+    state.history.append(row)
+    if path is not None:
+        _save(path, state)
+    if callback is not None:
+        callback(row)

@@ -1,0 +1,158 @@
+"""TPEP: known optima across seeds, the evaluation budget, bit-identical backends and resume."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hsrwalk.errors import HsrwalkError
+from hsrwalk.optim.benchmarks import G06, G11, BrackenMcCormick, Faulty
+from hsrwalk.optim.evaluators import PoolEvaluator, SerialEvaluator
+from hsrwalk.optim.tpep import minimize, minimize_problem
+
+BUDGET = 20_000
+
+
+@pytest.mark.parametrize(
+    ("problem", "rel_tol"),
+    [(BrackenMcCormick(), 1e-4), (G11(), 2e-4), (G06(), 5e-3)],
+    ids=["bracken-mccormick", "g11", "g06"],
+)
+@pytest.mark.parametrize("seed", [0, 1, 2, 3])
+def test_reaches_known_optimum(problem, rel_tol, seed):
+    """Within 20000 evaluations the optimum is reached to rel_tol and feasible to 1e-4."""
+    r = minimize_problem(problem, problem.bounds, seed=seed, max_evals=BUDGET)
+    assert r.max_violation <= 1e-4
+    assert abs(r.fun - problem.f_star) <= rel_tol * abs(problem.f_star)
+    assert r.n_evals == BUDGET
+
+
+def test_scalar_interface_matches_batch():
+    """minimize() with scalar callables gives the same result as the batch problem."""
+    bm = BrackenMcCormick()
+    a = minimize(
+        lambda x: (x[0] - 2) ** 2 + (x[1] - 1) ** 2,
+        bm.bounds,
+        eq_constraints=[lambda x: x[0] - 2 * x[1] + 1],
+        ineq_constraints=[lambda x: x[0] ** 2 / 4 + x[1] ** 2 - 1],
+        seed=5,
+        max_evals=3000,
+    )
+    b = minimize_problem(bm, bm.bounds, seed=5, max_evals=3000)
+    assert np.array_equal(a.x, b.x) and a.fun == b.fun
+    assert {"generation", "phase", "best_f", "max_violation"} <= set(a.history[0])
+    assert a.history[0]["phase"] == 1 and a.history[-1]["phase"] == 2
+
+
+@pytest.mark.parametrize("budget", [30, 47, 1000, 1013])
+def test_never_exceeds_budget(budget):
+    """The number of evaluations is exactly min(budget) and never more."""
+    calls = []
+
+    def f(x):
+        calls.append(1)
+        return float(np.sum(x**2))
+
+    r = minimize(f, [(-1, 1)] * 3, max_evals=budget, population=30)
+    assert len(calls) == r.n_evals == budget
+
+
+def test_bad_arguments():
+    """Inverted bounds, a population of 1 and a budget below the population are refused by name."""
+    with pytest.raises(
+        HsrwalkError, match=r"^bounds\[1\]: low must be < high and both finite, got \(2.0, 1.0\)$"
+    ):
+        minimize(lambda x: 0.0, [(0, 1), (2, 1)])
+    with pytest.raises(HsrwalkError, match=r"^population: must be >= 2, got 1$"):
+        minimize(lambda x: 0.0, [(0, 1)], population=1)
+    with pytest.raises(HsrwalkError, match=r"^max_evals: must be >= population \(30\), got 10$"):
+        minimize(lambda x: 0.0, [(0, 1)], max_evals=10)
+
+
+def _same(a, b):
+    assert np.array_equal(a.x, b.x)
+    assert a.fun == b.fun and a.n_evals == b.n_evals
+    assert a.history == b.history
+
+
+def test_pool_is_bit_identical_to_serial():
+    """A process pool of 2 (and of 1) gives the serial result bit for bit."""
+    bm = BrackenMcCormick()
+    serial = minimize_problem(bm, bm.bounds, seed=3, max_evals=1200, evaluator=SerialEvaluator())
+    for workers in (1, 2):
+        pool = PoolEvaluator(workers)
+        try:
+            _same(serial, minimize_problem(bm, bm.bounds, seed=3, max_evals=1200, evaluator=pool))
+        finally:
+            pool.close()
+
+
+def test_ray_is_bit_identical_to_serial():
+    """A local Ray gives the serial result bit for bit."""
+    pytest.importorskip("ray")
+    from hsrwalk.optim.evaluators import RayEvaluator
+
+    bm = BrackenMcCormick()
+    serial = minimize_problem(bm, bm.bounds, seed=4, max_evals=600)
+    ev = RayEvaluator(workers=2)
+    try:
+        _same(serial, minimize_problem(bm, bm.bounds, seed=4, max_evals=600, evaluator=ev))
+    finally:
+        ev.close()
+
+
+class _StopError(Exception):
+    pass
+
+
+@pytest.mark.parametrize("stop_at", [0, 7, 40])
+def test_resume_is_bit_identical(tmp_path, stop_at):
+    """Interrupted after generation k and resumed from the checkpoint: the same result and history."""
+    bm = BrackenMcCormick()
+    full = minimize_problem(bm, bm.bounds, seed=9, max_evals=2400)
+    ck = tmp_path / "tpep.ckpt"
+
+    def interrupt(row):
+        if row["generation"] == stop_at:
+            raise _StopError
+
+    with pytest.raises(_StopError):
+        minimize_problem(bm, bm.bounds, seed=9, max_evals=2400, checkpoint=ck, callback=interrupt)
+    resumed = minimize_problem(bm, bm.bounds, seed=9, max_evals=2400, checkpoint=ck, resume=True)
+    _same(full, resumed)
+
+
+def test_resume_refuses_other_run(tmp_path):
+    """A checkpoint of another seed is refused, not silently mixed in."""
+    bm = BrackenMcCormick()
+    ck = tmp_path / "c.ckpt"
+    minimize_problem(bm, bm.bounds, seed=1, max_evals=60, checkpoint=ck)
+    with pytest.raises(HsrwalkError, match="checkpoint is of another run"):
+        minimize_problem(bm, bm.bounds, seed=2, max_evals=60, checkpoint=ck, resume=True)
+
+
+def test_raising_evaluation_is_scored_infeasible():
+    """An evaluation that raises twice is infeasible with its reason recorded; the run goes on."""
+    p = Faulty(raise_above=5.0)
+    r = minimize_problem(p, BrackenMcCormick().bounds, seed=0, max_evals=BUDGET)
+    assert r.failures
+    assert r.failures[0]["reason"].startswith(
+        "raised twice: RuntimeError: simulated failure at x0="
+    )
+    assert r.max_violation <= 1e-4
+    assert abs(r.fun - 1.393465) <= 1e-3
+
+
+def test_killed_worker_is_retried(tmp_path):
+    """A worker killed mid-run (os._exit) is replaced and its individual retried: same result."""
+    bm = BrackenMcCormick()
+    clean = minimize_problem(bm, bm.bounds, seed=2, max_evals=300)
+    pool = PoolEvaluator(2)
+    try:
+        faulty = Faulty(die_marker=str(tmp_path / "died"))
+        r = minimize_problem(faulty, bm.bounds, seed=2, max_evals=300, evaluator=pool)
+    finally:
+        pool.close()
+    assert (tmp_path / "died").exists()
+    assert not r.failures
+    _same(clean, r)
