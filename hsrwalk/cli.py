@@ -31,6 +31,8 @@ app = typer.Typer(
 )
 
 F = TypeVar("F", bound=Callable[..., Any])
+#: The source tree (the shipped experiments/ and data/ live here).
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def handles_errors(fn: F) -> F:
@@ -279,6 +281,117 @@ def _print_metrics(m: dict[str, Any], where: Path) -> None:
         table.add_row(k, v)
     Console().print(table, markup=False)
     typer.echo(f"run directory: {where}")
+
+
+def _progress(total: int, what: str) -> Any:
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    return Progress(
+        TextColumn(f"[bold]{what}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        TextColumn("{task.fields[status]}"),
+        transient=False,
+    )
+
+
+@app.command()
+@handles_errors
+def optimize(
+    spec_file: Annotated[
+        Path | None, typer.Argument(help="Optimisation spec (default experiments/optimize.yaml).")
+    ] = None,
+    out: Annotated[
+        Path | None, typer.Option(help="Run directory (default: runs/<time>-optimize).")
+    ] = None,
+    resume: Annotated[
+        Path | None, typer.Option(help="Continue the run in this directory from its checkpoint.")
+    ] = None,
+    quick: Annotated[
+        bool, typer.Option(help="Use experiments/optimize-quick.yaml (about 2 minutes).")
+    ] = False,
+    backend: Annotated[
+        str | None, typer.Option(help="serial | pool | ray (overrides the spec).")
+    ] = None,
+    workers: Annotated[
+        int | None, typer.Option(help="Workers (overrides the spec).", min=1)
+    ] = None,
+    max_evals: Annotated[
+        int | None, typer.Option(help="Evaluation budget (overrides the spec).", min=2)
+    ] = None,
+    ray_address: Annotated[
+        str | None, typer.Option(help="Ray cluster address (implies --backend ray).")
+    ] = None,
+) -> None:
+    """Tune the CPG with TPEP (paper eq. 8): minimise the GRF oscillation under c1..c12.
+
+    Ctrl-C leaves a checkpoint; continue with --resume RUN_DIR.
+
+    Examples:
+
+      hsrwalk optimize --quick
+
+      hsrwalk optimize experiments/optimize.yaml --out runs/opt --backend pool --workers 2
+
+      hsrwalk optimize --resume runs/opt
+
+      hsrwalk optimize --ray-address auto      # on a Ray cluster
+    """
+    from hsrwalk.experiment.optimize import load_run_spec, run_optimize
+    from hsrwalk.experiment.runs import default_run_dir
+    from hsrwalk.spec.optimize import load_optimize
+
+    overrides: dict[str, Any] = {}
+    if backend is not None:
+        overrides["backend"] = backend
+    if ray_address is not None:
+        overrides["backend"] = "ray"
+        overrides["ray_address"] = ray_address
+    if workers is not None:
+        overrides["workers"] = workers
+    if max_evals is not None:
+        overrides["tpep.max_evals"] = max_evals
+    if resume is not None:
+        spec = load_run_spec(resume)
+        if overrides:
+            from hsrwalk.spec.base import validate
+            from hsrwalk.spec.optimize import OptimizeSpec
+            from hsrwalk.spec.walk import set_path
+
+            data = spec.model_dump(mode="json")
+            for key, value in overrides.items():
+                set_path(data, key.split("."), value)
+            spec = validate(OptimizeSpec, data)
+        target = resume
+    else:
+        default = ROOT / "experiments" / ("optimize-quick.yaml" if quick else "optimize.yaml")
+        spec = load_optimize(spec_file or default, overrides)
+        target = out if out is not None else default_run_dir("optimize")
+    total = spec.tpep.max_evals
+    with _progress(total, "TPEP") as bar:
+        task = bar.add_task("tpep", total=total, status="")
+
+        def show(row: dict[str, Any]) -> None:
+            bar.update(
+                task,
+                completed=row["n_evals"],
+                status=(
+                    f"gen {row['generation']} phase {row['phase']} "
+                    f"best f {row['best_f']:.1f} N max|c| {row['max_violation']:.3g}"
+                ),
+            )
+
+        try:
+            result = run_optimize(spec, target, resume=resume is not None, callback=show)
+        except KeyboardInterrupt:
+            typer.echo(f"interrupted: resume with  hsrwalk optimize --resume {target}", err=True)
+            raise typer.Exit(code=130) from None
+    typer.echo(
+        f"best f = {result.fun:.3f} N, max |c| = {result.max_violation:.3g}, {result.n_evals} walks"
+    )
+    typer.echo(f"optimised CPG parameters: {target / 'cpg.optimized.yaml'}")
+    typer.echo(f"run directory: {target}")
 
 
 def run() -> None:  # pragma: no cover - console entry for `python -m hsrwalk`

@@ -53,11 +53,14 @@ class Rollout:
         metrics: Scalar results (see :func:`metrics_of`).
         trace: Per-sample columns (see :data:`TRACE_COLUMNS`), or None when not kept.
         events: Command changes and what became of them.
+        cpg_trace: Rows (t [s], o1, o2) of the CPG while it runs (single and double support), for
+            the constraint analysis; empty in the constant-height condition.
     """
 
     metrics: dict[str, object]
     trace: pd.DataFrame | None
     events: list[CommandEvent] = field(default_factory=list)
+    cpg_trace: Vec = field(default_factory=lambda: np.zeros((0, 3)))
 
 
 class _Lift:
@@ -190,6 +193,8 @@ def _walk(spec: WalkSpec, w: World, keep_trace: bool) -> Rollout:
     n_max = round(pattern.duration / dt) + 10
     buf = np.full((n_max, len(TRACE_COLUMNS)), np.nan) if keep_trace else None
     grf = np.zeros(n_max)
+    osc = np.zeros((n_max, 3))
+    n_osc = 0
     dev = np.full((n_max, 2), np.nan)
     outside = np.zeros(n_max)
     foot = spec.robot.legs.foot
@@ -224,6 +229,8 @@ def _walk(spec: WalkSpec, w: World, keep_trace: bool) -> Rollout:
             feed1, feed2 = k_com * err, k_foot * err
             o1, o2 = cpg.step(feed1, feed2)
             lift.value = z_foot(o2, params) if params is not None else 0.0
+            osc[n_osc] = (pattern.t + dt, o1, o2)
+            n_osc += 1
         try:
             smp = pattern.next()
         except InfeasibleCommandError as exc:
@@ -302,7 +309,7 @@ def _walk(spec: WalkSpec, w: World, keep_trace: bool) -> Rollout:
         trace = pd.DataFrame(buf[:k], columns=list(TRACE_COLUMNS))
         for col in ("phase", "support", "step"):
             trace[col] = trace[col].astype("int8" if col != "step" else "int16")
-    return Rollout(metrics, trace, list(pattern.events))
+    return Rollout(metrics, trace, list(pattern.events), osc[:n_osc].copy())
 
 
 def _measured_com(w: World, s: object) -> Vec:

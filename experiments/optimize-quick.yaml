@@ -1,0 +1,28 @@
+# A quick (small-budget) version of the CPG optimisation of Hong & Lee 2016, section 2.3 (eq. 8), on the HanSaRam-IX-like robot.
+# Decision vector x = (c, tau, tau', a, k_com, k_foot); objective f = sum over the seven-step walk of
+# |F_l + F_r - m g| plus P when the robot falls; twelve equality constraints c1..c12 on the CPG outputs.
+# Run: hsrwalk optimize experiments/optimize-quick.yaml     (about 2 minutes on 2 cores)
+robot: ../data/robots/hsrix.yaml
+cpg: ../data/cpg/paper-table3.yaml     # Table 1 weights and initial states; Table 3 as a reference point
+gait:
+  command: {step_length: 0.04, single_support: 0.8, double_support: 0.4}
+  n_steps: 7
+bounds:
+  c:         {low: 2.0,     high: 4.0}
+  tau:       {low: 0.2,     high: 0.45}     # s
+  tau_prime: {low: 0.12,    high: 0.3}      # s
+  a:         {low: 0.35,    high: 0.75}
+  k_com:     {low: -0.005,  high: 0.001}    # 1/N
+  k_foot:    {low: -0.001,  high: 0.0005}   # 1/N
+fall_penalty: 100000.0                      # N (P of eq. 8; the paper's value is lost in the OCR)
+tpep:
+  max_evals: 96
+  population: 12
+  phase2_population: 6
+  tournament: 6
+  phase1_fraction: 0.5
+  penalty: 100000.0
+  inner_generations: 4
+  penalty2_init: 1000.0
+seed: 0
+backend: pool

@@ -1,0 +1,115 @@
+"""`hsrwalk optimize` as a library call: TPEP on the walking robot, into a resumable run directory.
+
+The run directory holds ``spec.resolved.yaml``, ``provenance.json``, ``tpep.ckpt`` (the optimiser's
+state after every generation), and when done ``history.parquet`` (convergence), ``result.json``,
+``cpg.optimized.yaml`` (the format of ``data/cpg/paper-table3.yaml``: any command that takes a CPG
+file takes it), and the best individual's walk (``best/metrics.json``, ``best/trace.parquet``,
+``best/run.rrd``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+from hsrwalk.errors import RunDirError
+from hsrwalk.experiment.cpg_problem import CpgWalkProblem, as_list, params_of, walk_of
+from hsrwalk.experiment.runs import init_run_dir
+from hsrwalk.io import atomic_write, atomic_write_json, atomic_write_text
+from hsrwalk.optim.evaluators import make_evaluator
+from hsrwalk.optim.tpep import TpepResult, minimize_problem
+from hsrwalk.spec.base import load_yaml, to_yaml, validate
+from hsrwalk.spec.optimize import DECISION, OptimizeSpec
+
+CHECKPOINT = "tpep.ckpt"
+
+
+def load_run_spec(run_dir: Path) -> OptimizeSpec:
+    """The resolved spec of an optimisation run directory (for ``--resume``)."""
+    f = run_dir / "spec.resolved.yaml"
+    if not run_dir.is_dir() or not f.exists():
+        raise RunDirError(f"{run_dir}: not an optimisation run directory (no spec.resolved.yaml)")
+    return validate(OptimizeSpec, load_yaml(f))
+
+
+def run_optimize(
+    spec: OptimizeSpec,
+    out: Path,
+    *,
+    resume: bool = False,
+    callback: Callable[[dict[str, Any]], None] | None = None,
+    record: bool = True,
+) -> TpepResult:
+    """Optimise the CPG and write the run directory (see the module docstring).
+
+    Args:
+        spec: The optimisation spec.
+        out: Run directory.
+        resume: Continue from ``out``'s checkpoint.
+        callback: Called after every generation with its history row (for progress bars).
+        record: Write the best walk's rerun recording.
+    """
+    if not resume:
+        init_run_dir(out, spec, spec.seed)
+    problem = CpgWalkProblem(spec)
+    t = spec.tpep
+    evaluator = make_evaluator(spec.backend, spec.workers, spec.ray_address)
+    try:
+        result = minimize_problem(
+            problem,
+            spec.bounds.as_list(),
+            seed=spec.seed,
+            max_evals=t.max_evals,
+            evaluator=evaluator,
+            checkpoint=out / CHECKPOINT,
+            resume=resume,
+            callback=callback,
+            population=t.population,
+            phase2_population=t.phase2_population,
+            tournament=t.tournament,
+            phase1_fraction=t.phase1_fraction,
+            penalty=t.penalty,
+            inner_generations=t.inner_generations,
+            penalty2_init=t.penalty2_init,
+            sigma_init=t.sigma_init,
+        )
+    finally:
+        evaluator.close()
+    write_outputs(spec, out, result, record)
+    return result
+
+
+def write_outputs(spec: OptimizeSpec, out: Path, result: TpepResult, record: bool = True) -> None:
+    """History, result, the optimised CPG file and the best walk."""
+    history = pd.DataFrame(result.history)
+    history["lambdas"] = history["lambdas"].map(lambda v: list(map(float, v)))
+
+    def write_history(tmp: Path) -> None:
+        history.to_parquet(tmp, index=False)
+
+    atomic_write(out / "history.parquet", write_history)
+    params = params_of(spec.cpg, result.x)
+    header = (
+        "# CPG parameters optimised by TPEP (hsrwalk optimize), seed "
+        f"{spec.seed}, {result.n_evals} walks; f = {result.fun:.3f} N, max |c| = {result.max_violation:.3g}\n"
+    )
+    atomic_write_text(out / "cpg.optimized.yaml", header + to_yaml(params))
+    atomic_write_json(
+        out / "result.json",
+        {
+            "x": dict(zip(DECISION, as_list(result.x), strict=True)),
+            "f_N": result.fun,
+            "max_violation": result.max_violation,
+            "constraints": {f"c{i + 1}": v for i, v in enumerate(result.evaluation.h)},
+            "n_evals": result.n_evals,
+            "walk": result.evaluation.info,
+            "failures": result.failures,
+            "success": result.success,
+        },
+    )
+    from hsrwalk.experiment.walk import run_walk
+
+    run_walk(walk_of(spec, params), out / "best", record=record)

@@ -1,0 +1,118 @@
+"""The optimisation spec: paper eq. (8), the CPG tuned by TPEP on the walking robot."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import model_validator
+
+from hsrwalk.spec.base import SpecModel, field, load_yaml, validate
+from hsrwalk.spec.cpg import CpgParams
+from hsrwalk.spec.gait import GaitSpec
+from hsrwalk.spec.robot import RobotSpec
+from hsrwalk.spec.sim import SimSpec
+
+#: The decision vector of eq. (8), in order.
+DECISION = ("c", "tau", "tau_prime", "a", "k_com", "k_foot")
+
+
+class Bound(SpecModel):
+    """A box bound of one decision variable (units as the variable's)."""
+
+    low: float = field("Lower bound")
+    high: float = field("Upper bound")
+
+    @model_validator(mode="after")
+    def _ordered(self) -> Bound:
+        if not self.low < self.high:
+            raise ValueError(f"low must be < high, got low={self.low}, high={self.high}")
+        return self
+
+
+class DecisionBounds(SpecModel):
+    """Bounds of x = (c, tau, tau', a, k_com, k_foot)."""
+
+    c: Bound = field("External input c [1]")
+    tau: Bound = field("tau [s]")
+    tau_prime: Bound = field("tau' [s]")
+    a: Bound = field("Asymmetry a [1]")
+    k_com: Bound = field("Feedback gain k_com [1/N]")
+    k_foot: Bound = field("Feedback gain k_foot [1/N]")
+
+    @model_validator(mode="after")
+    def _positive(self) -> DecisionBounds:
+        for name in ("c", "tau", "tau_prime", "a"):
+            b: Bound = getattr(self, name)
+            if b.low <= 0:
+                raise ValueError(f"{name}.low must be > 0 (the CPG needs it positive), got {b.low}")
+        return self
+
+    def as_list(self) -> list[tuple[float, float]]:
+        """(low, high) per decision variable, in :data:`DECISION` order."""
+        return [(getattr(self, n).low, getattr(self, n).high) for n in DECISION]
+
+
+class TpepSpec(SpecModel):
+    """TPEP settings (see :class:`hsrwalk.optim.tpep.TpepOptions`)."""
+
+    max_evals: int = field("Evaluation budget: walks simulated", "1", ge=2)
+    population: int = field("Phase-1 population mu", "1", default=12, ge=2)
+    phase2_population: int = field("Phase-2 population", "1", default=6, ge=2)
+    tournament: int = field(
+        "Opponents per individual in the stochastic tournament", "1", default=6, ge=1
+    )
+    phase1_fraction: float = field(
+        "Share of the budget spent in phase 1", "1", default=0.5, ge=0, le=1
+    )
+    penalty: float = field(
+        "Phase-1 penalty weight r on the squared violations", "N", default=1e5, gt=0
+    )
+    inner_generations: int = field(
+        "Phase-2 generations between multiplier updates", "1", default=4, ge=1
+    )
+    penalty2_init: float = field("Phase-2 initial penalty s", "N", default=1e3, gt=0)
+    sigma_init: float = field(
+        "Initial mutation step, as a fraction of each variable's range", "1", default=0.1, gt=0
+    )
+
+
+class OptimizeSpec(SpecModel):
+    """The CPG optimisation: minimise f = sum |F_l + F_r - m g| + P over a seven-step walk with
+    feedback, subject to the twelve equality constraints c1..c12 (paper eq. 8)."""
+
+    robot: RobotSpec = field("The robot (or a path to its YAML)")
+    sim: SimSpec = field("PyBullet settings", default_factory=SimSpec)
+    gait: GaitSpec = field("The walk each evaluation simulates", default_factory=GaitSpec)
+    cpg: CpgParams = field(
+        "Base CPG parameters: Table 1's weights and the start of the search (or a path)"
+    )
+    bounds: DecisionBounds = field("Box bounds of the decision vector")
+    fall_penalty: float = field(
+        "P of eq. (8), added when the robot falls or meets the singularity (the paper's value is lost)",
+        "N",
+        default=1e5,
+        ge=0,
+    )
+    cpg_warmup: float = field("Open-loop CPG time before each walk", "s", default=3.6, ge=0)
+    tpep: TpepSpec = field("Optimiser settings")
+    seed: int = field("Seed of every random choice", "1", default=0, ge=0)
+    backend: Literal["serial", "pool", "ray"] = field("Where walks are simulated", default="pool")
+    workers: int | None = field(
+        "Worker processes (pool) or CPUs (local Ray); default one per core", "1", default=None, ge=1
+    )
+    ray_address: str | None = field(
+        "Address of an existing Ray cluster; none starts a local one", default=None
+    )
+
+
+def load_optimize(path: str | Path, overrides: dict[str, Any] | None = None) -> OptimizeSpec:
+    """Load an optimisation spec, resolving ``robot:`` and ``cpg:`` paths relative to the file."""
+    from hsrwalk.spec import resolve_includes
+    from hsrwalk.spec.walk import set_path
+
+    p = Path(path)
+    data = resolve_includes(load_yaml(p), p.resolve().parent, ("robot", "cpg"))
+    for key, value in (overrides or {}).items():
+        set_path(data, key.split("."), value)
+    return validate(OptimizeSpec, data)
