@@ -2,7 +2,7 @@
 # Decision vector x = (c, tau, tau', a, k_com, k_foot); objective f = sum over the seven-step walk of
 # |F_l + F_r - m g| plus P when the robot falls; twelve equality constraints c1..c12 on the CPG outputs.
 # Run: hsrwalk optimize experiments/optimize-quick.yaml     (about 2 minutes on 2 cores)
-robot: ../data/robots/hsrix.yaml
+robot: ../data/robots/hsrix-calibrated.yaml   # legs calibrated to the paper's 5.5 cm (hsrwalk calibrate)
 cpg: ../data/cpg/paper-table3.yaml     # Table 1 weights and initial states; Table 3 as a reference point
 gait:
   command: {step_length: 0.04, single_support: 0.8, double_support: 0.4}

@@ -394,6 +394,153 @@ def optimize(
     typer.echo(f"run directory: {target}")
 
 
+def _experiment_overrides(backend: str | None, workers: int | None) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    if backend is not None:
+        out["backend"] = backend
+    if workers is not None:
+        out["workers"] = workers
+    return out
+
+
+@app.command("run-experiment")
+@handles_errors
+def run_experiment_cmd(
+    spec_file: Annotated[
+        Path | None, typer.Argument(help="Experiment spec (default experiments/paper.yaml).")
+    ] = None,
+    out: Annotated[
+        Path | None, typer.Option(help="Run directory; an existing one is resumed.")
+    ] = None,
+    backend: Annotated[
+        str | None, typer.Option(help="serial | pool | ray (overrides the spec).")
+    ] = None,
+    workers: Annotated[
+        int | None, typer.Option(help="Workers (overrides the spec).", min=1)
+    ] = None,
+) -> None:
+    """Run the paper's three conditions: maximum step length, then the seven-step walks.
+
+    Prints the results table and writes results.csv / results.parquet, every walk's trace and
+    recording, the resolved spec and provenance. Re-running with the same --out resumes without
+    redoing finished walks.
+
+    Examples:
+
+      hsrwalk run-experiment
+
+      hsrwalk run-experiment experiments/paper-uncalibrated.yaml --out runs/uncal
+
+      hsrwalk report runs/uncal
+    """
+    from hsrwalk.experiment.run import run_experiment
+    from hsrwalk.experiment.runs import default_run_dir
+    from hsrwalk.spec.experiment import load_experiment
+
+    spec = load_experiment(
+        spec_file or ROOT / "experiments" / "paper.yaml", _experiment_overrides(backend, workers)
+    )
+    target = out if out is not None else default_run_dir("experiment")
+    from rich.console import Console
+
+    console = Console(stderr=True)
+    with console.status("starting") as status:
+
+        def show(what: str, _round: int, _total: int) -> None:
+            status.update(what)
+
+        try:
+            table = run_experiment(spec, target, progress=show)
+        except KeyboardInterrupt:
+            typer.echo(
+                f"interrupted: resume with  hsrwalk run-experiment ... --out {target}", err=True
+            )
+            raise typer.Exit(code=130) from None
+    from hsrwalk.report.tables import print_results
+
+    print_results(table)
+    typer.echo(f"run directory: {target}   (next: hsrwalk report {target})")
+
+
+@app.command()
+@handles_errors
+def calibrate(
+    spec_file: Annotated[
+        Path | None,
+        typer.Argument(help="Experiment spec (default experiments/paper-uncalibrated.yaml)."),
+    ] = None,
+    target_cm: Annotated[
+        float, typer.Option(help="Constant-height maximum step to match [cm] (paper: 5.5).")
+    ] = 5.5,
+    out: Annotated[Path, typer.Option(help="Calibrated robot YAML to write.")] = Path(
+        "data/robots/hsrix-calibrated.yaml"
+    ),
+    run_dir: Annotated[
+        Path | None, typer.Option(help="Where the calibration's walks are kept.")
+    ] = None,
+    backend: Annotated[
+        str | None, typer.Option(help="serial | pool | ray (overrides the spec).")
+    ] = None,
+    workers: Annotated[
+        int | None, typer.Option(help="Workers (overrides the spec).", min=1)
+    ] = None,
+) -> None:
+    """Scale the (unknown) leg length so that the constant-height maximum step is the paper's.
+
+    The CPG conditions' maximum step then stays a prediction, never a calibration target.
+
+    Example: hsrwalk calibrate --target-cm 5.5 --out data/robots/hsrix-calibrated.yaml
+    """
+    if not target_cm > 0:
+        raise HsrwalkError(f"--target-cm: must be > 0 cm, got {target_cm:g}")
+    from hsrwalk.experiment.cache import RolloutCache
+    from hsrwalk.experiment.calibrate import calibrate_legs
+    from hsrwalk.experiment.run import Runner
+    from hsrwalk.experiment.runs import default_run_dir, init_run_dir
+    from hsrwalk.io import atomic_write_json, atomic_write_text
+    from hsrwalk.optim.evaluators import make_evaluator
+    from hsrwalk.spec.base import to_yaml
+    from hsrwalk.spec.experiment import load_experiment
+
+    spec = load_experiment(
+        spec_file or ROOT / "experiments" / "paper-uncalibrated.yaml",
+        _experiment_overrides(backend, workers),
+    )
+    where = run_dir or default_run_dir("calibrate")
+    init_run_dir(where, spec, spec.perturbations[0].seed)
+    ev = make_evaluator(spec.backend, spec.workers, spec.ray_address)
+    try:
+        from rich.console import Console
+
+        with Console(stderr=True).status("calibrating") as status:
+            result = calibrate_legs(
+                spec,
+                Runner(ev, RolloutCache(where), False),
+                target_cm / 100,
+                progress=lambda w, r, t: status.update(w),
+            )
+    finally:
+        ev.close()
+    legs = result.robot.legs
+    header = (
+        f"# Calibrated by `hsrwalk calibrate --target-cm {target_cm:g}`: thigh and shank of the robot in\n"
+        f"# {spec_file or 'experiments/paper-uncalibrated.yaml'} scaled by {result.scale:.6f}, so that the constant-COM-height\n"
+        f"# condition's maximum step is {100 * result.max_step:.2f} cm (paper: {target_cm:g} cm). Everything else as in the\n"
+        "# uncalibrated spec (see data/robots/hsrix.yaml for where each number comes from).\n"
+    )
+    atomic_write_text(out, header + to_yaml(result.robot))
+    atomic_write_json(
+        where / "calibration.json",
+        {"scale": result.scale, "max_step_cm": 100 * result.max_step, "target_cm": target_cm,
+         "thigh_length_m": legs.thigh_length, "shank_length_m": legs.shank_length,
+         "trials": [{"scale": s, "max_step_cm": 100 * m} for s, m in result.trials]},
+    )  # fmt: skip
+    typer.echo(
+        f"leg scale {result.scale:.4f}: thigh = shank = {100 * legs.thigh_length:.3f} cm, "
+        f"constant-height maximum step {100 * result.max_step:.2f} cm; wrote {out}"
+    )
+
+
 def run() -> None:  # pragma: no cover - console entry for `python -m hsrwalk`
     app(prog_name="hsrwalk")
     sys.exit(0)

@@ -1,0 +1,103 @@
+"""Calibration of the unknown leg length against the paper's one datum about it.
+
+HSR-IX's link lengths are not public; the constant-height condition's maximum step length (5.5 cm,
+paper section 3.1) is the only number that depends on them. :func:`calibrate_legs` scales the thigh
+and the shank together (the total height and Zc stay the paper's; the torso absorbs the difference)
+until that condition's maximum step matches the target. The CPG conditions' maximum step is then a
+prediction to hold against the paper's 6.5 cm, never a calibration target.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+from hsrwalk.errors import HsrwalkError
+from hsrwalk.experiment.run import Runner, search_max_steps, walk_spec
+from hsrwalk.spec.experiment import ExperimentSpec
+from hsrwalk.spec.robot import RobotSpec
+from hsrwalk.spec.walk import WalkSpec
+
+
+@dataclass
+class Calibration:
+    """Result of :func:`calibrate_legs`.
+
+    Attributes:
+        scale: Factor applied to the thigh and shank lengths [1].
+        robot: The calibrated robot spec.
+        max_step: The constant condition's maximum step with it [m].
+        trials: (scale, maximum step [m]) in the order tested.
+    """
+
+    scale: float
+    robot: RobotSpec
+    max_step: float
+    trials: list[tuple[float, float]] = field(default_factory=list)
+
+
+def scaled_robot(robot: RobotSpec, scale: float) -> RobotSpec:
+    """The robot with thigh and shank scaled by ``scale`` (re-validated: the torso must stay positive)."""
+    from hsrwalk.spec.base import validate
+
+    data = robot.model_dump(mode="json")
+    data["legs"]["thigh_length"] = round(robot.legs.thigh_length * scale, 9)
+    data["legs"]["shank_length"] = round(robot.legs.shank_length * scale, 9)
+    return validate(RobotSpec, data, "robot")
+
+
+def calibrate_legs(
+    spec: ExperimentSpec,
+    runner: Runner,
+    target: float,
+    low: float = 0.9,
+    high: float = 1.1,
+    iterations: int = 6,
+    progress: Any = None,
+) -> Calibration:
+    """Find the leg scale whose constant-height maximum step is ``target`` [m].
+
+    Two scales are tried per iteration (in parallel), dividing the bracket in three; the search
+    assumes the maximum step grows with the leg length.
+
+    Raises:
+        HsrwalkError: The target lies outside what the scale bracket can reach.
+    """
+    pert = spec.perturbations[0]
+    trials: list[tuple[float, float]] = []
+
+    def measure(scales: list[float]) -> list[float]:
+        makers: dict[Any, Callable[[float], WalkSpec]] = {}
+        for s in scales:
+            sub = spec.model_copy(update={"robot": scaled_robot(spec.robot, s)})
+            makers[s] = functools.partial(walk_spec, sub, pert, "constant")
+        found = search_max_steps(runner, makers, spec.max_step, progress)
+        # a robot that cannot walk even the shortest step has a maximum step of 0
+        out = [0.0 if math.isnan(found[s].result) else found[s].result for s in scales]
+        trials.extend(zip(scales, out, strict=True))
+        return out
+
+    lo_step, hi_step = measure([low, high])
+    if not (lo_step <= target <= hi_step):
+        raise HsrwalkError(
+            f"calibration: target {100 * target:g} cm outside the reachable range "
+            f"[{100 * lo_step:g}, {100 * hi_step:g}] cm for leg scales [{low}, {high}]"
+        )
+    lo, hi = low, high
+    for _ in range(iterations):
+        a, b = lo + (hi - lo) / 3, lo + 2 * (hi - lo) / 3
+        sa, sb = measure([a, b])
+        if sa >= target:
+            hi = a
+        elif sb >= target:
+            lo, hi = a, b
+        else:
+            lo = b
+        if math.isclose(sa, target, abs_tol=1e-9) or math.isclose(sb, target, abs_tol=1e-9):
+            break
+    # the scale tried whose maximum step is closest to the target (ties: the smaller scale)
+    scale, step = min(trials, key=lambda t: (abs(t[1] - target), t[0]))
+    return Calibration(scale, scaled_robot(spec.robot, scale), step, trials)

@@ -1,0 +1,62 @@
+"""Walks as tasks for the evaluation backends (so that experiments scale out like optimisations).
+
+A :class:`WalkTasks` is a picklable batch "problem" whose decision vector is the index of a walk: the
+backends' ordering, retry and failure handling then apply to experiments unchanged.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from hsrwalk.optim.evaluators import Evaluator
+from hsrwalk.optim.problem import Evaluation, Vec
+from hsrwalk.spec.walk import WalkSpec
+
+
+@dataclass(frozen=True)
+class WalkTasks:
+    """Walk ``specs[i]``; with ``outs[i]`` set, write its run directory (trace, recording) there."""
+
+    specs: tuple[WalkSpec, ...]
+    outs: tuple[str | None, ...]
+    record: bool = True
+    n_eq: int = 0
+    n_ineq: int = 0
+
+    def evaluate(self, x: Vec) -> Evaluation:
+        i = int(x[0])
+        out = self.outs[i]
+        if out is None:
+            from hsrwalk.sim.rollout import rollout
+
+            metrics = rollout(self.specs[i], keep_trace=False).metrics
+        else:
+            from pathlib import Path
+
+            from hsrwalk.experiment.walk import run_walk
+
+            metrics = run_walk(self.specs[i], Path(out), record=self.record).metrics
+        return Evaluation(float(metrics["f_N"]), info=dict(metrics))  # type: ignore[arg-type]
+
+
+def run_walks(
+    evaluator: Evaluator,
+    specs: list[WalkSpec],
+    outs: list[str | None] | None = None,
+    record: bool = True,
+) -> list[dict[str, object]]:
+    """Metrics of each walk, in order; a walk that failed twice gets ``{"outcome": "error", ...}``."""
+    if not specs:
+        return []
+    tasks = WalkTasks(tuple(specs), tuple(outs or [None] * len(specs)), record)
+    results = evaluator.evaluate(tasks, [np.array([float(i)]) for i in range(len(specs))])
+    out = []
+    for spec, e in zip(specs, results, strict=True):
+        if e.failed is not None:
+            out.append({"outcome": "error", "error": e.failed, "fell": False, "f_N": float("nan"),
+                        "step_length_cm": 100 * spec.gait.command.step_length, "condition": spec.condition})  # fmt: skip
+        else:
+            out.append(e.info)
+    return out

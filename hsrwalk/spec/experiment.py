@@ -1,0 +1,109 @@
+"""The experiment spec: the paper's three conditions, the maximum-step search, the walks, repeats."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import model_validator
+
+from hsrwalk.spec.base import SpecModel, field, load_yaml, validate
+from hsrwalk.spec.cpg import CpgParams
+from hsrwalk.spec.gait import GaitSpec
+from hsrwalk.spec.robot import RobotSpec
+from hsrwalk.spec.sim import SimSpec
+from hsrwalk.spec.walk import Condition, MetricsSpec
+
+
+class MaxStepSpec(SpecModel):
+    """The paper's maximum step length: raise S until the knee-stretch singularity or a fall."""
+
+    low: float = field("Smallest step length searched", "m", default=0.01, gt=0)
+    high: float = field("Largest step length searched", "m", default=0.16, gt=0)
+    resolution: float = field("Grid of step lengths searched", "m", default=0.001, gt=0)
+    method: Literal["bisect", "stepped"] = field(
+        "'bisect' (binary search on the grid; assumes that a step that works makes every shorter one "
+        "work) or 'stepped' (raise S one grid step at a time until the first failure, as the paper did)",
+        default="bisect",
+    )
+
+    @model_validator(mode="after")
+    def _ordered(self) -> MaxStepSpec:
+        if not self.low < self.high:
+            raise ValueError(f"low must be < high, got low={self.low}, high={self.high}")
+        if self.resolution > self.high - self.low:
+            raise ValueError(f"resolution must be <= high - low, got {self.resolution}")
+        return self
+
+
+class Perturbation(SpecModel):
+    """One repeat of the experiment: a seed and a perturbation of the robot."""
+
+    name: str = field("Label of this repeat in the results", default="nominal", min_length=1)
+    seed: int = field("Seed of the repeat", "1", default=0, ge=0)
+    torso_com_y: float | None = field(
+        "Torso COM lateral offset (mass asymmetry, as on the real robot); None keeps the robot's",
+        "m",
+        default=None,
+    )
+    torso_com_x: float | None = field(
+        "Torso COM forward offset; None keeps the robot's", "m", default=None
+    )
+
+
+class ExperimentSpec(SpecModel):
+    """The paper's experiment: constant COM height, CPG without feedback, CPG with feedback."""
+
+    robot: RobotSpec = field("The robot (or a path to its YAML)")
+    sim: SimSpec = field("PyBullet settings", default_factory=SimSpec)
+    gait: GaitSpec = field(
+        "The walk (its step length is set by the protocols)", default_factory=GaitSpec
+    )
+    cpg: CpgParams = field(
+        "CPG parameters (or a path): the shipped optimised ones, or data/cpg/paper-table3.yaml"
+    )
+    cpg_warmup: float = field("Open-loop CPG time before each walk", "s", default=3.6, ge=0)
+    conditions: tuple[Condition, ...] = field(
+        "Conditions to run", default=("constant", "cpg", "cpg-feedback"), min_length=1
+    )
+    max_step: MaxStepSpec = field("Maximum-step search", default_factory=MaxStepSpec)
+    feedback_step: Literal["same-as-cpg", "own"] = field(
+        "Paper protocol: the feedback condition walks at the CPG condition's maximum step (the paper's "
+        "choice) or at its own",
+        default="same-as-cpg",
+    )
+    common_step: float | None = field(
+        "Step length of the common-step comparison; None: the largest that every condition reaches",
+        "m",
+        default=None,
+        gt=0,
+    )
+    perturbations: tuple[Perturbation, ...] = field(
+        "Repeats (seeds, mass asymmetries) for spreads", default=(Perturbation(),), min_length=1
+    )
+    metrics: MetricsSpec = field("Scoring", default_factory=MetricsSpec)
+    backend: Literal["serial", "pool", "ray"] = field("Where walks are simulated", default="pool")
+    workers: int | None = field("Workers; default one per core", "1", default=None, ge=1)
+    ray_address: str | None = field("Existing Ray cluster; none starts a local one", default=None)
+    record: bool = field("Write a rerun recording of every final walk", default=True)
+
+    @model_validator(mode="after")
+    def _unique(self) -> ExperimentSpec:
+        names = [p.name for p in self.perturbations]
+        if len(set(names)) != len(names):
+            raise ValueError(f"perturbation names must be unique, got {names}")
+        if len(set(self.conditions)) != len(self.conditions):
+            raise ValueError(f"conditions must be unique, got {list(self.conditions)}")
+        return self
+
+
+def load_experiment(path: str | Path, overrides: dict[str, Any] | None = None) -> ExperimentSpec:
+    """Load an experiment spec, resolving ``robot:`` and ``cpg:`` paths relative to the file."""
+    from hsrwalk.spec import resolve_includes
+    from hsrwalk.spec.walk import set_path
+
+    p = Path(path)
+    data = resolve_includes(load_yaml(p), p.resolve().parent, ("robot", "cpg"))
+    for key, value in (overrides or {}).items():
+        set_path(data, key.split("."), value)
+    return validate(ExperimentSpec, data)
