@@ -541,6 +541,74 @@ def calibrate(
     )
 
 
+@app.command()
+@handles_errors
+def report(
+    run_dir: Annotated[
+        Path, typer.Argument(help="An experiment run directory (from run-experiment).")
+    ],
+    history: Annotated[
+        Path | None, typer.Option(help="TPEP history.parquet to draw the convergence from.")
+    ] = None,
+) -> None:
+    """Tabulate f, ZMP variance and maximum step beside the paper's numbers; draw the paper's figures.
+
+    Writes report.md, report.csv, ratios.csv and figures/*.png into RUN_DIR.
+
+    Example: hsrwalk report runs/20261212-150000-experiment --history data/cpg/optimized-history.parquet
+    """
+    from hsrwalk.report.report import make_report
+    from hsrwalk.report.tables import print_report
+
+    out = make_report(run_dir, history)
+    print_report(out["summary"], out["ratios"])
+    for f in out["figures"]:  # type: ignore[attr-defined]
+        typer.echo(f"wrote {f}")
+    typer.echo(f"wrote {run_dir / 'report.md'}")
+
+
+@app.command()
+@handles_errors
+def view(
+    run_dir: Annotated[
+        Path, typer.Argument(help="A run directory (simulate, optimize or run-experiment).")
+    ],
+    condition: Annotated[
+        str | None, typer.Option(help="Only this condition's walks (run-experiment directories).")
+    ] = None,
+    dry_run: Annotated[
+        bool, typer.Option(help="Print the viewer command instead of starting it.")
+    ] = False,
+) -> None:
+    """Open a run's recordings in the rerun viewer.
+
+    Examples:
+
+      hsrwalk view runs/walk
+
+      hsrwalk view runs/exp --condition cpg-feedback
+    """
+    import subprocess
+
+    from hsrwalk.errors import RunDirError
+    from hsrwalk.record.rerun import rerun_cli
+
+    if not run_dir.is_dir():
+        raise RunDirError(f"{run_dir}: not a directory")
+    files = sorted(run_dir.rglob("*.rrd"))
+    if condition is not None:
+        files = [f for f in files if f.parent.name.startswith(f"{condition}-S")]
+    if not files:
+        what = f" for condition {condition!r}" if condition else ""
+        raise RunDirError(f"{run_dir}: no recordings (.rrd){what}")
+    cmd = [rerun_cli(), *map(str, files)]
+    if dry_run:
+        typer.echo(" ".join(cmd))
+        return
+    subprocess.Popen(cmd)
+    typer.echo(f"opened {len(files)} recording(s) in the rerun viewer")
+
+
 def run() -> None:  # pragma: no cover - console entry for `python -m hsrwalk`
     app(prog_name="hsrwalk")
     sys.exit(0)

@@ -65,6 +65,19 @@ def _crossings(t: Vec, o: Vec, upward: bool) -> Vec:
     return np.asarray(t[idx] + frac * (t[idx + 1] - t[idx]))
 
 
+def _vertex(t: Vec, o: Vec, i: int) -> tuple[float, float]:
+    """Time and value of the extremum at sample i, refined by the parabola through i-1, i, i+1."""
+    if 0 < i < len(o) - 1:
+        a, b, c = o[i - 1], o[i], o[i + 1]
+        den = a - 2 * b + c
+        if den != 0:
+            shift = 0.5 * (a - c) / den
+            if abs(shift) <= 1:
+                h = t[i + 1] - t[i]
+                return float(t[i] + shift * h), float(b - 0.25 * (a - c) * shift)
+    return float(t[i]), float(o[i])
+
+
 def oscillator_stats(t: Vec, o: Vec) -> OscillatorStats:
     """Periods, halves, times to the extrema and amplitudes of one output trace.
 
@@ -89,16 +102,18 @@ def oscillator_stats(t: Vec, o: Vec) -> OscillatorStats:
         neg = (t > d) & (t <= end)
         if not pos.any() or not neg.any():
             continue
-        i_max = np.argmax(np.where(pos, o, -np.inf))
-        i_min = np.argmin(np.where(neg, o, np.inf))
+        i_max = int(np.argmax(np.where(pos, o, -np.inf)))
+        i_min = int(np.argmin(np.where(neg, o, np.inf)))
+        t_max, v_max = _vertex(t, o, i_max)
+        t_min, _ = _vertex(t, o, i_min)
         periods.append(
             PeriodStats(
                 float(start),
                 d - float(start),
                 float(end) - d,
-                float(t[i_max] - start),
-                float(t[i_min] - d),
-                float(o[i_max]),
+                t_max - float(start),
+                t_min - d,
+                v_max,
             )
         )
     if not periods:

@@ -75,6 +75,7 @@ def run_optimize(
             inner_generations=t.inner_generations,
             penalty2_init=t.penalty2_init,
             sigma_init=t.sigma_init,
+            feasibility_tol=t.feasibility_tol,
         )
     finally:
         evaluator.close()

@@ -53,3 +53,39 @@ def print_results(table: pd.DataFrame) -> None:
             _fmt(r["max_step_cm"], 1) + ("+" if r["max_step_capped"] else ""), str(r["fell"]), str(r["outcome"]),
         )  # fmt: skip
     Console().print(t, markup=False)
+
+
+def print_report(summary: pd.DataFrame, ratios: pd.DataFrame) -> None:
+    """Print the report's tables: ours beside the paper's, and the ratios between conditions."""
+    from rich.console import Console
+    from rich.table import Table
+
+    console = Console()
+    t = Table(title="hsrwalk against Hong & Lee 2016", highlight=False)
+    for col in (
+        "protocol",
+        "condition",
+        "S cm",
+        "f N",
+        "paper f N",
+        "ZMPvar x cm2",
+        "ZMPvar y cm2",
+        "max step cm",
+        "paper cm",
+        "falls",
+    ):
+        t.add_column(col, justify="left" if col in ("protocol", "condition") else "right")
+    for _, r in summary.iterrows():
+        sd = "" if math.isnan(r["f_N_sd"]) else f" +-{r['f_N_sd']:.0f}"
+        t.add_row(
+            str(r["protocol"]), str(r["condition"]), _fmt(r["step_length_cm"], 1), _fmt(r["f_N"], 1) + sd,
+            _fmt(r["paper_f_N"], 1), _fmt(r["zmp_var_x_cm2"], 3), _fmt(r["zmp_var_y_cm2"], 3),
+            _fmt(r["max_step_cm"], 1), _fmt(r["paper_max_step_cm"], 1), str(r["falls"]),
+        )  # fmt: skip
+    console.print(t, markup=False)
+    t2 = Table(title="ratios between conditions", highlight=False)
+    for col in ("protocol", "ratio", "ours", "paper"):
+        t2.add_column(col)
+    for _, r in ratios.iterrows():
+        t2.add_row(str(r["protocol"]), str(r["ratio"]), _fmt(r["ours"], 3), _fmt(r["paper"], 3))
+    console.print(t2, markup=False)

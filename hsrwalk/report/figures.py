@@ -1,0 +1,153 @@
+"""The paper's figures drawn from our runs (PNG, written atomically)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from hsrwalk.geometry import sole_corners
+from hsrwalk.io import atomic_write
+from hsrwalk.report.tables import LABELS
+
+CONDITIONS = ("constant", "cpg", "cpg-feedback")
+
+
+def _plt() -> Any:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _save(fig: object, path: Path) -> Path:
+    plt = _plt()
+
+    def write(tmp: Path) -> None:
+        fig.savefig(tmp, format="png", dpi=110)  # type: ignore[attr-defined]
+
+    out = atomic_write(path, write)
+    plt.close(fig)
+    return out
+
+
+def _walking(tr: pd.DataFrame) -> pd.DataFrame:
+    return tr[tr["phase"].isin([1, 2])]
+
+
+def zmp_figure(traces: dict[str, pd.DataFrame], foot: tuple[float, float], path: Path) -> Path:
+    """Measured and planned ZMP against the footprints, one panel per condition (Figs. 7, 10, 12)."""
+    plt = _plt()
+    fig, axes = plt.subplots(len(traces), 1, figsize=(9, 2.6 * len(traces)), squeeze=False)
+    for ax, (cond, tr) in zip(axes[:, 0], traces.items(), strict=True):
+        for side, color in (("l", "0.55"), ("r", "0.75")):
+            poses = tr[
+                [f"foot_{side}_x", f"foot_{side}_y", f"foot_{side}_z", f"foot_{side}_yaw"]
+            ].to_numpy()
+            grounded = np.unique(
+                np.round(poses[np.abs(poses[:, 2]) < 1e-9][:, [0, 1, 3]], 6), axis=0
+            )
+            for x, y, yaw in grounded:
+                c = sole_corners(x, y, yaw, *foot) * 100
+                ax.fill(c[:, 0], c[:, 1], color=color, alpha=0.35, lw=0.8, ec="0.3")
+        w = _walking(tr)
+        ax.plot(100 * w["zmp_plan_x"], 100 * w["zmp_plan_y"], color="C2", lw=1, label="planned ZMP")
+        ax.plot(100 * w["zmp_x"], 100 * w["zmp_y"], color="C3", lw=0.8, label="measured ZMP")
+        ax.set_aspect("equal")
+        ax.set_title(LABELS.get(cond, cond), fontsize=9)
+        ax.set_ylabel("y [cm]")
+        ax.legend(fontsize=7, loc="upper right")
+    axes[-1, 0].set_xlabel("x [cm]")
+    fig.suptitle("Measured ZMP against the footprints (paper Figs. 7, 10, 12)", fontsize=10)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def grf_figure(traces: dict[str, pd.DataFrame], mg: float, path: Path) -> Path:
+    """Left and right GRFs over the walk, one panel per condition (Figs. 8, 11, 13)."""
+    plt = _plt()
+    fig, axes = plt.subplots(
+        len(traces), 1, figsize=(9, 2.3 * len(traces)), sharex=True, squeeze=False
+    )
+    for ax, (cond, tr) in zip(axes[:, 0], traces.items(), strict=True):
+        ax.plot(tr["t"], tr["F_l"], lw=0.8, label="F_l")
+        ax.plot(tr["t"], tr["F_r"], lw=0.8, label="F_r")
+        ax.plot(tr["t"], tr["F_l"] + tr["F_r"], lw=0.6, color="0.3", label="F_l + F_r")
+        ax.axhline(mg, color="k", ls="--", lw=0.6, label="m g")
+        ax.set_ylabel("GRF [N]")
+        ax.set_title(LABELS.get(cond, cond), fontsize=9)
+        ax.legend(fontsize=7, ncol=4, loc="upper right")
+    axes[-1, 0].set_xlabel("time [s]")
+    fig.suptitle("Left and right GRFs (paper Figs. 8, 11, 13)", fontsize=10)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def cpg_figure(tr: pd.DataFrame, path: Path) -> Path:
+    """The CPG's z_com and z_foot during a walk (Fig. 9)."""
+    plt = _plt()
+    w = _walking(tr)
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 4.5), sharex=True)
+    single = w["phase"] == 1
+    a1.plot(
+        w["t"],
+        np.where(single, 100 * w["z_com_plan"], np.nan),
+        lw=2.4,
+        color="C0",
+        label="single support",
+    )
+    a1.plot(
+        w["t"],
+        np.where(~single, 100 * w["z_com_plan"], np.nan),
+        lw=1.0,
+        color="C0",
+        label="double support",
+    )
+    a1.set_ylabel("z_com [cm]")
+    a1.legend(fontsize=7)
+    a2.plot(w["t"], 100 * w["foot_l_z"], label="left foot", color="C1")
+    a2.plot(w["t"], 100 * w["foot_r_z"], label="right foot", color="C2")
+    a2.set_ylabel("z_foot [cm]")
+    a2.set_xlabel("time [s]")
+    a2.legend(fontsize=7)
+    fig.suptitle("Vertical COM and foot trajectories from the CPG (paper Fig. 9)", fontsize=10)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def feedback_figure(tr: pd.DataFrame, path: Path) -> Path:
+    """The feedback signals feed_1^e and feed_2^e during the walk (Fig. 14)."""
+    plt = _plt()
+    w = _walking(tr)
+    fig, ax = plt.subplots(figsize=(9, 3))
+    ax.plot(w["t"], w["feed1"], lw=0.8, label="feed_1 (k_com |F_l+F_r-mg|)")
+    ax.plot(w["t"], w["feed2"], lw=0.8, label="feed_2 (k_foot |F_l+F_r-mg|)")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("feedback [1]")
+    ax.legend(fontsize=7)
+    fig.suptitle("Sensory feedback signals in the CPG (paper Fig. 14)", fontsize=10)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def convergence_figure(history: pd.DataFrame, path: Path) -> Path:
+    """TPEP convergence: best f and its largest constraint violation per evaluation count."""
+    plt = _plt()
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 4.5), sharex=True)
+    for phase, style in ((1, "-"), (2, "-")):
+        h = history[history["phase"] == phase]
+        a1.plot(h["n_evals"], h["best_f"], style, label=f"phase {phase}")
+        a2.semilogy(
+            h["n_evals"], np.maximum(h["max_violation"], 1e-12), style, label=f"phase {phase}"
+        )
+    a1.set_ylabel("best f [N]")
+    a2.set_ylabel("max |c_i|")
+    a2.set_xlabel("walks simulated")
+    a1.legend(fontsize=7)
+    fig.suptitle("TPEP convergence", fontsize=10)
+    fig.tight_layout()
+    return _save(fig, path)

@@ -1,0 +1,129 @@
+"""run-experiment end to end on a reduced spec: protocols, cached resume, perturbations, calibration."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from hsrwalk.experiment.calibrate import scaled_robot
+from hsrwalk.experiment.run import run_experiment, walk_spec
+from hsrwalk.optim.evaluators import SerialEvaluator
+from hsrwalk.spec.experiment import load_experiment
+
+from .conftest import ROOT
+
+REDUCED = {
+    "gait.n_steps": 2,
+    "max_step.low": 0.02,
+    "max_step.high": 0.14,
+    "max_step.resolution": 0.04,
+    "record": False,
+}
+
+
+@pytest.fixture(scope="module")
+def spec():
+    return load_experiment(ROOT / "experiments" / "paper-table3.yaml", REDUCED)
+
+
+@pytest.fixture(scope="module")
+def done(spec, tmp_path_factory):
+    out = tmp_path_factory.mktemp("exp")
+    table = run_experiment(spec, out, evaluator=SerialEvaluator())
+    return out, table
+
+
+def test_results_table(done):
+    """One row per condition and protocol with the required columns; the walks completed."""
+    out, table = done
+    assert list(table["protocol"]) == ["paper"] * 3 + ["common"] * 3
+    for col in (
+        "condition",
+        "step_length_cm",
+        "f_N",
+        "zmp_var_x_cm2",
+        "zmp_var_y_cm2",
+        "max_step_cm",
+        "fell",
+    ):
+        assert col in table.columns
+    assert (table["outcome"] == "completed").all()
+    assert table.equals(pd.read_parquet(out / "results.parquet"))
+    assert set(pd.read_csv(out / "results.csv")["condition"]) == {"constant", "cpg", "cpg-feedback"}
+
+
+def test_protocols(done):
+    """Paper: each at its maximum, feedback at the CPG's; common: all at the smallest maximum."""
+    _, t = done
+    paper = t[t["protocol"] == "paper"].set_index("condition")
+    assert paper.loc["constant", "step_length_cm"] == paper.loc["constant", "max_step_cm"]
+    assert paper.loc["cpg-feedback", "step_length_cm"] == paper.loc["cpg", "max_step_cm"]
+    common = t[t["protocol"] == "common"]
+    assert common["step_length_cm"].nunique() == 1
+    assert common["step_length_cm"].iloc[0] == pytest.approx(paper["max_step_cm"].min())
+
+
+def test_walk_directories(done):
+    """Each final walk has its trace, metrics and resolved spec; the run has provenance."""
+    out, t = done
+    assert (out / "provenance.json").exists() and (out / "spec.resolved.yaml").exists()
+    for d in t["walk_dir"]:
+        assert (out / d / "trace.parquet").exists()
+        assert (out / d / "metrics.json").exists()
+
+
+def test_resume_redoes_nothing(spec, done):
+    """Running again into the same directory redoes no walk and gives the same table."""
+    from hsrwalk.experiment import run as run_mod
+
+    out, table = done
+    calls = []
+    original = run_mod.run_walks
+
+    def counting(*args, **kwargs):
+        calls.append(len(args[1]))
+        return original(*args, **kwargs)
+
+    run_mod.run_walks = counting
+    try:
+        again = run_experiment(spec, out, evaluator=SerialEvaluator())
+    finally:
+        run_mod.run_walks = original
+    assert sum(calls) == 0
+    assert again.equals(table)
+
+
+def test_perturbation_changes_the_robot(spec):
+    """A repeat's torso COM offset reaches the walk's robot; the nominal one is untouched."""
+    from hsrwalk.spec.experiment import Perturbation
+
+    w = walk_spec(spec, Perturbation(name="left", torso_com_y=0.003), "cpg", 0.04)
+    assert w.robot.torso.com_y == 0.003
+    assert walk_spec(spec, Perturbation(), "cpg", 0.04).robot.torso.com_y == spec.robot.torso.com_y
+    assert w.gait.command.step_length == 0.04 and w.cpg is not None
+    assert walk_spec(spec, Perturbation(), "constant", 0.04).cpg is None
+
+
+def test_scaled_robot_keeps_height(spec):
+    """Calibration scales thigh and shank; total height and mass stay the paper's."""
+    r = scaled_robot(spec.robot, 1.02)
+    assert r.legs.thigh_length == pytest.approx(spec.robot.legs.thigh_length * 1.02)
+    assert r.height == spec.robot.height and r.mass == spec.robot.mass
+    assert r.torso_height == pytest.approx(
+        spec.robot.torso_height - 0.04 * spec.robot.legs.thigh_length
+    )
+
+
+def test_shipped_calibrated_robot_documents_itself():
+    """The calibrated robot YAML says how it was made, and its legs are shorter than the default."""
+    text = (ROOT / "data" / "robots" / "hsrix-calibrated.yaml").read_text()
+    assert text.startswith("# Calibrated by `hsrwalk calibrate --target-cm 5.5`")
+    from hsrwalk.spec import load_robot
+
+    cal, raw = (
+        load_robot(ROOT / "data/robots/hsrix-calibrated.yaml"),
+        load_robot(ROOT / "data/robots/hsrix.yaml"),
+    )
+    assert cal.legs.thigh_length < raw.legs.thigh_length
+    assert np.isclose(cal.height, raw.height)
