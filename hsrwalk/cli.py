@@ -355,9 +355,8 @@ def optimize(
     if resume is not None:
         spec = load_run_spec(resume)
         if overrides:
-            from hsrwalk.spec.base import validate
+            from hsrwalk.spec.base import set_path, validate
             from hsrwalk.spec.optimize import OptimizeSpec
-            from hsrwalk.spec.walk import set_path
 
             data = spec.model_dump(mode="json")
             for key, value in overrides.items():

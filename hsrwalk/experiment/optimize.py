@@ -67,15 +67,7 @@ def run_optimize(
             checkpoint=out / CHECKPOINT,
             resume=resume,
             callback=callback,
-            population=t.population,
-            phase2_population=t.phase2_population,
-            tournament=t.tournament,
-            phase1_fraction=t.phase1_fraction,
-            penalty=t.penalty,
-            inner_generations=t.inner_generations,
-            penalty2_init=t.penalty2_init,
-            sigma_init=t.sigma_init,
-            feasibility_tol=t.feasibility_tol,
+            **t.model_dump(exclude={"max_evals"}),
         )
     finally:
         evaluator.close()

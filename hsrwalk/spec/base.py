@@ -236,3 +236,47 @@ def validate(model: type[M], data: Any, prefix: str = "") -> M:
 def to_yaml(model: BaseModel) -> str:
     """The model as YAML, in field order (what a resolved spec looks like on disk)."""
     return yaml.safe_dump(model.model_dump(mode="json"), sort_keys=False, width=100)
+
+
+def set_path(data: dict[str, Any], path: list[str], value: object) -> None:
+    """Set ``data[path[0]][path[1]]... = value``, creating missing mappings.
+
+    A non-mapping met on the way is left as it is, so that validation names it.
+    """
+    node: Any = data
+    for key in path[:-1]:
+        if node.get(key) is None:
+            node[key] = {}
+        node = node[key]
+        if not isinstance(node, dict):
+            return
+    node[path[-1]] = value
+
+
+def load_spec(
+    model: type[M],
+    path: str | Path,
+    overrides: dict[str, Any] | None = None,
+    includes: tuple[str, ...] = ("robot", "cpg"),
+) -> M:
+    """Load a spec file: ``includes`` keys may hold paths (relative to the file) to other YAML files.
+
+    Args:
+        model: The spec model.
+        path: The YAML file.
+        overrides: Values to set after loading, by dotted YAML path (``{"gait.n_steps": 2}``).
+        includes: Keys whose string value is a path to inline.
+    """
+    p = Path(path)
+    data = load_yaml(p)
+    base = p.resolve().parent
+    for key in includes:
+        value = data.get(key)
+        if isinstance(value, str):
+            try:
+                data[key] = load_yaml((base / value).resolve())
+            except SpecError as exc:
+                raise SpecError(f"{key}: {exc}") from None
+    for key, value in (overrides or {}).items():
+        set_path(data, key.split("."), value)
+    return validate(model, data)

@@ -7,7 +7,7 @@ from typing import Any, Literal
 
 from pydantic import model_validator
 
-from hsrwalk.spec.base import SpecModel, field, load_yaml, validate
+from hsrwalk.spec.base import SpecModel, field, load_spec
 from hsrwalk.spec.cpg import CpgParams
 from hsrwalk.spec.gait import GaitSpec
 from hsrwalk.spec.robot import RobotSpec
@@ -98,12 +98,6 @@ class ExperimentSpec(SpecModel):
 
 
 def load_experiment(path: str | Path, overrides: dict[str, Any] | None = None) -> ExperimentSpec:
-    """Load an experiment spec, resolving ``robot:`` and ``cpg:`` paths relative to the file."""
-    from hsrwalk.spec import resolve_includes
-    from hsrwalk.spec.walk import set_path
-
-    p = Path(path)
-    data = resolve_includes(load_yaml(p), p.resolve().parent, ("robot", "cpg"))
-    for key, value in (overrides or {}).items():
-        set_path(data, key.split("."), value)
-    return validate(ExperimentSpec, data)
+    """Load a ExperimentSpec file; ``robot:`` and ``cpg:`` may be paths relative to it (see
+    :func:`hsrwalk.spec.base.load_spec`)."""
+    return load_spec(ExperimentSpec, path, overrides)

@@ -7,7 +7,7 @@ from typing import Any, Literal
 
 from pydantic import model_validator
 
-from hsrwalk.spec.base import SpecModel, field, load_yaml, validate
+from hsrwalk.spec.base import SpecModel, field, load_spec
 from hsrwalk.spec.cpg import CpgParams
 from hsrwalk.spec.gait import GaitSpec
 from hsrwalk.spec.robot import RobotSpec
@@ -75,6 +75,13 @@ class TpepSpec(SpecModel):
     sigma_init: float = field(
         "Initial mutation step, as a fraction of each variable's range", "1", default=0.1, gt=0
     )
+    feasibility_tol: float = field(
+        "An individual counts as feasible when every |c_i| is at most this: the normalised constraints "
+        "are measured on 5 ms samples (0.6 % of Tss, 1.25 % of Tds)",
+        "1",
+        default=0.01,
+        gt=0,
+    )
 
 
 class OptimizeSpec(SpecModel):
@@ -107,12 +114,6 @@ class OptimizeSpec(SpecModel):
 
 
 def load_optimize(path: str | Path, overrides: dict[str, Any] | None = None) -> OptimizeSpec:
-    """Load an optimisation spec, resolving ``robot:`` and ``cpg:`` paths relative to the file."""
-    from hsrwalk.spec import resolve_includes
-    from hsrwalk.spec.walk import set_path
-
-    p = Path(path)
-    data = resolve_includes(load_yaml(p), p.resolve().parent, ("robot", "cpg"))
-    for key, value in (overrides or {}).items():
-        set_path(data, key.split("."), value)
-    return validate(OptimizeSpec, data)
+    """Load a OptimizeSpec file; ``robot:`` and ``cpg:`` may be paths relative to it (see
+    :func:`hsrwalk.spec.base.load_spec`)."""
+    return load_spec(OptimizeSpec, path, overrides)

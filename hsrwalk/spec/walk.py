@@ -7,7 +7,7 @@ from typing import Any, Literal
 
 from pydantic import model_validator
 
-from hsrwalk.spec.base import SpecModel, field, load_yaml, validate
+from hsrwalk.spec.base import SpecModel, field, load_spec
 from hsrwalk.spec.cpg import CpgParams
 from hsrwalk.spec.gait import GaitSpec
 from hsrwalk.spec.robot import RobotSpec
@@ -64,33 +64,7 @@ class WalkSpec(SpecModel):
         return self
 
 
-def load_walk(path: str | Path, overrides: dict[str, object] | None = None) -> WalkSpec:
-    """Load a walk spec, resolving ``robot:`` and ``cpg:`` paths relative to the file.
-
-    Args:
-        path: The YAML file.
-        overrides: Values to set after loading, by dotted YAML path (e.g. from the command line:
-            ``{"gait.command.step_length": 0.05}``).
-    """
-    from hsrwalk.spec import resolve_includes
-
-    p = Path(path)
-    data = resolve_includes(load_yaml(p), p.resolve().parent, ("robot", "cpg"))
-    for key, value in (overrides or {}).items():
-        set_path(data, key.split("."), value)
-    return validate(WalkSpec, data)
-
-
-def set_path(data: dict[str, Any], path: list[str], value: object) -> None:
-    """Set ``data[path[0]][path[1]]... = value``, creating missing mappings.
-
-    A non-mapping met on the way is left as it is, so that validation names it.
-    """
-    node: Any = data
-    for key in path[:-1]:
-        if node.get(key) is None:
-            node[key] = {}
-        node = node[key]
-        if not isinstance(node, dict):
-            return
-    node[path[-1]] = value
+def load_walk(path: str | Path, overrides: dict[str, Any] | None = None) -> WalkSpec:
+    """Load a WalkSpec file; ``robot:`` and ``cpg:`` may be paths relative to it (see
+    :func:`hsrwalk.spec.base.load_spec`)."""
+    return load_spec(WalkSpec, path, overrides)
