@@ -11,7 +11,7 @@ nox.options.reuse_existing_virtualenvs = True
 @nox.session
 def tests(session: nox.Session) -> None:
     """Run the test suite."""
-    session.install("-e", ".[dev]")
+    session.install("-e", ".[dev,ray]")
     session.run("pytest", "-n", "2", *session.posargs)
 
 
@@ -19,13 +19,13 @@ def tests(session: nox.Session) -> None:
 def lint(session: nox.Session) -> None:
     """ruff (lint + format check) and mypy."""
     session.install("-e", ".[dev]")
-    session.run("ruff", "check", "hsrwalk", "tests", "noxfile.py")
-    session.run("ruff", "format", "--check", "hsrwalk", "tests", "noxfile.py")
+    session.run("ruff", "check", "hsrwalk", "tests", "bench", "noxfile.py")
+    session.run("ruff", "format", "--check", "hsrwalk", "tests", "bench", "noxfile.py")
     session.run("mypy", "hsrwalk")
 
 
 @nox.session
 def bench(session: nox.Session) -> None:
     """Benchmarks: ratios measured side by side in one run, written to bench/results.json."""
-    session.install("-e", ".[dev]")
+    session.install("-e", ".[dev,ray]")
     session.run("python", "-m", "bench", *session.posargs)

@@ -24,5 +24,6 @@ tpep:
   penalty: 100000.0
   inner_generations: 4
   penalty2_init: 1000.0
+  include_start: true        # Table 3 is one individual of the first population
 seed: 0
 backend: pool

@@ -31,6 +31,8 @@ app = typer.Typer(
 )
 
 F = TypeVar("F", bound=Callable[..., Any])
+BackendOpt = Annotated[str | None, typer.Option(help="serial | pool | ray (overrides the spec).")]
+WorkersOpt = Annotated[int | None, typer.Option(help="Workers (overrides the spec).", min=1)]
 #: The source tree (the shipped experiments/ and data/ live here).
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -283,6 +285,15 @@ def _print_metrics(m: dict[str, Any], where: Path) -> None:
     typer.echo(f"run directory: {where}")
 
 
+def _backend_overrides(backend: str | None, workers: int | None) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    if backend is not None:
+        out["backend"] = backend
+    if workers is not None:
+        out["workers"] = workers
+    return out
+
+
 def _progress(total: int, what: str) -> Any:
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
@@ -311,12 +322,8 @@ def optimize(
     quick: Annotated[
         bool, typer.Option(help="Use experiments/optimize-quick.yaml (about 2 minutes).")
     ] = False,
-    backend: Annotated[
-        str | None, typer.Option(help="serial | pool | ray (overrides the spec).")
-    ] = None,
-    workers: Annotated[
-        int | None, typer.Option(help="Workers (overrides the spec).", min=1)
-    ] = None,
+    backend: BackendOpt = None,
+    workers: WorkersOpt = None,
     max_evals: Annotated[
         int | None, typer.Option(help="Evaluation budget (overrides the spec).", min=2)
     ] = None,
@@ -342,14 +349,10 @@ def optimize(
     from hsrwalk.experiment.runs import default_run_dir
     from hsrwalk.spec.optimize import load_optimize
 
-    overrides: dict[str, Any] = {}
-    if backend is not None:
-        overrides["backend"] = backend
+    overrides = _backend_overrides(backend, workers)
     if ray_address is not None:
         overrides["backend"] = "ray"
         overrides["ray_address"] = ray_address
-    if workers is not None:
-        overrides["workers"] = workers
     if max_evals is not None:
         overrides["tpep.max_evals"] = max_evals
     if resume is not None:
@@ -393,15 +396,6 @@ def optimize(
     typer.echo(f"run directory: {target}")
 
 
-def _experiment_overrides(backend: str | None, workers: int | None) -> dict[str, Any]:
-    out: dict[str, Any] = {}
-    if backend is not None:
-        out["backend"] = backend
-    if workers is not None:
-        out["workers"] = workers
-    return out
-
-
 @app.command("run-experiment")
 @handles_errors
 def run_experiment_cmd(
@@ -411,12 +405,8 @@ def run_experiment_cmd(
     out: Annotated[
         Path | None, typer.Option(help="Run directory; an existing one is resumed.")
     ] = None,
-    backend: Annotated[
-        str | None, typer.Option(help="serial | pool | ray (overrides the spec).")
-    ] = None,
-    workers: Annotated[
-        int | None, typer.Option(help="Workers (overrides the spec).", min=1)
-    ] = None,
+    backend: BackendOpt = None,
+    workers: WorkersOpt = None,
 ) -> None:
     """Run the paper's three conditions: maximum step length, then the seven-step walks.
 
@@ -437,7 +427,7 @@ def run_experiment_cmd(
     from hsrwalk.spec.experiment import load_experiment
 
     spec = load_experiment(
-        spec_file or ROOT / "experiments" / "paper.yaml", _experiment_overrides(backend, workers)
+        spec_file or ROOT / "experiments" / "paper.yaml", _backend_overrides(backend, workers)
     )
     target = out if out is not None else default_run_dir("experiment")
     from rich.console import Console
@@ -477,12 +467,8 @@ def calibrate(
     run_dir: Annotated[
         Path | None, typer.Option(help="Where the calibration's walks are kept.")
     ] = None,
-    backend: Annotated[
-        str | None, typer.Option(help="serial | pool | ray (overrides the spec).")
-    ] = None,
-    workers: Annotated[
-        int | None, typer.Option(help="Workers (overrides the spec).", min=1)
-    ] = None,
+    backend: BackendOpt = None,
+    workers: WorkersOpt = None,
 ) -> None:
     """Scale the (unknown) leg length so that the constant-height maximum step is the paper's.
 
@@ -503,7 +489,7 @@ def calibrate(
 
     spec = load_experiment(
         spec_file or ROOT / "experiments" / "paper-uncalibrated.yaml",
-        _experiment_overrides(backend, workers),
+        _backend_overrides(backend, workers),
     )
     where = run_dir or default_run_dir("calibrate")
     init_run_dir(where, spec, spec.perturbations[0].seed)

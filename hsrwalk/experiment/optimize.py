@@ -67,7 +67,10 @@ def run_optimize(
             checkpoint=out / CHECKPOINT,
             resume=resume,
             callback=callback,
-            **t.model_dump(exclude={"max_evals"}),
+            **t.model_dump(exclude={"max_evals", "include_start"}),
+            initial=(tuple(float(getattr(spec.cpg, n)) for n in DECISION),)
+            if t.include_start
+            else (),
         )
     finally:
         evaluator.close()

@@ -16,6 +16,7 @@ Reconstructed details (the paper's text is not available here; method notes sect
   tau' = 1/sqrt(2n)), children reflected into the box bounds;
 - (mu + mu) stochastic tournament selection with ``tournament`` opponents per individual;
 - the switch to phase 2 after ``phase1_fraction`` of the evaluation budget;
+- ``initial``: known points placed in the first population (the rest is uniform in the bounds);
 - phase 2's schedule: an outer loop of multiplier updates, each after ``inner_generations`` EP
   generations at fixed multipliers (markedly more robust than updating every generation).
 
@@ -63,6 +64,7 @@ class TpepOptions:
     sigma_min: float = 1e-12
     feasibility_tol: float = 1e-6
     phase2_sigma: str = "spread"
+    initial: tuple[tuple[float, ...], ...] = ()
 
     def __post_init__(self) -> None:
         if self.population < 2:
@@ -319,6 +321,8 @@ def _init(state: _State, problem: Problem, ev: Evaluator, opts: TpepOptions, n_c
     rng = np.random.default_rng([state.seed, 0])
     lo, hi = state.bounds[:, 0], state.bounds[:, 1]
     X = lo + rng.random((opts.population, len(lo))) * (hi - lo)
+    for i, x0 in enumerate(opts.initial[: opts.population]):
+        X[i] = np.clip(np.asarray(x0, dtype=float), lo, hi)
     state.X = X
     state.S = np.tile(opts.sigma_init * (hi - lo), (opts.population, 1))
     state.E = _evaluate(state, problem, ev, X)

@@ -32,26 +32,33 @@ def print_results(table: pd.DataFrame) -> None:
     from rich.console import Console
     from rich.table import Table
 
-    t = Table(title="hsrwalk results", highlight=False)
-    for col in (
-        "repeat",
+    repeats = table["perturbation"].nunique() > 1
+    t = Table(
+        title="hsrwalk results (f = sum |F_l+F_r-mg| in N, ZMP variances in cm^2)", highlight=False
+    )
+    cols = [
+        *(["repeat"] if repeats else []),
         "protocol",
         "condition",
-        "S [cm]",
-        "f [N]",
-        "ZMP var x [cm^2]",
-        "ZMP var y [cm^2]",
-        "max step [cm]",
-        "fell",
+        "S cm",
+        "f N",
+        "var x",
+        "var y",
+        "max S cm",
         "outcome",
-    ):
-        t.add_column(col, justify="right" if "[" in col else "left")
+    ]
+    for col in cols:
+        t.add_column(
+            col,
+            justify="left" if col in ("repeat", "protocol", "condition", "outcome") else "right",
+        )
     for _, r in table.iterrows():
-        t.add_row(
-            str(r["perturbation"]), str(r["protocol"]), str(r["condition"]), _fmt(r["step_length_cm"], 1),
-            _fmt(r["f_N"]), _fmt(r["zmp_var_x_cm2"], 4), _fmt(r["zmp_var_y_cm2"], 4),
-            _fmt(r["max_step_cm"], 1) + ("+" if r["max_step_capped"] else ""), str(r["fell"]), str(r["outcome"]),
-        )  # fmt: skip
+        cells = [
+            str(r["protocol"]), str(r["condition"]), _fmt(r["step_length_cm"], 1), _fmt(r["f_N"], 1),
+            _fmt(r["zmp_var_x_cm2"], 3), _fmt(r["zmp_var_y_cm2"], 3),
+            _fmt(r["max_step_cm"], 1) + ("+" if r["max_step_capped"] else ""), str(r["outcome"]),
+        ]  # fmt: skip
+        t.add_row(*([str(r["perturbation"])] if repeats else []), *cells)
     Console().print(t, markup=False)
 
 

@@ -75,6 +75,11 @@ class TpepSpec(SpecModel):
     sigma_init: float = field(
         "Initial mutation step, as a fraction of each variable's range", "1", default=0.1, gt=0
     )
+    include_start: bool = field(
+        "Put the base CPG parameters (cpg:, e.g. the paper's Table 3) into the first population; the "
+        "rest is uniform in the bounds",
+        default=False,
+    )
     feasibility_tol: float = field(
         "An individual counts as feasible when every |c_i| is at most this: the normalised constraints "
         "are measured on 5 ms samples (0.6 % of Tss, 1.25 % of Tds)",

@@ -1,0 +1,250 @@
+"""Performance: each figure a ratio or a median measured side by side in one run.
+
+- ``tick_us``: one 5 ms controller sample (pattern + CPG + COM-tracking IK + sensor processing), no physics.
+- ``rollout_overhead``: a seven-step walk against bare ``stepSimulation`` of the same robot, settings and time.
+- ``recording_overhead``: the same walk with the parquet trace and the rerun recording against without.
+- ``pool_speedup`` / ``ray_speedup``: a batch of walks on 2 workers against serial; peak RSS per worker.
+- ``growth``: wall time against the number of steps and against the batch (population) size.
+- ``fidelity``: coarser physics steps and fewer solver iterations: time, f and ZMP variance.
+"""
+
+from __future__ import annotations
+
+import os
+import resource
+import statistics
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from hsrwalk.spec.walk import WalkSpec, load_walk
+
+ROOT = Path(__file__).resolve().parents[1]
+REPEATS = 3
+
+
+def _spec(**overrides: Any) -> WalkSpec:
+    base = {"condition": "cpg-feedback", "robot": str(ROOT / "data/robots/hsrix-calibrated.yaml")}
+    base.update(overrides)
+    robot = base.pop("robot")
+    from hsrwalk.spec.base import load_yaml
+
+    return load_walk(ROOT / "experiments" / "walk.yaml", {**base, "robot": load_yaml(robot)})
+
+
+def _median(fn: Any, repeats: int = REPEATS) -> float:
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def tick() -> dict[str, float]:
+    """Median time of one controller sample without physics [us], and its parts."""
+    from hsrwalk.cpg.matsuoka import MatsuokaCpg
+    from hsrwalk.robot.ik import ComTrackingIK
+    from hsrwalk.robot.model import RobotModel
+    from hsrwalk.robot.rotations import rot_z
+    from hsrwalk.sim.rollout import cpg_start_state, make_pattern
+    from hsrwalk.sim.sensors import FootReading, cop_from_fsr, fsr_split, zmp
+
+    spec = _spec()
+    assert spec.cpg is not None
+    model = RobotModel(spec.robot)
+    ik = ComTrackingIK(spec.robot, model)
+    parts = {"pattern": 0.0, "cpg": 0.0, "ik": 0.0, "sensors": 0.0}
+    rng = np.random.default_rng(0)
+    u, v, f = rng.uniform(-0.04, 0.04, 4), rng.uniform(-0.02, 0.02, 4), rng.uniform(5, 15, 4)
+    n = 0
+    best = None
+    for _ in range(REPEATS):
+        pattern = make_pattern(spec)
+        cpg = MatsuokaCpg(spec.cpg, 0.005, cpg_start_state(spec.cpg, spec.cpg_warmup, 0.005))
+        p_guess = None
+        acc = dict.fromkeys(parts, 0.0)
+        count = 0
+        while not pattern.done:
+            t0 = time.perf_counter()
+            smp = pattern.next()
+            t1 = time.perf_counter()
+            o1, _ = cpg.step(0.01, 0.001)
+            t2 = time.perf_counter()
+            com = np.array([smp.com[0], smp.com[1], 0.2395 + 0.01 * (o1 - 1)])
+            feet = {
+                "l": (smp.left.pos, rot_z(smp.left.yaw)),
+                "r": (smp.right.pos, rot_z(smp.right.yaw)),
+            }
+            sol = ik.solve(com, np.eye(3), feet, p_guess)
+            p_guess = sol.p_torso
+            t3 = time.perf_counter()
+            readings = []
+            for _side in "lr":
+                fsr = fsr_split(u, v, f, 0.1, 0.06)
+                readings.append(
+                    FootReading(
+                        float(f.sum()), fsr, cop_from_fsr(fsr, smp.com, np.eye(3), 0.1, 0.06), True
+                    )
+                )
+            zmp(*readings)
+            t4 = time.perf_counter()
+            for k, dt in zip(parts, (t1 - t0, t2 - t1, t3 - t2, t4 - t3), strict=True):
+                acc[k] += dt
+            count += 1
+        total = sum(acc.values())
+        if best is None or total < best[0]:
+            best = (total, acc, count)
+    assert best is not None
+    total, acc, n = best
+    return {"tick_us": 1e6 * total / n, **{f"tick_{k}_us": 1e6 * v / n for k, v in acc.items()}}
+
+
+def rollout_overhead() -> dict[str, float]:
+    """A full walk against bare stepSimulation of the same robot and simulated time."""
+    from hsrwalk.sim.rollout import rollout
+    from hsrwalk.sim.world import World
+
+    spec = _spec()
+    with World(spec.robot, spec.sim) as world:
+        steps = round((spec.sim.settle_time + 10.5) / spec.sim.time_step)
+
+        def bare() -> None:
+            world.reset()
+            world.step(world.nominal.q)  # motors set once, as a walk sets them
+            for _ in range(steps):
+                world.client.stepSimulation()
+
+        def walk() -> None:
+            rollout(spec, keep_trace=False, world=world)
+
+        t_bare = _median(bare)
+        t_walk = _median(walk)
+    return {"rollout_s": t_walk, "bare_step_s": t_bare, "rollout_overhead": t_walk / t_bare}
+
+
+def recording_overhead() -> dict[str, float]:
+    """The walk with its trace, parquet and rerun recording against the walk alone."""
+    from hsrwalk.record.rerun import record_walk
+    from hsrwalk.record.trace import write_trace
+    from hsrwalk.sim.rollout import rollout
+    from hsrwalk.sim.world import World
+
+    spec = _spec()
+    with World(spec.robot, spec.sim) as world, tempfile.TemporaryDirectory() as d:
+
+        def plain() -> None:
+            rollout(spec, keep_trace=False, world=world)
+
+        def recorded() -> None:
+            r = rollout(spec, keep_trace=True, world=world)
+            assert r.trace is not None
+            write_trace(r.trace, Path(d) / "t.parquet")
+            record_walk(r.trace, spec.robot, Path(d) / "r.rrd", cpg=True)
+
+        t0, t1 = _median(plain), _median(recorded)
+    return {"recording_overhead": t1 / t0, "walk_s": t0, "walk_recorded_s": t1}
+
+
+def _batch(evaluator: Any, n: int, n_steps: int = 7) -> float:
+    from hsrwalk.experiment.tasks import run_walks
+
+    specs = [
+        _spec(**{"gait.command.step_length": 0.02 + 0.002 * i, "gait.n_steps": n_steps})
+        for i in range(n)
+    ]
+    t0 = time.perf_counter()
+    run_walks(evaluator, specs)
+    return time.perf_counter() - t0
+
+
+def parallel() -> dict[str, float]:
+    """A batch of 8 walks: serial against a pool of 2, and against a local Ray with 2 CPUs."""
+    from hsrwalk.optim.evaluators import PoolEvaluator, SerialEvaluator
+
+    out: dict[str, float] = {}
+    t_serial = _batch(SerialEvaluator(), 8)
+    pool = PoolEvaluator(2)
+    _batch(pool, 2)  # start the workers
+    t_pool = _batch(pool, 8)
+    pool.close()
+    rss_kb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    out.update(
+        serial_s=t_serial,
+        pool_s=t_pool,
+        pool_speedup=t_serial / t_pool,
+        peak_worker_rss_mb=rss_kb / 1024,
+    )
+    try:
+        from hsrwalk.optim.evaluators import RayEvaluator
+
+        ray_ev = RayEvaluator(workers=2)
+        _batch(ray_ev, 2)
+        t_ray = _batch(ray_ev, 8)
+        ray_ev.close()
+        out.update(ray_s=t_ray, ray_speedup=t_serial / t_ray)
+    except Exception as exc:  # ray is optional
+        out["ray_error"] = str(exc)  # type: ignore[assignment]
+    return out
+
+
+def growth() -> dict[str, Any]:
+    """Wall time against steps per walk and against batch size (should be linear)."""
+    from hsrwalk.optim.evaluators import SerialEvaluator
+
+    steps = [1, 3, 7, 14]
+    t_steps = [_batch(SerialEvaluator(), 1, n) for n in steps]
+    sizes = [1, 2, 4, 8]
+    t_sizes = [_batch(SerialEvaluator(), n, 3) for n in sizes]
+
+    def r2(x: list[int], y: list[float]) -> float:
+        c = np.polyfit(x, y, 1)
+        pred = np.polyval(c, x)
+        return float(
+            1 - np.sum((np.array(y) - pred) ** 2) / np.sum((np.array(y) - np.mean(y)) ** 2)
+        )
+
+    return {
+        "steps": steps, "time_vs_steps_s": t_steps, "linear_r2_steps": r2(steps, t_steps),
+        "batch": sizes, "time_vs_batch_s": t_sizes, "linear_r2_batch": r2(sizes, t_sizes),
+    }  # fmt: skip
+
+
+def fidelity() -> dict[str, Any]:
+    """What coarser physics buys in time and changes in f and the ZMP variance."""
+    from hsrwalk.sim.rollout import rollout
+
+    profiles = {
+        "1ms-50it (default)": {"sim.time_step": 0.001, "sim.solver_iterations": 50},
+        "1ms-20it": {"sim.time_step": 0.001, "sim.solver_iterations": 20},
+        "2.5ms-50it": {"sim.time_step": 0.0025, "sim.solver_iterations": 50},
+        "5ms-50it": {"sim.time_step": 0.005, "sim.solver_iterations": 50},
+        "2.5ms-20it": {"sim.time_step": 0.0025, "sim.solver_iterations": 20},
+    }
+    out = {}
+    for name, ov in profiles.items():
+        spec = _spec(**ov)
+        t0 = time.perf_counter()
+        m = rollout(spec, keep_trace=False).metrics
+        out[name] = {"time_s": time.perf_counter() - t0, "f_N": m["f_N"], "zmp_var_x_cm2": m["zmp_var_x_cm2"],
+                     "zmp_var_y_cm2": m["zmp_var_y_cm2"], "outcome": m["outcome"]}  # fmt: skip
+    base = out["1ms-50it (default)"]["time_s"]
+    for v in out.values():
+        v["speedup"] = base / v["time_s"]
+    return out
+
+
+SUITES = {
+    "tick": tick,
+    "rollout": rollout_overhead,
+    "recording": recording_overhead,
+    "parallel": parallel,
+    "growth": growth,
+    "fidelity": fidelity,
+}
+
+if os.environ.get("HSRWALK_BENCH_QUICK"):
+    REPEATS = 1
