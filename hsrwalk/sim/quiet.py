@@ -17,13 +17,10 @@ def _flush_c_stdio() -> None:
 @contextlib.contextmanager
 def quiet_stdout() -> Iterator[None]:
     """Redirect file descriptors 1 and 2 to /dev/null for the duration (C code included)."""
-    fds = []
     for stream in (sys.stdout, sys.stderr):
-        try:
+        with contextlib.suppress(AttributeError, OSError, ValueError):
             stream.flush()
-            fds.append(stream.fileno())
-        except (AttributeError, OSError, ValueError):
-            continue
+    fds = [1, 2]
     saved = [os.dup(fd) for fd in fds]
     devnull = os.open(os.devnull, os.O_WRONLY)
     try:
