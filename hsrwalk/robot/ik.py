@@ -20,10 +20,34 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hsrwalk.errors import HsrwalkError, WorkspaceBoundaryError
-from hsrwalk.robot.rotations import Mat3, rot_x, rot_y
+from hsrwalk.robot.rotations import Mat3
 from hsrwalk.spec.robot import RobotSpec
 
 Vec = NDArray[np.float64]
+
+
+Mat = list[list[float]]
+
+
+def _mt(a: Mat) -> Mat:
+    return [[a[j][i] for j in range(3)] for i in range(3)]
+
+
+def _mm(a: Mat, b: Mat) -> Mat:
+    return [
+        [a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j] for j in range(3)]
+        for i in range(3)
+    ]
+
+
+def _rx(t: float) -> Mat:
+    c, s = math.cos(t), math.sin(t)
+    return [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]]
+
+
+def _ry(t: float) -> Mat:
+    c, s = math.cos(t), math.sin(t)
+    return [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]]
 
 
 @dataclass(frozen=True)
@@ -82,9 +106,16 @@ class LegIK:
             WorkspaceBoundaryError: The hip-ankle distance is >= thigh + shank - knee_margin.
             HsrwalkError: The target is closer than |thigh - shank| (the leg cannot fold that far).
         """
-        p_hip = p_torso + R_torso @ self.hip_offset(side)
-        r = R_sole.T @ (p_hip - self.ankle_from_sole(p_sole, R_sole))
-        C = float(math.sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]))
+        # plain floats: this runs twice per IK pass, several passes per 5 ms sample
+        Rt, Rs = R_torso.tolist(), R_sole.tolist()
+        pt, ps = p_torso.tolist(), p_sole.tolist()
+        hy = self.half_spacing if side == "l" else -self.half_spacing
+        hip = [pt[i] + Rt[i][1] * hy for i in range(3)]
+        ax, ah = -self.ankle_x, self.ankle_height
+        ankle = [ps[i] + Rs[i][0] * ax + Rs[i][2] * ah for i in range(3)]
+        d = [hip[i] - ankle[i] for i in range(3)]
+        r0, r1, r2 = (Rs[0][j] * d[0] + Rs[1][j] * d[1] + Rs[2][j] * d[2] for j in range(3))
+        C = math.sqrt(r0 * r0 + r1 * r1 + r2 * r2)
         leg = "left" if side == "l" else "right"
         if self.limit <= C:
             raise WorkspaceBoundaryError(leg, C, self.limit)
@@ -93,14 +124,16 @@ class LegIK:
         A, B = self.A, self.B
         cos_knee = (C * C - A * A - B * B) / (2 * A * B)
         q4 = math.acos(max(-1.0, min(1.0, cos_knee)))
-        q6 = math.atan2(r[1], r[2])
+        q6 = math.atan2(r1, r2)
         alpha = math.atan2(A * math.sin(q4), A * math.cos(q4) + B)
-        q5 = -math.atan2(r[0], math.copysign(math.hypot(r[1], r[2]), r[2])) - alpha
-        R = R_torso.T @ R_sole @ rot_x(-q6) @ rot_y(-(q4 + q5))
-        q1 = math.atan2(-R[0, 1], R[1, 1])
+        q5 = -math.atan2(r0, math.copysign(math.hypot(r1, r2), r2)) - alpha
+        # R = R_torso^T R_sole Rx(-q6) Ry(-(q4 + q5)): the hip's yaw-roll-pitch rotation
+        M = _mm(_mt(Rt), Rs)
+        R = _mm(_mm(M, _rx(-q6)), _ry(-(q4 + q5)))
+        q1 = math.atan2(-R[0][1], R[1][1])
         s1, c1 = math.sin(q1), math.cos(q1)
-        q2 = math.atan2(R[2, 1], -s1 * R[0, 1] + c1 * R[1, 1])
-        q3 = math.atan2(-R[2, 0], R[2, 2])
+        q2 = math.atan2(R[2][1], -s1 * R[0][1] + c1 * R[1][1])
+        q3 = math.atan2(-R[2][0], R[2][2])
         return LegSolution(np.array([q1, q2, q3, q4, q5, q6]), C / (A + B), C)
 
 
