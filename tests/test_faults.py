@@ -1,0 +1,129 @@
+"""Faults: SIGKILL and SIGINT in the middle of optimize and run-experiment, then resume."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import yaml
+
+from .conftest import ROOT
+
+ROBOT = str(ROOT / "data" / "robots" / "hsrix-calibrated.yaml")
+TABLE3 = str(ROOT / "data" / "cpg" / "paper-table3.yaml")
+
+
+def _cli(*args: str) -> subprocess.Popen:
+    env = {**os.environ, "RERUN_ANALYTICS": "0"}
+    return subprocess.Popen(
+        [sys.executable, "-m", "hsrwalk", *args],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        env=env,
+    )
+
+
+def _wait_for(pred, timeout: float = 120.0) -> None:
+    t0 = time.time()
+    while not pred():
+        if time.time() - t0 > timeout:
+            raise TimeoutError
+        time.sleep(0.05)
+
+
+def _all_files_whole(run: Path) -> None:
+    """Every file of a run directory parses: nothing was left truncated."""
+    for f in run.rglob("*"):
+        if f.name.startswith(".") and f.suffix == ".tmp":
+            continue  # a temporary sibling that was never renamed is not an output
+        if f.suffix == ".json":
+            json.loads(f.read_text())
+        elif f.suffix == ".yaml":
+            yaml.safe_load(f.read_text())
+        elif f.suffix == ".parquet":
+            pd.read_parquet(f)
+        elif f.suffix == ".csv":
+            pd.read_csv(f)
+
+
+@pytest.fixture(scope="module")
+def opt_spec(tmp_path_factory) -> Path:
+    d = tmp_path_factory.mktemp("spec")
+    opt = yaml.safe_load((ROOT / "experiments" / "optimize-quick.yaml").read_text())
+    opt.update(robot=ROBOT, cpg=TABLE3, backend="serial")
+    opt["gait"]["n_steps"] = 1
+    opt["tpep"].update(max_evals=12, population=3, phase2_population=2, tournament=2)
+    f = d / "opt.yaml"
+    f.write_text(yaml.safe_dump(opt))
+    return f
+
+
+@pytest.fixture(scope="module")
+def opt_reference(opt_spec, tmp_path_factory) -> dict:
+    out = tmp_path_factory.mktemp("ref") / "run"
+    p = _cli("optimize", str(opt_spec), "--out", str(out))
+    assert p.wait(timeout=300) == 0, p.stderr.read().decode()
+    return json.loads((out / "result.json").read_text())
+
+
+@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGINT])
+def test_optimize_killed_and_resumed(tmp_path, opt_spec, opt_reference, sig):
+    """optimize killed after its second generation resumes to the uninterrupted result, bit for bit."""
+    out = tmp_path / "run"
+    p = _cli("optimize", str(opt_spec), "--out", str(out))
+    ck = out / "tpep.ckpt"
+
+    def two_generations() -> bool:
+        if not ck.exists():
+            return False
+        import pickle
+
+        try:
+            return len(pickle.loads(ck.read_bytes()).history) >= 2
+        except Exception:
+            return False
+
+    _wait_for(two_generations)
+    p.send_signal(sig)
+    code = p.wait(timeout=60)
+    assert code == (-9 if sig == signal.SIGKILL else 130)
+    if sig == signal.SIGINT:
+        assert b"resume with  hsrwalk optimize --resume" in p.stderr.read()
+    _all_files_whole(out)
+    r = _cli("optimize", "--resume", str(out))
+    assert r.wait(timeout=300) == 0, r.stderr.read().decode()
+    assert json.loads((out / "result.json").read_text()) == opt_reference
+    _all_files_whole(out)
+
+
+def test_run_experiment_killed_and_resumed(tmp_path):
+    """run-experiment killed mid-search resumes without redoing a finished walk, to the same table."""
+    exp = yaml.safe_load((ROOT / "experiments" / "paper-table3.yaml").read_text())
+    exp.update(robot=ROBOT, cpg=TABLE3, backend="serial", record=False)
+    exp["gait"]["n_steps"] = 1
+    exp["max_step"] = {"low": 0.02, "high": 0.10, "resolution": 0.02, "method": "stepped"}
+    spec = tmp_path / "exp.yaml"
+    spec.write_text(yaml.safe_dump(exp))
+    ref = tmp_path / "ref"
+    assert _cli("run-experiment", str(spec), "--out", str(ref)).wait(timeout=300) == 0
+    out = tmp_path / "run"
+    p = _cli("run-experiment", str(spec), "--out", str(out))
+    cache = out / "rollouts"
+    _wait_for(lambda: cache.exists() and len(list(cache.glob("*.json"))) >= 3)
+    p.send_signal(signal.SIGKILL)
+    p.wait(timeout=60)
+    _all_files_whole(out)
+    before = {f.name: f.stat().st_mtime_ns for f in cache.glob("*.json")}
+    assert _cli("run-experiment", str(spec), "--out", str(out)).wait(timeout=300) == 0
+    after = {f.name: f.stat().st_mtime_ns for f in cache.glob("*.json")}
+    assert all(after[k] == v for k, v in before.items())  # finished walks were not redone
+    a = pd.read_csv(ref / "results.csv").drop(columns=["walk_dir"])
+    b = pd.read_csv(out / "results.csv").drop(columns=["walk_dir"])
+    pd.testing.assert_frame_equal(a, b)
