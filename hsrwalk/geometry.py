@@ -51,6 +51,16 @@ def distance_outside(point: Vec, hull: Vec) -> float:
     return max(worst, 0.0)
 
 
+def _outside_sole(
+    point: Vec, foot: tuple[float, float, float], length: float, width: float
+) -> float:
+    cx, cy, yaw = foot
+    c, s = math.cos(yaw), math.sin(yaw)
+    dx, dy = point[0] - cx, point[1] - cy
+    u, v = c * dx + s * dy, -s * dx + c * dy
+    return math.hypot(max(abs(u) - length / 2, 0.0), max(abs(v) - width / 2, 0.0))
+
+
 def outside_support(
     point: Vec, feet: list[tuple[float, float, float]], length: float, width: float
 ) -> float:
@@ -62,11 +72,8 @@ def outside_support(
         length: Sole length [m].
         width: Sole width [m].
     """
-    if len(feet) == 1:
-        cx, cy, yaw = feet[0]
-        c, s = math.cos(yaw), math.sin(yaw)
-        dx, dy = point[0] - cx, point[1] - cy
-        u, v = c * dx + s * dy, -s * dx + c * dy
-        return math.hypot(max(abs(u) - length / 2, 0.0), max(abs(v) - width / 2, 0.0))
+    dists = [_outside_sole(point, f, length, width) for f in feet]
+    if len(feet) == 1 or min(dists) == 0.0:
+        return dists[0] if len(feet) == 1 else 0.0
     corners = np.vstack([sole_corners(x, y, yaw, length, width) for x, y, yaw in feet])
     return distance_outside(np.asarray(point[:2]), convex_hull(corners))

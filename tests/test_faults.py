@@ -127,3 +127,39 @@ def test_run_experiment_killed_and_resumed(tmp_path):
     a = pd.read_csv(ref / "results.csv").drop(columns=["walk_dir"])
     b = pd.read_csv(out / "results.csv").drop(columns=["walk_dir"])
     pd.testing.assert_frame_equal(a, b)
+
+
+def _children(pid: int) -> list[int]:
+    out = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid:
+            out.append(int(stat.parent.name))
+    return out
+
+
+def test_optimize_survives_killed_worker(tmp_path, opt_spec, opt_reference):
+    """SIGKILL of a pool worker during optimize: the run completes with the serial result, bit for bit."""
+    spec = yaml.safe_load(opt_spec.read_text())
+    spec.update(backend="pool", workers=2)
+    f = tmp_path / "opt.yaml"
+    f.write_text(yaml.safe_dump(spec))
+    out = tmp_path / "run"
+    p = _cli("optimize", str(f), "--out", str(out))
+    _wait_for(lambda: (out / "tpep.ckpt").exists() and len(_children(p.pid)) >= 3)
+    workers = [
+        c for c in _children(p.pid) if b"spawn_main" in Path(f"/proc/{c}/cmdline").read_bytes()
+    ]
+    assert workers, "no pool worker found"
+    time.sleep(0.5)  # let the next generation's walks start
+    os.kill(workers[-1], signal.SIGKILL)
+    assert p.wait(timeout=300) == 0, p.stderr.read().decode()
+    assert (
+        not Path(f"/proc/{workers[-1]}").exists()
+        or b"spawn_main" not in Path(f"/proc/{workers[-1]}/cmdline").read_bytes()
+    )
+    result = json.loads((out / "result.json").read_text())
+    assert result == opt_reference

@@ -40,3 +40,27 @@ def test_zmp_is_force_weighted_cops():
     none = FootReading(0.0, np.zeros(4), np.full(3, np.nan), False)
     assert np.all(np.isnan(zmp(none, none)))
     assert np.allclose(zmp(a, none), a.cop)
+
+
+def test_world_sensing_matches_reference(robot_spec):
+    """The world's inlined FSR arithmetic equals fsr_split / cop_from_fsr on the same contacts."""
+    from hsrwalk.sim.world import World
+    from hsrwalk.spec import SimSpec
+
+    with World(robot_spec, SimSpec()) as w:
+        q = w.nominal.q.copy()
+        q[5] += 0.05  # tilt the left ankle: an uneven pressure
+        for _ in range(50):
+            w.step(q)
+        reading = w._foot("l")
+        c = w.client
+        pts = c.getContactPoints(bodyA=w.body, bodyB=w.plane, linkIndexA=w.feet["l"])
+        state = c.getLinkState(w.body, w.feet["l"], computeForwardKinematics=True)
+        R = np.array(c.getMatrixFromQuaternion(state[5])).reshape(3, 3)
+        centre = np.array(state[4]) + R @ np.array([0.0, 0.0, -robot_spec.legs.ankle_height])
+        local = (np.array([p[6] for p in pts]) - centre) @ R
+        f = np.array([p[9] for p in pts])
+        fsr = fsr_split(local[:, 0], local[:, 1], f, L, W)
+        assert np.allclose(reading.fsr, fsr, rtol=1e-12, atol=1e-12)
+        assert np.allclose(reading.cop, cop_from_fsr(fsr, centre, R, L, W), atol=1e-12)
+        assert len(pts) >= 1

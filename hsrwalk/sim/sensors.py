@@ -3,6 +3,8 @@
 HSR-IX measures the GRF and ZMP with four FSRs per sole (paper, section 3). The simulated FSRs sit at
 the sole's corners; every contact point's normal force is shared among them bilinearly, which keeps
 the force sum and the first moments, so the CoP computed from the four readings is the contact CoP.
+:func:`fsr_split` and :func:`cop_from_fsr` are the reference; :meth:`hsrwalk.sim.world.World.sense`
+inlines the same arithmetic on plain floats for speed, and a test holds the two equal.
 """
 
 from __future__ import annotations
