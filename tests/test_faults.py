@@ -20,6 +20,11 @@ ROBOT = str(ROOT / "data" / "robots" / "hsrix-calibrated.yaml")
 TABLE3 = str(ROOT / "data" / "cpg" / "paper-table3.yaml")
 
 
+def _default_sigint() -> None:
+    # a background job inherits SIGINT ignored; Python then never raises KeyboardInterrupt
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _cli(*args: str) -> subprocess.Popen:
     env = {**os.environ, "RERUN_ANALYTICS": "0"}
     return subprocess.Popen(
@@ -27,6 +32,7 @@ def _cli(*args: str) -> subprocess.Popen:
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         env=env,
+        preexec_fn=_default_sigint,
     )
 
 
