@@ -202,6 +202,7 @@ def _walk(spec: WalkSpec, w: World, keep_trace: bool) -> Rollout:
     outcome: str | None = None
     singular: dict[str, object] | None = None
     p_guess = w.nominal.p_torso
+    com_prev = w.nominal.com
     s_prev = w.sense()
     o1 = o2 = feed1 = feed2 = 0.0
     z_last = (zc, 0.0)
@@ -257,14 +258,15 @@ def _walk(spec: WalkSpec, w: World, keep_trace: bool) -> Rollout:
         }
         R_torso = rot_z((smp.left.yaw + smp.right.yaw) / 2)
         try:
-            sol = w.ik.solve(com, R_torso, feet, p_guess)
+            # the torso moves about as the COM target does: a predictor that saves IK passes
+            sol = w.ik.solve(com, R_torso, feet, p_guess + (com - com_prev))
         except WorkspaceBoundaryError as exc:
             singular = {"time_s": smp.t, "step": smp.step, "leg": exc.leg, "phase": smp.phase}
             break
         except HsrwalkError as exc:
             error = str(exc)
             break
-        p_guess = sol.p_torso
+        p_guess, com_prev = sol.p_torso, com
         w.step(sol.q)
         s = w.sense()
         s_prev = s
