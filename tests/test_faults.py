@@ -86,17 +86,20 @@ def test_optimize_killed_and_resumed(tmp_path, opt_spec, opt_reference, sig):
     p = _cli("optimize", str(opt_spec), "--out", str(out))
     ck = out / "tpep.ckpt"
 
-    def two_generations() -> bool:
-        if not ck.exists():
-            return False
-        import pickle
+    import pickle
+    import random
 
+    rng = random.Random(int(sig))  # a random but repeatable kill point: after 1 to 3 generations
+    gens, delay = rng.randint(1, 3), rng.uniform(0.0, 0.4)
+
+    def generations_done() -> bool:
         try:
-            return len(pickle.loads(ck.read_bytes()).history) >= 2
+            return len(pickle.loads(ck.read_bytes()).history) >= gens
         except Exception:
             return False
 
-    _wait_for(two_generations)
+    _wait_for(generations_done)
+    time.sleep(delay)
     p.send_signal(sig)
     code = p.wait(timeout=60)
     assert code == (-9 if sig == signal.SIGKILL else 130)
@@ -109,7 +112,8 @@ def test_optimize_killed_and_resumed(tmp_path, opt_spec, opt_reference, sig):
     _all_files_whole(out)
 
 
-def test_run_experiment_killed_and_resumed(tmp_path):
+@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGINT])
+def test_run_experiment_killed_and_resumed(tmp_path, sig):
     """run-experiment killed mid-search resumes without redoing a finished walk, to the same table."""
     exp = yaml.safe_load((ROOT / "experiments" / "paper-table3.yaml").read_text())
     exp.update(robot=ROBOT, cpg=TABLE3, backend="serial", record=False)
@@ -122,9 +126,13 @@ def test_run_experiment_killed_and_resumed(tmp_path):
     out = tmp_path / "run"
     p = _cli("run-experiment", str(spec), "--out", str(out))
     cache = out / "rollouts"
-    _wait_for(lambda: cache.exists() and len(list(cache.glob("*.json"))) >= 3)
-    p.send_signal(signal.SIGKILL)
-    p.wait(timeout=60)
+    import random
+
+    done = random.Random(int(sig)).randint(2, 8)  # a random but repeatable kill point
+    _wait_for(lambda: cache.exists() and len(list(cache.glob("*.json"))) >= done)
+    p.send_signal(sig)
+    code = p.wait(timeout=60)
+    assert code == (-9 if sig == signal.SIGKILL else 130)
     _all_files_whole(out)
     before = {f.name: f.stat().st_mtime_ns for f in cache.glob("*.json")}
     assert _cli("run-experiment", str(spec), "--out", str(out)).wait(timeout=300) == 0

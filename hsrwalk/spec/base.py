@@ -280,3 +280,10 @@ def load_spec(
     for key, value in (overrides or {}).items():
         set_path(data, key.split("."), value)
     return validate(model, data)
+
+
+def check_order(low: float, high: float, names: tuple[str, str]) -> None:
+    """Raise the spec's one-line error unless ``low < high`` (e.g. joint limits, search bounds)."""
+    if not low < high:
+        a, b = names
+        raise ValueError(f"{a} must be < {b}, got {a}={low}, {b}={high}")

@@ -7,7 +7,7 @@ from typing import Any, Literal
 
 from pydantic import model_validator
 
-from hsrwalk.spec.base import SpecModel, field, load_spec
+from hsrwalk.spec.base import SpecModel, check_order, field, load_spec
 from hsrwalk.spec.cpg import CpgParams
 from hsrwalk.spec.gait import GaitSpec
 from hsrwalk.spec.robot import RobotSpec
@@ -29,8 +29,7 @@ class MaxStepSpec(SpecModel):
 
     @model_validator(mode="after")
     def _ordered(self) -> MaxStepSpec:
-        if not self.low < self.high:
-            raise ValueError(f"low must be < high, got low={self.low}, high={self.high}")
+        check_order(self.low, self.high, ("low", "high"))
         if self.resolution > self.high - self.low:
             raise ValueError(f"resolution must be <= high - low, got {self.resolution}")
         return self

@@ -7,7 +7,7 @@ from typing import Any, Literal
 
 from pydantic import model_validator
 
-from hsrwalk.spec.base import SpecModel, field, load_spec
+from hsrwalk.spec.base import SpecModel, check_order, field, load_spec
 from hsrwalk.spec.cpg import CpgParams
 from hsrwalk.spec.gait import GaitSpec
 from hsrwalk.spec.robot import RobotSpec
@@ -25,8 +25,7 @@ class Bound(SpecModel):
 
     @model_validator(mode="after")
     def _ordered(self) -> Bound:
-        if not self.low < self.high:
-            raise ValueError(f"low must be < high, got low={self.low}, high={self.high}")
+        check_order(self.low, self.high, ("low", "high"))
         return self
 
 

@@ -12,7 +12,7 @@ from typing import Literal
 
 from pydantic import model_validator
 
-from hsrwalk.spec.base import SpecModel, field
+from hsrwalk.spec.base import SpecModel, check_order, field
 
 JointName = Literal["hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll"]
 #: Per leg, from the pelvis down (the URDF's joint order).
@@ -36,8 +36,7 @@ class JointLimit(SpecModel):
 
     @model_validator(mode="after")
     def _ordered(self) -> JointLimit:
-        if not self.lower < self.upper:
-            raise ValueError(f"lower must be < upper, got lower={self.lower}, upper={self.upper}")
+        check_order(self.lower, self.upper, ("lower", "upper"))
         return self
 
 
