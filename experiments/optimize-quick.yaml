@@ -16,7 +16,7 @@ bounds:
   k_foot:    {low: -0.001,  high: 0.0005}   # 1/N
 fall_penalty: 100000.0                      # N (P of eq. 8; the paper's value is lost in the OCR)
 tpep:
-  max_evals: 96
+  max_evals: 72
   population: 12
   phase2_population: 6
   tournament: 6
