@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import functools
 import json
-import sys
 from collections.abc import Callable
 from pathlib import Path
 from typing import Annotated, Any, TypeVar
@@ -294,7 +293,7 @@ def _backend_overrides(backend: str | None, workers: int | None) -> dict[str, An
     return out
 
 
-def _progress(total: int, what: str) -> Any:
+def _progress(what: str) -> Any:
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
     return Progress(
@@ -371,7 +370,7 @@ def optimize(
         spec = load_optimize(spec_file or default, overrides)
         target = out if out is not None else default_run_dir("optimize")
     total = spec.tpep.max_evals
-    with _progress(total, "TPEP") as bar:
+    with _progress("TPEP") as bar:
         task = bar.add_task("tpep", total=total, status="")
 
         def show(row: dict[str, Any]) -> None:
@@ -592,8 +591,3 @@ def view(
         return
     subprocess.Popen(cmd)
     typer.echo(f"opened {len(files)} recording(s) in the rerun viewer")
-
-
-def run() -> None:  # pragma: no cover - console entry for `python -m hsrwalk`
-    app(prog_name="hsrwalk")
-    sys.exit(0)

@@ -249,4 +249,4 @@ def entity_rows(path: str | Path) -> dict[str, int]:
     return rows
 
 
-__all__ = ["entity_rows", "joint_names", "record_walk", "verify"]
+__all__ = ["entity_rows", "record_walk", "verify"]

@@ -11,7 +11,7 @@ from hsrwalk.errors import RunDirError
 from hsrwalk.io import atomic_write, atomic_write_text
 from hsrwalk.record.trace import read_trace
 from hsrwalk.report import figures
-from hsrwalk.report.tables import LABELS, PAPER
+from hsrwalk.report.tables import PAPER
 from hsrwalk.spec.base import load_yaml, validate
 from hsrwalk.spec.experiment import ExperimentSpec
 
@@ -185,4 +185,4 @@ def _figures(run_dir: Path, table: pd.DataFrame, history: Path | None) -> list[P
     return made
 
 
-__all__ = ["LABELS", "load_results", "make_report", "ratios", "summary"]
+__all__ = ["load_results", "make_report", "ratios", "summary"]
