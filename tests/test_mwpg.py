@@ -92,3 +92,15 @@ def test_late_change_is_deferred_to_next_step():
     g.set_command(Command(0.05, 0.07, 0.0, 0.8, 0.4))
     g.samples()
     assert [e.status for e in g.events] == ["deferred", "applied"]
+
+
+def test_turning_walk_rotates_footsteps():
+    """With theta per step, each landing turns by theta; the closing step puts the feet side by side."""
+    g = Mwpg(Command(0.03, 0.07, 0.1, 0.8, 0.4), ZC, 0.10, 0.06)
+    samples = g.samples()
+    last = samples[-1]
+    assert last.left.yaw == pytest.approx(0.6) and last.right.yaw == pytest.approx(0.6)
+    # the feet end L apart across the final heading
+    d = last.left.pos[:2] - last.right.pos[:2]
+    assert np.hypot(*d) == pytest.approx(0.07, abs=1e-9)
+    assert np.arctan2(d[1], d[0]) == pytest.approx(0.6 + np.pi / 2)

@@ -112,3 +112,14 @@ def test_cpg_start_state_is_upward_crossing():
     st = cpg_start_state(spec.cpg, 3.6, 0.005)
     o1 = MatsuokaCpg(spec.cpg, 0.005, st).outputs[0]
     assert 0.0 < o1 < 0.05
+
+
+def test_turning_walk_in_pybullet():
+    """A walk turning 0.1 rad per step completes; the torso ends turned by about 0.6 rad."""
+    import math
+
+    r = rollout(load_walk(WALK, {"gait.command.turn": 0.1, "gait.command.step_length": 0.03}))
+    assert r.metrics["outcome"] == "completed" and r.metrics["zmp_outside_frac"] == 0.0
+    qx, qy, qz, qw = r.trace[["base_qx", "base_qy", "base_qz", "base_qw"]].iloc[-1]
+    yaw = math.atan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz))
+    assert yaw == pytest.approx(0.6, abs=0.05)

@@ -403,7 +403,7 @@ class Mwpg:
             swing_vel.copy(),
             swing_yaw,
             to,
-            sup.yaw + cmd.turn,
+            sup.yaw + (0.0 if step == self.n_steps - 1 else cmd.turn),  # closing: feet side by side
         )
 
     def _enter_single(self, step: int) -> None:
