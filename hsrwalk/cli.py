@@ -21,8 +21,12 @@ app = typer.Typer(
     name="hsrwalk",
     help=(
         "Hong & Lee 2016 humanoid walking (MWPG + Matsuoka CPG + TPEP) on a HanSaRam-IX-like robot "
-        "in PyBullet.\n\nExamples:\n\n  hsrwalk robot data/robots/hsrix.yaml\n\n"
-        "  hsrwalk schema robot > robot.schema.json"
+        "in PyBullet.\n\nExamples:\n\n"
+        "  hsrwalk run-experiment --out runs/paper      # the paper's three conditions\n\n"
+        "  hsrwalk report runs/paper                    # ours beside the paper's\n\n"
+        "  hsrwalk view runs/paper --condition cpg-feedback\n\n"
+        "  hsrwalk optimize --quick                     # TPEP on the walking robot\n\n"
+        "  hsrwalk simulate experiments/walk.yaml --condition cpg --step-length 5"
     ),
     no_args_is_help=True,
     pretty_exceptions_enable=False,
