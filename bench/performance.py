@@ -51,7 +51,7 @@ def tick() -> dict[str, float]:
     from hsrwalk.robot.model import RobotModel
     from hsrwalk.robot.rotations import rot_z
     from hsrwalk.sim.rollout import cpg_start_state, make_pattern
-    from hsrwalk.sim.sensors import FootReading, cop_from_fsr, fsr_split, zmp
+    from hsrwalk.sim.sensors import foot_reading, zmp
 
     spec = _spec()
     assert spec.cpg is not None
@@ -60,12 +60,16 @@ def tick() -> dict[str, float]:
     parts = {"pattern": 0.0, "cpg": 0.0, "ik": 0.0, "sensors": 0.0}
     rng = np.random.default_rng(0)
     u, v, f = rng.uniform(-0.04, 0.04, 4), rng.uniform(-0.02, 0.02, 4), rng.uniform(5, 15, 4)
+    contacts = [((float(a), float(b), -0.03), float(c)) for a, b, c in zip(u, v, f, strict=True)]
+    eye = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
+    foot = spec.robot.legs.foot
     n = 0
     best = None
     for _ in range(REPEATS):
         pattern = make_pattern(spec)
         cpg = MatsuokaCpg(spec.cpg, 0.005, cpg_start_state(spec.cpg, spec.cpg_warmup, 0.005))
         p_guess = None
+        com_prev = np.zeros(3)
         acc = dict.fromkeys(parts, 0.0)
         count = 0
         while not pattern.done:
@@ -79,17 +83,11 @@ def tick() -> dict[str, float]:
                 "l": (smp.left.pos, rot_z(smp.left.yaw)),
                 "r": (smp.right.pos, rot_z(smp.right.yaw)),
             }
-            sol = ik.solve(com, np.eye(3), feet, p_guess)
-            p_guess = sol.p_torso
+            guess = None if p_guess is None else p_guess + (com - com_prev)
+            sol = ik.solve(com, np.eye(3), feet, guess)
+            p_guess, com_prev = sol.p_torso, com
             t3 = time.perf_counter()
-            readings = []
-            for _side in "lr":
-                fsr = fsr_split(u, v, f, 0.1, 0.06)
-                readings.append(
-                    FootReading(
-                        float(f.sum()), fsr, cop_from_fsr(fsr, smp.com, np.eye(3), 0.1, 0.06), True
-                    )
-                )
+            readings = [foot_reading(contacts, smp.com, eye, foot, 0.03) for _ in "lr"]
             zmp(*readings)
             t4 = time.perf_counter()
             for k, dt in zip(parts, (t1 - t0, t2 - t1, t3 - t2, t4 - t3), strict=True):

@@ -25,7 +25,7 @@ with quiet_stdout():
 from hsrwalk.robot.ik import BodySolution, ComTrackingIK
 from hsrwalk.robot.model import RobotModel
 from hsrwalk.robot.urdf import generate_urdf, joint_names
-from hsrwalk.sim.sensors import FootReading, zmp
+from hsrwalk.sim.sensors import FootReading, foot_reading, zmp
 from hsrwalk.spec.robot import JOINT_ORDER, RobotSpec
 from hsrwalk.spec.sim import SimSpec
 
@@ -193,37 +193,15 @@ class World:
     def _foot(self, side: str) -> FootReading:
         c = self.client
         link = self.feet[side]
-        foot = self.robot_spec.legs.foot
         pts = c.getContactPoints(bodyA=self.body, bodyB=self.plane, linkIndexA=link)
         if not pts:
             return FootReading(0.0, np.zeros(4), np.full(3, np.nan), False)
         state = c.getLinkState(self.body, link, computeForwardKinematics=True)
-        pos, quat = state[4], state[5]
-        R = c.getMatrixFromQuaternion(quat)  # row-major 3x3
-        ox, oz = foot.ankle_x_offset, -self.robot_spec.legs.ankle_height
-        centre = [pos[i] + R[3 * i] * ox + R[3 * i + 2] * oz for i in range(3)]
-        # plain floats: a sole has a handful of contact points, numpy costs more than it saves
-        L, W = foot.length, foot.width
-        fl = fr = bl = br = 0.0
-        for p in pts:
-            w, f = p[6], p[9]
-            dx, dy, dz = w[0] - centre[0], w[1] - centre[1], w[2] - centre[2]
-            u = dx * R[0] + dy * R[3] + dz * R[6]
-            v = dx * R[1] + dy * R[4] + dz * R[7]
-            a = min(max(0.5 + u / L, 0.0), 1.0)
-            b = min(max(0.5 + v / W, 0.0), 1.0)
-            fl += f * a * b
-            fr += f * a * (1 - b)
-            bl += f * (1 - a) * b
-            br += f * (1 - a) * (1 - b)
-        fsr = np.array([fl, fr, bl, br])
-        total = fl + fr + bl + br
-        if total <= 0.0:
-            return FootReading(0.0, fsr, np.full(3, np.nan), False)
-        cu = L / 2 * (fl + fr - bl - br) / total
-        cv = W / 2 * (fl - fr + bl - br) / total
-        cop = np.array([centre[i] + R[3 * i] * cu + R[3 * i + 1] * cv for i in range(3)])
-        return FootReading(total, fsr, cop, True)
+        R = c.getMatrixFromQuaternion(state[5])  # row-major 3x3
+        contacts = [(p[6], p[9]) for p in pts]
+        return foot_reading(
+            contacts, state[4], R, self.robot_spec.legs.foot, self.robot_spec.legs.ankle_height
+        )
 
     def sense(self) -> Sensing:
         """Read the FSRs, the joint angles and the torso state."""
