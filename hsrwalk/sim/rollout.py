@@ -32,7 +32,7 @@ from hsrwalk.gait.swing import Cycloid, eval_quintic, quintic
 from hsrwalk.geometry import outside_support
 from hsrwalk.robot.rotations import rot_z
 from hsrwalk.robot.urdf import joint_names
-from hsrwalk.sim.world import World
+from hsrwalk.sim.world import Sensing, World
 from hsrwalk.spec.cpg import CpgParams
 from hsrwalk.spec.walk import WalkSpec
 
@@ -314,10 +314,8 @@ def _walk(spec: WalkSpec, w: World, keep_trace: bool) -> Rollout:
     return Rollout(metrics, trace, list(pattern.events), osc[:n_osc].copy())
 
 
-def _measured_com(w: World, s: object) -> Vec:
-    from hsrwalk.sim.world import Sensing
-
-    assert isinstance(s, Sensing)
+def _measured_com(w: World, s: Sensing) -> Vec:
+    """Whole-body COM from the measured joint angles and torso pose [m]."""
     R = np.array(w.client.getMatrixFromQuaternion(s.base_quat.tolist())).reshape(3, 3)
     return np.asarray(s.base_pos + R @ w.model.com_local(s.q))
 
