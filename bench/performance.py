@@ -103,6 +103,8 @@ def tick() -> dict[str, float]:
 
 def rollout_overhead() -> dict[str, float]:
     """A full walk against bare stepSimulation of the same robot and simulated time."""
+    import pybullet
+
     from hsrwalk.sim.rollout import rollout
     from hsrwalk.sim.world import World
 
@@ -114,7 +116,7 @@ def rollout_overhead() -> dict[str, float]:
             world.reset()
             world.step(world.nominal.q)  # motors set once, as a walk sets them
             for _ in range(steps):
-                world.client.stepSimulation()
+                pybullet.stepSimulation(physicsClientId=world.cid)
 
         def walk() -> None:
             rollout(spec, keep_trace=False, world=world)

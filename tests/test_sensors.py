@@ -43,7 +43,8 @@ def test_zmp_is_force_weighted_cops():
 
 
 def test_world_sensing_matches_reference(robot_spec):
-    """The world's inlined FSR arithmetic equals fsr_split / cop_from_fsr on the same contacts."""
+    """The world's FSR readings (one contact query for both soles, plain-float arithmetic) equal
+    fsr_split / cop_from_fsr on the left sole's own contact query."""
     from hsrwalk.sim.world import World
     from hsrwalk.spec import SimSpec
 
@@ -52,7 +53,7 @@ def test_world_sensing_matches_reference(robot_spec):
         q[5] += 0.05  # tilt the left ankle: an uneven pressure
         for _ in range(50):
             w.step(q)
-        reading = w._foot("l")
+        reading = w.sense().left
         c = w.client
         pts = c.getContactPoints(bodyA=w.body, bodyB=w.plane, linkIndexA=w.feet["l"])
         state = c.getLinkState(w.body, w.feet["l"], computeForwardKinematics=True)

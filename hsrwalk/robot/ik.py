@@ -13,41 +13,17 @@ the paper's maximum step length is defined by exactly this event.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
 from hsrwalk.errors import HsrwalkError, WorkspaceBoundaryError
+from hsrwalk.robot import kernels
 from hsrwalk.robot.rotations import Mat3
 from hsrwalk.spec.robot import RobotSpec
 
 Vec = NDArray[np.float64]
-
-
-Mat = list[list[float]]
-
-
-def _mt(a: Mat) -> Mat:
-    return [[a[j][i] for j in range(3)] for i in range(3)]
-
-
-def _mm(a: Mat, b: Mat) -> Mat:
-    return [
-        [a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j] for j in range(3)]
-        for i in range(3)
-    ]
-
-
-def _rx(t: float) -> Mat:
-    c, s = math.cos(t), math.sin(t)
-    return [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]]
-
-
-def _ry(t: float) -> Mat:
-    c, s = math.cos(t), math.sin(t)
-    return [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]]
 
 
 @dataclass(frozen=True)
@@ -80,6 +56,24 @@ class LegIK:
         self.half_spacing = spec.legs.hip_spacing / 2
         self.limit = self.A + self.B - spec.knee_margin
         self.min_distance = abs(self.A - self.B) + 1e-6
+        self.params = np.array(
+            [
+                self.A,
+                self.B,
+                self.half_spacing,
+                self.ankle_x,
+                self.ankle_height,
+                self.limit,
+                self.min_distance,
+            ]
+        )
+
+    def error(self, status: int, side: str, distance: float) -> HsrwalkError:
+        """The exception for a failing :func:`~hsrwalk.robot.kernels.leg_ik` status."""
+        leg = "left" if side == "l" else "right"
+        if status == kernels.STRETCHED:
+            return WorkspaceBoundaryError(leg, distance, self.limit)
+        return HsrwalkError(f"{leg} leg: target too close to the hip ({distance:.6f} m)")
 
     def hip_offset(self, side: str) -> Vec:
         """The hip joint in the torso frame [m]."""
@@ -106,35 +100,19 @@ class LegIK:
             WorkspaceBoundaryError: The hip-ankle distance is >= thigh + shank - knee_margin.
             HsrwalkError: The target is closer than |thigh - shank| (the leg cannot fold that far).
         """
-        # plain floats: this runs twice per IK pass, several passes per 5 ms sample
-        Rt, Rs = R_torso.tolist(), R_sole.tolist()
-        pt, ps = p_torso.tolist(), p_sole.tolist()
-        hy = self.half_spacing if side == "l" else -self.half_spacing
-        hip = [pt[i] + Rt[i][1] * hy for i in range(3)]
-        ax, ah = -self.ankle_x, self.ankle_height
-        ankle = [ps[i] + Rs[i][0] * ax + Rs[i][2] * ah for i in range(3)]
-        d = [hip[i] - ankle[i] for i in range(3)]
-        r0, r1, r2 = (Rs[0][j] * d[0] + Rs[1][j] * d[1] + Rs[2][j] * d[2] for j in range(3))
-        C = math.sqrt(r0 * r0 + r1 * r1 + r2 * r2)
-        leg = "left" if side == "l" else "right"
-        if self.limit <= C:
-            raise WorkspaceBoundaryError(leg, C, self.limit)
-        if self.min_distance >= C:
-            raise HsrwalkError(f"{leg} leg: target too close to the hip ({C:.6f} m)")
-        A, B = self.A, self.B
-        cos_knee = (C * C - A * A - B * B) / (2 * A * B)
-        q4 = math.acos(max(-1.0, min(1.0, cos_knee)))
-        q6 = math.atan2(r1, r2)
-        alpha = math.atan2(A * math.sin(q4), A * math.cos(q4) + B)
-        q5 = -math.atan2(r0, math.copysign(math.hypot(r1, r2), r2)) - alpha
-        # R = R_torso^T R_sole Rx(-q6) Ry(-(q4 + q5)): the hip's yaw-roll-pitch rotation
-        M = _mm(_mt(Rt), Rs)
-        R = _mm(_mm(M, _rx(-q6)), _ry(-(q4 + q5)))
-        q1 = math.atan2(-R[0][1], R[1][1])
-        s1, c1 = math.sin(q1), math.cos(q1)
-        q2 = math.atan2(R[2][1], -s1 * R[0][1] + c1 * R[1][1])
-        q3 = math.atan2(-R[2][0], R[2][2])
-        return LegSolution(np.array([q1, q2, q3, q4, q5, q6]), C / (A + B), C)
+        q = np.empty(6)
+        status, C = kernels.leg_ik(
+            1.0 if side == "l" else -1.0,
+            _f64(p_torso),
+            _f64(R_torso),
+            _f64(p_sole),
+            _f64(R_sole),
+            self.params,
+            q,
+        )
+        if status != kernels.OK:
+            raise self.error(status, side, C)
+        return LegSolution(q, C / (self.A + self.B), C)
 
 
 @dataclass(frozen=True)
@@ -157,18 +135,19 @@ class BodySolution:
 
 
 class ComTrackingIK:
-    """Puts the whole-body COM (pinocchio) on a target by correcting the torso position.
+    """Puts the whole-body COM on a target by correcting the torso position.
 
-    The walking pattern gives a COM trajectory, not a torso trajectory. Each pass solves both legs in
-    closed form for the current torso position, computes the whole-body COM, and moves the torso by
-    the COM error divided by the COM's sensitivity to the torso position (estimated once, by finite
-    differences, at the nominal posture). The torso is kept upright with the given yaw.
+        The walking pattern gives a COM trajectory, not a torso trajectory. Each pass solves both legs in
+        closed form for the current torso position, computes the whole-body COM, and moves the torso by
+        the COM error divided by the COM's sensitivity to the torso position (estimated once, by finite
+        differences, at the nominal posture). The torso is kept upright with the given yaw. The passes run in
+    :func:`hsrwalk.robot.kernels.track_com`, with the COM of pinocchio's kinematic tree.
 
-    Args:
-        spec: Robot spec.
-        model: Its pinocchio model (:class:`hsrwalk.robot.model.RobotModel`).
-        tol: COM error at which the passes stop [m].
-        max_iter: Most passes.
+        Args:
+            spec: Robot spec.
+            model: Its pinocchio model (:class:`hsrwalk.robot.model.RobotModel`).
+            tol: COM error at which the passes stop [m].
+            max_iter: Most passes.
     """
 
     def __init__(
@@ -182,6 +161,7 @@ class ComTrackingIK:
         self.leg = LegIK(spec)
         self.tol = tol
         self.max_iter = max_iter
+        self._chain = model.chain()
         self._gain = np.ones(3)
         self._gain = self._sensitivity()
 
@@ -237,20 +217,33 @@ class ComTrackingIK:
                 target.
         """
         if p_torso_guess is None:
-            p = com - R_torso @ self.model.com_local(np.zeros(12))
+            p0 = com - R_torso @ self.model.com_local(np.zeros(12))
         else:
-            p = np.array(p_torso_guess, dtype=float)
-        err = np.full(3, np.inf)
-        q = np.zeros(12)
-        stretch = 0.0
-        c = com
-        for it in range(1, self.max_iter + 1):
-            q, stretch = self._legs(p, R_torso, feet)
-            c = self._com(p, R_torso, q)
-            err = com - c
-            if float(np.max(np.abs(err))) < self.tol:
-                return BodySolution(q, p, c, stretch, it)
-            p = p + self._gain * err
-        q, stretch = self._legs(p, R_torso, feet)
-        c = self._com(p, R_torso, q)
-        return BodySolution(q, p, c, stretch, self.max_iter)
+            p0 = _f64(p_torso_guess)
+        q, p, c = np.empty(12), np.empty(3), np.empty(3)
+        (pl, Rl), (pr, Rr) = feet["l"], feet["r"]
+        status, it, side, distance, stretch = kernels.track_com(
+            _f64(com),
+            _f64(R_torso),
+            _f64(pl),
+            _f64(Rl),
+            _f64(pr),
+            _f64(Rr),
+            p0,
+            self._gain,
+            self.tol,
+            self.max_iter,
+            self.leg.params,
+            *self._chain,
+            q,
+            p,
+            c,
+        )
+        if status != kernels.OK:
+            raise self.leg.error(status, "lr"[side], distance)
+        return BodySolution(q, p, c, stretch, it)
+
+
+def _f64(x: object) -> Vec:
+    """A C-contiguous float64 array (what the compiled kernels are specialised for)."""
+    return np.ascontiguousarray(x, dtype=np.float64)

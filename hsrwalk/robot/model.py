@@ -51,6 +51,27 @@ class RobotModel:
         self.data = self.model.createData()
         self.mass = float(sum(inertia.mass for inertia in self.model.inertias))
 
+    def chain(self) -> tuple[NDArray[np.int64], NDArray[np.int64], Vec, Vec, Vec, Vec]:
+        """The kinematic tree as arrays for :func:`hsrwalk.robot.kernels.chain_com`.
+
+        Returns:
+            (parent, axis, place_R, place_p, mass, lever): body 0 is the torso (the free flyer's
+            body), body ``j + 1`` hangs on our joint ``j``; see the kernel for the shapes.
+        """
+        m = self.model
+        ours = [m.getJointId(n) for n in joint_names()]
+        if ours != list(range(2, m.njoints)):
+            raise ValueError("the URDF's joint order differs from joint_names()")
+        body = {1: 0, **{j: k + 1 for k, j in enumerate(ours)}}
+        axes = {"JointModelRX": 0, "JointModelRY": 1, "JointModelRZ": 2}
+        parent = np.array([body[m.parents[j]] for j in ours], dtype=np.int64)
+        axis = np.array([axes[m.joints[j].shortname()] for j in ours], dtype=np.int64)
+        place_R = np.array([m.jointPlacements[j].rotation for j in ours])
+        place_p = np.array([m.jointPlacements[j].translation for j in ours])
+        mass = np.array([m.inertias[j].mass for j in (1, *ours)])
+        lever = np.array([m.inertias[j].lever for j in (1, *ours)])
+        return parent, axis, place_R, place_p, mass, lever
+
     def to_pin(self, q: Vec) -> Vec:
         """Our joint order to pinocchio's configuration vector."""
         out = np.zeros(self.model.nq)

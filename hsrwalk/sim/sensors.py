@@ -11,7 +11,7 @@ two equal.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -21,8 +21,7 @@ from hsrwalk.spec.robot import FootSpec
 Vec = NDArray[np.float64]
 
 
-@dataclass(frozen=True)
-class FootReading:
+class FootReading(NamedTuple):
     """One sole's sensing at one sample.
 
     Attributes:
@@ -36,6 +35,15 @@ class FootReading:
     fsr: Vec
     cop: Vec
     contact: bool
+
+
+def _frozen(a: Vec) -> Vec:
+    a.flags.writeable = False
+    return a
+
+
+#: The reading of a sole off the ground (shared, so its arrays are read-only).
+NO_CONTACT = FootReading(0.0, _frozen(np.zeros(4)), _frozen(np.full(3, np.nan)), False)
 
 
 def fsr_split(u: Vec, v: Vec, f: Vec, length: float, width: float) -> Vec:
@@ -104,14 +112,13 @@ def foot_reading(
         fr += f * a * (1 - b)
         bl += f * (1 - a) * b
         br += f * (1 - a) * (1 - b)
-    fsr = np.array([fl, fr, bl, br])
     total = fl + fr + bl + br
     if total <= 0.0:
-        return FootReading(0.0, fsr, np.full(3, np.nan), False)
+        return NO_CONTACT
     cu = L / 2 * (fl + fr - bl - br) / total
     cv = W / 2 * (fl - fr + bl - br) / total
     cop = np.array([centre[i] + R[3 * i] * cu + R[3 * i + 1] * cv for i in range(3)])
-    return FootReading(total, fsr, cop, True)
+    return FootReading(total, np.array([fl, fr, bl, br]), cop, True)
 
 
 def zmp(left: FootReading, right: FootReading) -> Vec:
@@ -119,8 +126,8 @@ def zmp(left: FootReading, right: FootReading) -> Vec:
     total = left.force + right.force
     if total <= 0.0:
         return np.full(3, np.nan)
-    acc = np.zeros(3)
-    for foot in (left, right):
-        if foot.force > 0.0:
-            acc += foot.force * foot.cop
-    return acc / total
+    if right.force <= 0.0:
+        return left.force * left.cop / total
+    if left.force <= 0.0:
+        return right.force * right.cop / total
+    return (left.force * left.cop + right.force * right.cop) / total

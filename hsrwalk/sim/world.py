@@ -10,8 +10,9 @@ from __future__ import annotations
 import contextlib
 import math
 import tempfile
-from dataclasses import dataclass
+from collections.abc import Sequence
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -25,15 +26,14 @@ with quiet_stdout():
 from hsrwalk.robot.ik import BodySolution, ComTrackingIK
 from hsrwalk.robot.model import RobotModel
 from hsrwalk.robot.urdf import generate_urdf, joint_names
-from hsrwalk.sim.sensors import FootReading, foot_reading, zmp
+from hsrwalk.sim.sensors import NO_CONTACT, FootReading, foot_reading, zmp
 from hsrwalk.spec.robot import JOINT_ORDER, RobotSpec
 from hsrwalk.spec.sim import SimSpec
 
 Vec = NDArray[np.float64]
 
 
-@dataclass(frozen=True)
-class Sensing:
+class Sensing(NamedTuple):
     """What the robot senses at one control sample.
 
     Attributes:
@@ -101,10 +101,12 @@ class World:
         # PyBullet places a base by its inertial frame, not its link frame
         t = robot.torso
         self._com_offset = np.array([t.com_x, t.com_y, t.com_height])
+        self._com_offset_list = [t.com_x, t.com_y, t.com_height]
         mode = pybullet.GUI if sim.gui else pybullet.DIRECT
         with quiet_stdout():
             self.client = bullet_client.BulletClient(connection_mode=mode)
         c = self.client
+        self.cid: int = c._client  # raw pybullet calls with this id skip the wrapper's overhead
         c.resetSimulation()
         c.setPhysicsEngineParameter(
             fixedTimeStep=sim.time_step,
@@ -129,6 +131,12 @@ class World:
         self.joints = [names[n] for n in joint_names()]
         self.feet = {"l": names["l_ankle_roll"], "r": names["r_ankle_roll"]}
         self.torques = [robot.joints.of(j).torque for _ in ("l", "r") for j in JOINT_ORDER]
+        #: Advances the physics one step (given ``physicsClientId``); a benchmark may wrap it to time it.
+        self.physics_step = pybullet.stepSimulation
+        self._kp = [sim.position_gain] * 12
+        self._kd = [sim.velocity_gain] * 12
+        n = sim.substeps
+        self._fractions = (np.arange(1, n + 1) / n)[:, None]
         self.mass = float(
             sum(c.getDynamicsInfo(self.body, j)[0] for j in range(-1, c.getNumJoints(self.body)))
         )
@@ -169,60 +177,86 @@ class World:
         Args:
             q_target: Joint targets at the end of this sample [rad].
         """
-        c = self.client
-        n = self.sim.substeps
-        start = self.q_target
-        delta = np.asarray(q_target, dtype=float) - start
-        kp = [self.sim.position_gain] * 12
-        kd = [self.sim.velocity_gain] * 12
-        for k in range(1, n + 1):
-            target = (start + delta * (k / n)).tolist()
-            c.setJointMotorControlArray(
-                self.body,
-                self.joints,
+        end = np.asarray(q_target, dtype=float)
+        # row k: start + (k / n) * (end - start), the target of physics step k of this sample
+        targets = (self.q_target + self._fractions * (end - self.q_target)).tolist()
+        body, joints, cid = self.body, self.joints, self.cid
+        control, step = pybullet.setJointMotorControlArray, self.physics_step
+        for target in targets:
+            control(
+                body,
+                joints,
                 pybullet.POSITION_CONTROL,
                 targetPositions=target,
                 forces=self.torques,
-                positionGains=kp,
-                velocityGains=kd,
+                positionGains=self._kp,
+                velocityGains=self._kd,
+                physicsClientId=cid,
             )
-            c.stepSimulation()
-        self.q_target = np.array(q_target, dtype=float)
-        self.time += n * self.sim.time_step
+            step(physicsClientId=cid)
+        self.q_target = end.copy()
+        self.time += len(targets) * self.sim.time_step
 
-    def _foot(self, side: str) -> FootReading:
-        c = self.client
-        link = self.feet[side]
-        pts = c.getContactPoints(bodyA=self.body, bodyB=self.plane, linkIndexA=link)
-        if not pts:
-            return FootReading(0.0, np.zeros(4), np.full(3, np.nan), False)
-        state = c.getLinkState(self.body, link, computeForwardKinematics=True)
-        R = c.getMatrixFromQuaternion(state[5])  # row-major 3x3
-        contacts = [(p[6], p[9]) for p in pts]
-        return foot_reading(
-            contacts, state[4], R, self.robot_spec.legs.foot, self.robot_spec.legs.ankle_height
+    def _feet(self) -> tuple[FootReading, FootReading]:
+        body, cid = self.body, self.cid
+        left, right = self.feet["l"], self.feet["r"]
+        # one query for both soles, split by link (getContactPoints keeps the manifold order)
+        pts = pybullet.getContactPoints(body, self.plane, physicsClientId=cid)
+        by_link: dict[int, list[tuple[Sequence[float], float]]] = {left: [], right: []}
+        for p in pts:
+            if p[3] in by_link:
+                by_link[p[3]].append((p[6], p[9]))
+        touching = [link for link in (left, right) if by_link[link]]
+        states = (
+            pybullet.getLinkStates(
+                body, touching, computeForwardKinematics=True, physicsClientId=cid
+            )
+            if touching
+            else ()
         )
+        frames = dict(zip(touching, states, strict=True))
+        spec = self.robot_spec.legs
+        out = []
+        for link in (left, right):
+            if link not in frames:
+                out.append(NO_CONTACT)
+                continue
+            state = frames[link]
+            R = pybullet.getMatrixFromQuaternion(state[5], physicsClientId=cid)  # row-major 3x3
+            out.append(foot_reading(by_link[link], state[4], R, spec.foot, spec.ankle_height))
+        return out[0], out[1]
 
     def sense(self) -> Sensing:
         """Read the FSRs, the joint angles and the torso state."""
-        c = self.client
-        left, right = self._foot("l"), self._foot("r")
-        states = c.getJointStates(self.body, self.joints)
-        q = np.array([s[0] for s in states])
-        dq = np.array([s[1] for s in states])
-        pos, quat = c.getBasePositionAndOrientation(self.body)
-        lin, ang = c.getBaseVelocity(self.body)
-        R = np.array(c.getMatrixFromQuaternion(quat)).reshape(3, 3)
-        base = np.array(pos) - R @ self._com_offset
-        tilt = math.acos(max(-1.0, min(1.0, float(R[2, 2]))))
-        speeds = np.concatenate([np.abs(dq), [np.linalg.norm(lin), np.linalg.norm(ang)]])
-        max_speed = float(np.max(speeds)) if np.all(np.isfinite(speeds)) else math.inf
-        return Sensing(left, right, zmp(left, right), q, base, np.array(quat), tilt, max_speed)
+        cid, body = self.cid, self.body
+        left, right = self._feet()
+        states = pybullet.getJointStates(body, self.joints, physicsClientId=cid)
+        pos, quat = pybullet.getBasePositionAndOrientation(body, physicsClientId=cid)
+        lin, ang = pybullet.getBaseVelocity(body, physicsClientId=cid)
+        R = pybullet.getMatrixFromQuaternion(quat, physicsClientId=cid)  # row-major 3x3
+        ox, oy, oz = self._com_offset_list
+        base = [pos[i] - (R[3 * i] * ox + R[3 * i + 1] * oy + R[3 * i + 2] * oz) for i in range(3)]
+        tilt = math.acos(max(-1.0, min(1.0, R[8])))
+        speeds = [abs(st[1]) for st in states]
+        speeds += [math.hypot(*lin), math.hypot(*ang)]
+        # max() would skip a NaN that is not first: a NaN speed is a blow-up
+        max_speed = max(speeds) if all(map(math.isfinite, speeds)) else math.inf
+        q = [st[0] for st in states]
+        return Sensing(
+            left,
+            right,
+            zmp(left, right),
+            np.array(q),
+            np.array(base),
+            np.array(quat),
+            tilt,
+            max_speed,
+        )
 
     def outcome(self, s: Sensing) -> str | None:
         """``None`` while all is well, else why the run ends: ``"fall"`` or ``"blowup"``."""
         fall = self.sim.fall
-        finite = np.all(np.isfinite(s.base_pos)) and np.all(np.isfinite(s.q))
+        finite = all(map(math.isfinite, s.base_pos)) and all(map(math.isfinite, s.q))
         if not finite or s.max_speed > fall.max_speed:
             return "blowup"
         if s.base_pos[2] < fall.min_torso_height or s.tilt > fall.max_tilt:
