@@ -1,7 +1,8 @@
 """Performance: each figure a ratio or a median measured side by side in one run.
 
 - ``tick_us``: one 5 ms controller sample (pattern + CPG + COM-tracking IK + sensor processing), no physics.
-- ``rollout_overhead``: a seven-step walk against bare ``stepSimulation`` of the same robot, settings and time.
+- ``rollout_overhead``: a seven-step walk against the bare ``stepSimulation`` of the same robot, settings and
+  time (inside the same walk; also in separate runs), the world's own floor, and the per-sample cost.
 - ``recording_overhead``: the same walk with the parquet trace and the rerun recording against without.
 - ``pool_speedup`` / ``ray_speedup``: a batch of walks on 2 workers against serial; peak RSS per worker.
 - ``growth``: wall time against the number of steps and against the batch (population) size.
@@ -60,7 +61,7 @@ def tick() -> dict[str, float]:
     parts = {"pattern": 0.0, "cpg": 0.0, "ik": 0.0, "sensors": 0.0}
     rng = np.random.default_rng(0)
     u, v, f = rng.uniform(-0.04, 0.04, 4), rng.uniform(-0.02, 0.02, 4), rng.uniform(5, 15, 4)
-    contacts = [((float(a), float(b), -0.03), float(c)) for a, b, c in zip(u, v, f, strict=True)]
+    contacts = np.array([(a, b, -0.03, c) for a, b, c in zip(u, v, f, strict=True)])
     eye = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
     foot = spec.robot.legs.foot
     n = 0
@@ -101,29 +102,79 @@ def tick() -> dict[str, float]:
     return {"tick_us": 1e6 * total / n, **{f"tick_{k}_us": 1e6 * v / n for k, v in acc.items()}}
 
 
+class _PhysicsTimer:
+    """Wraps a world's physics step and adds up the wall time spent inside stepSimulation."""
+
+    def __init__(self, world: Any) -> None:
+        self.step = world.physics_step
+        self.total = 0.0
+        world.physics_step = self
+
+    def __call__(self, physicsClientId: int) -> None:
+        t0 = time.perf_counter()
+        self.step(physicsClientId=physicsClientId)
+        self.total += time.perf_counter() - t0
+
+
 def rollout_overhead() -> dict[str, float]:
-    """A full walk against bare stepSimulation of the same robot and simulated time."""
+    """A full walk against the bare stepSimulation of the same robot, settings and simulated time.
+
+    ``rollout_overhead`` is a walk's wall time over the time spent inside stepSimulation during that
+    same walk (interleaved at the microsecond scale, so the machine's drifts cancel); the median of
+    the repeats. ``rollout_overhead_separate`` times bare stepping of the standing robot in separate
+    runs, alternated with the walks. ``world_overhead`` is the floor of this world: holding the
+    nominal posture with the same per-sample motor interpolation and sensing, no controller.
+    ``controller_us`` is the walk's cost per sample beyond physics; ``controller_warm_us`` the same
+    with the physics step replaced by a no-op (warm caches: what the code costs by itself).
+    """
     import pybullet
 
     from hsrwalk.sim.rollout import rollout
     from hsrwalk.sim.world import World
 
     spec = _spec()
+    samples = round((spec.sim.settle_time + 10.5) / spec.sim.control_period)
     with World(spec.robot, spec.sim) as world:
-        steps = round((spec.sim.settle_time + 10.5) / spec.sim.time_step)
-
-        def bare() -> None:
+        steps = samples * spec.sim.substeps
+        timer = _PhysicsTimer(world)
+        rollout(spec, keep_trace=False, world=world)  # warm up (compiled kernels, caches)
+        in_walk, separate, walk_s, physics_s, floor = [], [], [], [], []
+        for _ in range(max(REPEATS, 3)):
             world.reset()
             world.step(world.nominal.q)  # motors set once, as a walk sets them
+            t0 = time.perf_counter()
             for _ in range(steps):
                 pybullet.stepSimulation(physicsClientId=world.cid)
-
-        def walk() -> None:
+            t_bare = time.perf_counter() - t0
+            timer.total = 0.0
+            t0 = time.perf_counter()
             rollout(spec, keep_trace=False, world=world)
-
-        t_bare = _median(bare)
-        t_walk = _median(walk)
-    return {"rollout_s": t_walk, "bare_step_s": t_bare, "rollout_overhead": t_walk / t_bare}
+            t_walk = time.perf_counter() - t0
+            in_walk.append(t_walk / timer.total)
+            separate.append(t_walk / t_bare)
+            walk_s.append(t_walk)
+            physics_s.append(timer.total)
+            world.reset()
+            timer.total = 0.0
+            t0 = time.perf_counter()
+            for _ in range(samples):
+                world.step(world.nominal.q)
+                world.sense()
+            floor.append((time.perf_counter() - t0) / timer.total)
+        world.physics_step = lambda physicsClientId: None
+        t0 = time.perf_counter()
+        rollout(spec, keep_trace=False, world=world)
+        warm = time.perf_counter() - t0
+    med = statistics.median
+    return {
+        "rollout_overhead": med(in_walk),
+        "rollout_overhead_separate": med(separate),
+        "world_overhead": med(floor),
+        "rollout_s": med(walk_s),
+        "physics_in_walk_s": med(physics_s),
+        "controller_us": 1e6 * med(w - p for w, p in zip(walk_s, physics_s, strict=True)) / samples,
+        "controller_warm_us": 1e6 * warm / samples,
+    }
 
 
 def recording_overhead() -> dict[str, float]:

@@ -10,45 +10,66 @@ from numpy.typing import NDArray
 Vec = NDArray[np.float64]
 
 
+Point = tuple[float, float]
+
+
+def _corners(cx: float, cy: float, yaw: float, length: float, width: float) -> list[Point]:
+    c, s = math.cos(yaw), math.sin(yaw)
+    hl, hw = length / 2, width / 2
+    return [
+        (lx * c - ly * s + cx, lx * s + ly * c + cy)
+        for lx, ly in ((hl, hw), (-hl, hw), (-hl, -hw), (hl, -hw))
+    ]
+
+
 def sole_corners(cx: float, cy: float, yaw: float, length: float, width: float) -> Vec:
     """The four corners (counter-clockwise) of a sole rectangle centred at (cx, cy) [m]."""
-    c, s = math.cos(yaw), math.sin(yaw)
-    local = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]]) * [length / 2, width / 2]
-    return np.asarray(local @ np.array([[c, s], [-s, c]]) + [cx, cy])
+    return np.array(_corners(cx, cy, yaw, length, width))
+
+
+def _cross(o: Point, a: Point, b: Point) -> float:
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+
+def _hull(points: list[Point]) -> list[Point]:
+    """Andrew's monotone chain on points rounded to 1e-12 m (so that touching corners merge)."""
+    pts = sorted({(round(x, 12), round(y, 12)) for x, y in points})
+    if len(pts) <= 2:
+        return pts
+    lower: list[Point] = []
+    for p in pts:
+        while len(lower) >= 2 and _cross(lower[-2], lower[-1], p) <= 0:
+            lower.pop()
+        lower.append(p)
+    upper: list[Point] = []
+    for p in reversed(pts):
+        while len(upper) >= 2 and _cross(upper[-2], upper[-1], p) <= 0:
+            upper.pop()
+        upper.append(p)
+    return lower[:-1] + upper[:-1]
 
 
 def convex_hull(points: Vec) -> Vec:
     """Convex hull of 2-D points, counter-clockwise (Andrew's monotone chain)."""
-    pts = sorted({(float(x), float(y)) for x, y in np.round(points, 12)})
-    if len(pts) <= 2:
-        return np.array(pts)
+    return np.array(_hull([(float(x), float(y)) for x, y in points]))
 
-    def cross(o: tuple[float, float], a: tuple[float, float], b: tuple[float, float]) -> float:
-        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
 
-    lower: list[tuple[float, float]] = []
-    for p in pts:
-        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
-            lower.pop()
-        lower.append(p)
-    upper: list[tuple[float, float]] = []
-    for p in reversed(pts):
-        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0:
-            upper.pop()
-        upper.append(p)
-    return np.array(lower[:-1] + upper[:-1])
+def _distance_outside(x: float, y: float, hull: list[Point]) -> float:
+    n = len(hull)
+    worst = -math.inf
+    for i in range(n):
+        (ax, ay), (bx, by) = hull[i], hull[(i + 1) % n]
+        ex, ey = bx - ax, by - ay
+        # outward normal (ey, -ex) / |e| for a counter-clockwise hull
+        worst = max(worst, ((x - ax) * ey - (y - ay) * ex) / math.hypot(ex, ey))
+    return max(worst, 0.0)
 
 
 def distance_outside(point: Vec, hull: Vec) -> float:
     """How far ``point`` lies outside the convex polygon ``hull`` (0 inside) [m]."""
-    n = len(hull)
-    worst = -math.inf
-    for i in range(n):
-        a, b = hull[i], hull[(i + 1) % n]
-        edge = b - a
-        normal = np.array([edge[1], -edge[0]]) / math.hypot(edge[0], edge[1])  # outward for CCW
-        worst = max(worst, float(np.dot(point - a, normal)))
-    return max(worst, 0.0)
+    return _distance_outside(
+        float(point[0]), float(point[1]), [(float(x), float(y)) for x, y in hull]
+    )
 
 
 def _outside_sole(
@@ -75,5 +96,5 @@ def outside_support(
     dists = [_outside_sole(point, f, length, width) for f in feet]
     if len(feet) == 1 or min(dists) == 0.0:
         return dists[0] if len(feet) == 1 else 0.0
-    corners = np.vstack([sole_corners(x, y, yaw, length, width) for x, y, yaw in feet])
-    return distance_outside(np.asarray(point[:2]), convex_hull(corners))
+    corners = [c for x, y, yaw in feet for c in _corners(x, y, yaw, length, width)]
+    return _distance_outside(float(point[0]), float(point[1]), _hull(corners))

@@ -44,9 +44,19 @@ class MatsuokaCpg:
         self.state = np.array(state, dtype=float)
 
     @property
+    def state(self) -> Vec:
+        """The current state vector (a copy)."""
+        return np.array(self._s)
+
+    @state.setter
+    def state(self, value: Vec) -> None:
+        # plain floats: numpy scalars would make each step several times slower
+        self._s = [float(v) for v in np.asarray(value, dtype=float)]
+
+    @property
     def outputs(self) -> tuple[float, float]:
         """(o1, o2) at the current state."""
-        s = self.state
+        s = self._s
         return max(s[0], 0.0) - max(s[1], 0.0), max(s[4], 0.0) - max(s[5], 0.0)
 
     def step(self, feed1: float = 0.0, feed2: float = 0.0) -> tuple[float, float]:
@@ -60,7 +70,7 @@ class MatsuokaCpg:
             (o1, o2) after the step.
         """
         p = self.p
-        u1e, u1f, v1e, v1f, u2e, u2f, v2e, v2f = self.state
+        u1e, u1f, v1e, v1f, u2e, u2f, v2e, v2f = self._s
         r1e, r1f, r2e, r2f = max(u1e, 0.0), max(u1f, 0.0), max(u2e, 0.0), max(u2f, 0.0)
         cw = p.cross
         dt = self.dt
@@ -73,18 +83,16 @@ class MatsuokaCpg:
         du1f = c - u1f - b * v1f - w * r1e - (cw.ef * r2e + cw.ff * r2f) - feed1
         du2e = c - u2e - b * v2e - w * r2f - (cw.ee * r1e + cw.fe * r1f) + feed2
         du2f = c - u2f - b * v2f - w * r2e - (cw.ef * r1e + cw.ff * r1f) - feed2
-        self.state = np.array(
-            [
-                u1e + k1 * du1e,
-                u1f + k1 * du1f,
-                v1e + k1p * (r1e - v1e),
-                v1f + k1p * (r1f - v1f),
-                u2e + k2 * du2e,
-                u2f + k2 * du2f,
-                v2e + k2p * (r2e - v2e),
-                v2f + k2p * (r2f - v2f),
-            ]
-        )
+        self._s = [
+            u1e + k1 * du1e,
+            u1f + k1 * du1f,
+            v1e + k1p * (r1e - v1e),
+            v1f + k1p * (r1f - v1f),
+            u2e + k2 * du2e,
+            u2f + k2 * du2f,
+            v2e + k2p * (r2e - v2e),
+            v2f + k2p * (r2f - v2f),
+        ]
         return self.outputs
 
 

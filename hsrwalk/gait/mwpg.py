@@ -460,7 +460,8 @@ class Mwpg:
             self._defer(new, "too little single-support time left")
             return
         pos, vel, _ = self._single_state(self.phase_time)
-        sw_pos, sw_vel, sw_yaw = self._swing_state(self.phase_time)
+        sw_p, sw_v, sw_yaw = self._swing_state(self.phase_time)
+        sw_pos, sw_vel = np.array(sw_p), np.array(sw_v)
         ss = self._ss
 
         def attempt(cmd: Command) -> _SinglePlan:
@@ -513,15 +514,23 @@ class Mwpg:
         t = tau - ss.start
         x, v = ss.zmp_x.state(*ss.x0, t, self.tc)
         y, w = ss.zmp_y.state(*ss.y0, t, self.tc)
-        R = _rot(ss.sup_yaw)
-        zmp_local = np.array([ss.zmp_x(t), ss.zmp_y(t)])
-        return ss.sup_pos + R @ np.array([x, y]), R @ np.array([v, w]), ss.sup_pos + R @ zmp_local
+        zx, zy = ss.zmp_x(t), ss.zmp_y(t)
+        # plain floats: this runs every sample of every single support
+        c, s = math.cos(ss.sup_yaw), math.sin(ss.sup_yaw)
+        px, py = float(ss.sup_pos[0]), float(ss.sup_pos[1])
+        return (
+            np.array([px + (c * x - s * y), py + (s * x + c * y)]),
+            np.array([c * v - s * w, s * v + c * w]),
+            np.array([px + (c * zx - s * zy), py + (s * zx + c * zy)]),
+        )
 
-    def _swing_state(self, tau: float) -> tuple[Vec, Vec, float]:
+    def _swing_state(self, tau: float) -> tuple[tuple[float, ...], tuple[float, ...], float]:
         ss = self._ss
         T = ss.duration - ss.start
         t = tau - ss.start
-        pos, vel = hermite(ss.swing_from, ss.swing_vel, ss.swing_to, np.zeros(2), T, t)
+        pos, vel = hermite(
+            ss.swing_from.tolist(), ss.swing_vel.tolist(), ss.swing_to.tolist(), (0.0, 0.0), T, t
+        )
         s = min(max(t / T, 0.0), 1.0)
         yaw = ss.swing_yaw_from + (3 * s**2 - 2 * s**3) * (ss.swing_yaw_to - ss.swing_yaw_from)
         return pos, vel, yaw

@@ -8,6 +8,7 @@ z_foot = A_foot [o2]^+ in the CPG conditions (eq. 6), which plugs in through :cl
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -17,8 +18,19 @@ from numpy.typing import NDArray
 Vec = NDArray[np.float64]
 
 
-def hermite(p0: Vec, v0: Vec, p1: Vec, v1: Vec, duration: float, t: float) -> tuple[Vec, Vec]:
-    """Cubic Hermite spline from (p0, v0) to (p1, v1) over ``duration``: (position, velocity) at t."""
+def hermite(
+    p0: Sequence[float],
+    v0: Sequence[float],
+    p1: Sequence[float],
+    v1: Sequence[float],
+    duration: float,
+    t: float,
+) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """Cubic Hermite spline from (p0, v0) to (p1, v1) over ``duration``: (position, velocity) at t.
+
+    Per component on plain floats (it runs every sample of every swing); ``t`` is clamped to
+    [0, duration].
+    """
     s = min(max(t / duration, 0.0), 1.0)
     h00, h10, h01, h11 = (
         2 * s**3 - 3 * s**2 + 1,
@@ -27,8 +39,15 @@ def hermite(p0: Vec, v0: Vec, p1: Vec, v1: Vec, duration: float, t: float) -> tu
         s**3 - s**2,
     )
     d00, d10, d01, d11 = 6 * s**2 - 6 * s, 3 * s**2 - 4 * s + 1, -6 * s**2 + 6 * s, 3 * s**2 - 2 * s
-    pos = h00 * p0 + h10 * duration * v0 + h01 * p1 + h11 * duration * v1
-    vel = (d00 * p0 + d10 * duration * v0 + d01 * p1 + d11 * duration * v1) / duration
+    T = duration
+    pos = tuple(
+        h00 * a + h10 * T * va + h01 * b + h11 * T * vb
+        for a, va, b, vb in zip(p0, v0, p1, v1, strict=True)
+    )
+    vel = tuple(
+        (d00 * a + d10 * T * va + d01 * b + d11 * T * vb) / T
+        for a, va, b, vb in zip(p0, v0, p1, v1, strict=True)
+    )
     return pos, vel
 
 

@@ -29,7 +29,7 @@ LEG_A, LEG_B, LEG_HALF_SPACING, LEG_ANKLE_X, LEG_ANKLE_HEIGHT, LEG_LIMIT, LEG_MI
 
 
 @njit(cache=True)
-def _rotate_columns(R, axis, t):  # type: ignore[no-untyped-def]
+def _rotate_columns(R, axis, t):
     """R <- R @ (rotation by ``t`` [rad] about x (0), y (1) or z (2)), in place."""
     c, s = math.cos(t), math.sin(t)
     i, j = (1, 2) if axis == 0 else (2, 0) if axis == 1 else (0, 1)
@@ -40,7 +40,7 @@ def _rotate_columns(R, axis, t):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True)
-def leg_ik(sign, p_torso, R_torso, p_sole, R_sole, leg, q_out):  # type: ignore[no-untyped-def]
+def leg_ik(sign, p_torso, R_torso, p_sole, R_sole, leg, q_out):
     """Closed-form IK of one leg (Kajita et al. 2014, sec. 2.5), written into ``q_out[0:6]``.
 
     Args:
@@ -118,7 +118,7 @@ def leg_ik(sign, p_torso, R_torso, p_sole, R_sole, leg, q_out):  # type: ignore[
 
 
 @njit(cache=True)
-def chain_com(q, parent, axis, place_R, place_p, mass, lever, Rw, pw, out):  # type: ignore[no-untyped-def]
+def chain_com(q, parent, axis, place_R, place_p, mass, lever, Rw, pw, out):
     """Whole-body COM in the root (torso) frame of a tree of revolute joints, into ``out`` [m].
 
     Body 0 is the root, fixed at the identity; body ``j >= 1`` hangs on revolute joint ``j - 1`` with
@@ -175,7 +175,7 @@ def chain_com(q, parent, axis, place_R, place_p, mass, lever, Rw, pw, out):  # t
 
 
 @njit(cache=True)
-def track_com(  # type: ignore[no-untyped-def]
+def track_com(
     com,
     R_torso,
     p_left,
@@ -196,7 +196,7 @@ def track_com(  # type: ignore[no-untyped-def]
     q_out,
     p_out,
     c_out,
-):  # type: ignore[no-untyped-def]
+):
     """Fixed-point COM tracking: legs in closed form, torso moved by ``gain * COM error``.
 
     Each pass solves both legs (left into ``q_out[0:6]``, right into ``q_out[6:12]``) for the torso at

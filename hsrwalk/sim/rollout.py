@@ -273,7 +273,7 @@ def _walk(spec: WalkSpec, w: World, keep_trace: bool) -> Rollout:
         grf[k] = s.left.force + s.right.force - mg
         window = spec.metrics.window == "walk" or smp.phase in ("single", "double")
         scored[k] = window and smp.phase != "rest" if spec.metrics.window == "walk" else window
-        if np.all(np.isfinite(s.zmp[:2])):
+        if math.isfinite(s.zmp[0]) and math.isfinite(s.zmp[1]):
             dev[k] = s.zmp[:2] - smp.zmp[:2]
             if scored[k]:
                 on_ground = [f for f in (smp.left, smp.right) if f.pos[2] <= GROUND_TOL]

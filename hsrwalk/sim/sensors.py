@@ -14,6 +14,7 @@ from collections.abc import Sequence
 from typing import NamedTuple
 
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 
 from hsrwalk.spec.robot import FootSpec
@@ -81,29 +82,16 @@ def cop_from_fsr(fsr: Vec, centre: Vec, R: NDArray[np.float64], length: float, w
     return centre + R @ np.array([u, v, 0.0])
 
 
-def foot_reading(
-    contacts: Sequence[tuple[Sequence[float], float]],
-    link_pos: Sequence[float],
-    R: Sequence[float],
-    foot: FootSpec,
-    ankle_height: float,
-) -> FootReading:
-    """One sole's FSR readings and CoP from its contact points.
-
-    Args:
-        contacts: (world position [m], normal force [N]) of each contact point.
-        link_pos: Foot link (ankle) origin in the world [m].
-        R: Foot link orientation, row-major 3x3 (as PyBullet's getMatrixFromQuaternion).
-        foot: The sole's geometry.
-        ankle_height: Ankle axis to the sole [m].
-    """
-    ox, oz = foot.ankle_x_offset, -ankle_height
-    centre = [link_pos[i] + R[3 * i] * ox + R[3 * i + 2] * oz for i in range(3)]
-    # plain floats: a sole has a handful of contact points, numpy costs more than it saves
-    L, W = foot.length, foot.width
+@njit(cache=True)
+def _fsr_kernel(contacts, link_pos, R, ox, oz, L, W, out):
+    """Corner readings into out[0:4], CoP into out[4:7]; returns the total force [N]."""
+    c0 = link_pos[0] + R[0] * ox + R[2] * oz
+    c1 = link_pos[1] + R[3] * ox + R[5] * oz
+    c2 = link_pos[2] + R[6] * ox + R[8] * oz
     fl = fr = bl = br = 0.0
-    for w, f in contacts:
-        dx, dy, dz = w[0] - centre[0], w[1] - centre[1], w[2] - centre[2]
+    for k in range(contacts.shape[0]):
+        dx, dy, dz = contacts[k, 0] - c0, contacts[k, 1] - c1, contacts[k, 2] - c2
+        f = contacts[k, 3]
         u = dx * R[0] + dy * R[3] + dz * R[6]
         v = dx * R[1] + dy * R[4] + dz * R[7]
         a = min(max(0.5 + u / L, 0.0), 1.0)
@@ -113,12 +101,48 @@ def foot_reading(
         bl += f * (1 - a) * b
         br += f * (1 - a) * (1 - b)
     total = fl + fr + bl + br
+    out[0], out[1], out[2], out[3] = fl, fr, bl, br
+    if total > 0.0:
+        cu = L / 2 * (fl + fr - bl - br) / total
+        cv = W / 2 * (fl - fr + bl - br) / total
+        out[4] = c0 + R[0] * cu + R[1] * cv
+        out[5] = c1 + R[3] * cu + R[4] * cv
+        out[6] = c2 + R[6] * cu + R[7] * cv
+    return total
+
+
+def foot_reading(
+    contacts: Vec | Sequence[float],
+    link_pos: Sequence[float],
+    R: Sequence[float],
+    foot: FootSpec,
+    ankle_height: float,
+) -> FootReading:
+    """One sole's FSR readings and CoP from its contact points (compiled; same arithmetic as
+    :func:`fsr_split` and :func:`cop_from_fsr`, which a test holds it equal to).
+
+    Args:
+        contacts: One row (x, y, z [m] in the world, normal force [N]) per contact point, (m, 4),
+            or the same flattened.
+        link_pos: Foot link (ankle) origin in the world [m].
+        R: Foot link orientation, row-major 3x3 (as PyBullet's getMatrixFromQuaternion).
+        foot: The sole's geometry.
+        ankle_height: Ankle axis to the sole [m].
+    """
+    out = np.empty(7)
+    total = _fsr_kernel(
+        np.asarray(contacts, dtype=np.float64).reshape(-1, 4),
+        np.asarray(link_pos, dtype=np.float64),
+        np.asarray(R, dtype=np.float64),
+        foot.ankle_x_offset,
+        -ankle_height,
+        foot.length,
+        foot.width,
+        out,
+    )
     if total <= 0.0:
         return NO_CONTACT
-    cu = L / 2 * (fl + fr - bl - br) / total
-    cv = W / 2 * (fl - fr + bl - br) / total
-    cop = np.array([centre[i] + R[3 * i] * cu + R[3 * i + 1] * cv for i in range(3)])
-    return FootReading(total, np.array([fl, fr, bl, br]), cop, True)
+    return FootReading(total, out[:4], out[4:], True)
 
 
 def zmp(left: FootReading, right: FootReading) -> Vec:
@@ -126,8 +150,10 @@ def zmp(left: FootReading, right: FootReading) -> Vec:
     total = left.force + right.force
     if total <= 0.0:
         return np.full(3, np.nan)
-    if right.force <= 0.0:
-        return left.force * left.cop / total
-    if left.force <= 0.0:
-        return right.force * right.cop / total
-    return (left.force * left.cop + right.force * right.cop) / total
+    lf, rf = left.force, right.force
+    if rf <= 0.0:
+        return np.array([lf * c / total for c in left.cop.tolist()])
+    if lf <= 0.0:
+        return np.array([rf * c / total for c in right.cop.tolist()])
+    lc, rc = left.cop.tolist(), right.cop.tolist()
+    return np.array([(lf * lc[i] + rf * rc[i]) / total for i in range(3)])

@@ -10,7 +10,6 @@ from __future__ import annotations
 import contextlib
 import math
 import tempfile
-from collections.abc import Sequence
 from pathlib import Path
 from typing import NamedTuple
 
@@ -202,10 +201,12 @@ class World:
         left, right = self.feet["l"], self.feet["r"]
         # one query for both soles, split by link (getContactPoints keeps the manifold order)
         pts = pybullet.getContactPoints(body, self.plane, physicsClientId=cid)
-        by_link: dict[int, list[tuple[Sequence[float], float]]] = {left: [], right: []}
+        by_link: dict[int, list[float]] = {left: [], right: []}
         for p in pts:
             if p[3] in by_link:
-                by_link[p[3]].append((p[6], p[9]))
+                row = by_link[p[3]]
+                row += p[6]  # position on the ground [m]
+                row.append(p[9])  # normal force [N]
         touching = [link for link in (left, right) if by_link[link]]
         states = (
             pybullet.getLinkStates(
@@ -256,7 +257,7 @@ class World:
     def outcome(self, s: Sensing) -> str | None:
         """``None`` while all is well, else why the run ends: ``"fall"`` or ``"blowup"``."""
         fall = self.sim.fall
-        finite = all(map(math.isfinite, s.base_pos)) and all(map(math.isfinite, s.q))
+        finite = bool(np.isfinite(s.base_pos).all() and np.isfinite(s.q).all())
         if not finite or s.max_speed > fall.max_speed:
             return "blowup"
         if s.base_pos[2] < fall.min_torso_height or s.tilt > fall.max_tilt:
