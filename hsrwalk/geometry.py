@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import NDArray
@@ -73,7 +74,7 @@ def distance_outside(point: Vec, hull: Vec) -> float:
 
 
 def _outside_sole(
-    point: Vec, foot: tuple[float, float, float], length: float, width: float
+    point: Sequence[float], foot: tuple[float, float, float], length: float, width: float
 ) -> float:
     cx, cy, yaw = foot
     c, s = math.cos(yaw), math.sin(yaw)
@@ -83,7 +84,7 @@ def _outside_sole(
 
 
 def outside_support(
-    point: Vec, feet: list[tuple[float, float, float]], length: float, width: float
+    point: Sequence[float], feet: list[tuple[float, float, float]], length: float, width: float
 ) -> float:
     """Distance of a ZMP ``point`` outside the support polygon of the soles ``feet`` [m].
 

@@ -41,7 +41,9 @@ def test_sole_corners_are_a_rectangle(cx, cy, yaw):
 def test_outside_one_sole_is_the_rectangle_distance():
     """Beyond a corner the distance is Euclidean to the corner; beside an edge, to the edge."""
     foot = [(0.0, 0.0, 0.0)]
-    assert outside_support(np.array([L / 2 + 0.03, W / 2 + 0.04]), foot, L, W) == pytest.approx(0.05)
+    assert outside_support(np.array([L / 2 + 0.03, W / 2 + 0.04]), foot, L, W) == pytest.approx(
+        0.05
+    )
     assert outside_support(np.array([0.0, -W / 2 - 0.01]), foot, L, W) == pytest.approx(0.01)
     assert outside_support(np.array([0.01, 0.01]), foot, L, W) == 0.0
 

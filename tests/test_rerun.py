@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
-from hsrwalk.record.rerun import entity_rows, record_walk, verify
+from hsrwalk.record.rerun import entity_rows, joint_quaternions, record_walk, verify
+from hsrwalk.robot.rotations import rot_x, rot_y, rot_z
 from hsrwalk.robot.urdf import joint_names
 from hsrwalk.sim.rollout import rollout
 from hsrwalk.spec.walk import load_walk
@@ -36,7 +40,7 @@ def test_recording_holds_robot_and_series(recording):
     assert "/robot/hsrix" in rows
     assert rows["/transforms/base"] == n
     for j in joint_names():
-        assert rows[f"/transforms/{j}"] == n
+        assert rows[f"/transforms/{j}"] == n + 1  # a rotation a sample, frames + translation static
     for ent in ("/world/com/planned", "/world/com/measured", "/world/zmp/planned"):
         assert rows[ent] >= n
     for ent in (
@@ -59,3 +63,27 @@ def test_corrupt_recording_fails_verify(recording, tmp_path):
     bad = tmp_path / "bad.rrd"
     bad.write_bytes(path.read_bytes()[: len(path.read_bytes()) // 3])
     assert not verify(bad)
+
+
+def _matrix(q):
+    x, y, z, w = q
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+
+
+angles = st.floats(-3.0, 3.0)
+
+
+@given(angles, angles, angles, st.sampled_from([(1, 0, 0), (0, 1, 0), (0, 0, 1)]), angles)
+def test_joint_quaternions_are_urdf_rotations(roll, pitch, yaw, axis, q):
+    """The recorded joint rotation is URDF's Rz(yaw) Ry(pitch) Rx(roll) R(axis, q), unit norm."""
+    (quat,) = joint_quaternions((roll, pitch, yaw), axis, np.array([q]))
+    turn = {(1, 0, 0): rot_x, (0, 1, 0): rot_y, (0, 0, 1): rot_z}[axis](q)
+    expected = rot_z(yaw) @ rot_y(pitch) @ rot_x(roll) @ turn
+    assert np.linalg.norm(quat) == pytest.approx(1.0, abs=1e-12)
+    assert np.allclose(_matrix(quat), expected, atol=1e-12)

@@ -23,7 +23,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Literal
+from typing import Literal, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -97,16 +97,14 @@ class CommandEvent:
     reason: str = ""
 
 
-@dataclass(frozen=True)
-class FootPose:
+class FootPose(NamedTuple):
     """A sole frame's pose: position [m] (z above the ground) and yaw [rad]."""
 
     pos: Vec
     yaw: float
 
 
-@dataclass(frozen=True)
-class Sample:
+class Sample(NamedTuple):
     """The pattern at one control sample.
 
     Attributes:

@@ -51,6 +51,62 @@ def _rect(cx: float, cy: float, yaw: float, length: float, width: float) -> np.n
     return np.column_stack([xy, np.full(len(xy), 0.001)])
 
 
+def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Hamilton product of (x, y, z, w) quaternions, broadcast over rows."""
+    ax, ay, az, aw = np.moveaxis(a, -1, 0)
+    bx, by, bz, bw = np.moveaxis(b, -1, 0)
+    return np.stack(
+        [
+            aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw,
+            aw * bw - ax * bx - ay * by - az * bz,
+        ],
+        axis=-1,
+    )
+
+
+def joint_quaternions(
+    origin_rpy: tuple[float, float, float], axis: tuple[float, float, float], q: np.ndarray
+) -> np.ndarray:
+    """Child-in-parent rotation of a revolute URDF joint at angles ``q`` [rad]: (n, 4) as (x, y, z, w).
+
+    URDF: R = R_origin(rpy) * R(axis, q), with R_origin = Rz(yaw) Ry(pitch) Rx(roll).
+    """
+    r, p, y = (np.array([0.5 * a]) for a in origin_rpy)
+    zero = np.zeros(1)
+    qx = np.stack([np.sin(r), zero, zero, np.cos(r)], axis=-1)
+    qy = np.stack([zero, np.sin(p), zero, np.cos(p)], axis=-1)
+    qz = np.stack([zero, zero, np.sin(y), np.cos(y)], axis=-1)
+    origin = _quat_mul(_quat_mul(qz, qy), qx)
+    u = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+    half = 0.5 * np.asarray(q, dtype=float)[:, None]
+    turn = np.concatenate([np.sin(half) * u, np.cos(half)], axis=1)
+    return _quat_mul(origin, turn)
+
+
+def _send_joint(
+    rec: rr.RecordingStream, entity: str, joint: object, idx: list, q: np.ndarray
+) -> None:
+    """A revolute joint's transform over time: frames and translation once (static), rotation per sample.
+
+    The rotations are computed here, vectorised, rather than with rerun's per-value helper, whose
+    conversion of nested lists costs more than the rest of the recording.
+    """
+    first = joint.compute_transform(0.0, clamp=False)  # type: ignore[attr-defined]
+    rec.log(
+        entity,
+        rr.Transform3D.from_fields(
+            translation=joint.origin_xyz,  # type: ignore[attr-defined]
+            parent_frame=first.parent_frame.as_arrow_array().to_pylist()[0],
+            child_frame=first.child_frame.as_arrow_array().to_pylist()[0],
+        ),
+        static=True,
+    )
+    quats = joint_quaternions(joint.origin_rpy, joint.axis, q)  # type: ignore[attr-defined]
+    rec.send_columns(entity, indexes=idx, columns=rr.Transform3D.columns(quaternion=quats))
+
+
 def record_walk(
     trace: pd.DataFrame,
     robot: RobotSpec,
@@ -113,12 +169,7 @@ def _log(
     for jname in joint_names():
         joint = tree.get_joint_by_name(jname)
         assert joint is not None, jname
-        values = trace[f"q_{jname}"].to_numpy()
-        rec.send_columns(
-            f"transforms/{jname}",
-            indexes=idx,
-            columns=joint.compute_transform_columns(values.tolist(), clamp=False),
-        )
+        _send_joint(rec, f"transforms/{jname}", joint, idx, trace[f"q_{jname}"].to_numpy())
     # COM and ZMP, planned and measured, as moving points in the world
     points = {
         "com/planned": (

@@ -17,6 +17,7 @@ mismatch is the disturbance that the feedback compensates, and it is not hidden.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -140,6 +141,14 @@ TRACE_COLUMNS: tuple[str, ...] = (
 )
 
 
+@functools.lru_cache(maxsize=256)
+def _yaw_matrix(yaw: float) -> NDArray[np.float64]:
+    """rot_z, cached and read-only: the feet keep their yaw for a whole step."""
+    R = rot_z(yaw)
+    R.flags.writeable = False
+    return R
+
+
 def rollout(spec: WalkSpec, keep_trace: bool = True, world: World | None = None) -> Rollout:
     """Walk once and score it.
 
@@ -199,6 +208,10 @@ def _walk(spec: WalkSpec, w: World, keep_trace: bool) -> Rollout:
     outside = np.zeros(n_max)
     foot = spec.robot.legs.foot
     scored = np.zeros(n_max, dtype=bool)
+    # metrics.window "walk": every sample but the rest; "steps": single and double supports
+    scored_phases = {"walk": ("init", "single", "double", "final")}.get(
+        spec.metrics.window, ("single", "double")
+    )
     outcome: str | None = None
     singular: dict[str, object] | None = None
     p_guess = w.nominal.p_torso
@@ -253,10 +266,10 @@ def _walk(spec: WalkSpec, w: World, keep_trace: bool) -> Rollout:
             zc_t = zc
         com = np.array([smp.com[0], smp.com[1], zc_t])
         feet = {
-            "l": (smp.left.pos, rot_z(smp.left.yaw)),
-            "r": (smp.right.pos, rot_z(smp.right.yaw)),
+            "l": (smp.left.pos, _yaw_matrix(smp.left.yaw)),
+            "r": (smp.right.pos, _yaw_matrix(smp.right.yaw)),
         }
-        R_torso = rot_z((smp.left.yaw + smp.right.yaw) / 2)
+        R_torso = _yaw_matrix((smp.left.yaw + smp.right.yaw) / 2)
         try:
             # the torso moves about as the COM target does: a predictor that saves IK passes
             sol = w.ik.solve(com, R_torso, feet, p_guess + (com - com_prev))
@@ -271,15 +284,19 @@ def _walk(spec: WalkSpec, w: World, keep_trace: bool) -> Rollout:
         s = w.sense()
         s_prev = s
         grf[k] = s.left.force + s.right.force - mg
-        window = spec.metrics.window == "walk" or smp.phase in ("single", "double")
-        scored[k] = window and smp.phase != "rest" if spec.metrics.window == "walk" else window
-        if math.isfinite(s.zmp[0]) and math.isfinite(s.zmp[1]):
-            dev[k] = s.zmp[:2] - smp.zmp[:2]
-            if scored[k]:
-                on_ground = [f for f in (smp.left, smp.right) if f.pos[2] <= GROUND_TOL]
-                outside[k] = outside_support(
-                    s.zmp, [(f.pos[0], f.pos[1], f.yaw) for f in on_ground], foot.length, foot.width
-                )
+        scored_k = smp.phase in scored_phases
+        scored[k] = scored_k
+        zx, zy, _ = s.zmp.tolist()
+        if math.isfinite(zx) and math.isfinite(zy):
+            px, py, _ = smp.zmp.tolist()
+            dev[k, 0], dev[k, 1] = zx - px, zy - py
+            if scored_k:
+                ground = [
+                    (f.pos[0], f.pos[1], f.yaw)
+                    for f in (smp.left, smp.right)
+                    if f.pos[2] <= GROUND_TOL
+                ]
+                outside[k] = outside_support((zx, zy), ground, foot.length, foot.width)
         if buf is not None:
             com_meas = _measured_com(w, s)
             row = [

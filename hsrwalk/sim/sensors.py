@@ -145,15 +145,88 @@ def foot_reading(
     return FootReading(total, out[:4], out[4:], True)
 
 
+@njit(cache=True)
+def _zmp_kernel(lf, lc, rf, rc, out):
+    total = lf + rf
+    if total <= 0.0:
+        out[0] = out[1] = out[2] = np.nan
+    elif rf <= 0.0:
+        for i in range(3):
+            out[i] = lf * lc[i] / total
+    elif lf <= 0.0:
+        for i in range(3):
+            out[i] = rf * rc[i] / total
+    else:
+        for i in range(3):
+            out[i] = (lf * lc[i] + rf * rc[i]) / total
+
+
 def zmp(left: FootReading, right: FootReading) -> Vec:
     """Total ZMP from the two feet's CoPs, weighted by their normal forces [m]; NaN in flight."""
-    total = left.force + right.force
-    if total <= 0.0:
-        return np.full(3, np.nan)
-    lf, rf = left.force, right.force
-    if rf <= 0.0:
-        return np.array([lf * c / total for c in left.cop.tolist()])
-    if lf <= 0.0:
-        return np.array([rf * c / total for c in right.cop.tolist()])
-    lc, rc = left.cop.tolist(), right.cop.tolist()
-    return np.array([(lf * lc[i] + rf * rc[i]) / total for i in range(3)])
+    out = np.empty(3)
+    _zmp_kernel(left.force, left.cop, right.force, right.cop, out)
+    return out
+
+
+@njit(cache=True)
+def _quat_matrix(q, R):
+    """Row-major rotation matrix of quaternion (x, y, z, w), as Bullet's btMatrix3x3::setRotation."""
+    x, y, z, w = q[0], q[1], q[2], q[3]
+    s = 2.0 / (x * x + y * y + z * z + w * w)
+    xs, ys, zs = x * s, y * s, z * s
+    wx, wy, wz = w * xs, w * ys, w * zs
+    xx, xy, xz = x * xs, x * ys, x * zs
+    yy, yz, zz = y * ys, y * zs, z * zs
+    R[0], R[1], R[2] = 1.0 - (yy + zz), xy - wz, xz + wy
+    R[3], R[4], R[5] = xy + wz, 1.0 - (xx + zz), yz - wx
+    R[6], R[7], R[8] = xz - wy, yz + wx, 1.0 - (xx + yy)
+
+
+@njit(cache=True)
+def _soles_kernel(left, right, frames, ox, oz, L, W, out, zmp_out):
+    """Both soles: out[side] = (force, 4 corner readings, CoP), and the total ZMP into zmp_out."""
+    R = np.empty(9)
+    for side in range(2):
+        _quat_matrix(frames[side, 3:7], R)
+        rows = left if side == 0 else right
+        out[side, 0] = _fsr_kernel(rows, frames[side, 0:3], R, ox, oz, L, W, out[side, 1:8])
+    _zmp_kernel(out[0, 0], out[0, 5:8], out[1, 0], out[1, 5:8], zmp_out)
+
+
+def sole_readings(
+    left: Sequence[float],
+    right: Sequence[float],
+    frames: Sequence[float],
+    foot: FootSpec,
+    ankle_height: float,
+) -> tuple[FootReading, FootReading, Vec]:
+    """Both soles' readings and the total ZMP in one compiled call (what the world senses with).
+
+    Args:
+        left: The left sole's contacts, rows (x, y, z [m], normal force [N]) flattened.
+        right: The right sole's, the same.
+        frames: Left then right foot link (ankle) pose: position [m] and quaternion (x, y, z, w).
+        foot: The sole's geometry.
+        ankle_height: Ankle axis to the sole [m].
+
+    Returns:
+        (left reading, right reading, total ZMP [m]); as :func:`foot_reading` and :func:`zmp`.
+    """
+    out = np.full((2, 8), np.nan)
+    z = np.empty(3)
+    _soles_kernel(
+        np.array(left, dtype=np.float64).reshape(-1, 4),
+        np.array(right, dtype=np.float64).reshape(-1, 4),
+        np.array(frames, dtype=np.float64).reshape(2, 7),
+        foot.ankle_x_offset,
+        -ankle_height,
+        foot.length,
+        foot.width,
+        out,
+        z,
+    )
+    readings = [
+        FootReading(float(row[0]), row[1:5], row[5:8], True) if row[0] > 0.0 else NO_CONTACT
+        for row in out
+    ]
+    return readings[0], readings[1], z

@@ -25,7 +25,7 @@ with quiet_stdout():
 from hsrwalk.robot.ik import BodySolution, ComTrackingIK
 from hsrwalk.robot.model import RobotModel
 from hsrwalk.robot.urdf import generate_urdf, joint_names
-from hsrwalk.sim.sensors import NO_CONTACT, FootReading, foot_reading, zmp
+from hsrwalk.sim.sensors import FootReading, sole_readings
 from hsrwalk.spec.robot import JOINT_ORDER, RobotSpec
 from hsrwalk.spec.sim import SimSpec
 
@@ -196,41 +196,29 @@ class World:
         self.q_target = end.copy()
         self.time += len(targets) * self.sim.time_step
 
-    def _feet(self) -> tuple[FootReading, FootReading]:
+    def _soles(self) -> tuple[FootReading, FootReading, Vec]:
         body, cid = self.body, self.cid
         left, right = self.feet["l"], self.feet["r"]
         # one query for both soles, split by link (getContactPoints keeps the manifold order)
-        pts = pybullet.getContactPoints(body, self.plane, physicsClientId=cid)
-        by_link: dict[int, list[float]] = {left: [], right: []}
-        for p in pts:
-            if p[3] in by_link:
-                row = by_link[p[3]]
+        rows: dict[int, list[float]] = {left: [], right: []}
+        for p in pybullet.getContactPoints(body, self.plane, physicsClientId=cid):
+            if p[3] in rows:
+                row = rows[p[3]]
                 row += p[6]  # position on the ground [m]
                 row.append(p[9])  # normal force [N]
-        touching = [link for link in (left, right) if by_link[link]]
-        states = (
-            pybullet.getLinkStates(
-                body, touching, computeForwardKinematics=True, physicsClientId=cid
-            )
-            if touching
-            else ()
-        )
-        frames = dict(zip(touching, states, strict=True))
-        spec = self.robot_spec.legs
-        out = []
-        for link in (left, right):
-            if link not in frames:
-                out.append(NO_CONTACT)
-                continue
-            state = frames[link]
-            R = pybullet.getMatrixFromQuaternion(state[5], physicsClientId=cid)  # row-major 3x3
-            out.append(foot_reading(by_link[link], state[4], R, spec.foot, spec.ankle_height))
-        return out[0], out[1]
+        frames: list[float] = []
+        for state in pybullet.getLinkStates(
+            body, [left, right], computeForwardKinematics=True, physicsClientId=cid
+        ):
+            frames += state[4]
+            frames += state[5]
+        legs = self.robot_spec.legs
+        return sole_readings(rows[left], rows[right], frames, legs.foot, legs.ankle_height)
 
     def sense(self) -> Sensing:
         """Read the FSRs, the joint angles and the torso state."""
         cid, body = self.cid, self.body
-        left, right = self._feet()
+        left, right, total_zmp = self._soles()
         states = pybullet.getJointStates(body, self.joints, physicsClientId=cid)
         pos, quat = pybullet.getBasePositionAndOrientation(body, physicsClientId=cid)
         lin, ang = pybullet.getBaseVelocity(body, physicsClientId=cid)
@@ -246,7 +234,7 @@ class World:
         return Sensing(
             left,
             right,
-            zmp(left, right),
+            total_zmp,
             np.array(q),
             np.array(base),
             np.array(quat),
