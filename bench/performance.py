@@ -178,26 +178,55 @@ def rollout_overhead() -> dict[str, float]:
 
 
 def recording_overhead() -> dict[str, float]:
-    """The walk with its trace, parquet and rerun recording against the walk alone."""
+    """The walk with its trace, parquet and rerun recording against the walk alone.
+
+    Plain and recorded walks alternate. The physics inside each walk is timed and taken out, so that
+    the ratio compares like with like: (plain walk + the extra non-physics time of the traced walk +
+    parquet + rerun) / plain walk, median of the pairs. ``recording_overhead_raw`` is the plain ratio
+    of wall times, which the machine's drift between two walks can swamp.
+    """
     from hsrwalk.record.rerun import record_walk
     from hsrwalk.record.trace import write_trace
     from hsrwalk.sim.rollout import rollout
     from hsrwalk.sim.world import World
 
     spec = _spec()
+    ratios, raw, plain_s, trace_s, parquet_s, rerun_s = [], [], [], [], [], []
     with World(spec.robot, spec.sim) as world, tempfile.TemporaryDirectory() as d:
-
-        def plain() -> None:
+        timer = _PhysicsTimer(world)
+        r = rollout(spec, keep_trace=True, world=world)  # warm up: imports, kernels
+        assert r.trace is not None
+        write_trace(r.trace, Path(d) / "t.parquet")
+        record_walk(r.trace, spec.robot, Path(d) / "r.rrd", cpg=True)
+        for _ in range(max(REPEATS, 5)):
+            timer.total = 0.0
+            t0 = time.perf_counter()
             rollout(spec, keep_trace=False, world=world)
-
-        def recorded() -> None:
+            t1 = time.perf_counter()
+            physics_plain, timer.total = timer.total, 0.0
             r = rollout(spec, keep_trace=True, world=world)
+            t2 = time.perf_counter()
+            extra = (t2 - t1 - timer.total) - (t1 - t0 - physics_plain)
             assert r.trace is not None
             write_trace(r.trace, Path(d) / "t.parquet")
+            t3 = time.perf_counter()
             record_walk(r.trace, spec.robot, Path(d) / "r.rrd", cpg=True)
-
-        t0, t1 = _median(plain), _median(recorded)
-    return {"recording_overhead": t1 / t0, "walk_s": t0, "walk_recorded_s": t1}
+            t4 = time.perf_counter()
+            ratios.append((t1 - t0 + extra + t4 - t2) / (t1 - t0))
+            raw.append((t4 - t1) / (t1 - t0))
+            plain_s.append(t1 - t0)
+            trace_s.append(extra)
+            parquet_s.append(t3 - t2)
+            rerun_s.append(t4 - t3)
+    med = statistics.median
+    return {
+        "recording_overhead": med(ratios),
+        "recording_overhead_raw": med(raw),
+        "walk_s": med(plain_s),
+        "trace_in_walk_s": med(trace_s),
+        "parquet_s": med(parquet_s),
+        "rerun_s": med(rerun_s),
+    }
 
 
 def _batch(evaluator: Any, n: int, n_steps: int = 7) -> float:

@@ -149,7 +149,12 @@ def _log(
     cpg: bool,
     mg: float | None,
 ) -> None:
-    t = trace["t"].to_numpy()
+    c = {name: trace[name].to_numpy() for name in trace.columns}  # pandas indexing is slow
+
+    def cols(*names: str) -> np.ndarray:
+        return np.column_stack([c[name] for name in names])
+
+    t = c["t"]
     n = len(t)
     idx = [rr.TimeColumn("time", duration=t)]
     rec.log(WORLD, rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
@@ -160,8 +165,8 @@ def _log(
         "transforms/base",
         indexes=idx,
         columns=rr.Transform3D.columns(
-            translation=trace[["base_x", "base_y", "base_z"]].to_numpy(),
-            quaternion=trace[["base_qx", "base_qy", "base_qz", "base_qw"]].to_numpy(),
+            translation=cols("base_x", "base_y", "base_z"),
+            quaternion=cols("base_qx", "base_qy", "base_qz", "base_qw"),
             parent_frame=[WORLD_FRAME] * n,
             child_frame=[tree.root_link().name] * n,
         ),
@@ -169,20 +174,20 @@ def _log(
     for jname in joint_names():
         joint = tree.get_joint_by_name(jname)
         assert joint is not None, jname
-        _send_joint(rec, f"transforms/{jname}", joint, idx, trace[f"q_{jname}"].to_numpy())
+        _send_joint(rec, f"transforms/{jname}", joint, idx, c[f"q_{jname}"])
     # COM and ZMP, planned and measured, as moving points in the world
     points = {
         "com/planned": (
-            trace[["com_plan_x", "com_plan_y", "com_plan_z"]].to_numpy(),
+            cols("com_plan_x", "com_plan_y", "com_plan_z"),
             [40, 120, 255],
         ),
-        "com/measured": (trace[["com_x", "com_y", "com_z"]].to_numpy(), [255, 140, 0]),
+        "com/measured": (cols("com_x", "com_y", "com_z"), [255, 140, 0]),
         "zmp/planned": (
-            np.column_stack([trace["zmp_plan_x"], trace["zmp_plan_y"], np.zeros(n)]),
+            np.column_stack([c["zmp_plan_x"], c["zmp_plan_y"], np.zeros(n)]),
             [40, 200, 80],
         ),
         "zmp/measured": (
-            np.column_stack([trace["zmp_x"], trace["zmp_y"], np.zeros(n)]),
+            np.column_stack([c["zmp_x"], c["zmp_y"], np.zeros(n)]),
             [230, 30, 30],
         ),
     }
@@ -200,9 +205,7 @@ def _log(
     foot = robot.legs.foot
     prints: list[np.ndarray] = []
     for side in ("l", "r"):
-        poses = trace[
-            [f"foot_{side}_x", f"foot_{side}_y", f"foot_{side}_z", f"foot_{side}_yaw"]
-        ].to_numpy()
+        poses = cols(f"foot_{side}_x", f"foot_{side}_y", f"foot_{side}_z", f"foot_{side}_yaw")
         grounded = poses[np.abs(poses[:, 2]) < 1e-9]
         uniq = np.unique(np.round(grounded[:, [0, 1, 3]], 6), axis=0)
         prints.extend(_rect(x, y, yaw, foot.length, foot.width) for x, y, yaw in uniq)
@@ -211,17 +214,16 @@ def _log(
         rr.LineStrips3D(prints, colors=[[150, 150, 150]], radii=[0.0008]),
         static=True,
     )
-    support = trace["support"].to_numpy()
+    support = c["support"]
     changes = np.flatnonzero(np.diff(support, prepend=-1))
     strips, lengths = [], []
     for k in changes:
-        row = trace.iloc[k]
-        sides = {0: ("l", "r"), 1: ("l",), 2: ("r",)}[int(row["support"])]
+        sides = {0: ("l", "r"), 1: ("l",), 2: ("r",)}[int(support[k])]
         rects = [
             _rect(
-                row[f"foot_{s}_x"],
-                row[f"foot_{s}_y"],
-                row[f"foot_{s}_yaw"],
+                c[f"foot_{s}_x"][k],
+                c[f"foot_{s}_y"][k],
+                c[f"foot_{s}_yaw"][k],
                 foot.length,
                 foot.width,
             )
@@ -247,9 +249,7 @@ def _log(
     if cpg:
         series.update(CPG_SERIES)
     for ent, col in series.items():
-        rec.send_columns(
-            ent, indexes=idx, columns=rr.Scalars.columns(scalars=trace[col].to_numpy(dtype=float))
-        )
+        rec.send_columns(ent, indexes=idx, columns=rr.Scalars.columns(scalars=c[col].astype(float)))
     if mg is not None:
         rec.send_columns("grf/mg", indexes=idx, columns=rr.Scalars.columns(scalars=np.full(n, mg)))
 

@@ -33,7 +33,7 @@ from hsrwalk.gait.swing import Cycloid, eval_quintic, quintic
 from hsrwalk.geometry import outside_support
 from hsrwalk.robot.rotations import rot_z
 from hsrwalk.robot.urdf import joint_names
-from hsrwalk.sim.world import Sensing, World
+from hsrwalk.sim.world import World
 from hsrwalk.spec.cpg import CpgParams
 from hsrwalk.spec.walk import WalkSpec
 
@@ -131,6 +131,9 @@ _SCALARS = (
     "base_x", "base_y", "base_z", "base_qx", "base_qy", "base_qz", "base_qw",
     "stretch",
 )  # fmt: skip
+_I_COM = _SCALARS.index("com_x")  # the measured COM's columns
+_I_REST = _SCALARS.index("zmp_plan_x")  # the scalars after it
+_I_ARRAYS = len(_SCALARS)  # fsr_l, fsr_r, qref, q
 #: Columns of a rollout trace, SI units (phase and support as integer codes into PHASES/SUPPORTS).
 TRACE_COLUMNS: tuple[str, ...] = (
     *_SCALARS,
@@ -298,10 +301,16 @@ def _walk(spec: WalkSpec, w: World, keep_trace: bool) -> Rollout:
                 ]
                 outside[k] = outside_support((zx, zy), ground, foot.length, foot.width)
         if buf is not None:
-            com_meas = _measured_com(w, s)
-            row = [
-                smp.t, PHASES.index(smp.phase), SUPPORTS.index(smp.support), smp.step,
-                *com, *com_meas, smp.zmp[0], smp.zmp[1], s.zmp[0], s.zmp[1],
+            # scalars up to the measured COM, which is filled in after the walk from the pose columns
+            buf[k, :_I_COM] = (
+                smp.t,
+                PHASES.index(smp.phase),
+                SUPPORTS.index(smp.support),
+                smp.step,
+                *com,
+            )
+            buf[k, _I_REST:_I_ARRAYS] = (
+                smp.zmp[0], smp.zmp[1], s.zmp[0], s.zmp[1],
                 s.left.cop[0], s.left.cop[1], s.right.cop[0], s.right.cop[1],
                 s.left.force, s.right.force, grf[k],
                 o1, o2, feed1, feed2, zc_t, lift.value if use_cpg else (
@@ -309,9 +318,12 @@ def _walk(spec: WalkSpec, w: World, keep_trace: bool) -> Rollout:
                 ),
                 *smp.left.pos, smp.left.yaw, *smp.right.pos, smp.right.yaw,
                 *s.base_pos, *s.base_quat, sol.stretch,
-                *s.left.fsr, *s.right.fsr, *sol.q, *s.q,
-            ]  # fmt: skip
-            buf[k] = row
+            )  # fmt: skip
+            row = buf[k]
+            row[_I_ARRAYS : _I_ARRAYS + 4] = s.left.fsr
+            row[_I_ARRAYS + 4 : _I_ARRAYS + 8] = s.right.fsr
+            row[_I_ARRAYS + 8 : _I_ARRAYS + 20] = sol.q
+            row[_I_ARRAYS + 20 : _I_ARRAYS + 32] = s.q
         k += 1
         outcome = w.outcome(s)
         if outcome is not None:
@@ -325,16 +337,22 @@ def _walk(spec: WalkSpec, w: World, keep_trace: bool) -> Rollout:
     metrics["zmp_max_outside_cm"] = float(100 * np.max(outside[:k])) if k else 0.0
     trace = None
     if buf is not None:
+        _fill_measured_com(w, buf[:k])
         trace = pd.DataFrame(buf[:k], columns=list(TRACE_COLUMNS))
         for col in ("phase", "support", "step"):
             trace[col] = trace[col].astype("int8" if col != "step" else "int16")
     return Rollout(metrics, trace, list(pattern.events), osc[:n_osc].copy())
 
 
-def _measured_com(w: World, s: Sensing) -> Vec:
-    """Whole-body COM from the measured joint angles and torso pose [m]."""
-    R = np.array(w.client.getMatrixFromQuaternion(s.base_quat.tolist())).reshape(3, 3)
-    return np.asarray(s.base_pos + R @ w.model.com_local(s.q))
+def _fill_measured_com(w: World, rows: Vec) -> None:
+    """Whole-body COM from the measured joint angles and torso pose [m], into the trace rows."""
+    cols = {name: i for i, name in enumerate(TRACE_COLUMNS)}
+    base = rows[:, [cols["base_x"], cols["base_y"], cols["base_z"]]]
+    quat = rows[:, [cols["base_qx"], cols["base_qy"], cols["base_qz"], cols["base_qw"]]]
+    q = rows[:, _I_ARRAYS + 20 : _I_ARRAYS + 32]
+    for k in range(len(rows)):
+        R = np.array(w.client.getMatrixFromQuaternion(quat[k].tolist())).reshape(3, 3)
+        rows[k, _I_COM:_I_REST] = base[k] + R @ w.model.com_local(q[k])
 
 
 def metrics_of(
