@@ -1,12 +1,12 @@
 # Shipped result of a full default run: hsrwalk optimize experiments/optimize.yaml (seed 0, 720 walks,
-# 21 min on 2 cores, git 77f3221). Convergence: optimized-history.parquet; details: optimized-result.json.
-# CPG parameters optimised by TPEP (hsrwalk optimize), seed 0, 720 walks; f = 1137.651 N, max |c| = 0.00559
-c: 2.9978746709038764
-tau: 0.3177929656858781
-tau_prime: 0.20686780506253763
-a: 0.4931749593398267
-k_com: -8.891168669903298e-05
-k_foot: -0.00017165931457600522
+# 14 min on 2 idle cores, git 3e1a73a). Convergence: optimized-history.parquet; details: optimized-result.json.
+# CPG parameters optimised by TPEP (hsrwalk optimize), seed 0, 720 walks; f = 1879.515 N, max |c| = 0.00839
+c: 3.0011472362015024
+tau: 0.31356838585482333
+tau_prime: 0.20413973240593963
+a: 0.5033388010774987
+k_com: -0.000297921009571105
+k_foot: 0.00031901214500844896
 beta: 2.5
 w_fe: 2.0
 cross:
