@@ -124,8 +124,8 @@ def rollout_overhead() -> dict[str, float]:
     the repeats. ``rollout_overhead_separate`` times bare stepping of the standing robot in separate
     runs, alternated with the walks. ``world_overhead`` is the floor of this world: holding the
     nominal posture with the same per-sample motor interpolation and sensing, no controller.
-    ``controller_us`` is the walk's cost per sample beyond physics; ``controller_warm_us`` the same
-    with the physics step replaced by a no-op (warm caches: what the code costs by itself).
+    ``controller_us`` is the walk's cost per 5 ms sample beyond physics (everything else: pattern,
+    CPG, IK, motor commands, sensing, metrics).
     """
     import pybullet
 
@@ -161,10 +161,6 @@ def rollout_overhead() -> dict[str, float]:
                 world.step(world.nominal.q)
                 world.sense()
             floor.append((time.perf_counter() - t0) / timer.total)
-        world.physics_step = lambda physicsClientId: None
-        t0 = time.perf_counter()
-        rollout(spec, keep_trace=False, world=world)
-        warm = time.perf_counter() - t0
     med = statistics.median
     return {
         "rollout_overhead": med(in_walk),
@@ -173,7 +169,6 @@ def rollout_overhead() -> dict[str, float]:
         "rollout_s": med(walk_s),
         "physics_in_walk_s": med(physics_s),
         "controller_us": 1e6 * med(w - p for w, p in zip(walk_s, physics_s, strict=True)) / samples,
-        "controller_warm_us": 1e6 * warm / samples,
     }
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 
@@ -55,7 +56,7 @@ def convex_hull(points: Vec) -> Vec:
     return np.array(_hull([(float(x), float(y)) for x, y in points]))
 
 
-def _distance_outside(x: float, y: float, hull: list[Point]) -> float:
+def _distance_outside(x: float, y: float, hull: Sequence[Point]) -> float:
     n = len(hull)
     worst = -math.inf
     for i in range(n):
@@ -97,5 +98,15 @@ def outside_support(
     dists = [_outside_sole(point, f, length, width) for f in feet]
     if len(feet) == 1 or min(dists) == 0.0:
         return dists[0] if len(feet) == 1 else 0.0
-    corners = [c for x, y, yaw in feet for c in _corners(x, y, yaw, length, width)]
-    return _distance_outside(float(point[0]), float(point[1]), _hull(corners))
+    hull = _support_hull(
+        tuple((float(x), float(y), float(yaw)) for x, y, yaw in feet), length, width
+    )
+    return _distance_outside(float(point[0]), float(point[1]), hull)
+
+
+@functools.lru_cache(maxsize=64)
+def _support_hull(
+    feet: tuple[tuple[float, float, float], ...], length: float, width: float
+) -> tuple[Point, ...]:
+    # cached: the soles stay put for a whole double support
+    return tuple(_hull([c for x, y, yaw in feet for c in _corners(x, y, yaw, length, width)]))

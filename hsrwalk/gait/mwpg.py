@@ -319,7 +319,7 @@ class Mwpg:
             self._enter_single(0)
         elif self.phase == "single":
             pos, vel, _ = self._single_state(self._ss.duration)
-            self.com, self.com_vel = pos, vel
+            self.com, self.com_vel = np.array(pos), np.array(vel)
             swing = "right" if self._ss.support == "left" else "left"
             self.feet[swing] = FootPose(np.array([*self._ss.swing_to, 0.0]), self._ss.swing_yaw_to)
             if self.step == self.n_steps - 1:
@@ -457,7 +457,8 @@ class Mwpg:
         if min(self._ss.duration, new.t_ss) - self.phase_time < self.min_replan_time:
             self._defer(new, "too little single-support time left")
             return
-        pos, vel, _ = self._single_state(self.phase_time)
+        pos_t, vel_t, _ = self._single_state(self.phase_time)
+        pos, vel = np.array(pos_t), np.array(vel_t)
         sw_p, sw_v, sw_yaw = self._swing_state(self.phase_time)
         sw_pos, sw_vel = np.array(sw_p), np.array(sw_v)
         ss = self._ss
@@ -507,7 +508,10 @@ class Mwpg:
 
     # ----- evaluation -------------------------------------------------------------------------------
 
-    def _single_state(self, tau: float) -> tuple[Vec, Vec, Vec]:
+    def _single_state(
+        self, tau: float
+    ) -> tuple[tuple[float, float], tuple[float, float], tuple[float, float]]:
+        """COM position, COM velocity and ZMP in the world (x, y) at ``tau`` into the single support."""
         ss = self._ss
         t = tau - ss.start
         x, v = ss.zmp_x.state(*ss.x0, t, self.tc)
@@ -517,9 +521,9 @@ class Mwpg:
         c, s = math.cos(ss.sup_yaw), math.sin(ss.sup_yaw)
         px, py = float(ss.sup_pos[0]), float(ss.sup_pos[1])
         return (
-            np.array([px + (c * x - s * y), py + (s * x + c * y)]),
-            np.array([c * v - s * w, s * v + c * w]),
-            np.array([px + (c * zx - s * zy), py + (s * zx + c * zy)]),
+            (px + (c * x - s * y), py + (s * x + c * y)),
+            (c * v - s * w, s * v + c * w),
+            (px + (c * zx - s * zy), py + (s * zx + c * zy)),
         )
 
     def _swing_state(self, tau: float) -> tuple[tuple[float, ...], tuple[float, ...], float]:
@@ -535,6 +539,9 @@ class Mwpg:
 
     def _sample(self) -> Sample:
         tau = self.phase_time
+        com: Vec | tuple[float, float]
+        vel: Vec | tuple[float, float]
+        zmp: Vec | tuple[float, float]
         swing: str | None = None
         support = "both"
         feet = dict(self.feet)

@@ -13,7 +13,7 @@ the paper's maximum step length is defined by exactly this event.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -26,8 +26,7 @@ from hsrwalk.spec.robot import RobotSpec
 Vec = NDArray[np.float64]
 
 
-@dataclass(frozen=True)
-class LegSolution:
+class LegSolution(NamedTuple):
     """One leg's IK result.
 
     Attributes:
@@ -115,8 +114,7 @@ class LegIK:
         return LegSolution(q, C / (self.A + self.B), C)
 
 
-@dataclass(frozen=True)
-class BodySolution:
+class BodySolution(NamedTuple):
     """Whole-body IK result.
 
     Attributes:

@@ -108,6 +108,8 @@ def _fsr_kernel(contacts, link_pos, R, ox, oz, L, W, out):
         out[4] = c0 + R[0] * cu + R[1] * cv
         out[5] = c1 + R[3] * cu + R[4] * cv
         out[6] = c2 + R[6] * cu + R[7] * cv
+    else:
+        out[4] = out[5] = out[6] = np.nan
     return total
 
 
@@ -212,7 +214,7 @@ def sole_readings(
     Returns:
         (left reading, right reading, total ZMP [m]); as :func:`foot_reading` and :func:`zmp`.
     """
-    out = np.full((2, 8), np.nan)
+    out = np.empty((2, 8))
     z = np.empty(3)
     _soles_kernel(
         np.array(left, dtype=np.float64).reshape(-1, 4),
@@ -225,8 +227,9 @@ def sole_readings(
         out,
         z,
     )
-    readings = [
-        FootReading(float(row[0]), row[1:5], row[5:8], True) if row[0] > 0.0 else NO_CONTACT
-        for row in out
-    ]
-    return readings[0], readings[1], z
+    fl, fr = out[0, 0], out[1, 0]
+    return (
+        FootReading(float(fl), out[0, 1:5], out[0, 5:8], True) if fl > 0.0 else NO_CONTACT,
+        FootReading(float(fr), out[1, 1:5], out[1, 5:8], True) if fr > 0.0 else NO_CONTACT,
+        z,
+    )

@@ -44,6 +44,7 @@ class Sensing(NamedTuple):
         base_quat: Torso orientation quaternion (x, y, z, w).
         tilt: Torso tilt from upright [rad].
         max_speed: Largest base linear/angular speed or joint speed [m/s or rad/s].
+        finite: Whether the joint angles and the torso position are all finite.
     """
 
     left: FootReading
@@ -54,6 +55,7 @@ class Sensing(NamedTuple):
     base_quat: Vec
     tilt: float
     max_speed: float
+    finite: bool
 
 
 def nominal_feet(spec: RobotSpec) -> dict[str, tuple[Vec, NDArray[np.float64]]]:
@@ -135,7 +137,7 @@ class World:
         self._kp = [sim.position_gain] * 12
         self._kd = [sim.velocity_gain] * 12
         n = sim.substeps
-        self._fractions = (np.arange(1, n + 1) / n)[:, None]
+        self._fractions = [k / n for k in range(1, n + 1)]
         self.mass = float(
             sum(c.getDynamicsInfo(self.body, j)[0] for j in range(-1, c.getNumJoints(self.body)))
         )
@@ -167,8 +169,13 @@ class World:
         c.resetBaseVelocity(self.body, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
         for j, angle in zip(self.joints, q, strict=True):
             c.resetJointState(self.body, j, float(angle), 0.0)
-        self.q_target = np.array(q, dtype=float)
+        self._target = [float(v) for v in q]
         self.time = 0.0
+
+    @property
+    def q_target(self) -> Vec:
+        """The joint targets reached at the end of the last sample [rad]."""
+        return np.array(self._target)
 
     def step(self, q_target: Vec) -> None:
         """Advance one control sample, interpolating the joint targets on every physics step.
@@ -176,24 +183,30 @@ class World:
         Args:
             q_target: Joint targets at the end of this sample [rad].
         """
-        end = np.asarray(q_target, dtype=float)
-        # row k: start + (k / n) * (end - start), the target of physics step k of this sample
-        targets = (self.q_target + self._fractions * (end - self.q_target)).tolist()
+        end = (
+            q_target.tolist() if isinstance(q_target, np.ndarray) else [float(v) for v in q_target]
+        )
+        start = self._target
+        delta = [e - a for e, a in zip(end, start, strict=True)]
+        # physics step k of this sample gets start + (k / n) * (end - start); plain floats, as numpy
+        # costs more than it saves on 12 numbers
+        targets = [[a + f * d for a, d in zip(start, delta, strict=True)] for f in self._fractions]
         body, joints, cid = self.body, self.joints, self.cid
         control, step = pybullet.setJointMotorControlArray, self.physics_step
+        mode, forces, kp, kd = pybullet.POSITION_CONTROL, self.torques, self._kp, self._kd
         for target in targets:
             control(
                 body,
                 joints,
-                pybullet.POSITION_CONTROL,
+                mode,
                 targetPositions=target,
-                forces=self.torques,
-                positionGains=self._kp,
-                velocityGains=self._kd,
+                forces=forces,
+                positionGains=kp,
+                velocityGains=kd,
                 physicsClientId=cid,
             )
             step(physicsClientId=cid)
-        self.q_target = end.copy()
+        self._target = end
         self.time += len(targets) * self.sim.time_step
 
     def _soles(self) -> tuple[FootReading, FootReading, Vec]:
@@ -231,6 +244,7 @@ class World:
         # max() would skip a NaN that is not first: a NaN speed is a blow-up
         max_speed = max(speeds) if all(map(math.isfinite, speeds)) else math.inf
         q = [st[0] for st in states]
+        finite = all(map(math.isfinite, q)) and all(map(math.isfinite, base))
         return Sensing(
             left,
             right,
@@ -240,13 +254,13 @@ class World:
             np.array(quat),
             tilt,
             max_speed,
+            finite,
         )
 
     def outcome(self, s: Sensing) -> str | None:
         """``None`` while all is well, else why the run ends: ``"fall"`` or ``"blowup"``."""
         fall = self.sim.fall
-        finite = bool(np.isfinite(s.base_pos).all() and np.isfinite(s.q).all())
-        if not finite or s.max_speed > fall.max_speed:
+        if not s.finite or s.max_speed > fall.max_speed:
             return "blowup"
         if s.base_pos[2] < fall.min_torso_height or s.tilt > fall.max_tilt:
             return "fall"
