@@ -224,20 +224,50 @@ def recording_overhead() -> dict[str, float]:
     }
 
 
-def _batch(evaluator: Any, n: int, n_steps: int = 7) -> float:
+def _batch(evaluator: Any, n: int, n_steps: int = 7, first: int = 0) -> float:
+    """Wall time of walks ``first`` .. ``first + n - 1`` of the benchmark batch (2 cm + 2 mm each)."""
     from hsrwalk.experiment.tasks import run_walks
 
     specs = [
         _spec(**{"gait.command.step_length": 0.02 + 0.002 * i, "gait.n_steps": n_steps})
-        for i in range(n)
+        for i in range(first, first + n)
     ]
     t0 = time.perf_counter()
     run_walks(evaluator, specs)
     return time.perf_counter() - t0
 
 
+def _half_batch(index: int, barrier: Any, times: Any) -> None:
+    """One of two independent processes: warm up, wait for the other, then walk half the batch."""
+    from hsrwalk.optim.evaluators import SerialEvaluator
+
+    _batch(SerialEvaluator(), 1)
+    barrier.wait()
+    times.put(_batch(SerialEvaluator(), 4, first=4 * index))
+
+
+def _ceiling(t_serial: float) -> float:
+    """Speed-up of two independent processes walking half the batch each: what the machine allows."""
+    import multiprocessing as mp
+
+    ctx = mp.get_context("spawn")
+    barrier, times = ctx.Barrier(2), ctx.Queue()
+    procs = [ctx.Process(target=_half_batch, args=(i, barrier, times)) for i in range(2)]
+    for p in procs:
+        p.start()
+    halves = [times.get() for _ in procs]
+    for p in procs:
+        p.join()
+    return t_serial / max(halves)
+
+
 def parallel() -> dict[str, float]:
-    """A batch of 8 walks: serial against a pool of 2, and against a local Ray with 2 CPUs."""
+    """A batch of 8 walks: serial against a pool of 2, and against a local Ray with 2 CPUs.
+
+    ``parallel_ceiling`` is the speed-up of two plain processes that each walk half the batch with
+    no pool at all: on a machine whose two cores slow each other down it is below 2, and
+    ``pool_efficiency`` = pool_speedup / parallel_ceiling is what the pool itself costs.
+    """
     from hsrwalk.optim.evaluators import PoolEvaluator, SerialEvaluator
 
     out: dict[str, float] = {}
@@ -253,6 +283,8 @@ def parallel() -> dict[str, float]:
         pool_speedup=t_serial / t_pool,
         peak_worker_rss_mb=rss_kb / 1024,
     )
+    out["parallel_ceiling"] = _ceiling(t_serial)
+    out["pool_efficiency"] = out["pool_speedup"] / out["parallel_ceiling"]
     try:
         from hsrwalk.optim.evaluators import RayEvaluator
 
