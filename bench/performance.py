@@ -330,6 +330,7 @@ def fidelity() -> dict[str, Any]:
         "2.5ms-50it": {"sim.time_step": 0.0025, "sim.solver_iterations": 50},
         "5ms-50it": {"sim.time_step": 0.005, "sim.solver_iterations": 50},
         "2.5ms-20it": {"sim.time_step": 0.0025, "sim.solver_iterations": 20},
+        "1ms-50it, targets held": {"sim.interpolate_targets": False},
     }
     out = {}
     for name, ov in profiles.items():

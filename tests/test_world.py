@@ -50,3 +50,20 @@ def test_fall_detected_as_outcome(robot_spec):
             if out:
                 break
     assert out == "fall"
+
+
+def test_held_targets_move_the_joint_further_than_the_ramp(robot_spec):
+    """A target jump held for a whole sample drives the joint further in that sample than the
+    linear ramp that reaches the same target only at its last physics step; both move towards it."""
+    moved = {}
+    for interpolate in (True, False):
+        with World(robot_spec, SimSpec(interpolate_targets=interpolate)) as w:
+            for _ in range(20):
+                w.step(w.nominal.q)
+            before = w.sense().q[3]
+            q = w.nominal.q.copy()
+            q[3] += 0.1  # left knee
+            w.step(q)
+            moved[interpolate] = w.sense().q[3] - before
+            assert np.allclose(w.q_target, q)
+    assert 0.0 < moved[True] < moved[False]

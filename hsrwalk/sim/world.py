@@ -186,28 +186,35 @@ class World:
         end = (
             q_target.tolist() if isinstance(q_target, np.ndarray) else [float(v) for v in q_target]
         )
-        start = self._target
-        delta = [e - a for e, a in zip(end, start, strict=True)]
-        # physics step k of this sample gets start + (k / n) * (end - start); plain floats, as numpy
-        # costs more than it saves on 12 numbers
-        targets = [[a + f * d for a, d in zip(start, delta, strict=True)] for f in self._fractions]
         body, joints, cid = self.body, self.joints, self.cid
         control, step = pybullet.setJointMotorControlArray, self.physics_step
         mode, forces, kp, kd = pybullet.POSITION_CONTROL, self.torques, self._kp, self._kd
-        for target in targets:
-            control(
-                body,
-                joints,
-                mode,
-                targetPositions=target,
-                forces=forces,
-                positionGains=kp,
-                velocityGains=kd,
-                physicsClientId=cid,
-            )
+        n = len(self._fractions)
+        if self.sim.interpolate_targets:
+            # physics step k gets start + (k / n) * (end - start); plain floats, as numpy costs more
+            # than it saves on 12 numbers
+            start = self._target
+            delta = [e - a for e, a in zip(end, start, strict=True)]
+            targets = [
+                [a + f * d for a, d in zip(start, delta, strict=True)] for f in self._fractions
+            ]
+        else:
+            targets = [end]  # held for the whole sample: one motor command
+        for k in range(n):
+            if k < len(targets):
+                control(
+                    body,
+                    joints,
+                    mode,
+                    targetPositions=targets[k],
+                    forces=forces,
+                    positionGains=kp,
+                    velocityGains=kd,
+                    physicsClientId=cid,
+                )
             step(physicsClientId=cid)
         self._target = end
-        self.time += len(targets) * self.sim.time_step
+        self.time += n * self.sim.time_step
 
     def _soles(self) -> tuple[FootReading, FootReading, Vec]:
         body, cid = self.body, self.cid

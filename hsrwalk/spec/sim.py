@@ -50,6 +50,11 @@ class SimSpec(SpecModel):
         "PyBullet position-control gain (Kp, per physics step)", "1", default=0.3, gt=0
     )
     velocity_gain: float = field("PyBullet velocity-control gain (Kd)", "1", default=1.0, ge=0)
+    interpolate_targets: bool = field(
+        "Ramp the joint targets linearly over the physics steps of each control sample (false: hold"
+        " each sample's target, one motor command per sample; cheaper, and it changes the GRFs)",
+        default=True,
+    )
     gui: bool = field("Open the PyBullet GUI instead of DIRECT mode", default=False)
     contact: ContactSpec = field("Sole/ground contact", default_factory=ContactSpec)
     fall: FallSpec = field("Fall and blow-up detection", default_factory=FallSpec)
