@@ -16,6 +16,7 @@ import resource
 import statistics
 import tempfile
 import time
+from collections import defaultdict
 from pathlib import Path
 from typing import Any
 
@@ -36,13 +37,9 @@ def _spec(**overrides: Any) -> WalkSpec:
     return load_walk(ROOT / "experiments" / "walk.yaml", {**base, "robot": load_yaml(robot)})
 
 
-def _median(fn: Any, repeats: int = REPEATS) -> float:
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
+def _medians(runs: dict[str, list[float]]) -> dict[str, float]:
+    """The median of each figure over the repeats."""
+    return {name: statistics.median(values) for name, values in runs.items()}
 
 
 def tick() -> dict[str, float]:
@@ -138,7 +135,7 @@ def rollout_overhead() -> dict[str, float]:
         steps = samples * spec.sim.substeps
         timer = _PhysicsTimer(world)
         rollout(spec, keep_trace=False, world=world)  # warm up (compiled kernels, caches)
-        in_walk, separate, walk_s, physics_s, floor = [], [], [], [], []
+        runs: dict[str, list[float]] = defaultdict(list)
         for _ in range(max(REPEATS, 3)):
             world.reset()
             world.step(world.nominal.q)  # motors set once, as a walk sets them
@@ -150,26 +147,19 @@ def rollout_overhead() -> dict[str, float]:
             t0 = time.perf_counter()
             rollout(spec, keep_trace=False, world=world)
             t_walk = time.perf_counter() - t0
-            in_walk.append(t_walk / timer.total)
-            separate.append(t_walk / t_bare)
-            walk_s.append(t_walk)
-            physics_s.append(timer.total)
+            runs["rollout_overhead"].append(t_walk / timer.total)
+            runs["rollout_overhead_separate"].append(t_walk / t_bare)
+            runs["rollout_s"].append(t_walk)
+            runs["physics_in_walk_s"].append(timer.total)
+            runs["controller_us"].append(1e6 * (t_walk - timer.total) / samples)
             world.reset()
             timer.total = 0.0
             t0 = time.perf_counter()
             for _ in range(samples):
                 world.step(world.nominal.q)
                 world.sense()
-            floor.append((time.perf_counter() - t0) / timer.total)
-    med = statistics.median
-    return {
-        "rollout_overhead": med(in_walk),
-        "rollout_overhead_separate": med(separate),
-        "world_overhead": med(floor),
-        "rollout_s": med(walk_s),
-        "physics_in_walk_s": med(physics_s),
-        "controller_us": 1e6 * med(w - p for w, p in zip(walk_s, physics_s, strict=True)) / samples,
-    }
+            runs["world_overhead"].append((time.perf_counter() - t0) / timer.total)
+    return _medians(runs)
 
 
 def recording_overhead() -> dict[str, float]:
@@ -186,7 +176,7 @@ def recording_overhead() -> dict[str, float]:
     from hsrwalk.sim.world import World
 
     spec = _spec()
-    ratios, raw, plain_s, trace_s, parquet_s, rerun_s = [], [], [], [], [], []
+    runs: dict[str, list[float]] = defaultdict(list)
     with World(spec.robot, spec.sim) as world, tempfile.TemporaryDirectory() as d:
         timer = _PhysicsTimer(world)
         r = rollout(spec, keep_trace=True, world=world)  # warm up: imports, kernels
@@ -207,21 +197,13 @@ def recording_overhead() -> dict[str, float]:
             t3 = time.perf_counter()
             record_walk(r.trace, spec.robot, Path(d) / "r.rrd", cpg=True)
             t4 = time.perf_counter()
-            ratios.append((t1 - t0 + extra + t4 - t2) / (t1 - t0))
-            raw.append((t4 - t1) / (t1 - t0))
-            plain_s.append(t1 - t0)
-            trace_s.append(extra)
-            parquet_s.append(t3 - t2)
-            rerun_s.append(t4 - t3)
-    med = statistics.median
-    return {
-        "recording_overhead": med(ratios),
-        "recording_overhead_raw": med(raw),
-        "walk_s": med(plain_s),
-        "trace_in_walk_s": med(trace_s),
-        "parquet_s": med(parquet_s),
-        "rerun_s": med(rerun_s),
-    }
+            runs["recording_overhead"].append((t1 - t0 + extra + t4 - t2) / (t1 - t0))
+            runs["recording_overhead_raw"].append((t4 - t1) / (t1 - t0))
+            runs["walk_s"].append(t1 - t0)
+            runs["trace_in_walk_s"].append(extra)
+            runs["parquet_s"].append(t3 - t2)
+            runs["rerun_s"].append(t4 - t3)
+    return _medians(runs)
 
 
 def _batch(evaluator: Any, n: int, n_steps: int = 7, first: int = 0) -> float:
