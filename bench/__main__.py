@@ -13,6 +13,9 @@ from hsrwalk.io import atomic_write_json
 
 from . import optimizers
 
+#: Figures copied to the top level of results.json (each also sits under its suite).
+HEADLINE = ("tick_us", "rollout_overhead", "recording_overhead", "pool_speedup", "ray_speedup")
+
 
 def _machine() -> dict[str, Any]:
     import os
@@ -44,6 +47,8 @@ def main() -> None:
         t0 = time.perf_counter()
         out = fn()
         results[name] = out
+        # the headline figures also at the top level
+        results.update({k: v for k, v in out.items() if k in HEADLINE})
         print(f"\n## {name} ({time.perf_counter() - t0:.1f} s)\n")
         if name == "optimizers":
             print(optimizers.table(out))
