@@ -65,3 +65,47 @@ def test_world_sensing_matches_reference(robot_spec):
         assert np.allclose(reading.fsr, fsr, rtol=1e-12, atol=1e-12)
         assert np.allclose(reading.cop, cop_from_fsr(fsr, centre, R, L, W), atol=1e-12)
         assert len(pts) >= 1
+
+
+contact_lists = st.lists(
+    st.tuples(st.floats(-L / 2, L / 2), st.floats(-W / 2, W / 2), st.floats(0.1, 50.0)),
+    min_size=0,
+    max_size=8,
+)
+
+
+@given(contact_lists, contact_lists, st.floats(-np.pi, np.pi), st.floats(-np.pi, np.pi))
+def test_compiled_readings_equal_the_reference(left, right, yaw_l, yaw_r):
+    """foot_reading (compiled) gives fsr_split / cop_from_fsr's readings and CoP for contacts on a
+    yawed sole, and sole_readings (both soles from quaternions, one call) gives the same two readings
+    and zmp() of them; a sole without contacts reads NO_CONTACT."""
+    from hsrwalk.sim.sensors import NO_CONTACT, foot_reading, sole_readings
+    from hsrwalk.spec.robot import FootSpec
+
+    foot = FootSpec(length=L, width=W, thickness=0.005, ankle_x_offset=0.0)
+    ankle = 0.03
+    frames, flat, singles = [], [], []
+    for pts, yaw, y in ((left, yaw_l, 0.05), (right, yaw_r, -0.05)):
+        R = rot_z(yaw)
+        link = np.array([0.01, y, ankle])
+        rows = [[*(link + R @ [u, v, -ankle]), f] for u, v, f in pts]
+        flat.append([x for row in rows for x in row])
+        frames += [*link, 0.0, 0.0, np.sin(yaw / 2), np.cos(yaw / 2)]
+        reading = foot_reading(np.array(rows).reshape(-1, 4), link, R.ravel(), foot, ankle)
+        singles.append(reading)
+        if not pts:
+            assert reading is NO_CONTACT
+            continue
+        u, v, f = (np.array(c) for c in zip(*pts, strict=True))
+        fsr = fsr_split(u, v, f, L, W)
+        assert np.allclose(reading.fsr, fsr, rtol=1e-12, atol=1e-12)
+        assert np.isclose(reading.force, f.sum(), rtol=1e-12)
+        centre = link + R @ np.array([0.0, 0.0, -ankle])
+        assert np.allclose(reading.cop, cop_from_fsr(fsr, centre, R, L, W), atol=1e-12)
+    both_l, both_r, total = sole_readings(flat[0], flat[1], frames, foot, ankle)
+    for a, b in ((both_l, singles[0]), (both_r, singles[1])):
+        assert a.contact == b.contact
+        assert np.isclose(a.force, b.force, rtol=1e-12)
+        if a.contact:
+            assert np.allclose(a.fsr, b.fsr, atol=1e-12) and np.allclose(a.cop, b.cop, atol=1e-12)
+    assert np.allclose(total, zmp(*singles), atol=1e-12, equal_nan=True)

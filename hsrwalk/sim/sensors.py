@@ -3,9 +3,10 @@
 HSR-IX measures the GRF and ZMP with four FSRs per sole (paper, section 3). The simulated FSRs sit at
 the sole's corners; every contact point's normal force is shared among them bilinearly, which keeps
 the force sum and the first moments, so the CoP computed from the four readings is the contact CoP.
-:func:`fsr_split` and :func:`cop_from_fsr` are the reference in numpy; :func:`foot_reading`, which
-the world calls every sample, does the same arithmetic on plain floats for speed, and a test holds the
-two equal.
+:func:`fsr_split` and :func:`cop_from_fsr` are the reference in numpy. The same arithmetic is compiled
+(numba) for speed: :func:`foot_reading` for one sole, and :func:`sole_readings`, which the world calls
+every sample, for both soles and the total ZMP in one call; a test holds the world's readings equal to
+the reference.
 """
 
 from __future__ import annotations
