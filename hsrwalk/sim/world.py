@@ -30,6 +30,8 @@ from hsrwalk.spec.robot import JOINT_ORDER, RobotSpec
 from hsrwalk.spec.sim import SimSpec
 
 Vec = NDArray[np.float64]
+#: Floor stiffness over the pad's in the compliant model (Bullet puts the two in series).
+FLOOR_STIFFNESS_RATIO = 1e6
 
 
 class Sensing(NamedTuple):
@@ -142,12 +144,28 @@ class World:
             sum(c.getDynamicsInfo(self.body, j)[0] for j in range(-1, c.getNumJoints(self.body)))
         )
         for link in self.feet.values():
-            self._set_contact(self.body, link)
-        self._set_contact(self.plane, -1)
+            self._set_contact(self.body, link, sole=True)
+        self._set_contact(self.plane, -1, sole=False)
         self.reset()
 
-    def _set_contact(self, body: int, link: int) -> None:
+    def _set_contact(self, body: int, link: int, sole: bool) -> None:
+        """Friction on soles and ground; in the compliant model the pads on the soles.
+
+        Bullet combines two bodies' contact stiffnesses in series and their dampings in sum, so the
+        floor gets a stiffness a million times the pad's and no damping: rigid beside the pad.
+        """
         k = self.sim.contact
+        extra: dict[str, float] = {}
+        if k.model == "compliant":
+            pad = k.pad
+            extra = (
+                {"contactStiffness": pad.stiffness, "contactDamping": pad.damping}
+                if sole
+                else {
+                    "contactStiffness": FLOOR_STIFFNESS_RATIO * pad.stiffness,
+                    "contactDamping": 0.0,
+                }
+            )
         self.client.changeDynamics(
             body,
             link,
@@ -156,6 +174,7 @@ class World:
             rollingFriction=k.rolling_friction,
             restitution=k.restitution,
             frictionAnchor=int(k.friction_anchor),
+            **extra,
         )
 
     def reset(self, q: Vec | None = None, p_torso: Vec | None = None) -> None:

@@ -2,13 +2,68 @@
 
 from __future__ import annotations
 
+from typing import Literal
+
 from pydantic import model_validator
 
 from hsrwalk.spec.base import SpecModel, field
 
+#: Contact points PyBullet keeps between a box sole and the plane (one persistent manifold).
+SOLE_CONTACT_POINTS = 4
+
+
+class SolePadSpec(SpecModel):
+    """The compliant sole: four rubber pads, one under each corner FSR, as a Kelvin-Voigt solid.
+
+    [Reconstructed: the paper does not describe HSR-IX's soles.] Small humanoids' FSR soles carry
+    the load through a pad over each sensor. A pad of area ``a``, thickness ``t``, Young's modulus
+    ``E`` and viscosity ``eta`` is a spring ``k = E a / t`` beside a damper ``c = eta a / t``. PyBullet
+    keeps one contact point per sole corner, so each contact point gets one pad's ``k`` and ``c``:
+    the four in parallel give the whole sole ``4 k`` and ``4 c``.
+
+    Defaults: solid high-damping rubber pads (Shore A about 45, E = 1.6 MPa; natural rubber of that
+    hardness is 1.3 to 2 MPa) of 15 mm x 15 mm, 3 mm thick, with eta = 4 kPa s: k = 1.2e5 N/m and
+    c = 300 N s/m per pad. The 5.5 kg robot then sinks 0.06 mm on both feet and 0.11 mm on one, with
+    a damping ratio of 0.37 on one foot (loss factor 0.74 at that resonance, a high-damping
+    elastomer's). Softer pads (E = 0.1 MPa, sponge rubber) tip the robot over at 5.6 cm steps.
+    """
+
+    side: float = field("Side of each square pad", "m", default=0.015, gt=0, le=0.05)
+    thickness: float = field("Pad thickness", "m", default=0.003, gt=0, le=0.02)
+    youngs_modulus: float = field(
+        "Pad Young's modulus in compression", "Pa", default=1.6e6, gt=0, le=1e10
+    )
+    viscosity: float = field(
+        "Pad viscosity (Kelvin-Voigt: stress = E strain + viscosity strain rate)",
+        "Pa*s",
+        default=4.0e3,
+        ge=0,
+    )
+
+    @property
+    def stiffness(self) -> float:
+        """One pad's normal stiffness ``E a / t`` [N/m]."""
+        return self.youngs_modulus * self.side**2 / self.thickness
+
+    @property
+    def damping(self) -> float:
+        """One pad's normal damping ``eta a / t`` [N*s/m]."""
+        return self.viscosity * self.side**2 / self.thickness
+
 
 class ContactSpec(SpecModel):
-    """Friction and contact stiffness of the soles and the ground (set explicitly on both)."""
+    """Friction and normal compliance of the soles and the ground (set explicitly on both).
+
+    ``model: compliant`` (default) gives every sole contact point one pad of :class:`SolePadSpec`
+    (PyBullet ``contactStiffness``/``contactDamping``) on a rigid floor; ``model: rigid`` keeps
+    PyBullet's hard contact, whose touchdowns chatter and make f chaotic.
+    """
+
+    model: Literal["compliant", "rigid"] = field(
+        "'compliant' (rubber sole pads, default) or 'rigid' (PyBullet's hard contact)",
+        default="compliant",
+    )
+    pad: SolePadSpec = field("The sole pads of the compliant model", default_factory=SolePadSpec)
 
     lateral_friction: float = field("Coulomb friction coefficient", "1", default=1.0, gt=0)
     spinning_friction: float = field("Torsional friction", "m", default=0.003, ge=0)
