@@ -456,6 +456,78 @@ def run_experiment_cmd(
 
 @app.command()
 @handles_errors
+def sensitivity(
+    spec_file: Annotated[
+        Path | None, typer.Argument(help="Experiment spec (default experiments/paper.yaml).")
+    ] = None,
+    n: Annotated[int, typer.Option("--n", help="Perturbed copies of each condition.", min=2)] = 8,
+    kind: Annotated[
+        str,
+        typer.Option(help="ladder (torso COM y offsets of k * --offset) | seeded (COM and posture)."),
+    ] = "ladder",
+    offset: Annotated[
+        float, typer.Option(help="Perturbation scale [um] (and [urad] for seeded postures).")
+    ] = 1.0,
+    step_length: Annotated[
+        float | None,
+        typer.Option("--step-length", help="One step length for all conditions [cm]."),
+    ] = None,
+    out: Annotated[
+        Path | None, typer.Option(help="Run directory (default: runs/<time>-sensitivity).")
+    ] = None,
+    backend: BackendOpt = None,
+    workers: WorkersOpt = None,
+) -> None:
+    """Measure how chaotic the walks are: CV of f and of the ZMP variances under micro-perturbations.
+
+    Walks N copies of each condition whose torso COM is moved by k micrometres (k = 0..N-1), at
+    the experiment's step lengths, and writes sensitivity.json.
+
+    Examples:
+
+      hsrwalk sensitivity
+
+      hsrwalk sensitivity --n 12 --kind seeded --offset 1
+
+      hsrwalk sensitivity experiments/paper.yaml --step-length 5.6 --out runs/sens
+    """
+    from hsrwalk.experiment.runs import default_run_dir
+    from hsrwalk.experiment.sensitivity import run_sensitivity
+    from hsrwalk.report.tables import print_sensitivity
+    from hsrwalk.errors import SpecError
+    from hsrwalk.spec.base import validate
+    from hsrwalk.spec.experiment import load_experiment
+    from hsrwalk.spec.replicate import ReplicateSpec
+
+    if step_length is not None and not step_length > 0:
+        raise HsrwalkError(f"--step-length: must be > 0 cm, got {step_length:g}")
+    try:
+        family = validate(
+            ReplicateSpec,
+            {"n": n, "kind": kind, "com_offset": offset * 1e-6, "posture_offset": offset * 1e-6},
+        )
+    except SpecError as exc:  # name the option, not the model's field
+        raise SpecError(f"--{str(exc).replace('_', '-')}") from None
+    spec = load_experiment(
+        spec_file or ROOT / "experiments" / "paper.yaml", _backend_overrides(backend, workers)
+    )
+    target = out if out is not None else default_run_dir("sensitivity")
+    with _status("walking the perturbed copies"):
+        result = run_sensitivity(
+            spec, target, family, None if step_length is None else step_length / 100
+        )
+    print_sensitivity(result)
+    typer.echo(f"wrote {target / 'sensitivity.json'}")
+
+
+def _status(what: str) -> Any:
+    from rich.console import Console
+
+    return Console(stderr=True).status(what)
+
+
+@app.command()
+@handles_errors
 def calibrate(
     spec_file: Annotated[
         Path | None,

@@ -64,6 +64,14 @@ def walk_spec(spec: ExperimentSpec, pert: Perturbation, condition: str, step: fl
     )
 
 
+def paper_step(spec: ExperimentSpec, max_step: dict[Any, float], condition: str) -> float:
+    """The paper protocol's step of ``condition`` given each condition's maximum step [m]: its own,
+    or for the feedback condition the CPG condition's (``feedback_step: same-as-cpg``)."""
+    if condition == "cpg-feedback" and spec.feedback_step == "same-as-cpg" and "cpg" in max_step:
+        return max_step["cpg"]
+    return max_step[condition]
+
+
 class Runner:
     def __init__(self, evaluator: Evaluator, cache: RolloutCache, record: bool) -> None:
         self.ev, self.cache, self.record = evaluator, cache, record
@@ -147,15 +155,9 @@ def _run(
     # the final walks
     plan: list[tuple[str, Any, str, float]] = []  # perturbation, condition, protocol, step
     for pert in spec.perturbations:
+        mine = {c: max_step[(pert.name, c)] for c in spec.conditions}
         for c in spec.conditions:
-            step = max_step[(pert.name, c)]
-            if (
-                c == "cpg-feedback"
-                and spec.feedback_step == "same-as-cpg"
-                and "cpg" in spec.conditions
-            ):
-                step = max_step[(pert.name, "cpg")]
-            plan.append((pert.name, c, "paper", step))
+            plan.append((pert.name, c, "paper", paper_step(spec, mine, c)))
         reached = [max_step[(pert.name, c)] for c in spec.conditions]
         common = spec.common_step if spec.common_step is not None else min(reached)
         for c in spec.conditions:

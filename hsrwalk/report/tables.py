@@ -96,3 +96,23 @@ def print_report(summary: pd.DataFrame, ratios: pd.DataFrame) -> None:
     for _, r in ratios.iterrows():
         t2.add_row(str(r["protocol"]), str(r["ratio"]), _fmt(r["ours"], 3), _fmt(r["paper"], 3))
     console.print(t2, markup=False)
+
+
+def print_sensitivity(result: dict[str, object]) -> None:
+    """Print a sensitivity result: per condition, the spread of f and of the ZMP variances."""
+    from rich.console import Console
+    from rich.table import Table
+
+    t = Table(title="spread under micro-perturbations (CV = std / mean)", highlight=False)
+    for col in ("condition", "S cm", "done", "f N", "CV f", "CV var x", "CV var y"):
+        t.add_column(col, justify="left" if col == "condition" else "right")
+    conditions: dict[str, dict[str, object]] = result["conditions"]  # type: ignore[assignment]
+    for c, s in conditions.items():
+        f: dict[str, float] = s["f_N"]  # type: ignore[assignment]
+        vx: dict[str, float] = s["zmp_var_x_cm2"]  # type: ignore[assignment]
+        vy: dict[str, float] = s["zmp_var_y_cm2"]  # type: ignore[assignment]
+        outcomes: dict[str, int] = s["outcomes"]  # type: ignore[assignment]
+        done = f"{outcomes.get('completed', 0)}/{sum(outcomes.values())}"
+        pct = [_fmt(100 * d["cv"], 1) + " %" for d in (f, vx, vy)]
+        t.add_row(c, _fmt(s["step_length_cm"], 1), done, _fmt(f["mean"], 1), *pct)
+    Console().print(t, markup=False)

@@ -175,7 +175,7 @@ def rollout(spec: WalkSpec, keep_trace: bool = True, world: World | None = None)
 def _walk(spec: WalkSpec, w: World, keep_trace: bool) -> Rollout:
     sim = spec.sim
     dt = sim.control_period
-    w.reset()
+    w.reset(w.nominal.q + np.asarray(spec.posture_offsets) if spec.posture_offsets else None)
     settle = round(sim.settle_time / dt)
     for _ in range(settle):
         w.step(w.nominal.q)

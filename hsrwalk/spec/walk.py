@@ -53,6 +53,12 @@ class WalkSpec(SpecModel):
         ge=0,
     )
     metrics: MetricsSpec = field("Scoring", default_factory=MetricsSpec)
+    posture_offsets: tuple[float, ...] = field(
+        "Offsets added to the nominal joint angles at the start, joint order of the URDF (a"
+        " replicate's micro-perturbation); empty for none, else 12 values",
+        "rad",
+        default=(),
+    )
     seed: int = field(
         "Seed of every random choice (kept in the run's provenance)", "1", default=0, ge=0
     )
@@ -61,6 +67,10 @@ class WalkSpec(SpecModel):
     def _cpg_needed(self) -> WalkSpec:
         if self.condition != "constant" and self.cpg is None:
             raise ValueError(f"condition {self.condition!r} needs cpg parameters, got cpg=None")
+        if len(self.posture_offsets) not in (0, 12):
+            raise ValueError(
+                f"posture_offsets must hold 0 or 12 joint offsets, got {len(self.posture_offsets)}"
+            )
         return self
 
 
