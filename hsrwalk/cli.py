@@ -463,7 +463,9 @@ def sensitivity(
     n: Annotated[int, typer.Option("--n", help="Perturbed copies of each condition.", min=2)] = 8,
     kind: Annotated[
         str,
-        typer.Option(help="ladder (torso COM y offsets of k * --offset) | seeded (COM and posture)."),
+        typer.Option(
+            help="ladder (torso COM y offsets of k * --offset) | seeded (COM and posture)."
+        ),
     ] = "ladder",
     offset: Annotated[
         float, typer.Option(help="Perturbation scale [um] (and [urad] for seeded postures).")
@@ -491,10 +493,10 @@ def sensitivity(
 
       hsrwalk sensitivity experiments/paper.yaml --step-length 5.6 --out runs/sens
     """
+    from hsrwalk.errors import SpecError
     from hsrwalk.experiment.runs import default_run_dir
     from hsrwalk.experiment.sensitivity import run_sensitivity
     from hsrwalk.report.tables import print_sensitivity
-    from hsrwalk.errors import SpecError
     from hsrwalk.spec.base import validate
     from hsrwalk.spec.experiment import load_experiment
     from hsrwalk.spec.replicate import ReplicateSpec

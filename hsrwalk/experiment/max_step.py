@@ -71,3 +71,114 @@ class GridSearch:
 def worked(metrics: dict[str, object]) -> bool:
     """A walk works when it completed: no fall, no blow-up, no singularity, no error."""
     return metrics.get("outcome") == "completed"
+
+
+@dataclass
+class ReplicatedSearch:
+    """The largest grid step that at least ``fraction`` of ``n`` replicates complete, and each
+    replicate's own maximum step.
+
+    [Reconstructed: the paper raised S on its one robot.] First the grid is bisected (or stepped)
+    on replicate 0 alone. Then every replicate walks at the step found, and the window of steps
+    walked by all replicates grows one grid point down until all of them complete its lowest step,
+    and one grid point up until none completes its highest. When each replicate's success falls
+    with the step length (the assumption bisection already makes), every replicate's maximum step
+    lies in that window, at far fewer walks than a search per replicate.
+
+    Attributes:
+        nominal: The search on replicate 0.
+        n: Replicates.
+        fraction: Completed fraction a step needs.
+        completed: Per tested grid index, the replicates that completed it (index -> replicate ->
+            completed).
+    """
+
+    nominal: GridSearch
+    n: int
+    fraction: float = 0.9
+    completed: dict[int, dict[int, bool]] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        self._lo: int | None = None  # lowest and highest grid index walked by every replicate
+        self._hi = -1
+
+    def _index(self, step: float) -> int:
+        return round((step - self.nominal.low) / self.nominal.resolution)
+
+    def _frac(self, k: int) -> float:
+        done = self.completed.get(k, {})
+        return sum(done.values()) / self.n if len(done) == self.n else math.nan
+
+    def _next_index(self) -> int | None:
+        """The grid index the window needs next, or None when it is complete."""
+        if self._lo is None:
+            return max(self.nominal._ok, 0)
+        if self._frac(self._lo) < 1.0 and self._lo > 0:
+            return self._lo - 1
+        if self._frac(self._hi) > 0.0 and self._hi < self.nominal.n:
+            return self._hi + 1
+        return None
+
+    def propose(self) -> list[tuple[float, int]] | None:
+        """The (step [m], replicate) walks to run next, or None when the search is over."""
+        step = self.nominal.propose()
+        if step is not None:
+            return [(step, 0)]
+        while (k := self._next_index()) is not None:
+            seen = self.completed.get(k, {})
+            todo = [r for r in range(self.n) if r not in seen]
+            if todo:
+                return [(self.nominal.point(k), r) for r in todo]
+            self._grow(k)  # every replicate already walked it
+        return None
+
+    def _grow(self, k: int) -> None:
+        self._lo = k if self._lo is None else min(self._lo, k)
+        self._hi = max(self._hi, k)
+
+    def tell(self, step: float, replicate: int, worked: bool) -> None:
+        """Record one walk's outcome (tell every walk of a proposal, then propose again)."""
+        k = self._index(step)
+        bisecting = self.nominal.propose() is not None
+        if bisecting:
+            self.nominal.tell(step, worked)
+        self.completed.setdefault(k, {})[replicate] = worked
+        if not bisecting and len(self.completed[k]) == self.n:
+            self._grow(k)
+
+    def _passing(self) -> int:
+        """Largest grid index below which every tested index has enough replicates (-1: none)."""
+        ok = -1 if self._lo is None or self._frac(self._lo) < self.fraction else self._lo
+        for k in range(ok + 1, self._hi + 1):
+            if not self._frac(k) >= self.fraction:
+                break
+            ok = k
+        return ok
+
+    @property
+    def result(self) -> float:
+        """The largest step that enough replicates complete [m]; NaN when even ``low`` fails."""
+        ok = self._passing()
+        return self.nominal.point(ok) if ok >= 0 else math.nan
+
+    @property
+    def capped(self) -> bool:
+        """Whether the last grid point itself passed (the maximum is at least ``high``)."""
+        return self._passing() == self.nominal.n
+
+    def per_replicate(self) -> list[float]:
+        """Each replicate's maximum step: the largest step of the window it completed [m] (NaN
+        when it completed none)."""
+        out = []
+        for r in range(self.n):
+            ks = [k for k, d in self.completed.items() if d.get(r) and len(d) == self.n]
+            out.append(self.nominal.point(max(ks)) if ks else math.nan)
+        return out
+
+    def fractions(self) -> dict[float, float]:
+        """Completed fraction at every step walked by all replicates [m -> 1]."""
+        return {
+            self.nominal.point(k): self._frac(k)
+            for k in sorted(self.completed)
+            if len(self.completed[k]) == self.n
+        }

@@ -51,6 +51,8 @@ def perturbed(walk: WalkSpec, r: Replicate) -> WalkSpec:
     if r.index == 0:
         return walk
     torso = walk.robot.torso
-    torso = torso.model_copy(update={"com_x": torso.com_x + r.com_dx, "com_y": torso.com_y + r.com_dy})
+    torso = torso.model_copy(
+        update={"com_x": torso.com_x + r.com_dx, "com_y": torso.com_y + r.com_dy}
+    )
     robot = walk.robot.model_copy(update={"torso": torso})
     return walk.model_copy(update={"robot": robot, "posture_offsets": r.posture})

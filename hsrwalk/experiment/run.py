@@ -1,30 +1,33 @@
-"""`hsrwalk run-experiment` as a library call: the paper's three conditions, end to end.
+"""`hsrwalk run-experiment` as a library call: the paper's three conditions, end to end, replicated.
 
-For every repeat (perturbation) and condition, the maximum step length is searched (see
-:mod:`hsrwalk.experiment.max_step`); then the final walks are simulated with their traces and
-recordings under two protocols:
+For every named perturbation and condition, the maximum step length is searched over the replicates
+(see :class:`~hsrwalk.experiment.max_step.ReplicatedSearch`); then every replicate walks the final
+walks under two protocols:
 
 - ``paper``: each condition at its own maximum step, the feedback condition at the CPG condition's
   (the paper's protocol; ``feedback_step`` selects);
 - ``common``: every condition at one step length (``common_step``, or the largest that all reach),
   since f grows with the step length.
 
+The replicates are the same micro-perturbations in every condition, so that comparisons are paired.
 All independent walks of a round run in parallel on the configured backend. Every finished walk is
-cached in the run directory, so that an interrupted run resumes without redoing any.
+cached in the run directory, so that an interrupted run resumes without redoing any. Replicate 0's
+final walks keep a rerun recording; every final walk keeps its trace.
 """
 
 from __future__ import annotations
 
-import functools
 import math
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import pandas as pd
 
 from hsrwalk.experiment.cache import RolloutCache, walk_key
-from hsrwalk.experiment.max_step import GridSearch, worked
+from hsrwalk.experiment.max_step import GridSearch, ReplicatedSearch, worked
+from hsrwalk.experiment.replicates import Replicate, perturbed, replicates
 from hsrwalk.experiment.runs import init_run_dir
 from hsrwalk.experiment.tasks import run_walks
 from hsrwalk.io import atomic_write, atomic_write_json
@@ -33,15 +36,24 @@ from hsrwalk.spec.experiment import ExperimentSpec, MaxStepSpec, Perturbation
 from hsrwalk.spec.walk import WalkSpec
 
 RESULT_COLUMNS = (
-    "perturbation", "seed", "condition", "protocol", "step_length_cm", "f_N", "zmp_var_x_cm2",
-    "zmp_var_y_cm2", "max_step_cm", "max_step_capped", "fell", "outcome", "n_steps", "walk_dir",
+    "perturbation", "replicate", "seed", "condition", "protocol", "step_length_cm", "f_N",
+    "zmp_var_x_cm2", "zmp_var_y_cm2", "max_step_cm", "replicate_max_step_cm", "max_step_capped",
+    "fell", "outcome", "n_steps", "walk_dir",
 )  # fmt: skip
 
 Progress = Callable[[str, int, int], None]
+#: Makes the walk of one search key at (step length [m], replicate index).
+Maker = Callable[[float, int], WalkSpec]
 
 
-def walk_spec(spec: ExperimentSpec, pert: Perturbation, condition: str, step: float) -> WalkSpec:
-    """The walk of one condition and repeat at step length ``step`` [m]."""
+def walk_spec(
+    spec: ExperimentSpec,
+    pert: Perturbation,
+    condition: str,
+    step: float,
+    rep: Replicate | None = None,
+) -> WalkSpec:
+    """The walk of one condition, named perturbation and replicate at step length ``step`` [m]."""
     torso = spec.robot.torso.model_copy(
         update={
             k: v
@@ -52,7 +64,7 @@ def walk_spec(spec: ExperimentSpec, pert: Perturbation, condition: str, step: fl
     robot = spec.robot.model_copy(update={"torso": torso})
     command = spec.gait.command.model_copy(update={"step_length": step})
     gait = spec.gait.model_copy(update={"command": command})
-    return WalkSpec(
+    walk = WalkSpec(
         robot=robot,
         sim=spec.sim,
         gait=gait,
@@ -62,6 +74,12 @@ def walk_spec(spec: ExperimentSpec, pert: Perturbation, condition: str, step: fl
         metrics=spec.metrics,
         seed=pert.seed,
     )
+    return walk if rep is None else perturbed(walk, rep)
+
+
+def walk_dir_name(condition: str, step: float, replicate: int) -> str:
+    """The directory name of a final walk, e.g. ``cpg-S0850-r00`` (step in 0.1 mm)."""
+    return f"{condition}-S{round(step * 1e4):04d}-r{replicate:02d}"
 
 
 def paper_step(spec: ExperimentSpec, max_step: dict[Any, float], condition: str) -> float:
@@ -73,17 +91,35 @@ def paper_step(spec: ExperimentSpec, max_step: dict[Any, float], condition: str)
 
 
 class Runner:
+    """Walks through an evaluator, with every finished walk cached in a run directory.
+
+    Args:
+        evaluator: Where walks run.
+        cache: The run directory's cache.
+        record: Whether walks written to a directory keep a rerun recording.
+    """
+
     def __init__(self, evaluator: Evaluator, cache: RolloutCache, record: bool) -> None:
         self.ev, self.cache, self.record = evaluator, cache, record
 
-    def walks(self, specs: list[WalkSpec], outs: list[str | None]) -> list[dict[str, Any]]:
+    def walks(
+        self,
+        specs: list[WalkSpec],
+        outs: list[str | None],
+        records: list[bool] | None = None,
+    ) -> list[dict[str, Any]]:
+        """Metrics of each walk, in order; with ``outs[i]`` set, the walk's directory is written
+        (and recorded where ``records[i]``, default the runner's ``record``)."""
+        recs = [self.record and (records is None or records[i]) for i in range(len(specs))]
         keys = [
-            walk_key(s, "metrics" if o is None else f"walk:{o}:{self.record}")
-            for s, o in zip(specs, outs, strict=True)
+            walk_key(s, "metrics" if o is None else f"walk:{o}:{r}")
+            for s, o, r in zip(specs, outs, recs, strict=True)
         ]
         results: list[dict[str, Any] | None] = [self.cache.get(k) for k in keys]
         todo = [i for i, r in enumerate(results) if r is None]
-        fresh = run_walks(self.ev, [specs[i] for i in todo], [outs[i] for i in todo], self.record)
+        fresh = run_walks(
+            self.ev, [specs[i] for i in todo], [outs[i] for i in todo], [recs[i] for i in todo]
+        )
         for i, m in zip(todo, fresh, strict=True):
             if m.get("outcome") != "error":
                 self.cache.put(keys[i], m)
@@ -93,28 +129,28 @@ class Runner:
 
 def search_max_steps(
     runner: Runner,
-    makers: dict[Any, Callable[[float], WalkSpec]],
+    makers: dict[Any, Maker],
     ms: MaxStepSpec,
+    n: int = 1,
     progress: Progress | None = None,
-) -> dict[Any, GridSearch]:
-    """Run one maximum-step search per key in lockstep: each round walks every open search's proposal
-    in parallel."""
-    searches = {key: GridSearch(ms.low, ms.high, ms.resolution, ms.method) for key in makers}
+) -> dict[Any, ReplicatedSearch]:
+    """Run one replicated maximum-step search per key in lockstep: each round walks every open
+    search's proposals in parallel."""
+    searches = {
+        key: ReplicatedSearch(GridSearch(ms.low, ms.high, ms.resolution, ms.method), n, ms.fraction)
+        for key in makers
+    }
     rounds = 0
     while True:
-        asks: list[tuple[Any, float]] = []
-        for key, search in searches.items():
-            proposal = search.propose()
-            if proposal is not None:
-                asks.append((key, proposal))
+        asks = [(key, st, r) for key, s in searches.items() for st, r in (s.propose() or [])]
         if not asks:
             return searches
         rounds += 1
         if progress:
-            progress(f"max-step search, round {rounds}", rounds, 0)
-        specs = [makers[key](step) for key, step in asks]
-        for (key, step), m in zip(asks, runner.walks(specs, [None] * len(specs)), strict=True):
-            searches[key].tell(step, worked(m))
+            progress(f"max-step search, round {rounds} ({len(asks)} walks)", rounds, 0)
+        specs = [makers[key](st, r) for key, st, r in asks]
+        for (key, st, r), m in zip(asks, runner.walks(specs, [None] * len(specs)), strict=True):
+            searches[key].tell(st, r, worked(m))
 
 
 def run_experiment(
@@ -126,8 +162,9 @@ def run_experiment(
     """Run the experiment into ``out`` (resuming what a previous run there finished).
 
     Returns:
-        The results table (one row per repeat, condition and protocol), also written as
-        ``results.csv`` and ``results.parquet``.
+        The results table (one row per walk: perturbation, replicate, condition and protocol),
+        also written as ``results.csv`` and ``results.parquet``, with ``summary.csv`` and
+        ``findings.csv`` (see :mod:`hsrwalk.experiment.findings`) and ``max_step.json``.
     """
     if not (out / "spec.resolved.yaml").exists():
         init_run_dir(out, spec, spec.perturbations[0].seed)
@@ -140,69 +177,129 @@ def run_experiment(
             ev.close()
 
 
-def _run(
-    spec: ExperimentSpec, out: Path, runner: Runner, progress: Progress | None
-) -> pd.DataFrame:
-    perts = {p.name: p for p in spec.perturbations}
-    makers: dict[Any, Callable[[float], WalkSpec]] = {
-        (pert.name, c): functools.partial(walk_spec, spec, pert, c)
-        for pert in spec.perturbations
-        for c in spec.conditions
-    }
-    searches = search_max_steps(runner, makers, spec.max_step, progress)
-    rounds = max(len(g.trials) for g in searches.values())
-    max_step = {key: s.result for key, s in searches.items()}
-    # the final walks
-    plan: list[tuple[str, Any, str, float]] = []  # perturbation, condition, protocol, step
+@dataclass(frozen=True)
+class FinalWalk:
+    """One final walk: perturbation name, condition, step length [m], replicate."""
+
+    pert: str
+    condition: str
+    step: float
+    replicate: int
+
+
+def plan_protocols(
+    spec: ExperimentSpec, max_step: dict[tuple[str, str], float]
+) -> list[tuple[str, str, str, float]]:
+    """(perturbation, condition, protocol, step [m]) of every protocol's walk, before replicates."""
+    plan: list[tuple[str, str, str, float]] = []
     for pert in spec.perturbations:
         mine = {c: max_step[(pert.name, c)] for c in spec.conditions}
         for c in spec.conditions:
             plan.append((pert.name, c, "paper", paper_step(spec, mine, c)))
-        reached = [max_step[(pert.name, c)] for c in spec.conditions]
-        common = spec.common_step if spec.common_step is not None else min(reached)
-        for c in spec.conditions:
-            plan.append((pert.name, c, "common", common))
-    unique: dict[tuple[str, Any, float], str] = {}
-    for pname, c, _, step in plan:
-        if not math.isnan(step):
-            name = f"{c}-S{round(step * 1e4):04d}"
-            unique.setdefault((pname, c, step), str(out / "walks" / pname / name))
-    keys = list(unique)
+        common = spec.common_step if spec.common_step is not None else min(mine.values())
+        plan.extend((pert.name, c, "common", common) for c in spec.conditions)
+    return plan
+
+
+def final_walks(
+    spec: ExperimentSpec, plan: list[tuple[str, str, str, float]], n: int
+) -> list[FinalWalk]:
+    """The distinct final walks of a plan, every replicate of each (NaN steps left out)."""
+    seen = dict.fromkeys(
+        FinalWalk(p, c, step, r) for p, c, _, step in plan if not math.isnan(step) for r in range(n)
+    )
+    return list(seen)
+
+
+def _run(
+    spec: ExperimentSpec, out: Path, runner: Runner, progress: Progress | None
+) -> pd.DataFrame:
+    perts = {p.name: p for p in spec.perturbations}
+    reps = replicates(spec.replicates)
+    makers: dict[Any, Maker] = {
+        (p.name, c): _maker(spec, p, c, reps) for p in spec.perturbations for c in spec.conditions
+    }
+    searches = search_max_steps(runner, makers, spec.max_step, len(reps), progress)
+    plan = plan_protocols(spec, {key: s.result for key, s in searches.items()})
+    walks = final_walks(spec, plan, len(reps))
     if progress:
-        progress(f"final walks ({len(keys)})", rounds + 1, 0)
-    specs = [walk_spec(spec, perts[pname], c, step) for pname, c, step in keys]
-    metrics = runner.walks(specs, [unique[k] for k in keys])
-    done = dict(zip(keys, metrics, strict=True))
+        progress(f"final walks ({len(walks)})", 0, 0)
+    dirs = {
+        w: out / "walks" / w.pert / walk_dir_name(w.condition, w.step, w.replicate) for w in walks
+    }
+    metrics = runner.walks(
+        [walk_spec(spec, perts[w.pert], w.condition, w.step, reps[w.replicate]) for w in walks],
+        [str(dirs[w]) for w in walks],
+        [w.replicate == 0 for w in walks],
+    )
+    done = dict(zip(walks, metrics, strict=True))
+    table = result_table(
+        spec, plan, searches, done, {w: str(d.relative_to(out)) for w, d in dirs.items()}
+    )
+    write_results(out, spec, table, searches)
+    return table
+
+
+def _maker(
+    spec: ExperimentSpec, pert: Perturbation, condition: str, reps: list[Replicate]
+) -> Maker:
+    return lambda step, r: walk_spec(spec, pert, condition, step, reps[r])
+
+
+def result_table(
+    spec: ExperimentSpec,
+    plan: list[tuple[str, str, str, float]],
+    searches: dict[Any, ReplicatedSearch],
+    done: dict[FinalWalk, dict[str, Any]],
+    dirs: dict[FinalWalk, str],
+) -> pd.DataFrame:
+    """One row per protocol walk and replicate (see :data:`RESULT_COLUMNS`)."""
+    seeds = {p.name: p.seed for p in spec.perturbations}
     rows = []
     for pname, c, protocol, step in plan:
-        m = done.get((pname, c, step), {"outcome": "no-step", "fell": False})
         s = searches[(pname, c)]
-        rows.append(
-            {
-                "perturbation": pname,
-                "seed": perts[pname].seed,
-                "condition": c,
-                "protocol": protocol,
-                "step_length_cm": 100 * step,
-                "f_N": m.get("f_N", math.nan),
-                "zmp_var_x_cm2": m.get("zmp_var_x_cm2", math.nan),
-                "zmp_var_y_cm2": m.get("zmp_var_y_cm2", math.nan),
-                "max_step_cm": 100 * s.result,
-                "max_step_capped": s.capped,
-                "fell": bool(m.get("fell", False)),
-                "outcome": m.get("outcome"),
-                "n_steps": m.get("n_steps", 0),
-                "walk_dir": str(Path(unique[(pname, c, step)]).relative_to(out))
-                if (pname, c, step) in unique
-                else "",
-            }
-        )
-    table = pd.DataFrame(rows, columns=list(RESULT_COLUMNS))
+        own = s.per_replicate()
+        for r in range(spec.replicates.n):
+            w = FinalWalk(pname, c, step, r)
+            m = done.get(w, {"outcome": "no-step", "fell": False})
+            rows.append(
+                {
+                    "perturbation": pname, "replicate": r, "seed": seeds[pname], "condition": c,
+                    "protocol": protocol, "step_length_cm": 100 * step,
+                    "f_N": m.get("f_N", math.nan), "zmp_var_x_cm2": m.get("zmp_var_x_cm2", math.nan),
+                    "zmp_var_y_cm2": m.get("zmp_var_y_cm2", math.nan),
+                    "max_step_cm": 100 * s.result, "replicate_max_step_cm": 100 * own[r],
+                    "max_step_capped": s.capped, "fell": bool(m.get("fell", False)),
+                    "outcome": m.get("outcome"), "n_steps": m.get("n_steps", 0),
+                    "walk_dir": dirs.get(w, ""),
+                }
+            )  # fmt: skip
+    return pd.DataFrame(rows, columns=list(RESULT_COLUMNS))
+
+
+def write_results(
+    out: Path, spec: ExperimentSpec, table: pd.DataFrame, searches: dict[Any, ReplicatedSearch]
+) -> None:
+    """Write results.csv/.parquet, summary.csv, findings.csv and max_step.json atomically."""
+    from hsrwalk.experiment.findings import findings, summary
+
     atomic_write(out / "results.csv", lambda tmp: table.to_csv(tmp, index=False))
     atomic_write(out / "results.parquet", lambda tmp: table.to_parquet(tmp, index=False))
+    seed = spec.replicates.seed
+    s, f = summary(table, seed), findings(table, seed)
+    atomic_write(out / "summary.csv", lambda tmp: s.to_csv(tmp, index=False))
+    atomic_write(out / "findings.csv", lambda tmp: f.to_csv(tmp, index=False))
     atomic_write_json(
         out / "max_step.json",
-        {f"{pn}/{c}": {"max_step_cm": 100 * g.result, "capped": g.capped, "trials_cm": [[100 * a, b] for a, b in g.trials]}
-         for (pn, c), g in searches.items()},
-    )  # fmt: skip
-    return table
+        {
+            f"{pn}/{c}": {
+                "max_step_cm": 100 * g.result,
+                "capped": g.capped,
+                "fraction": g.fraction,
+                "completed_fraction": {f"{100 * k:.1f}": v for k, v in g.fractions().items()},
+                "replicate_max_step_cm": [100 * v for v in g.per_replicate()],
+                "nominal_trials_cm": [[100 * a, b] for a, b in g.nominal.trials],
+            }
+            for (pn, c), g in searches.items()
+        },
+    )

@@ -17,11 +17,12 @@ from hsrwalk.spec.walk import WalkSpec
 
 @dataclass(frozen=True)
 class WalkTasks:
-    """Walk ``specs[i]``; with ``outs[i]`` set, write its run directory (trace, recording) there."""
+    """Walk ``specs[i]``; with ``outs[i]`` set, write its run directory there (trace, and the
+    recording where ``records[i]``)."""
 
     specs: tuple[WalkSpec, ...]
     outs: tuple[str | None, ...]
-    record: bool = True
+    records: tuple[bool, ...]
     n_eq: int = 0
     n_ineq: int = 0
 
@@ -37,7 +38,7 @@ class WalkTasks:
 
             from hsrwalk.experiment.walk import run_walk
 
-            metrics = run_walk(self.specs[i], Path(out), record=self.record).metrics
+            metrics = run_walk(self.specs[i], Path(out), record=self.records[i]).metrics
         return Evaluation(float(metrics["f_N"]), info=dict(metrics))  # type: ignore[arg-type]
 
 
@@ -45,12 +46,20 @@ def run_walks(
     evaluator: Evaluator,
     specs: list[WalkSpec],
     outs: list[str | None] | None = None,
-    record: bool = True,
+    records: list[bool] | bool = True,
 ) -> list[dict[str, object]]:
-    """Metrics of each walk, in order; a walk that failed twice gets ``{"outcome": "error", ...}``."""
+    """Metrics of each walk, in order; a walk that failed twice gets ``{"outcome": "error", ...}``.
+
+    Args:
+        evaluator: Where the walks run.
+        specs: The walks.
+        outs: Run directory of each walk, or None for metrics only.
+        records: Whether each walk written to a directory keeps its recording (or one for all).
+    """
     if not specs:
         return []
-    tasks = WalkTasks(tuple(specs), tuple(outs or [None] * len(specs)), record)
+    recs = [records] * len(specs) if isinstance(records, bool) else list(records)
+    tasks = WalkTasks(tuple(specs), tuple(outs or [None] * len(specs)), tuple(recs))
     results = evaluator.evaluate(tasks, [np.array([float(i)]) for i in range(len(specs))])
     out = []
     for spec, e in zip(specs, results, strict=True):

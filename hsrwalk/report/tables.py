@@ -6,12 +6,6 @@ import math
 
 import pandas as pd
 
-#: The paper's results: f [N] over seven steps and the maximum step length [cm].
-PAPER = {
-    "constant": {"f_N": 15341.43, "max_step_cm": 5.5},
-    "cpg": {"f_N": 20199.36, "max_step_cm": 6.5},
-    "cpg-feedback": {"f_N": 13513.12, "max_step_cm": 6.5},
-}
 LABELS = {
     "constant": "constant COM height, cycloid foot",
     "cpg": "CPG vertical COM + foot, no feedback",

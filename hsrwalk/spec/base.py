@@ -267,6 +267,15 @@ def load_spec(
         overrides: Values to set after loading, by dotted YAML path (``{"gait.n_steps": 2}``).
         includes: Keys whose string value is a path to inline.
     """
+    data = load_data(path, includes)
+    for key, value in (overrides or {}).items():
+        set_path(data, key.split("."), value)
+    return validate(model, data)
+
+
+def load_data(path: str | Path, includes: tuple[str, ...] = ("robot", "cpg")) -> dict[str, Any]:
+    """A spec file's mapping with the ``includes`` keys that hold paths (relative to the file)
+    replaced by those files' mappings; not validated."""
     p = Path(path)
     data = load_yaml(p)
     base = p.resolve().parent
@@ -277,9 +286,7 @@ def load_spec(
                 data[key] = load_yaml((base / value).resolve())
             except SpecError as exc:
                 raise SpecError(f"{key}: {exc}") from None
-    for key, value in (overrides or {}).items():
-        set_path(data, key.split("."), value)
-    return validate(model, data)
+    return data
 
 
 def check_order(low: float, high: float, names: tuple[str, str]) -> None:

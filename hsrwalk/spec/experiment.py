@@ -10,6 +10,7 @@ from pydantic import model_validator
 from hsrwalk.spec.base import SpecModel, check_order, field, load_spec
 from hsrwalk.spec.cpg import CpgParams
 from hsrwalk.spec.gait import GaitSpec
+from hsrwalk.spec.replicate import ReplicateSpec
 from hsrwalk.spec.robot import RobotSpec
 from hsrwalk.spec.sim import SimSpec
 from hsrwalk.spec.walk import Condition, MetricsSpec
@@ -25,6 +26,14 @@ class MaxStepSpec(SpecModel):
         "'bisect' (binary search on the grid; assumes that a step that works makes every shorter one "
         "work) or 'stepped' (raise S one grid step at a time until the first failure, as the paper did)",
         default="bisect",
+    )
+    fraction: float = field(
+        "The maximum step is the largest grid step that at least this fraction of the replicates "
+        "complete",
+        "1",
+        default=0.9,
+        gt=0,
+        le=1,
     )
 
     @model_validator(mode="after")
@@ -78,7 +87,14 @@ class ExperimentSpec(SpecModel):
         gt=0,
     )
     perturbations: tuple[Perturbation, ...] = field(
-        "Repeats (seeds, mass asymmetries) for spreads", default=(Perturbation(),), min_length=1
+        "Named perturbations of the robot (mass asymmetries), each walked with every replicate",
+        default=(Perturbation(),),
+        min_length=1,
+    )
+    replicates: ReplicateSpec = field(
+        "Micro-perturbed replicates of every walk, shared by all conditions (paired comparisons); "
+        "also a bare count",
+        default_factory=ReplicateSpec,
     )
     metrics: MetricsSpec = field("Scoring", default_factory=MetricsSpec)
     backend: Literal["serial", "pool", "ray"] = field("Where walks are simulated", default="pool")

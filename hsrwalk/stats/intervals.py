@@ -47,7 +47,9 @@ def _finite(*columns: Sequence[float]) -> list[np.ndarray]:
     return [a[keep] for a in arrays]
 
 
-def _bootstrap(data: tuple[np.ndarray, ...], statistic, seed: int, level: float) -> tuple[float, float]:  # type: ignore[no-untyped-def]
+def _bootstrap(
+    data: tuple[np.ndarray, ...], statistic, seed: int, level: float
+) -> tuple[float, float]:  # type: ignore[no-untyped-def]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # a degenerate BCa warns and returns NaN: handled below
         res = stats.bootstrap(

@@ -1,0 +1,115 @@
+"""What a replicated experiment says: means with intervals, and the paper's findings as verdicts.
+
+``summary`` gives, per protocol, condition and metric, the mean over the walks (every named
+perturbation and replicate) with its seeded 95 % bootstrap interval. ``findings`` tests the paper's
+claims as paired ratios of means between two conditions (pairs: the same perturbation and
+replicate), with a paired bootstrap interval and the verdict it gives (see
+:func:`hsrwalk.stats.verdict`).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Literal, NamedTuple
+
+import pandas as pd
+
+from hsrwalk.paper import PAPER
+from hsrwalk.stats import mean_interval, ratio_interval, verdict
+
+#: Metrics summarised per condition (the maximum step is the replicates' own, from the search).
+METRICS = ("f_N", "zmp_var_x_cm2", "zmp_var_y_cm2", "replicate_max_step_cm")
+SUMMARY_COLUMNS = ("protocol", "condition", "metric", "n", "mean", "std", "ci_low", "ci_high")
+FINDING_COLUMNS = (
+    "finding", "protocol", "paper_ratio", "ratio", "ci_low", "ci_high", "verdict", "n",
+)  # fmt: skip
+
+
+class Finding(NamedTuple):
+    """A paper's claim: ratio ``metric(num) / metric(den)`` lies on ``side`` of 1."""
+
+    name: str
+    metric: str
+    num: str
+    den: str
+    side: Literal[">", "<"]
+    paper: float
+
+
+def _paper_ratio(metric: str, num: str, den: str) -> float:
+    try:
+        return PAPER[num][metric] / PAPER[den][metric]
+    except KeyError:
+        return math.nan
+
+
+def _finding(name: str, metric: str, num: str, den: str, side: Literal[">", "<"]) -> Finding:
+    key = "max_step_cm" if metric == "replicate_max_step_cm" else metric
+    return Finding(name, metric, num, den, side, _paper_ratio(key, num, den))
+
+
+#: The paper's findings (sec. 3): the vertical COM motion raises f, the ZMP variation and the
+#: maximum step; the GRF feedback lowers f and the ZMP variation, below the constant-height f.
+FINDINGS = (
+    _finding("f cpg/constant > 1", "f_N", "cpg", "constant", ">"),
+    _finding("f cpg-feedback/cpg < 1", "f_N", "cpg-feedback", "cpg", "<"),
+    _finding("f cpg-feedback/constant < 1", "f_N", "cpg-feedback", "constant", "<"),
+    _finding("ZMP var x cpg/constant > 1", "zmp_var_x_cm2", "cpg", "constant", ">"),
+    _finding("ZMP var y cpg/constant > 1", "zmp_var_y_cm2", "cpg", "constant", ">"),
+    _finding("ZMP var x cpg-feedback/cpg < 1", "zmp_var_x_cm2", "cpg-feedback", "cpg", "<"),
+    _finding("ZMP var y cpg-feedback/cpg < 1", "zmp_var_y_cm2", "cpg-feedback", "cpg", "<"),
+    _finding("max step cpg/constant > 1", "replicate_max_step_cm", "cpg", "constant", ">"),
+)
+
+
+def _scored(table: pd.DataFrame) -> pd.DataFrame:
+    """The walks that count: completed ones (a fall's f and variances are not comparable)."""
+    return table[table["outcome"] == "completed"]
+
+
+def summary(table: pd.DataFrame, seed: int = 0) -> pd.DataFrame:
+    """Per protocol, condition and metric: n, mean, std and the 95 % bootstrap interval of the
+    completed walks."""
+    rows = []
+    done = _scored(table)
+    for (protocol, cond), g in table.groupby(["protocol", "condition"], sort=False):
+        walked = done[(done["protocol"] == protocol) & (done["condition"] == cond)]
+        for metric in METRICS:
+            src = g if metric == "replicate_max_step_cm" else walked
+            iv = mean_interval(src[metric].astype(float).tolist(), seed)
+            rows.append(
+                {"protocol": protocol, "condition": cond, "metric": metric, "n": iv.n,
+                 "mean": iv.value, "std": iv.std, "ci_low": iv.low, "ci_high": iv.high}
+            )  # fmt: skip
+    return pd.DataFrame(rows, columns=list(SUMMARY_COLUMNS))
+
+
+def _pairs(table: pd.DataFrame, protocol: str, f: Finding) -> tuple[list[float], list[float]]:
+    """The paired values (same perturbation and replicate) of ``f``'s two conditions."""
+    t = table[table["protocol"] == protocol]
+    if f.metric != "replicate_max_step_cm":
+        t = _scored(t)
+    keyed = t.set_index(["perturbation", "replicate", "condition"])[f.metric]
+    a = keyed.xs(f.num, level="condition") if f.num in t["condition"].values else keyed.iloc[:0]
+    b = keyed.xs(f.den, level="condition") if f.den in t["condition"].values else keyed.iloc[:0]
+    both = a.index.intersection(b.index)
+    return a.loc[both].astype(float).tolist(), b.loc[both].astype(float).tolist()
+
+
+def findings(table: pd.DataFrame, seed: int = 0) -> pd.DataFrame:
+    """Every finding of :data:`FINDINGS` per protocol: the paired ratio of means, its interval and
+    verdict (the maximum step once, as protocol ``search``)."""
+    rows = []
+    for f in FINDINGS:
+        protocols = ["paper"] if f.metric == "replicate_max_step_cm" else ["paper", "common"]
+        for protocol in protocols:
+            if protocol not in set(table["protocol"]):
+                continue
+            iv = ratio_interval(*_pairs(table, protocol, f), seed=seed)
+            rows.append(
+                {"finding": f.name,
+                 "protocol": "search" if f.metric == "replicate_max_step_cm" else protocol,
+                 "paper_ratio": f.paper, "ratio": iv.value, "ci_low": iv.low, "ci_high": iv.high,
+                 "verdict": verdict(iv, f.side), "n": iv.n}
+            )  # fmt: skip
+    return pd.DataFrame(rows, columns=list(FINDING_COLUMNS))

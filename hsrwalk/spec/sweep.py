@@ -1,0 +1,93 @@
+"""The sweep spec: a grid over dotted spec fields, every point walked with paired replicates.
+
+Example::
+
+    experiment: paper.yaml               # the base experiment (path relative to this file)
+    grid:
+      sim.contact.model: [rigid, compliant]
+      condition: [constant, cpg, cpg-feedback]
+    step_length: 0.056                   # m, or per condition
+    replicates: 8
+
+Grid keys are dotted paths into the experiment spec (``sim.time_step``, ``cpg.k_com``, ...) or one
+of the two walk axes ``condition`` and ``step_length`` [m]. The grid is the Cartesian product of
+the lists, in the order written.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import model_validator
+
+from hsrwalk.spec.base import SpecModel, field, load_yaml, validate
+from hsrwalk.spec.replicate import ReplicateSpec
+from hsrwalk.spec.walk import CONDITIONS
+
+#: Grid keys that are not spec paths but the walk's own axes.
+WALK_AXES = ("condition", "step_length")
+
+
+class SweepSpec(SpecModel):
+    """A declarative sweep over spec fields (see the module docstring)."""
+
+    experiment: dict[str, Any] = field(
+        "The base experiment spec (or a path to its YAML, relative to this file)"
+    )
+    grid: dict[str, list[Any]] = field(
+        "Dotted spec paths (or 'condition', 'step_length' [m]) to the values to sweep"
+    )
+    step_length: float | dict[str, float] = field(
+        "Step length of every walk, or per condition, unless 'step_length' is swept", "m",
+        default=0.04,
+    )  # fmt: skip
+    max_step: bool = field(
+        "Also search every point's maximum step over the replicates (costs a search per point)",
+        default=False,
+    )
+    replicates: ReplicateSpec = field(
+        "Replicates of every point (paired across points)", default_factory=ReplicateSpec
+    )
+    seed: int = field("Seed of the bootstrap intervals", "1", default=0, ge=0)
+    backend: Literal["serial", "pool", "ray"] = field("Where walks are simulated", default="pool")
+    workers: int | None = field("Workers; default one per core", "1", default=None, ge=1)
+    ray_address: str | None = field("Existing Ray cluster; none starts a local one", default=None)
+
+    @model_validator(mode="after")
+    def _grid(self) -> SweepSpec:
+        if not self.grid:
+            raise ValueError("grid must name at least one field, got {}")
+        for key, values in self.grid.items():
+            if not values:
+                raise ValueError(f"grid.{key}: must list at least one value, got []")
+            if len({repr(v) for v in values}) != len(values):
+                raise ValueError(f"grid.{key}: values must be unique, got {values}")
+        for c in self.grid.get("condition", []):
+            if c not in CONDITIONS:
+                raise ValueError(
+                    f"grid.condition: must be one of {', '.join(CONDITIONS)}, got {c!r}"
+                )
+        for s in self.grid.get("step_length", []):
+            if not isinstance(s, int | float) or isinstance(s, bool) or not s > 0:
+                raise ValueError(f"grid.step_length: must be numbers > 0 m, got {s!r}")
+        return self
+
+
+def load_sweep(path: str | Path, overrides: dict[str, Any] | None = None) -> SweepSpec:
+    """Load a sweep spec; ``experiment:`` may be a path (relative to the file), whose own
+    ``robot:`` and ``cpg:`` paths are relative to it."""
+    from hsrwalk.errors import SpecError
+    from hsrwalk.spec.base import load_data, set_path
+
+    p = Path(path)
+    data = load_yaml(p)
+    exp = data.get("experiment")
+    if isinstance(exp, str):
+        try:
+            data["experiment"] = load_data((p.resolve().parent / exp).resolve())
+        except SpecError as exc:
+            raise SpecError(f"experiment: {exc}") from None
+    for key, value in (overrides or {}).items():
+        set_path(data, key.split("."), value)
+    return validate(SweepSpec, data)
