@@ -9,17 +9,15 @@ prediction to hold against the paper's 6.5 cm, never a calibration target.
 
 from __future__ import annotations
 
-import functools
 import math
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
 from hsrwalk.errors import HsrwalkError
-from hsrwalk.experiment.run import Runner, search_max_steps, walk_spec
+from hsrwalk.experiment.replicates import replicates
+from hsrwalk.experiment.run import Maker, Runner, replicate_maker, search_max_steps
 from hsrwalk.spec.experiment import ExperimentSpec
 from hsrwalk.spec.robot import RobotSpec
-from hsrwalk.spec.walk import WalkSpec
 
 
 @dataclass
@@ -58,7 +56,8 @@ def calibrate_legs(
     iterations: int = 6,
     progress: Any = None,
 ) -> Calibration:
-    """Find the leg scale whose constant-height maximum step is ``target`` [m].
+    """Find the leg scale whose constant-height maximum step (over the spec's replicates, see
+    :class:`~hsrwalk.experiment.max_step.ReplicatedSearch`) is ``target`` [m].
 
     Two scales are tried per iteration (in parallel), dividing the bracket in three; the search
     assumes the maximum step grows with the leg length.
@@ -67,14 +66,15 @@ def calibrate_legs(
         HsrwalkError: The target lies outside what the scale bracket can reach.
     """
     pert = spec.perturbations[0]
+    reps = replicates(spec.replicates)
     trials: list[tuple[float, float]] = []
 
     def measure(scales: list[float]) -> list[float]:
-        makers: dict[Any, Callable[[float], WalkSpec]] = {}
+        makers: dict[Any, Maker] = {}
         for s in scales:
             sub = spec.model_copy(update={"robot": scaled_robot(spec.robot, s)})
-            makers[s] = functools.partial(walk_spec, sub, pert, "constant")
-        found = search_max_steps(runner, makers, spec.max_step, progress)
+            makers[s] = replicate_maker(sub, pert, "constant", reps)
+        found = search_max_steps(runner, makers, spec.max_step, len(reps), progress)
         # a robot that cannot walk even the shortest step has a maximum step of 0
         out = [0.0 if math.isnan(found[s].result) else found[s].result for s in scales]
         trials.extend(zip(scales, out, strict=True))

@@ -17,13 +17,13 @@ class Replicate(NamedTuple):
     """One replicate's perturbation.
 
     Attributes:
-        index: Replicate number (0 is the unperturbed robot).
+        number: Replicate number (0 is the unperturbed robot).
         com_dx: Torso COM forward offset [m].
         com_dy: Torso COM lateral offset [m].
         posture: Initial joint-angle offsets [rad], empty for none.
     """
 
-    index: int
+    number: int
     com_dx: float
     com_dy: float
     posture: tuple[float, ...]
@@ -48,7 +48,7 @@ def replicates(spec: ReplicateSpec) -> list[Replicate]:
 
 def perturbed(walk: WalkSpec, r: Replicate) -> WalkSpec:
     """``walk`` with replicate ``r``'s torso COM and posture offsets added."""
-    if r.index == 0:
+    if r.number == 0:
         return walk
     torso = walk.robot.torso
     torso = torso.model_copy(

@@ -217,7 +217,9 @@ def _run(
     perts = {p.name: p for p in spec.perturbations}
     reps = replicates(spec.replicates)
     makers: dict[Any, Maker] = {
-        (p.name, c): _maker(spec, p, c, reps) for p in spec.perturbations for c in spec.conditions
+        (p.name, c): replicate_maker(spec, p, c, reps)
+        for p in spec.perturbations
+        for c in spec.conditions
     }
     searches = search_max_steps(runner, makers, spec.max_step, len(reps), progress)
     plan = plan_protocols(spec, {key: s.result for key, s in searches.items()})
@@ -240,9 +242,10 @@ def _run(
     return table
 
 
-def _maker(
+def replicate_maker(
     spec: ExperimentSpec, pert: Perturbation, condition: str, reps: list[Replicate]
 ) -> Maker:
+    """The walk maker of one perturbation and condition: (step [m], replicate) -> walk."""
     return lambda step, r: walk_spec(spec, pert, condition, step, reps[r])
 
 

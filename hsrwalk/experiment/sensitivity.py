@@ -82,18 +82,12 @@ def sensitivity(
 def experiment_steps(spec: ExperimentSpec, runner: Any) -> dict[str, float]:
     """The paper protocol's step length of every condition, from the maximum-step search on the
     unperturbed robot [m] (the feedback condition at the CPG condition's, as the spec says)."""
-    from hsrwalk.experiment.run import paper_step, search_max_steps
+    from hsrwalk.experiment.run import paper_step, replicate_maker, search_max_steps
 
-    pert = spec.perturbations[0]
-    makers = {c: _nominal_maker(spec, pert, c) for c in spec.conditions}
+    pert, nominal = spec.perturbations[0], replicates(ReplicateSpec(n=1))
+    makers = {c: replicate_maker(spec, pert, c, nominal) for c in spec.conditions}
     found = {c: g.result for c, g in search_max_steps(runner, makers, spec.max_step).items()}
     return {c: paper_step(spec, found, c) for c in spec.conditions if not math.isnan(found[c])}
-
-
-def _nominal_maker(spec: ExperimentSpec, pert: Any, condition: str) -> Any:
-    from hsrwalk.experiment.run import walk_spec
-
-    return lambda step, _r: walk_spec(spec, pert, condition, step)
 
 
 def write_sensitivity(result: dict[str, Any], out: Path) -> Path:
@@ -129,8 +123,8 @@ def run_sensitivity(
     ev = make_evaluator(spec.backend, spec.workers, spec.ray_address)
     try:
         runner = Runner(ev, RolloutCache(out), False)
-        steps = (
-            {c: step for c in spec.conditions}
+        steps: dict[str, float] = (
+            {str(c): step for c in spec.conditions}
             if step is not None
             else experiment_steps(spec, runner)
         )

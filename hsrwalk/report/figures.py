@@ -151,3 +151,50 @@ def convergence_figure(history: pd.DataFrame, path: Path) -> Path:
     fig.suptitle("TPEP convergence", fontsize=10)
     fig.tight_layout()
     return _save(fig, path)
+
+
+def _axis_values(summary: pd.DataFrame, field: str) -> tuple[str, list[Any], bool]:
+    """The summary column of a swept field, its values in order, and whether they are numeric."""
+    col = "step_length_cm" if field == "step_length" else field
+    values = list(dict.fromkeys(summary[col].tolist()))
+    numeric = all(isinstance(v, int | float) and not isinstance(v, bool) for v in values)
+    return col, values, numeric
+
+
+def sweep_figure(summary: pd.DataFrame, field: str, path: Path) -> Path:
+    """Mean and 95 % interval of f and of the ZMP variances against one swept field, one line per
+    combination of the other swept fields and the condition; the CV of f below."""
+    plt = _plt()
+    col, values, numeric = _axis_values(summary, field)
+    others = [
+        c for c in summary.columns
+        if c not in ("point", col, "metric", "walks", "n", "mean", "std", "cv", "ci_low",
+                     "ci_high", "s_per_walk", "step_length_cm", "max_step_cm")
+    ]  # fmt: skip
+    if col != "step_length_cm" and summary["step_length_cm"].nunique() > 1:
+        others.append("step_length_cm")
+    fig, axes = plt.subplots(2, 2, figsize=(10, 6.5))
+    panels = (("f_N", "f [N]"), ("zmp_var_x_cm2", "ZMP var x [cm^2]"),
+              ("zmp_var_y_cm2", "ZMP var y [cm^2]"))  # fmt: skip
+    x_of = {v: (v if numeric else i) for i, v in enumerate(values)}
+    for key, g in summary.groupby(others, sort=False) if others else [((), summary)]:
+        label = ", ".join(str(k) for k in (key if isinstance(key, tuple) else (key,)))
+        for ax, (metric, name) in zip(axes.flat, panels, strict=False):
+            m = g[g["metric"] == metric]
+            x = [x_of[v] for v in m[col]]
+            err = [m["mean"] - m["ci_low"], m["ci_high"] - m["mean"]]
+            ax.errorbar(x, m["mean"], yerr=err, marker="o", ms=3, capsize=3, label=label)
+            ax.set_ylabel(name)
+        m = g[g["metric"] == "f_N"]
+        axes[1, 1].plot([x_of[v] for v in m[col]], 100 * m["cv"], marker="o", ms=3, label=label)
+    axes[1, 1].set_ylabel("CV of f [%]")
+    for ax in axes.flat:
+        ax.set_xlabel(field)
+        if not numeric:
+            ax.set_xticks(range(len(values)), [str(v) for v in values], fontsize=7)
+        elif min(values) > 0 and max(values) / min(values) > 20:
+            ax.set_xscale("log")
+    axes[0, 0].legend(fontsize=7)
+    fig.suptitle(f"sweep over {field}: means with 95 % bootstrap intervals", fontsize=10)
+    fig.tight_layout()
+    return _save(fig, path)

@@ -9,9 +9,9 @@ import pandas as pd
 
 from hsrwalk.errors import RunDirError
 from hsrwalk.io import atomic_write, atomic_write_text
+from hsrwalk.paper import PAPER
 from hsrwalk.record.trace import read_trace
 from hsrwalk.report import figures
-from hsrwalk.report.tables import PAPER
 from hsrwalk.spec.base import load_yaml, validate
 from hsrwalk.spec.experiment import ExperimentSpec
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Literal, NamedTuple
 
 import numpy as np
@@ -48,8 +48,8 @@ def _finite(*columns: Sequence[float]) -> list[np.ndarray]:
 
 
 def _bootstrap(
-    data: tuple[np.ndarray, ...], statistic, seed: int, level: float
-) -> tuple[float, float]:  # type: ignore[no-untyped-def]
+    data: tuple[np.ndarray, ...], statistic: Callable[..., np.ndarray], seed: int, level: float
+) -> tuple[float, float]:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # a degenerate BCa warns and returns NaN: handled below
         res = stats.bootstrap(
