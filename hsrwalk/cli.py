@@ -522,6 +522,55 @@ def sensitivity(
     typer.echo(f"wrote {target / 'sensitivity.json'}")
 
 
+@app.command()
+@handles_errors
+def sweep(
+    spec_file: Annotated[
+        Path, typer.Argument(help="Sweep spec YAML, e.g. experiments/sweep-fidelity.yaml.")
+    ],
+    out: Annotated[
+        Path | None, typer.Option(help="Run directory; an existing one is resumed.")
+    ] = None,
+    backend: BackendOpt = None,
+    workers: WorkersOpt = None,
+) -> None:
+    """Walk a grid over spec fields, every point with paired replicates; summaries with intervals.
+
+    Writes sweep.csv / sweep.parquet (one row per walk), sweep-summary.csv (per point: mean, std,
+    CV and 95 % interval of f and the ZMP variances, seconds per walk) and figures/sweep-*.png.
+    Re-running with the same --out redoes no finished walk.
+
+    Examples:
+
+      hsrwalk sweep experiments/sweep-fidelity.yaml --out runs/fidelity
+
+      hsrwalk sweep experiments/sweep-feedback.yaml --workers 2
+    """
+    from hsrwalk.experiment.runs import default_run_dir
+    from hsrwalk.experiment.sweep import check, run_sweep
+    from hsrwalk.report.tables import print_sweep
+    from hsrwalk.spec.sweep import load_sweep
+
+    spec = load_sweep(spec_file, _backend_overrides(backend, workers))
+    check(spec)  # every grid point valid before the first walk
+    target = out if out is not None else default_run_dir("sweep")
+    with _progress("sweep") as bar:
+        task = bar.add_task("points", total=None, status="")
+
+        def show(done: int, total: int) -> None:
+            bar.update(task, completed=done, total=total, status=f"point {done}/{total}")
+
+        try:
+            _, summary = run_sweep(spec, target, show)
+        except KeyboardInterrupt:
+            typer.echo(
+                f"interrupted: resume with  hsrwalk sweep {spec_file} --out {target}", err=True
+            )
+            raise typer.Exit(code=130) from None
+    print_sweep(summary)
+    typer.echo(f"run directory: {target}")
+
+
 def _status(what: str) -> Any:
     from rich.console import Console
 

@@ -110,3 +110,35 @@ def print_sensitivity(result: dict[str, object]) -> None:
         pct = [_fmt(100 * d["cv"], 1) + " %" for d in (f, vx, vy)]
         t.add_row(c, _fmt(s["step_length_cm"], 1), done, _fmt(f["mean"], 1), *pct)
     Console().print(t, markup=False)
+
+
+def _value(v: object) -> str:
+    return f"{v:g}" if isinstance(v, float) else str(v)
+
+
+def print_sweep(summary: pd.DataFrame) -> None:
+    """Print a sweep's summary: one row per point and condition, f and the ZMP variances."""
+    from rich.console import Console
+    from rich.table import Table
+
+    fixed = {"point", "condition", "step_length_cm", "metric", "walks", "n", "mean", "std", "cv",
+             "ci_low", "ci_high", "s_per_walk", "max_step_cm"}  # fmt: skip
+    fields = [c for c in summary.columns if c not in fixed]
+    t = Table(title="sweep: means of completed replicates +- 95 % interval half-width", highlight=False)
+    heads = [f"x{i + 1}" for i in range(len(fields))]  # the full paths go in the caption
+    t.caption = "; ".join(f"{h} = {f}" for h, f in zip(heads, fields, strict=True))
+    for col in ("#", *heads, "condition", "S cm", "done", "f N", "+-", "CV f", "var x", "var y"):
+        left = col in ("condition", *heads)
+        t.add_column(col, justify="left" if left else "right", overflow="fold")
+    for (point, cond, step), g in summary.groupby(
+        ["point", "condition", "step_length_cm"], sort=False
+    ):
+        by = {r["metric"]: r for _, r in g.iterrows()}
+        f, vx, vy = by["f_N"], by["zmp_var_x_cm2"], by["zmp_var_y_cm2"]
+        t.add_row(
+            str(point), *[_value(f[c]) for c in fields], str(cond), _fmt(step, 1),
+            f"{int(f['n'])}/{int(f['walks'])}", _fmt(f["mean"], 1),
+            _fmt((f["ci_high"] - f["ci_low"]) / 2, 1),
+            _fmt(100 * f["cv"], 1) + " %", _fmt(vx["mean"], 3), _fmt(vy["mean"], 3),
+        )  # fmt: skip
+    Console().print(t, markup=False)

@@ -222,6 +222,8 @@ def format_validation_error(exc: ValidationError, model: type[BaseModel], prefix
         text = err["msg"]
         msg = text[0].lower() + text[1:] + got
     more = f" (and {len(errors) - 1} more errors)" if len(errors) > 1 else ""
+    if path == "<root>" and kind == "value_error":
+        return f"{msg}{more}"  # a whole-spec check names its own fields
     return f"{path}: {msg}{more}"
 
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 import warnings
 from collections.abc import Callable, Sequence
-from typing import Literal, NamedTuple
+from typing import Any, Literal, NamedTuple
 
 import numpy as np
 from scipy import stats
@@ -48,7 +48,7 @@ def _finite(*columns: Sequence[float]) -> list[np.ndarray]:
 
 
 def _bootstrap(
-    data: tuple[np.ndarray, ...], statistic: Callable[..., np.ndarray], seed: int, level: float
+    data: tuple[np.ndarray, ...], statistic: Callable[..., Any], seed: int, level: float
 ) -> tuple[float, float]:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # a degenerate BCa warns and returns NaN: handled below
