@@ -55,4 +55,6 @@ def perturbed(walk: WalkSpec, r: Replicate) -> WalkSpec:
         update={"com_x": torso.com_x + r.com_dx, "com_y": torso.com_y + r.com_dy}
     )
     robot = walk.robot.model_copy(update={"torso": torso})
-    return walk.model_copy(update={"robot": robot, "posture_offsets": r.posture})
+    return walk.model_copy(
+        update={"robot": robot, "posture_offsets": r.posture, "replicate": r.number}
+    )

@@ -262,6 +262,11 @@ class Mwpg:
             self._advance_phase()
         return self._sample()
 
+    @property
+    def time_left(self) -> float:
+        """Time left in the current phase after the next sample [s] (0 when it ends there)."""
+        return max(self._phase_duration() - self.phase_time - self.dt, 0.0)
+
     def samples(self) -> list[Sample]:
         """All remaining samples of the walk, with no command changes."""
         out = []

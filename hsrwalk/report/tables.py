@@ -124,7 +124,9 @@ def print_sweep(summary: pd.DataFrame) -> None:
     fixed = {"point", "condition", "step_length_cm", "metric", "walks", "n", "mean", "std", "cv",
              "ci_low", "ci_high", "s_per_walk", "max_step_cm"}  # fmt: skip
     fields = [c for c in summary.columns if c not in fixed]
-    t = Table(title="sweep: means of completed replicates +- 95 % interval half-width", highlight=False)
+    t = Table(
+        title="sweep: means of completed replicates +- 95 % interval half-width", highlight=False
+    )
     heads = [f"x{i + 1}" for i in range(len(fields))]  # the full paths go in the caption
     t.caption = "; ".join(f"{h} = {f}" for h, f in zip(heads, fields, strict=True))
     for col in ("#", *heads, "condition", "S cm", "done", "f N", "+-", "CV f", "var x", "var y"):

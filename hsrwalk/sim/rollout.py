@@ -90,6 +90,17 @@ def cpg_start_state(params: CpgParams, warmup: float, dt: float) -> Vec:
     return best
 
 
+def touchdown_ease(spec: WalkSpec, pattern: Mwpg) -> float:
+    """The factor on the CPG's z_foot for the next sample: 1, or with ``gait.foot_touchdown:
+    eased`` in single support the smoothstep 3 u^2 - 2 u^3 of u = time left / touchdown_time
+    (clipped to 1), which lands the foot at zero height and zero vertical speed."""
+    g = spec.gait
+    if g.foot_touchdown != "eased" or pattern.phase != "single":
+        return 1.0
+    u = min(pattern.time_left / g.touchdown_time, 1.0)
+    return u * u * (3.0 - 2.0 * u)
+
+
 def command_of(spec: WalkSpec) -> Command:
     """The initial MWPG command from the gait spec (L defaults to the robot's foot spacing)."""
     c = spec.gait.command
@@ -175,7 +186,8 @@ def rollout(spec: WalkSpec, keep_trace: bool = True, world: World | None = None)
 def _walk(spec: WalkSpec, w: World, keep_trace: bool) -> Rollout:
     sim = spec.sim
     dt = sim.control_period
-    w.reset(w.nominal.q + np.asarray(spec.posture_offsets) if spec.posture_offsets else None)
+    q0 = w.nominal.q + np.asarray(spec.posture_offsets) if spec.posture_offsets else None
+    w.reset(q0, fsr_seed=(spec.seed, spec.replicate))
     settle = round(sim.settle_time / dt)
     for _ in range(settle):
         w.step(w.nominal.q)
@@ -245,7 +257,9 @@ def _walk(spec: WalkSpec, w: World, keep_trace: bool) -> Rollout:
             err = abs(s_prev.left.force + s_prev.right.force - mg)
             feed1, feed2 = k_com * err, k_foot * err
             o1, o2 = cpg.step(feed1, feed2)
-            lift.value = z_foot(o2, params) if params is not None else 0.0
+            lift.value = (
+                z_foot(o2, params) * touchdown_ease(spec, pattern) if params is not None else 0.0
+            )
             osc[n_osc] = (pattern.t + dt, o1, o2)
             n_osc += 1
         try:

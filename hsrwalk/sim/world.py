@@ -25,6 +25,7 @@ with quiet_stdout():
 from hsrwalk.robot.ik import BodySolution, ComTrackingIK
 from hsrwalk.robot.model import RobotModel
 from hsrwalk.robot.urdf import generate_urdf, joint_names
+from hsrwalk.sim.fsr import FsrModel
 from hsrwalk.sim.sensors import FootReading, sole_readings
 from hsrwalk.spec.robot import JOINT_ORDER, RobotSpec
 from hsrwalk.spec.sim import SimSpec
@@ -146,6 +147,12 @@ class World:
         for link in self.feet.values():
             self._set_contact(self.body, link, sole=True)
         self._set_contact(self.plane, -1, sole=False)
+        legs = robot.legs
+        self.fsr = (
+            None
+            if sim.fsr.ideal
+            else FsrModel(sim.fsr, sim.control_period, legs.foot, legs.ankle_height)
+        )
         self.reset()
 
     def _set_contact(self, body: int, link: int, sole: bool) -> None:
@@ -177,8 +184,18 @@ class World:
             **extra,
         )
 
-    def reset(self, q: Vec | None = None, p_torso: Vec | None = None) -> None:
-        """Put the robot in a posture at rest (default: the nominal one) and hold it there."""
+    def reset(
+        self, q: Vec | None = None, p_torso: Vec | None = None, fsr_seed: tuple[int, int] = (0, 0)
+    ) -> None:
+        """Put the robot in a posture at rest (default: the nominal one) and hold it there.
+
+        Args:
+            q: Joint angles [rad].
+            p_torso: Torso origin [m].
+            fsr_seed: Seed of the FSR noise (the walk's seed and replicate).
+        """
+        if self.fsr is not None:
+            self.fsr.reset(fsr_seed)
         q = self.nominal.q if q is None else q
         p = self.nominal.p_torso if p_torso is None else p_torso
         c = self.client
@@ -252,7 +269,10 @@ class World:
             frames += state[4]
             frames += state[5]
         legs = self.robot_spec.legs
-        return sole_readings(rows[left], rows[right], frames, legs.foot, legs.ankle_height)
+        readings = sole_readings(rows[left], rows[right], frames, legs.foot, legs.ankle_height)
+        if self.fsr is None:
+            return readings
+        return self.fsr.read(readings[0], readings[1], frames)
 
     def sense(self) -> Sensing:
         """Read the FSRs, the joint angles and the torso state."""

@@ -58,6 +58,15 @@ class GaitSpec(SpecModel):
         gt=0,
         le=0.2,
     )
+    foot_touchdown: Literal["eq6", "eased"] = field(
+        "CPG conditions' swing foot: 'eq6' z_foot = A_foot [o2]+ as it is (it lands with the speed"
+        " o2 has at the end of single support), or 'eased': eq. (6) times a smoothstep that goes to 0"
+        " with zero slope over the last touchdown_time of single support (lands at zero speed)",
+        default="eq6",
+    )
+    touchdown_time: float = field(
+        "Easing time before touchdown of the 'eased' swing foot", "s", default=0.1, gt=0, le=1.0
+    )
     start_time: float = field(
         "Weight shift from standing to the first single support", "s", default=1.0, gt=0
     )

@@ -75,6 +75,31 @@ class ContactSpec(SpecModel):
     )
 
 
+class FsrSpec(SpecModel):
+    """What the FSRs add to the true corner forces: a lag, noise and the ADC's quantisation.
+
+    [Reconstructed: the paper names the FSRs, not their electronics.] Each of the eight corner
+    readings passes, at every control sample, through a first-order low-pass of ``bandwidth``
+    (none: ideal), then gets seeded Gaussian noise of ``noise`` (per reading, per sample; seeded
+    by the walk's seed and replicate), is clipped at 0 (an FSR reads no pull) and is rounded to
+    ``resolution``. The sole's force, CoP and the total ZMP are then computed from those readings,
+    so the feedback and f read them as the robot would. All defaults: ideal sensors.
+    """
+
+    bandwidth: float | None = field(
+        "First-order low-pass cut-off of each reading; none for no lag", "Hz", default=None, gt=0
+    )
+    noise: float = field("Standard deviation of each reading's noise", "N", default=0.0, ge=0)
+    resolution: float = field(
+        "ADC quantisation step of each reading; 0 for none", "N", default=0.0, ge=0
+    )
+
+    @property
+    def ideal(self) -> bool:
+        """Whether the readings are the true corner forces."""
+        return self.bandwidth is None and self.noise == 0.0 and self.resolution == 0.0
+
+
 class FallSpec(SpecModel):
     """When a run counts as fallen or numerically exploded."""
 
@@ -112,6 +137,7 @@ class SimSpec(SpecModel):
     )
     gui: bool = field("Open the PyBullet GUI instead of DIRECT mode", default=False)
     contact: ContactSpec = field("Sole/ground contact", default_factory=ContactSpec)
+    fsr: FsrSpec = field("The FSR readings' lag, noise and quantisation", default_factory=FsrSpec)
     fall: FallSpec = field("Fall and blow-up detection", default_factory=FallSpec)
     settle_time: float = field(
         "Standing time in the nominal posture before the walk starts", "s", default=0.5, ge=0

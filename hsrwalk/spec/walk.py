@@ -62,6 +62,12 @@ class WalkSpec(SpecModel):
     seed: int = field(
         "Seed of every random choice (kept in the run's provenance)", "1", default=0, ge=0
     )
+    replicate: int = field(
+        "Which replicate this walk is (0: unperturbed); seeds the FSR noise with ``seed``",
+        "1",
+        default=0,
+        ge=0,
+    )
 
     @model_validator(mode="after")
     def _cpg_needed(self) -> WalkSpec:
