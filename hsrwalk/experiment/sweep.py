@@ -38,39 +38,62 @@ def expand(grid: dict[str, list[Any]]) -> list[dict[str, Any]]:
     return [dict(zip(keys, combo, strict=True)) for combo in itertools.product(*grid.values())]
 
 
-def _set(data: dict[str, Any], key: str, value: Any) -> None:
-    """Set dotted ``key`` in the experiment mapping; the error names ``grid.<key>``."""
+def points(sweep: SweepSpec) -> list[dict[str, Any]]:
+    """Every point: each case (``case`` holds its name) crossed with every grid combination."""
+    grid = expand(sweep.grid)
+    if not sweep.cases:
+        return grid
+    return [{"case": name, **case, **g} for name, case in sweep.cases.items() for g in grid]
+
+
+def swept(sweep: SweepSpec) -> list[str]:
+    """The columns that tell points apart: ``case`` (if any), then the grid's fields."""
+    return (["case"] if sweep.cases else []) + list(sweep.grid)
+
+
+def _set(data: dict[str, Any], key: str, value: Any, where: str) -> None:
+    """Set dotted ``key`` in the experiment mapping; an error names ``<where>.<key>``."""
     path = key.split(".")
     if path[0] not in SWEEPABLE:
         allowed = ", ".join((*SWEEPABLE, *WALK_AXES))
-        raise SpecError(f"grid.{key}: not a field a walk is made of (sweep {allowed})")
+        raise SpecError(f"{where}.{key}: not a field a walk is made of (sweep {allowed})")
     node: Any = data
     for i, part in enumerate(path[:-1]):
         if node.get(part) is None:
             node[part] = {}
         node = node[part]
         if not isinstance(node, dict):
-            raise SpecError(f"grid.{key}: {'.'.join(path[: i + 1])} is not a mapping")
+            raise SpecError(f"{where}.{key}: {'.'.join(path[: i + 1])} is not a mapping")
     node[path[-1]] = copy.deepcopy(value)
 
 
 def point_spec(sweep: SweepSpec, values: dict[str, Any]) -> ExperimentSpec:
-    """The experiment spec of one grid point (the walk axes left out).
+    """The experiment spec of one point (the walk axes left out).
 
     Raises:
-        SpecError: The point is not a valid spec; the message names ``grid.<field>``.
+        SpecError: The point is not a valid spec; the message names ``grid.<field>`` or
+            ``cases.<name>.<field>``.
     """
+    case = values.get("case")
+    own = set(sweep.cases[case]) if case is not None else set()
     data = copy.deepcopy(sweep.experiment)
     for key, value in values.items():
-        if key not in WALK_AXES:
-            _set(data, key, value)
-    return validate(ExperimentSpec, data, "grid")
+        if key not in (*WALK_AXES, "case"):
+            _set(data, key, value, f"cases.{case}" if key in own else "grid")
+    try:
+        return validate(ExperimentSpec, data)
+    except SpecError as exc:
+        msg = str(exc)
+        where = "grid"
+        if any(msg.startswith(f"{k}:") or msg.startswith(f"{k}.") for k in own):
+            where = f"cases.{case}"
+        raise SpecError(f"{where}.{msg}") from None
 
 
 def check(sweep: SweepSpec) -> list[ExperimentSpec]:
     """Validate the base experiment and every grid point before any walk runs."""
     validate(ExperimentSpec, sweep.experiment, "experiment")
-    return [point_spec(sweep, values) for values in expand(sweep.grid)]
+    return [point_spec(sweep, values) for values in points(sweep)]
 
 
 def point_values(spec: ExperimentSpec, values: dict[str, Any]) -> dict[str, Any]:
@@ -79,7 +102,7 @@ def point_values(spec: ExperimentSpec, values: dict[str, Any]) -> dict[str, Any]
     data = spec.model_dump(mode="json")
     out: dict[str, Any] = {}
     for key, value in values.items():
-        if key not in WALK_AXES:
+        if key not in (*WALK_AXES, "case"):
             node: Any = data
             for part in key.split("."):
                 node = node[part]
@@ -134,20 +157,20 @@ def run_sweep(
     max_steps: dict[tuple[int, str], float] = {}
     try:
         runner = Runner(ev, RolloutCache(out), False)
-        for i, (values, spec) in enumerate(zip(expand(sweep.grid), specs, strict=True)):
+        for i, (values, spec) in enumerate(zip(points(sweep), specs, strict=True)):
             rows += _walk_point(sweep, runner, i, values, spec, seconds, max_steps)
             if progress:
                 progress(i + 1, len(specs))
     finally:
         ev.close()
     table = pd.DataFrame(rows)
-    summary = summarise(table, list(sweep.grid), seconds, sweep.seed)
+    summary = summarise(table, swept(sweep), seconds, sweep.seed)
     if sweep.max_step:
         summary["max_step_cm"] = [
             100 * max_steps.get((int(p), str(c)), math.nan)
             for p, c in zip(summary["point"], summary["condition"], strict=True)
         ]
-    write_sweep(out, table, summary, list(sweep.grid))
+    write_sweep(out, table, summary, swept(sweep))
     return table, summary
 
 

@@ -127,8 +127,8 @@ def print_sweep(summary: pd.DataFrame) -> None:
     t = Table(
         title="sweep: means of completed replicates +- 95 % interval half-width", highlight=False
     )
-    heads = [f"x{i + 1}" for i in range(len(fields))]  # the full paths go in the caption
-    t.caption = "; ".join(f"{h} = {f}" for h, f in zip(heads, fields, strict=True))
+    heads = [f if f == "case" else f"x{i + 1}" for i, f in enumerate(fields)]  # paths: caption
+    t.caption = "; ".join(f"{h} = {f}" for h, f in zip(heads, fields, strict=True) if h != f)
     for col in ("#", *heads, "condition", "S cm", "done", "f N", "+-", "CV f", "var x", "var y"):
         left = col in ("condition", *heads)
         t.add_column(col, justify="left" if left else "right", overflow="fold")

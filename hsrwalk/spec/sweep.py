@@ -9,7 +9,8 @@ Example::
     step_length: 0.056                   # m, or per condition
     replicates: 8
 
-Grid keys are dotted paths into the experiment spec (``sim.time_step``, ``cpg.k_com``, ...) or one
+``cases`` (named variants, each a mapping of dotted paths to values) may replace or cross the
+grid. Grid keys are dotted paths into the experiment spec (``sim.time_step``, ``cpg.k_com``, ...) or one
 of the two walk axes ``condition`` and ``step_length`` [m]. The grid is the Cartesian product of
 the lists, in the order written.
 """
@@ -36,7 +37,13 @@ class SweepSpec(SpecModel):
         "The base experiment spec (or a path to its YAML, relative to this file)"
     )
     grid: dict[str, list[Any]] = field(
-        "Dotted spec paths (or 'condition', 'step_length' [m]) to the values to sweep"
+        "Dotted spec paths (or 'condition', 'step_length' [m]) to the values to sweep",
+        default_factory=dict,
+    )
+    cases: dict[str, dict[str, Any]] = field(
+        "Named variants, each a mapping of dotted spec paths to values, crossed with the grid "
+        "(one-factor-at-a-time studies)",
+        default_factory=dict,
     )
     step_length: float | dict[str, float] = field(
         "Step length of every walk, or per condition, unless 'step_length' is swept", "m",
@@ -56,8 +63,14 @@ class SweepSpec(SpecModel):
 
     @model_validator(mode="after")
     def _grid(self) -> SweepSpec:
-        if not self.grid:
-            raise ValueError("grid must name at least one field, got {}")
+        if not self.grid and not self.cases:
+            raise ValueError("a sweep needs a grid or cases, got neither")
+        for name, case in self.cases.items():
+            if not case:
+                raise ValueError(f"cases.{name}: must set at least one field, got {{}}")
+            clash = sorted(set(case) & set(self.grid))
+            if clash:
+                raise ValueError(f"cases.{name}: {clash[0]} is also swept by the grid")
         for key, values in self.grid.items():
             if not values:
                 raise ValueError(f"grid.{key}: must list at least one value, got []")
