@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from hsrwalk.experiment.max_step import GridSearch, worked
+from hsrwalk.experiment.max_step import GridSearch, ReplicatedSearch, worked
 
 
 def _run(search: GridSearch, limit: float) -> GridSearch:
@@ -46,3 +46,42 @@ def test_worked_means_completed():
     assert worked({"outcome": "completed"})
     for o in ("singularity", "fall", "blowup", "infeasible", "error"):
         assert not worked({"outcome": o})
+
+
+# ----- the replicated search ------------------------------------------------------------------
+
+
+def _search(maxima: list[int], fraction: float, method: str = "bisect") -> tuple[ReplicatedSearch, int]:
+    """Search a 0..40 grid (1 mm) where replicate r completes every grid index <= maxima[r]."""
+    s = ReplicatedSearch(GridSearch(0.01, 0.05, 0.001, method), len(maxima), fraction)
+    walks = 0
+    while (asks := s.propose()) is not None:
+        assert asks, "a proposal is never empty"
+        for step, r in asks:
+            walks += 1
+            s.tell(step, r, round((step - 0.01) / 0.001) <= maxima[r])
+    return s, walks
+
+
+@given(st.lists(st.integers(-1, 40), min_size=1, max_size=10), st.sampled_from([0.5, 0.9, 1.0]))
+def test_replicated_search_is_exact(maxima, fraction):
+    """With monotone outcomes the result is the largest grid step that at least the fraction of
+    replicates complete, and each replicate's maximum is its own (NaN when it completes none)."""
+    s, _ = _search(maxima, fraction)
+    n = len(maxima)
+    ok = [k for k in range(41) if sum(m >= k for m in maxima) >= fraction * n]
+    expected = 0.01 + 0.001 * max(ok) if ok else math.nan
+    assert (math.isnan(s.result) and math.isnan(expected)) or s.result == pytest.approx(expected)
+    for r, m in enumerate(maxima):
+        got = s.per_replicate()[r]
+        assert math.isnan(got) if m < 0 else got == pytest.approx(0.01 + 0.001 * m)
+    assert s.capped == (bool(ok) and max(ok) == 40)
+
+
+def test_replicated_search_is_cheap():
+    """Eight replicates whose maxima lie within 2 mm cost the bisection plus three steps of all
+    replicates, not a search per replicate."""
+    s, walks = _search([20, 21, 22, 20, 21, 22, 20, 21], 0.9)
+    assert s.result == pytest.approx(0.03)
+    assert walks <= len(s.nominal.trials) + 4 * 8
+    assert s.fractions() == pytest.approx({0.03: 1.0, 0.031: 5 / 8, 0.032: 2 / 8, 0.033: 0.0})

@@ -11,13 +11,41 @@ from hsrwalk.sim.world import World
 from hsrwalk.spec import RobotSpec, SimSpec, validate
 
 
-def test_stands_ten_seconds(robot_spec):
-    """10 s in the nominal posture: |F_l + F_r - m g| < 1 N after 1 s, ZMP inside, no drift."""
-    report = stand(robot_spec, SimSpec(), duration=10.0, settle=1.0)
+@pytest.mark.parametrize("contact", ["compliant", "rigid"])
+def test_stands_ten_seconds(robot_spec, contact):
+    """10 s in the nominal posture: |F_l + F_r - m g| < 1 N after 1 s, ZMP inside, no drift, in
+    both contact models."""
+    report = stand(robot_spec, _sim(contact), duration=10.0, settle=1.0)
     assert report.outcome is None
     assert report.max_grf_error < 1.0
     assert report.zmp_inside
     assert report.drift < 1e-3
+
+
+def _sim(contact: str) -> SimSpec:
+    return validate(SimSpec, {"contact": {"model": contact}})
+
+
+def _sinkage(robot: RobotSpec, sim: SimSpec) -> float:
+    """How far the torso sinks below the rigid nominal posture after 0.6 s of standing [m]."""
+    with World(robot, sim) as w:
+        for _ in range(120):
+            w.step(w.nominal.q)
+        return float(w.nominal.p_torso[2] - w.sense().base_pos[2])
+
+
+def test_compliant_pads_sink_as_their_springs_say(robot_spec):
+    """Standing on both feet, the eight corner pads in parallel carry m g: the torso sinks
+    m g / (8 k) (Bullet's soft contact adds at most 25 % at this stiffness and damping), far more
+    than the rigid contact's solver slop; without damping it is the spring alone to 3 %."""
+    sim = SimSpec()
+    k = sim.contact.pad.stiffness
+    assert k == pytest.approx(1.6e6 * 0.015**2 / 0.003)
+    mg = robot_spec.mass * sim.gravity
+    assert _sinkage(robot_spec, sim) == pytest.approx(mg / (8 * k), rel=0.25)
+    soft = validate(SimSpec, {"contact": {"pad": {"youngs_modulus": 1e5, "viscosity": 0.0}}})
+    assert _sinkage(robot_spec, soft) == pytest.approx(mg / (8 * soft.contact.pad.stiffness), rel=0.03)
+    assert _sinkage(robot_spec, _sim("rigid")) < 0.3 * _sinkage(robot_spec, sim)
 
 
 def test_bit_identical_sensor_traces(robot_spec):
