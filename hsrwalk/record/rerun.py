@@ -24,7 +24,7 @@ from hsrwalk.spec.robot import RobotSpec
 os.environ.setdefault("RERUN_ANALYTICS", "0")
 
 import rerun as rr
-from rerun.urdf import UrdfTree
+from rerun.urdf import UrdfJoint, UrdfTree
 
 WORLD = "world"
 WORLD_FRAME = "tf#/world"
@@ -86,25 +86,33 @@ def joint_quaternions(
 
 
 def _send_joint(
-    rec: rr.RecordingStream, entity: str, joint: object, idx: list, q: np.ndarray
+    rec: rr.RecordingStream, entity: str, joint: UrdfJoint, idx: list, q: np.ndarray
 ) -> None:
-    """A revolute joint's transform over time: frames and translation once (static), rotation per sample.
+    """A revolute joint's transform over time: one complete row a sample on ``entity``.
+
+    rerun resolves each row of a ``Transform3D`` on its own (the archetype is reset by every row), so
+    every row carries the child and parent frames (the joint's child and parent links) as well as the
+    translation [m] and the rotation: a row without a child frame would move the entity's implicit
+    frame instead of the link. The only static definition of the joint frame is the URDF's, which
+    ``UrdfTree.log_urdf_to_recording`` writes to ``/tf_static``; this entity holds no static row, as
+    two static definitions of one frame are an error in the viewer.
 
     The rotations are computed here, vectorised, rather than with rerun's per-value helper, whose
     conversion of nested lists costs more than the rest of the recording.
     """
-    first = joint.compute_transform(0.0, clamp=False)  # type: ignore[attr-defined]
-    rec.log(
+    parent, child = joint.parent_link, joint.child_link  # the frame ids: the tree has no prefix
+    n = len(q)
+    quats = joint_quaternions(joint.origin_rpy, joint.axis, q)
+    origin = np.array(joint.origin_xyz, dtype=np.float64)
+    # A row without a translation has none: skip the column where the joint origin is at zero
+    xyz = np.broadcast_to(origin, (n, 3)) if np.any(origin) else None
+    rec.send_columns(
         entity,
-        rr.Transform3D.from_fields(
-            translation=joint.origin_xyz,  # type: ignore[attr-defined]
-            parent_frame=first.parent_frame.as_arrow_array().to_pylist()[0],
-            child_frame=first.child_frame.as_arrow_array().to_pylist()[0],
+        indexes=idx,
+        columns=rr.Transform3D.columns(
+            translation=xyz, quaternion=quats, parent_frame=[parent] * n, child_frame=[child] * n
         ),
-        static=True,
     )
-    quats = joint_quaternions(joint.origin_rpy, joint.axis, q)  # type: ignore[attr-defined]
-    rec.send_columns(entity, indexes=idx, columns=rr.Transform3D.columns(quaternion=quats))
 
 
 def record_walk(
