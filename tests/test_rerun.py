@@ -111,6 +111,18 @@ def _first(column: list, i: int):
     return value[0] if value else None
 
 
+def _rotation(quat, axis_angle) -> np.ndarray:
+    """The rotation matrix of a row: its quaternion (x, y, z, w) or its axis-angle, else identity."""
+    if quat is not None:
+        return _matrix(quat)
+    if axis_angle is not None:
+        u = np.array(axis_angle["axis"]) / np.linalg.norm(axis_angle["axis"])
+        a = axis_angle["angle"]
+        K = np.array([[0, -u[2], u[1]], [u[2], 0, -u[0]], [-u[1], u[0], 0]])
+        return np.eye(3) + np.sin(a) * K + (1 - np.cos(a)) * K @ K  # Rodrigues
+    return np.eye(3)
+
+
 def _transform_rows(path):
     """Every Transform3D row of the file, filed by child frame as the viewer's transform cache does.
 
@@ -118,7 +130,7 @@ def _transform_rows(path):
     where the row has none; a row is a whole transform (fields it leaves out are identity).
 
     Returns:
-        {child frame: [(entity, time [ns] or None if static, parent frame, xyz [m], quat xyzw)]}.
+        {child frame: [(entity, time [ns] or None if static, parent frame, xyz [m], R)]}.
     """
     frames: dict[str, list] = {}
     for chunk in RrdReader(path).stream():
@@ -136,14 +148,9 @@ def _transform_rows(path):
             child = _first(field.get("child_frame"), i) or f"tf#{ent}"
             parent = _first(field.get("parent_frame"), i) or f"tf#{_parent_path(ent)}"
             xyz = _first(field.get("translation"), i) or (0.0, 0.0, 0.0)
-            quat = _first(field.get("quaternion"), i) or (0.0, 0.0, 0.0, 1.0)
-            row = (
-                ent,
-                None if chunk.is_static else times[i],
-                parent,
-                np.array(xyz),
-                np.array(quat),
-            )
+            quat = _first(field.get("quaternion"), i)
+            rot = _rotation(quat, _first(field.get("rotation_axis_angle"), i))
+            row = (ent, None if chunk.is_static else times[i], parent, np.array(xyz), rot)
             frames.setdefault(child, []).append(row)
     return frames
 
@@ -154,10 +161,9 @@ def _world_pose(frames, frame: str, t_ns: int):
     while frame != "tf#/world":
         rows = frames[frame]
         temporal = [r for r in rows if r[1] is not None and r[1] <= t_ns]
-        _, _, parent, xyz, quat = (
+        _, _, parent, xyz, Rj = (
             max(temporal, key=lambda r: r[1]) if temporal else next(r for r in rows if r[1] is None)
         )
-        Rj = _matrix(quat)
         R, p = Rj @ R, Rj @ p + xyz
         frame = parent
     return R, p

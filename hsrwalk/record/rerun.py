@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import pyarrow as pa
 
 from hsrwalk.geometry import convex_hull, sole_corners
 from hsrwalk.io import atomic_write
@@ -85,6 +86,22 @@ def joint_quaternions(
     return _quat_mul(origin, turn)
 
 
+def axis_angle_column(axis: tuple[float, float, float], q: np.ndarray) -> pa.Array:
+    """Rotations by angles ``q`` [rad] about one unit ``axis``, as rerun's RotationAxisAngle column.
+
+    Built directly in Arrow: rerun's conversion of per-value objects costs more than the rest of the
+    recording. The constant axis compresses to almost nothing, so a row costs little more than its
+    angle (a quaternion column is four changing numbers a row).
+    """
+    dtype = rr.components.RotationAxisAngleBatch._ARROW_DATATYPE
+    u = np.asarray(axis, dtype=np.float64) / np.linalg.norm(axis)
+    flat = pa.array(np.tile(u.astype(np.float32), len(q)), pa.float32())
+    axes = pa.FixedSizeListArray.from_arrays(flat, type=dtype.field(0).type)
+    return pa.StructArray.from_arrays(
+        [axes, pa.array(np.asarray(q, dtype=np.float32), pa.float32())], fields=list(dtype)
+    )
+
+
 def _send_joint(
     rec: rr.RecordingStream, entity: str, joint: UrdfJoint, idx: list, q: np.ndarray
 ) -> None:
@@ -97,22 +114,23 @@ def _send_joint(
     ``UrdfTree.log_urdf_to_recording`` writes to ``/tf_static``; this entity holds no static row, as
     two static definitions of one frame are an error in the viewer.
 
-    The rotations are computed here, vectorised, rather than with rerun's per-value helper, whose
-    conversion of nested lists costs more than the rest of the recording.
+    A joint whose origin has no rotation turns by ``q`` about its axis (an axis-angle column, the
+    smaller); any other by the quaternion R_origin(rpy) R(axis, q). A zero origin offset is left out:
+    a row without a translation has none.
     """
     parent, child = joint.parent_link, joint.child_link  # the frame ids: the tree has no prefix
     n = len(q)
-    quats = joint_quaternions(joint.origin_rpy, joint.axis, q)
     origin = np.array(joint.origin_xyz, dtype=np.float64)
-    # A row without a translation has none: skip the column where the joint origin is at zero
     xyz = np.broadcast_to(origin, (n, 3)) if np.any(origin) else None
-    rec.send_columns(
-        entity,
-        indexes=idx,
-        columns=rr.Transform3D.columns(
-            translation=xyz, quaternion=quats, parent_frame=[parent] * n, child_frame=[child] * n
-        ),
+    rpy = np.any(joint.origin_rpy)
+    columns = rr.Transform3D.columns(
+        translation=xyz,
+        quaternion=joint_quaternions(joint.origin_rpy, joint.axis, q) if rpy else None,
+        rotation_axis_angle=None if rpy else axis_angle_column(joint.axis, q),
+        parent_frame=[parent] * n,
+        child_frame=[child] * n,
     )
+    rec.send_columns(entity, indexes=idx, columns=columns)
 
 
 def record_walk(
