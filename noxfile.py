@@ -1,4 +1,4 @@
-"""Developer sessions: tests, lint (ruff + mypy), bench."""
+"""Developer sessions: tests, lint (ruff + mypy), bench, viewer (screenshots; not run by default)."""
 
 from __future__ import annotations
 
@@ -19,8 +19,8 @@ def tests(session: nox.Session) -> None:
 def lint(session: nox.Session) -> None:
     """ruff (lint + format check) and mypy."""
     session.install("-e", ".[dev]")
-    session.run("ruff", "check", "hsrwalk", "tests", "bench", "noxfile.py")
-    session.run("ruff", "format", "--check", "hsrwalk", "tests", "bench", "noxfile.py")
+    session.run("ruff", "check", "hsrwalk", "tests", "bench", "tools", "noxfile.py")
+    session.run("ruff", "format", "--check", "hsrwalk", "tests", "bench", "tools", "noxfile.py")
     session.run("mypy", "hsrwalk")
 
 
@@ -29,3 +29,23 @@ def bench(session: nox.Session) -> None:
     """Benchmarks: ratios measured side by side in one run, written to bench/results.json."""
     session.install("-e", ".[dev,ray]")
     session.run("python", "-m", "bench", *session.posargs)
+
+
+@nox.session
+def viewer(session: nox.Session) -> None:
+    """Screenshots of a walk in the rerun viewer, headless, into runs/viewer (and docs/viewer.png).
+
+    Needs a virtual X server and software Vulkan: apt-get install -y xvfb xauth mesa-vulkan-drivers.
+    Arguments go to tools/viewer_screenshots.py, e.g. ``nox -s viewer -- --times 2.6``.
+    """
+    import shutil
+
+    if shutil.which("xvfb-run") is None:
+        session.error("xvfb-run not found: apt-get install -y xvfb xauth mesa-vulkan-drivers")
+    session.install("-e", ".")
+    args = session.posargs or ["--out", "runs/viewer", "--readme", "docs/viewer.png"]
+    screen = "-screen 0 1600x2000x24"  # taller than the window: the pointer rests below it
+    session.run(
+        "xvfb-run", "-a", "-s", screen, "python", "tools/viewer_screenshots.py", *args,
+        env={"RERUN_ANALYTICS": "0"}, external=True,
+    )  # fmt: skip

@@ -25,6 +25,7 @@ from hsrwalk.spec.robot import RobotSpec
 os.environ.setdefault("RERUN_ANALYTICS", "0")
 
 import rerun as rr
+import rerun.blueprint as rrb
 from rerun.urdf import UrdfJoint, UrdfTree
 
 WORLD = "world"
@@ -280,6 +281,45 @@ def _log(
         rec.send_columns("grf/mg", indexes=idx, columns=rr.Scalars.columns(scalars=np.full(n, mg)))
 
 
+def _eye(name: str, offset: tuple[float, float, float], target: np.ndarray) -> rrb.Spatial3DView:
+    """A 3D view of the whole scene from the eye at ``target + offset`` [m], z up, collision boxes hidden."""
+    return rrb.Spatial3DView(
+        name=name,
+        origin="/",
+        eye_controls=rrb.EyeControls3D(
+            position=(target + np.asarray(offset)).tolist(),
+            look_target=target.tolist(),
+            eye_up=[0.0, 0.0, 1.0],
+        ),
+        overrides={"robot/hsrix/collision_geometries": rrb.EntityBehavior(visible=False)},
+    )
+
+
+def viewer_blueprint(look_at: tuple[float, float, float] = (0.14, 0.0, 0.2)) -> rrb.Blueprint:
+    """The stored viewer layout: the walk from the side and obliquely, beside the GRFs and ZMP.
+
+    Args:
+        look_at: The point both 3D views look at [m], e.g. the middle of the walk at mid height.
+
+    Returns:
+        A blueprint for recordings of application ``hsrwalk`` (save it with ``.save``).
+    """
+    target = np.asarray(look_at, dtype=float)
+    # The side eye sits 5 mm above the ground, so that the ground is a line and a lifted foot shows
+    side = _eye("side", (0.0, -0.7, 0.005 - target[2]), target)
+    oblique = _eye("oblique", (0.45, -0.5, 0.3), target)
+    plots = rrb.Vertical(
+        rrb.TimeSeriesView(name="GRF [N]", origin="/grf"),
+        rrb.TimeSeriesView(name="ZMP x [m]", origin="/zmp/x"),
+        rrb.TimeSeriesView(name="ZMP y [m]", origin="/zmp/y"),
+    )
+    return rrb.Blueprint(
+        rrb.Horizontal(side, oblique, plots, column_shares=[2, 2, 1.4]),
+        rrb.TimePanel(state="collapsed", timeline="time", play_state="paused"),
+        collapse_panels=True,
+    )
+
+
 def rerun_cli() -> str:
     """Path of the ``rerun`` executable installed with rerun-sdk."""
     import shutil
@@ -326,4 +366,4 @@ def entity_rows(path: str | Path) -> dict[str, int]:
     return rows
 
 
-__all__ = ["entity_rows", "record_walk", "verify"]
+__all__ = ["entity_rows", "record_walk", "verify", "viewer_blueprint"]
