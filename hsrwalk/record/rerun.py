@@ -94,7 +94,7 @@ def axis_angle_column(axis: tuple[float, float, float], q: np.ndarray) -> pa.Arr
     recording. The constant axis compresses to almost nothing, so a row costs little more than its
     angle (a quaternion column is four changing numbers a row).
     """
-    dtype = rr.components.RotationAxisAngleBatch._ARROW_DATATYPE
+    dtype = rr.components.RotationAxisAngleBatch([]).as_arrow_array().type
     u = np.asarray(axis, dtype=np.float64) / np.linalg.norm(axis)
     flat = pa.array(np.tile(u.astype(np.float32), len(q)), pa.float32())
     axes = pa.FixedSizeListArray.from_arrays(flat, type=dtype.field(0).type)
@@ -109,9 +109,9 @@ def _send_joint(
     """A revolute joint's transform over time: one complete row a sample on ``entity``.
 
     rerun resolves each row of a ``Transform3D`` on its own (the archetype is reset by every row), so
-    every row carries the child and parent frames (the joint's child and parent links) as well as the
-    translation [m] and the rotation: a row without a child frame would move the entity's implicit
-    frame instead of the link. The only static definition of the joint frame is the URDF's, which
+    every row carries the child and parent frames (the joint's child and parent links) and the whole
+    transform, translation [m] and rotation: a row without a child frame would move the entity's
+    implicit frame instead of the link. The only static definition of the joint frame is the URDF's, which
     ``UrdfTree.log_urdf_to_recording`` writes to ``/tf_static``; this entity holds no static row, as
     two static definitions of one frame are an error in the viewer.
 
