@@ -5,6 +5,11 @@ simulated joint angles and torso pose, planned and measured COM and ZMP, the foo
 support polygon, and time series of F_l, F_r, F_l + F_r - m g, the phase, and for the CPG
 conditions o1, o2, the feedback signals (Fig. 14) and the planned z_com and z_foot. Columns are sent in
 bulk (``send_columns``), never one call per sample. Time is the ``time`` timeline, in seconds.
+
+Frames: ``/transforms/base`` places the torso link in ``tf#/world``; each ``/transforms/<joint>``
+places the joint's child link in its parent link, a complete transform a sample; the URDF's
+``/tf_static`` holds the one static definition of every link frame. :func:`viewer_blueprint` is the
+stored viewer layout of ``nox -s viewer`` (tools/viewer_screenshots.py).
 """
 
 from __future__ import annotations
