@@ -219,7 +219,7 @@ def test_recording_draws_the_measured_posture(recording, walk):
     knees = []
     for k in np.linspace(0, n - 1, 7).astype(int):
         row = trace.iloc[k]
-        t_ns = round(row["t"] * 1e9)
+        t_ns = round(row["t"] * 1e9) + 1000  # 1 us after the sample: the rows are 5 ms apart
         q = row[[f"q_{j}" for j in names]].to_numpy(float)
         R_base = _matrix(row[["base_qx", "base_qy", "base_qz", "base_qw"]].to_numpy(float))
         p_base = row[["base_x", "base_y", "base_z"]].to_numpy(float)
@@ -233,6 +233,5 @@ def test_recording_draws_the_measured_posture(recording, walk):
             R_knee = R_thigh.T @ R_shank
             knees.append(np.arctan2(R_knee[0, 2], R_knee[0, 0]))
             assert knees[-1] == pytest.approx(row[f"q_{side}_knee"], abs=1e-4), (k, side)
-    assert (
-        min(knees) > 0.1
-    )  # bent knees: the check is not one of straight legs against straight legs
+    # Bent knees: the check is not one of straight legs against straight legs
+    assert min(knees) > 0.1
