@@ -21,8 +21,12 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import pandas as pd
+
+if TYPE_CHECKING:
+    from rerun.experimental import ViewerClient
 
 ROOT = Path(__file__).resolve().parents[1]
 # Messages of the viewer about this machine, not about the recording
@@ -43,7 +47,9 @@ def free_port() -> int:
         return int(s.getsockname()[1])
 
 
-def start_viewer(files: list[Path], size: str, log: Path) -> tuple[subprocess.Popen, object]:
+def start_viewer(
+    files: list[Path], size: str, log: Path
+) -> tuple[subprocess.Popen[bytes], ViewerClient]:
     """The native viewer on ``files``, and a client connected to it once it answers."""
     from rerun.experimental import ViewerClient
 
@@ -73,7 +79,7 @@ def start_viewer(files: list[Path], size: str, log: Path) -> tuple[subprocess.Po
     raise SystemExit(f"the viewer did not show the recording within 120 s; see {log}")
 
 
-def shoot(client, out: Path, times: list[float]) -> list[Path]:  # type: ignore[no-untyped-def]
+def shoot(client: ViewerClient, out: Path, times: list[float]) -> list[Path]:
     """Whole window and each 3D view at each time [s]; returns the files written."""
     views = {v.name: v.view_id for v in client.get_state().views if v.view_class == "3D"}
     written = []
@@ -90,7 +96,7 @@ def shoot(client, out: Path, times: list[float]) -> list[Path]:  # type: ignore[
     return written
 
 
-def errors(client) -> list[str]:  # type: ignore[no-untyped-def]
+def errors(client: ViewerClient) -> list[str]:
     """The viewer's warnings and errors about the data (not about this machine)."""
     return [
         f"{e.level} {e.target}: {e.message}"
