@@ -5,6 +5,11 @@ simulated joint angles and torso pose, planned and measured COM and ZMP, the foo
 support polygon, and time series of F_l, F_r, F_l + F_r - m g, the phase, and for the CPG
 conditions o1, o2, the feedback signals (Fig. 14) and the planned z_com and z_foot. Columns are sent in
 bulk (``send_columns``), never one call per sample. Time is the ``time`` timeline, in seconds.
+
+Frames: ``/transforms/base`` places the torso link in ``tf#/world``; each ``/transforms/<joint>``
+places the joint's child link in its parent link, a complete transform a sample; the URDF's
+``/tf_static`` holds the one static definition of every link frame. :func:`viewer_blueprint` is the
+stored viewer layout of ``nox -s viewer`` (tools/viewer_screenshots.py).
 """
 
 from __future__ import annotations
@@ -15,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import pyarrow as pa
 
 from hsrwalk.geometry import convex_hull, sole_corners
 from hsrwalk.io import atomic_write
@@ -24,7 +30,8 @@ from hsrwalk.spec.robot import RobotSpec
 os.environ.setdefault("RERUN_ANALYTICS", "0")
 
 import rerun as rr
-from rerun.urdf import UrdfTree
+import rerun.blueprint as rrb
+from rerun.urdf import UrdfJoint, UrdfTree
 
 WORLD = "world"
 WORLD_FRAME = "tf#/world"
@@ -85,26 +92,51 @@ def joint_quaternions(
     return _quat_mul(origin, turn)
 
 
-def _send_joint(
-    rec: rr.RecordingStream, entity: str, joint: object, idx: list, q: np.ndarray
-) -> None:
-    """A revolute joint's transform over time: frames and translation once (static), rotation per sample.
+def axis_angle_column(axis: tuple[float, float, float], q: np.ndarray) -> pa.Array:
+    """Rotations by angles ``q`` [rad] about one unit ``axis``, as rerun's RotationAxisAngle column.
 
-    The rotations are computed here, vectorised, rather than with rerun's per-value helper, whose
-    conversion of nested lists costs more than the rest of the recording.
+    Built directly in Arrow: rerun's conversion of per-value objects costs more than the rest of the
+    recording. The constant axis compresses to almost nothing, so a row costs little more than its
+    angle (a quaternion column is four changing numbers a row).
     """
-    first = joint.compute_transform(0.0, clamp=False)  # type: ignore[attr-defined]
-    rec.log(
-        entity,
-        rr.Transform3D.from_fields(
-            translation=joint.origin_xyz,  # type: ignore[attr-defined]
-            parent_frame=first.parent_frame.as_arrow_array().to_pylist()[0],
-            child_frame=first.child_frame.as_arrow_array().to_pylist()[0],
-        ),
-        static=True,
+    dtype = rr.components.RotationAxisAngleBatch([]).as_arrow_array().type
+    u = np.asarray(axis, dtype=np.float64) / np.linalg.norm(axis)
+    flat = pa.array(np.tile(u.astype(np.float32), len(q)), pa.float32())
+    axes = pa.FixedSizeListArray.from_arrays(flat, type=dtype.field(0).type)
+    return pa.StructArray.from_arrays(
+        [axes, pa.array(np.asarray(q, dtype=np.float32), pa.float32())], fields=list(dtype)
     )
-    quats = joint_quaternions(joint.origin_rpy, joint.axis, q)  # type: ignore[attr-defined]
-    rec.send_columns(entity, indexes=idx, columns=rr.Transform3D.columns(quaternion=quats))
+
+
+def _send_joint(
+    rec: rr.RecordingStream, entity: str, joint: UrdfJoint, idx: list, q: np.ndarray
+) -> None:
+    """A revolute joint's transform over time: one complete row a sample on ``entity``.
+
+    rerun resolves each row of a ``Transform3D`` on its own (the archetype is reset by every row), so
+    every row carries the child and parent frames (the joint's child and parent links) and the whole
+    transform, translation [m] and rotation: a row without a child frame would move the entity's
+    implicit frame instead of the link. The only static definition of the joint frame is the URDF's, which
+    ``UrdfTree.log_urdf_to_recording`` writes to ``/tf_static``; this entity holds no static row, as
+    two static definitions of one frame are an error in the viewer.
+
+    A joint whose origin has no rotation turns by ``q`` about its axis (an axis-angle column, the
+    smaller); any other by the quaternion R_origin(rpy) R(axis, q). A zero origin offset is left out:
+    a row without a translation has none.
+    """
+    parent, child = joint.parent_link, joint.child_link  # the frame ids: the tree has no prefix
+    n = len(q)
+    origin = np.array(joint.origin_xyz, dtype=np.float64)
+    xyz = np.broadcast_to(origin, (n, 3)) if np.any(origin) else None
+    rpy = np.any(joint.origin_rpy)
+    columns = rr.Transform3D.columns(
+        translation=xyz,
+        quaternion=joint_quaternions(joint.origin_rpy, joint.axis, q) if rpy else None,
+        rotation_axis_angle=None if rpy else axis_angle_column(joint.axis, q),
+        parent_frame=[parent] * n,
+        child_frame=[child] * n,
+    )
+    rec.send_columns(entity, indexes=idx, columns=columns)
 
 
 def record_walk(
@@ -254,6 +286,45 @@ def _log(
         rec.send_columns("grf/mg", indexes=idx, columns=rr.Scalars.columns(scalars=np.full(n, mg)))
 
 
+def _eye(name: str, offset: tuple[float, float, float], target: np.ndarray) -> rrb.Spatial3DView:
+    """A 3D view of the whole scene from the eye at ``target + offset`` [m], z up, collision boxes hidden."""
+    return rrb.Spatial3DView(
+        name=name,
+        origin="/",
+        eye_controls=rrb.EyeControls3D(
+            position=(target + np.asarray(offset)).tolist(),
+            look_target=target.tolist(),
+            eye_up=[0.0, 0.0, 1.0],
+        ),
+        overrides={"robot/hsrix/collision_geometries": rrb.EntityBehavior(visible=False)},
+    )
+
+
+def viewer_blueprint(look_at: tuple[float, float, float] = (0.14, 0.0, 0.2)) -> rrb.Blueprint:
+    """The stored viewer layout: the walk from the side and obliquely, beside the GRFs and ZMP.
+
+    Args:
+        look_at: The point both 3D views look at [m], e.g. the middle of the walk at mid height.
+
+    Returns:
+        A blueprint for recordings of application ``hsrwalk`` (save it with ``.save``).
+    """
+    target = np.asarray(look_at, dtype=float)
+    # The side eye sits 5 mm above the ground, so that the ground is a line and a lifted foot shows
+    side = _eye("side", (0.0, -0.7, 0.005 - target[2]), target)
+    oblique = _eye("oblique", (0.45, -0.5, 0.3), target)
+    plots = rrb.Vertical(
+        rrb.TimeSeriesView(name="GRF [N]", origin="/grf"),
+        rrb.TimeSeriesView(name="ZMP x [m]", origin="/zmp/x"),
+        rrb.TimeSeriesView(name="ZMP y [m]", origin="/zmp/y"),
+    )
+    return rrb.Blueprint(
+        rrb.Horizontal(side, oblique, plots, column_shares=[2, 2, 1.4]),
+        rrb.TimePanel(state="collapsed", timeline="time", play_state="paused"),
+        collapse_panels=True,
+    )
+
+
 def rerun_cli() -> str:
     """Path of the ``rerun`` executable installed with rerun-sdk."""
     import shutil
@@ -300,4 +371,4 @@ def entity_rows(path: str | Path) -> dict[str, int]:
     return rows
 
 
-__all__ = ["entity_rows", "record_walk", "verify"]
+__all__ = ["entity_rows", "record_walk", "verify", "viewer_blueprint"]
