@@ -117,6 +117,8 @@ class Runner:
         ]
         results: list[dict[str, Any] | None] = [self.cache.get(k) for k in keys]
         todo = [i for i, r in enumerate(results) if r is None]
+        if not todo:
+            return [r for r in results if r is not None]
         fresh = run_walks(
             self.ev, [specs[i] for i in todo], [outs[i] for i in todo], [recs[i] for i in todo]
         )

@@ -1,0 +1,111 @@
+"""hsrwalk sweep: grid expansion, cases, exact errors for bad sweep specs, and resume."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import yaml
+
+from hsrwalk.errors import SpecError
+from hsrwalk.experiment.sweep import check, expand, points, run_sweep
+from hsrwalk.spec.sweep import load_sweep
+
+from .conftest import ROOT
+
+EXPERIMENT = str(ROOT / "experiments" / "paper-table3.yaml")
+
+
+def _write(tmp_path: Path, body: dict) -> Path:
+    f = tmp_path / "sweep.yaml"
+    f.write_text(yaml.safe_dump({"experiment": EXPERIMENT, **body}))
+    return f
+
+
+def test_expand_is_the_product_in_order():
+    """The grid is the Cartesian product in the order written, the last key fastest."""
+    got = expand({"a": [1, 2], "b": ["x", "y", "z"]})
+    assert len(got) == 6
+    assert got[:3] == [{"a": 1, "b": "x"}, {"a": 1, "b": "y"}, {"a": 1, "b": "z"}]
+    assert got[3] == {"a": 2, "b": "x"}
+
+
+def test_cases_cross_the_grid(tmp_path):
+    """Each case is crossed with every grid combination and named in ``case``."""
+    spec = load_sweep(
+        _write(tmp_path, {"cases": {"hard": {"sim.contact.model": "rigid"}, "soft": {
+            "sim.contact.model": "compliant"}}, "grid": {"condition": ["constant", "cpg"]}})
+    )  # fmt: skip
+    got = points(spec)
+    assert [(p["case"], p["condition"]) for p in got] == [
+        ("hard", "constant"), ("hard", "cpg"), ("soft", "constant"), ("soft", "cpg"),
+    ]  # fmt: skip
+    assert [s.sim.contact.model for s in check(spec)] == ["rigid"] * 2 + ["compliant"] * 2
+
+
+@pytest.mark.parametrize(
+    ("body", "message"),
+    [
+        ({"grid": {"sim.contact.stifness": [1.0]}}, r"^grid\.sim\.contact\.stifness: unknown key, got 1\.0 \(allowed: model, pad,"),
+        ({"grid": {"sim.time_step": []}}, r"^grid\.sim\.time_step: must list at least one value, got \[\]$"),
+        ({"grid": {"sim.time_step": ["abc"]}}, r"^grid\.sim\.time_step: must be a number s, got 'abc'$"),
+        ({"grid": {"sim.time_step": 0.001}}, r"^grid\.sim\.time_step: must be a list, got 0\.001$"),
+        ({"grid": {"backend": ["serial"]}}, r"^grid\.backend: not a field a walk is made of"),
+        ({"grid": {"seed.x": [1]}}, r"^grid\.seed\.x: not a field a walk is made of"),
+        ({"grid": {"sim.gravity.x": [1]}}, r"^grid\.sim\.gravity: must be a number m/s\^2, got \{x: 1\}$"),
+        ({"grid": {"cpg.c.x": [1]}}, r"^grid\.cpg\.c\.x: cpg\.c is not a mapping$"),
+        ({"grid": {"condition": ["walking"]}}, r"^grid\.condition: must be one of constant, cpg, cpg-feedback, got 'walking'$"),
+        ({"cases": {"bad": {"sim.time_step": -1}}}, r"^cases\.bad\.sim\.time_step: must be > 0 s, got -1$"),
+        ({}, r"^a sweep needs a grid or cases, got neither$"),
+        ({"grid": {"sim.time_step": [0.001]}, "replicates": 0}, r"^replicates\.n: must be >= 1, got 0$"),
+    ],
+)  # fmt: skip
+def test_bad_sweep_specs(tmp_path, body, message):
+    """Every bad sweep spec gets one line naming the field and the value, before any walk."""
+    with pytest.raises(SpecError, match=message):
+        check(load_sweep(_write(tmp_path, body)))
+
+
+def test_cli_bad_sweep_exit_code(tmp_path):
+    """The CLI prints the one line and exits with code 2, no traceback."""
+    from typer.testing import CliRunner
+
+    from hsrwalk.cli import app
+
+    f = _write(tmp_path, {"grid": {"sim.time_step": []}})
+    res = CliRunner().invoke(app, ["sweep", str(f), "--out", str(tmp_path / "o")])
+    assert res.exit_code == 2
+    assert "grid.sim.time_step: must list at least one value" in res.output
+    assert "Traceback" not in res.output
+
+
+SMALL = {
+    "grid": {"gait.foot_touchdown": ["eq6", "eased"], "condition": ["cpg"]},
+    "step_length": 0.03,
+    "replicates": {"n": 2, "kind": "ladder"},
+    "backend": "serial",
+}
+
+
+def test_sweep_runs_and_resumes(tmp_path, monkeypatch):
+    """A sweep writes one row per walk and a summary per point; rerun, it walks nothing again and
+    gives the same tables."""
+    spec = load_sweep(_write(tmp_path, SMALL), {"experiment.gait.n_steps": 2})
+    out = tmp_path / "run"
+    table, summary = run_sweep(spec, out)
+    assert len(table) == 4 and set(table["replicate"]) == {0, 1}
+    assert list(table["gait.foot_touchdown"]) == ["eq6", "eq6", "eased", "eased"]
+    assert (table["outcome"] == "completed").all()
+    assert set(summary["metric"]) == {"f_N", "zmp_var_x_cm2", "zmp_var_y_cm2"}
+    assert (out / "figures" / "sweep-gait_foot_touchdown.png").exists()
+    assert pd.read_csv(out / "sweep.csv").shape[0] == 4
+
+    import hsrwalk.experiment.run as run_mod
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("a finished walk was walked again")
+
+    monkeypatch.setattr(run_mod, "run_walks", refuse)
+    again, _ = run_sweep(spec, out)
+    pd.testing.assert_frame_equal(table, again)
