@@ -448,9 +448,12 @@ def run_experiment_cmd(
                 f"interrupted: resume with  hsrwalk run-experiment ... --out {target}", err=True
             )
             raise typer.Exit(code=130) from None
-    from hsrwalk.report.tables import print_results
+    from hsrwalk.experiment.findings import findings
+    from hsrwalk.report.report import means
+    from hsrwalk.report.tables import print_report
 
-    print_results(table)
+    seed = spec.replicates.seed
+    print_report(means(table, seed), findings(table, seed))
     typer.echo(f"run directory: {target}   (next: hsrwalk report {target})")
 
 
@@ -672,7 +675,7 @@ def report(
     from hsrwalk.report.tables import print_report
 
     out = make_report(run_dir, history)
-    print_report(out["summary"], out["ratios"])
+    print_report(out["means"], out["findings"])
     for f in out["figures"]:  # type: ignore[attr-defined]
         typer.echo(f"wrote {f}")
     typer.echo(f"wrote {run_dir / 'report.md'}")

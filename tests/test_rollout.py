@@ -123,3 +123,22 @@ def test_turning_walk_in_pybullet():
     qx, qy, qz, qw = r.trace[["base_qx", "base_qy", "base_qz", "base_qw"]].iloc[-1]
     yaw = math.atan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz))
     assert yaw == pytest.approx(0.6, abs=0.05)
+
+
+def test_eased_touchdown_lands_at_zero_speed():
+    """With ``gait.foot_touchdown: eased`` the CPG's swing foot reaches z = 0 at the end of every
+    single support with a vanishing last height change; eq. (6) as it is keeps the CPG's own
+    descent (the smoothstep's last sample is 3 (dt / T)^2 of the height T before)."""
+    from hsrwalk.sim.rollout import touchdown_ease
+
+    assert touchdown_ease.__doc__ is not None
+    spec = load_walk(WALK, {"condition": "cpg", "gait.n_steps": 2, "gait.foot_touchdown": "eased"})
+    tr = rollout(spec).trace
+    single = (tr["phase"] == 1).to_numpy()
+    ends = np.flatnonzero(single[:-1] & ~single[1:])  # last sample of each single support
+    assert len(ends) == 2
+    z = tr["z_foot_plan"].to_numpy()
+    for k in ends:
+        assert z[k] == pytest.approx(0.0, abs=1e-12)
+        assert abs(z[k - 1]) <= 3 * (0.005 / 0.1) ** 2 * 0.01 + 1e-12
+    assert tr["z_foot_plan"].max() > 0.005  # the foot still lifts

@@ -198,3 +198,51 @@ def sweep_figure(summary: pd.DataFrame, field: str, path: Path) -> Path:
     fig.suptitle(f"sweep over {field}: means with 95 % bootstrap intervals", fontsize=10)
     fig.tight_layout()
     return _save(fig, path)
+
+
+def grf_band_figure(traces: dict[str, list[pd.DataFrame]], path: Path) -> Path:
+    """F_l + F_r - m g over the walk: the mean over the replicates with their min-max band, one
+    panel per condition (the spread that one walk cannot show)."""
+    plt = _plt()
+    fig, axes = plt.subplots(
+        len(traces), 1, figsize=(9, 2.3 * len(traces)), sharex=True, squeeze=False
+    )
+    for ax, (cond, trs) in zip(axes[:, 0], traces.items(), strict=True):
+        n = min(len(tr) for tr in trs)
+        err = np.array([tr["grf_error"].to_numpy()[:n] for tr in trs])
+        t = trs[0]["t"].to_numpy()[:n]
+        ax.fill_between(t, err.min(axis=0), err.max(axis=0), color="C0", alpha=0.3, lw=0,
+                        label=f"min-max over {len(trs)} replicates")  # fmt: skip
+        ax.plot(t, err.mean(axis=0), lw=0.7, color="C0", label="mean")
+        ax.set_ylabel("F_l+F_r-mg [N]")
+        ax.set_title(LABELS.get(cond, cond), fontsize=9)
+        ax.legend(fontsize=7, loc="upper right")
+    axes[-1, 0].set_xlabel("time [s]")
+    fig.suptitle("GRF error across the replicates (paper protocol)", fontsize=10)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def f_box_figure(table: pd.DataFrame, path: Path) -> Path:
+    """Box plots of f, one panel per condition (each with its own scale, so the spread shows),
+    one box per protocol, every completed walk as a dot."""
+    plt = _plt()
+    done = table[table["outcome"] == "completed"]
+    conds = [c for c in CONDITIONS if c in set(table["condition"])]
+    protocols = list(dict.fromkeys(table["protocol"]))
+    fig, axes = plt.subplots(1, len(conds), figsize=(3.4 * len(conds), 3.4), squeeze=False)
+    for ax, cond in zip(axes[0], conds, strict=True):
+        d = done[done["condition"] == cond]
+        data = [d[d["protocol"] == p]["f_N"].to_numpy() for p in protocols]
+        ax.boxplot(data, showfliers=False)
+        steps = [d[d["protocol"] == p]["step_length_cm"].mean() for p in protocols]
+        ax.set_xticks(range(1, len(protocols) + 1),
+                      [f"{p}\nS {s:.1f} cm" for p, s in zip(protocols, steps, strict=True)])  # fmt: skip
+        for i, v in enumerate(data, start=1):
+            jitter = np.linspace(-0.12, 0.12, len(v)) if len(v) > 1 else np.zeros(len(v))
+            ax.plot(i + jitter, v, "o", ms=3, color="C3", alpha=0.7)
+        ax.set_title(LABELS.get(cond, cond), fontsize=8)
+        ax.set_ylabel("f [N]")
+    fig.suptitle("f over the replicates, per condition and protocol", fontsize=10)
+    fig.tight_layout()
+    return _save(fig, path)

@@ -1,4 +1,5 @@
-"""`hsrwalk report RUN_DIR` as a library call: tables beside the paper's numbers, and figures."""
+"""`hsrwalk report RUN_DIR` as a library call: means with intervals beside the paper's numbers, the
+paper's findings as verdicts, and figures (the paper's, and the spread across replicates)."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ from pathlib import Path
 import pandas as pd
 
 from hsrwalk.errors import RunDirError
+from hsrwalk.experiment.findings import findings, summary
 from hsrwalk.io import atomic_write, atomic_write_text
 from hsrwalk.paper import PAPER
 from hsrwalk.record.trace import read_trace
@@ -16,26 +18,13 @@ from hsrwalk.spec.base import load_yaml, validate
 from hsrwalk.spec.experiment import ExperimentSpec
 
 REQUIRED = (
-    "condition",
-    "protocol",
-    "step_length_cm",
-    "f_N",
-    "zmp_var_x_cm2",
-    "zmp_var_y_cm2",
-    "max_step_cm",
-    "fell",
-)
-#: The paper's ratios between conditions, which are what can carry over to a simulation.
-PAPER_RATIOS = {
-    "f cpg / constant": PAPER["cpg"]["f_N"] / PAPER["constant"]["f_N"],
-    "f cpg-feedback / cpg": PAPER["cpg-feedback"]["f_N"] / PAPER["cpg"]["f_N"],
-    "f cpg-feedback / constant": PAPER["cpg-feedback"]["f_N"] / PAPER["constant"]["f_N"],
-    "max step cpg / constant": PAPER["cpg"]["max_step_cm"] / PAPER["constant"]["max_step_cm"],
-}
+    "perturbation", "replicate", "condition", "protocol", "step_length_cm", "f_N",
+    "zmp_var_x_cm2", "zmp_var_y_cm2", "max_step_cm", "replicate_max_step_cm", "fell", "outcome",
+)  # fmt: skip
 
 
 def load_results(run_dir: Path) -> pd.DataFrame:
-    """The results table of an experiment run directory.
+    """The results table of an experiment run directory (one row per walk).
 
     Raises:
         RunDirError: Not a run directory, or its results are missing or corrupt.
@@ -55,55 +44,24 @@ def load_results(run_dir: Path) -> pd.DataFrame:
     return table
 
 
-def summary(table: pd.DataFrame) -> pd.DataFrame:
-    """Per protocol and condition: mean (and spread over repeats) beside the paper's values."""
+def means(table: pd.DataFrame, seed: int = 0) -> pd.DataFrame:
+    """Per protocol and condition: each metric's mean and 95 % interval (wide), the step length,
+    the completed walks and the paper's f and maximum step."""
+    s = summary(table, seed)
     rows = []
-    for (protocol, cond), g in table.groupby(["protocol", "condition"], sort=False):
-        n = len(g)
-
-        def stat(col: str, g: pd.DataFrame = g) -> tuple[float, float]:
-            v = g[col].astype(float)
-            return float(v.mean()), float(v.std(ddof=1)) if len(v) > 1 else math.nan
-
-        f, f_sd = stat("f_N")
-        vx, vx_sd = stat("zmp_var_x_cm2")
-        vy, vy_sd = stat("zmp_var_y_cm2")
-        ms, ms_sd = stat("max_step_cm")
-        rows.append(
-            {
-                "protocol": protocol, "condition": cond, "repeats": n,
-                "step_length_cm": float(g["step_length_cm"].mean()),
-                "f_N": f, "f_N_sd": f_sd, "paper_f_N": PAPER.get(str(cond), {}).get("f_N", math.nan),
-                "zmp_var_x_cm2": vx, "zmp_var_x_cm2_sd": vx_sd, "zmp_var_y_cm2": vy, "zmp_var_y_cm2_sd": vy_sd,
-                "max_step_cm": ms, "max_step_cm_sd": ms_sd,
-                "paper_max_step_cm": PAPER.get(str(cond), {}).get("max_step_cm", math.nan),
-                "falls": int(g["fell"].astype(bool).sum()),
-            }
-        )  # fmt: skip
-    return pd.DataFrame(rows)
-
-
-def ratios(s: pd.DataFrame) -> pd.DataFrame:
-    """Ours against the paper's ratios between conditions, per protocol."""
-    rows = []
-    for protocol, g in s.groupby("protocol", sort=False):
-        by = {r["condition"]: r for _, r in g.iterrows()}
-
-        def r(a: str, b: str, col: str, by: dict = by) -> float:
-            if a in by and b in by and by[b][col]:
-                return float(by[a][col] / by[b][col])
-            return math.nan
-
-        ours = {
-            "f cpg / constant": r("cpg", "constant", "f_N"),
-            "f cpg-feedback / cpg": r("cpg-feedback", "cpg", "f_N"),
-            "f cpg-feedback / constant": r("cpg-feedback", "constant", "f_N"),
-            "max step cpg / constant": r("cpg", "constant", "max_step_cm"),
-        }
-        for name, value in ours.items():
-            rows.append(
-                {"protocol": protocol, "ratio": name, "ours": value, "paper": PAPER_RATIOS[name]}
-            )
+    for (protocol, cond), g in s.groupby(["protocol", "condition"], sort=False):
+        walks = table[(table["protocol"] == protocol) & (table["condition"] == cond)]
+        row: dict[str, object] = {
+            "protocol": protocol, "condition": cond,
+            "step_length_cm": float(walks["step_length_cm"].mean()),
+            "walks": len(walks), "completed": int((walks["outcome"] == "completed").sum()),
+        }  # fmt: skip
+        for _, m in g.iterrows():
+            key = "max_step_cm" if m["metric"] == "replicate_max_step_cm" else m["metric"]
+            row |= {key: m["mean"], f"{key}_low": m["ci_low"], f"{key}_high": m["ci_high"]}
+        row["paper_f_N"] = PAPER.get(str(cond), {}).get("f_N", math.nan)
+        row["paper_max_step_cm"] = PAPER.get(str(cond), {}).get("max_step_cm", math.nan)
+        rows.append(row)
     return pd.DataFrame(rows)
 
 
@@ -122,67 +80,95 @@ def _md(df: pd.DataFrame, floatfmt: str = ".3f") -> str:
     return "\n".join(lines)
 
 
+def _seed(run_dir: Path) -> int:
+    spec = _spec(run_dir)
+    return spec.replicates.seed if spec is not None else 0
+
+
+def _spec(run_dir: Path) -> ExperimentSpec | None:
+    f = run_dir / "spec.resolved.yaml"
+    return validate(ExperimentSpec, load_yaml(f)) if f.exists() else None
+
+
 def make_report(run_dir: Path, history: Path | None = None) -> dict[str, object]:
-    """Write ``report.md``, ``report.csv``, ``ratios.csv`` and ``figures/*.png`` into ``run_dir``."""
+    """Write ``report.md``, ``report.csv`` (means), ``findings.csv`` and ``figures/*.png``."""
     table = load_results(run_dir)
-    s = summary(table)
-    rt = ratios(s)
-    atomic_write(run_dir / "report.csv", lambda tmp: s.to_csv(tmp, index=False))
-    atomic_write(run_dir / "ratios.csv", lambda tmp: rt.to_csv(tmp, index=False))
+    seed = _seed(run_dir)
+    m, f = means(table, seed), findings(table, seed)
+    atomic_write(run_dir / "report.csv", lambda tmp: m.to_csv(tmp, index=False))
+    atomic_write(run_dir / "findings.csv", lambda tmp: f.to_csv(tmp, index=False))
     figs = _figures(run_dir, table, history)
-    cols = ["protocol", "condition", "step_length_cm", "f_N", "paper_f_N", "zmp_var_x_cm2", "zmp_var_y_cm2",
-            "max_step_cm", "paper_max_step_cm", "falls"]  # fmt: skip
-    md = [
-        f"# hsrwalk report: {run_dir.name}",
-        "",
-        "f = sum over the seven walking steps (5 ms samples) of |F_l + F_r - m g| [N]; ZMP variance of "
-        "the measured minus the planned ZMP [cm^2]; maximum step length before the knee-stretch "
-        "singularity or a fall [cm]. The paper's values are from the real HSR-IX.",
-        "",
-        _md(s[cols]),
-        "",
-        "## Ratios between conditions",
-        "",
-        _md(rt),
-        "",
-        "## Figures",
-        "",
-        *[f"![{p.stem}](figures/{p.name})" for p in figs],
-        "",
-    ]
-    atomic_write_text(run_dir / "report.md", "\n".join(md))
-    return {"summary": s, "ratios": rt, "figures": figs}
+    atomic_write_text(run_dir / "report.md", _markdown(run_dir, table, m, f, figs))
+    return {"means": m, "findings": f, "figures": figs}
+
+
+def _markdown(
+    run_dir: Path, table: pd.DataFrame, m: pd.DataFrame, f: pd.DataFrame, figs: list[Path]
+) -> str:
+    n = table["replicate"].nunique()
+    cols = ["protocol", "condition", "step_length_cm", "completed", "f_N", "f_N_low", "f_N_high",
+            "paper_f_N", "zmp_var_x_cm2", "zmp_var_y_cm2", "max_step_cm", "paper_max_step_cm"]  # fmt: skip
+    return "\n".join(
+        [
+            f"# hsrwalk report: {run_dir.name}",
+            "",
+            f"Means over {n} paired replicates per named perturbation "
+            f"({table['perturbation'].nunique()}), with 95 % bootstrap intervals (_low, _high). "
+            "f = sum over the seven walking steps (5 ms samples) of |F_l + F_r - m g| [N]; ZMP "
+            "variance of the measured minus the planned ZMP [cm^2]; maximum step before the "
+            "knee-stretch singularity or a fall [cm]. The paper's values are from the real HSR-IX.",
+            "",
+            _md(m[[c for c in cols if c in m.columns]]),
+            "",
+            "## The paper's findings",
+            "",
+            "Paired ratios of means with 95 % bootstrap intervals; `reproduced` when the interval "
+            "lies on the paper's side of 1, `contradicted` on the other, `inconclusive` across it.",
+            "",
+            _md(f),
+            "",
+            "## Figures",
+            "",
+            *[f"![{p.stem}](figures/{p.name})" for p in figs],
+            "",
+        ]
+    )
+
+
+def _traces(run_dir: Path, rows: pd.DataFrame) -> dict[str, list[pd.DataFrame]]:
+    """Per condition, the traces of the given result rows that have one."""
+    out: dict[str, list[pd.DataFrame]] = {}
+    for _, row in rows.iterrows():
+        d = row.get("walk_dir")
+        f = run_dir / str(d) / "trace.parquet"
+        if isinstance(d, str) and d and f.exists():
+            out.setdefault(str(row["condition"]), []).append(read_trace(f))
+    return out
 
 
 def _figures(run_dir: Path, table: pd.DataFrame, history: Path | None) -> list[Path]:
     out = run_dir / "figures"
     made: list[Path] = []
-    spec_file = run_dir / "spec.resolved.yaml"
-    spec = validate(ExperimentSpec, load_yaml(spec_file)) if spec_file.exists() else None
-    paper = table[
-        (table["protocol"] == "paper") & (table["perturbation"] == table["perturbation"].iloc[0])
-    ]
-    traces: dict[str, pd.DataFrame] = {}
-    for _, row in paper.iterrows():
-        f = run_dir / str(row.get("walk_dir", "")) / "trace.parquet"
-        if isinstance(row.get("walk_dir"), str) and f.exists():
-            traces[str(row["condition"])] = read_trace(f)
-    if traces and spec is not None:
+    spec = _spec(run_dir)
+    first = table["perturbation"].iloc[0]
+    paper = table[(table["protocol"] == "paper") & (table["perturbation"] == first)]
+    every = _traces(run_dir, paper)
+    nominal = {c: trs[0] for c, trs in _traces(run_dir, paper[paper["replicate"] == 0]).items()}
+    if nominal and spec is not None:
         foot = (spec.robot.legs.foot.length, spec.robot.legs.foot.width)
-        made.append(figures.zmp_figure(traces, foot, out / "fig07_10_12_zmp.png"))
-        made.append(
-            figures.grf_figure(
-                traces, spec.robot.mass * spec.sim.gravity, out / "fig08_11_13_grf.png"
-            )
-        )
-    if "cpg" in traces:
-        made.append(figures.cpg_figure(traces["cpg"], out / "fig09_cpg.png"))
-    if "cpg-feedback" in traces:
-        made.append(figures.feedback_figure(traces["cpg-feedback"], out / "fig14_feedback.png"))
+        mg = spec.robot.mass * spec.sim.gravity
+        made.append(figures.zmp_figure(nominal, foot, out / "fig07_10_12_zmp.png"))
+        made.append(figures.grf_figure(nominal, mg, out / "fig08_11_13_grf.png"))
+        made.append(figures.grf_band_figure(every, out / "grf_band.png"))
+    made.append(figures.f_box_figure(table, out / "f_box.png"))
+    if "cpg" in nominal:
+        made.append(figures.cpg_figure(nominal["cpg"], out / "fig09_cpg.png"))
+    if "cpg-feedback" in nominal:
+        made.append(figures.feedback_figure(nominal["cpg-feedback"], out / "fig14_feedback.png"))
     hist = history if history is not None else (run_dir / "history.parquet")
     if hist.exists():
         made.append(figures.convergence_figure(pd.read_parquet(hist), out / "tpep_convergence.png"))
     return made
 
 
-__all__ = ["load_results", "make_report", "ratios", "summary"]
+__all__ = ["load_results", "make_report", "means"]

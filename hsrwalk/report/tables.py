@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import pandas as pd
 
@@ -21,75 +22,81 @@ def _fmt(x: object, nd: int = 2) -> str:
     return str(x)
 
 
-def print_results(table: pd.DataFrame) -> None:
-    """Print the experiment's results (one row per repeat, condition and protocol)."""
-    from rich.console import Console
-    from rich.table import Table
-
-    repeats = table["perturbation"].nunique() > 1
-    t = Table(
-        title="hsrwalk results (f = sum |F_l+F_r-mg| in N, ZMP variances in cm^2)", highlight=False
-    )
-    cols = [
-        *(["repeat"] if repeats else []),
-        "protocol",
-        "condition",
-        "S cm",
-        "f N",
-        "var x",
-        "var y",
-        "max S cm",
-        "outcome",
-    ]
-    for col in cols:
-        t.add_column(
-            col,
-            justify="left" if col in ("repeat", "protocol", "condition", "outcome") else "right",
-        )
-    for _, r in table.iterrows():
-        cells = [
-            str(r["protocol"]), str(r["condition"]), _fmt(r["step_length_cm"], 1), _fmt(r["f_N"], 1),
-            _fmt(r["zmp_var_x_cm2"], 3), _fmt(r["zmp_var_y_cm2"], 3),
-            _fmt(r["max_step_cm"], 1) + ("+" if r["max_step_capped"] else ""), str(r["outcome"]),
-        ]  # fmt: skip
-        t.add_row(*([str(r["perturbation"])] if repeats else []), *cells)
-    Console().print(t, markup=False)
+#: Short condition names, so that tables fit 80 columns (the legend under each table says so).
+SHORT = {"constant": "const", "cpg": "cpg", "cpg-feedback": "cpg-fb"}
+LEGEND = "const: constant COM height; cpg: CPG, no feedback; cpg-fb: CPG with feedback"
 
 
-def print_report(summary: pd.DataFrame, ratios: pd.DataFrame) -> None:
-    """Print the report's tables: ours beside the paper's, and the ratios between conditions."""
-    from rich.console import Console
-    from rich.table import Table
-
-    console = Console()
-    t = Table(title="hsrwalk against Hong & Lee 2016", highlight=False)
-    for col in (
-        "protocol",
-        "condition",
-        "S cm",
-        "f N",
-        "paper f N",
-        "ZMPvar x cm2",
-        "ZMPvar y cm2",
-        "max step cm",
-        "paper cm",
-        "falls",
+def short(text: str) -> str:
+    """``text`` with the condition names shortened (see :data:`SHORT`)."""
+    for long, abbrev in (
+        ("cpg-feedback", "cpg-fb"),
+        ("constant", "const"),
+        ("ZMP var", "var"),
+        ("max step", "max S"),
     ):
-        t.add_column(col, justify="left" if col in ("protocol", "condition") else "right")
-    for _, r in summary.iterrows():
-        sd = "" if math.isnan(r["f_N_sd"]) else f" +-{r['f_N_sd']:.0f}"
-        t.add_row(
-            str(r["protocol"]), str(r["condition"]), _fmt(r["step_length_cm"], 1), _fmt(r["f_N"], 1) + sd,
-            _fmt(r["paper_f_N"], 1), _fmt(r["zmp_var_x_cm2"], 3), _fmt(r["zmp_var_y_cm2"], 3),
-            _fmt(r["max_step_cm"], 1), _fmt(r["paper_max_step_cm"], 1), str(r["falls"]),
-        )  # fmt: skip
-    console.print(t, markup=False)
-    t2 = Table(title="ratios between conditions", highlight=False)
-    for col in ("protocol", "ratio", "ours", "paper"):
-        t2.add_column(col)
-    for _, r in ratios.iterrows():
-        t2.add_row(str(r["protocol"]), str(r["ratio"]), _fmt(r["ours"], 3), _fmt(r["paper"], 3))
-    console.print(t2, markup=False)
+        text = text.replace(long, abbrev)
+    return text
+
+
+def _table(title: str, cols: list[str], left: int) -> Any:
+    """A rich table whose cells fold rather than being cut; the first ``left`` columns text."""
+    from rich import box
+    from rich.table import Table
+
+    t = Table(title=title, box=box.SIMPLE_HEAD, highlight=False, caption=LEGEND)
+    for i, col in enumerate(cols):
+        t.add_column(col, justify="left" if i < left else "right", overflow="fold")
+    return t
+
+
+def _pm(row: Any, key: str, nd: int) -> tuple[str, str]:
+    """A mean and its 95 % interval half-width, formatted."""
+    half = (row[f"{key}_high"] - row[f"{key}_low"]) / 2
+    return _fmt(float(row[key]), nd), _fmt(float(half), nd)
+
+
+def means_tables(m: pd.DataFrame) -> list[Any]:
+    """The means with their 95 % intervals, as two tables that fit 80 columns."""
+    t1 = _table("f and the maximum step (means, +- 95 % interval)", ["protocol", "cond", "S cm",
+                "done", "f N", "+-", "paper f N", "max S cm", "paper cm"], 2)  # fmt: skip
+    t2 = _table("ZMP variance vs planned, cm^2 (means, +- 95 % interval)",
+                ["protocol", "cond", "var x", "+-", "var y", "+-"], 2)  # fmt: skip
+    for _, r in m.iterrows():
+        cond = SHORT.get(str(r["condition"]), str(r["condition"]))
+        done = f"{r['completed']}/{r['walks']}"
+        t1.add_row(str(r["protocol"]), cond, _fmt(r["step_length_cm"], 1), done,
+                   *_pm(r, "f_N", 1), _fmt(r["paper_f_N"], 1), _fmt(r["max_step_cm"], 1),
+                   _fmt(r["paper_max_step_cm"], 1))  # fmt: skip
+        t2.add_row(str(r["protocol"]), cond, *_pm(r, "zmp_var_x_cm2", 3),
+                   *_pm(r, "zmp_var_y_cm2", 3))  # fmt: skip
+    return [t1, t2]
+
+
+def findings_table(f: pd.DataFrame) -> Any:
+    """The paper's findings: paired ratios, their 95 % intervals and the verdicts."""
+    t = _table("the paper's findings (paired ratios of means)",
+               ["finding", "protocol", "paper", "ours", "95 % CI", "verdict"], 2)  # fmt: skip
+    for _, r in f.iterrows():
+        ci = f"{_fmt(r['ci_low'], 3)}-{_fmt(r['ci_high'], 3)}"
+        t.add_row(short(str(r["finding"])), str(r["protocol"]), _fmt(r["paper_ratio"], 2),
+                  _fmt(r["ratio"], 3), ci, str(r["verdict"]))  # fmt: skip
+    return t
+
+
+def print_tables(tables: list[Any], width: int | None = None) -> str:
+    """Print rich tables (at ``width`` columns, default the terminal's) and return the text."""
+    from rich.console import Console
+
+    console = Console(width=width, record=True)
+    for t in tables:
+        console.print(t, markup=False)
+    return console.export_text()
+
+
+def print_report(m: pd.DataFrame, f: pd.DataFrame) -> str:
+    """Print the means and the findings of a replicated experiment; returns the text."""
+    return print_tables([*means_tables(m), findings_table(f)])
 
 
 def print_sensitivity(result: dict[str, object]) -> None:
