@@ -392,11 +392,29 @@ def optimize(
         except KeyboardInterrupt:
             typer.echo(f"interrupted: resume with  hsrwalk optimize --resume {target}", err=True)
             raise typer.Exit(code=130) from None
+    k = spec.replicates.n
     typer.echo(
-        f"best f = {result.fun:.3f} N, max |c| = {result.max_violation:.3g}, {result.n_evals} walks"
+        f"best mean f over {k} replicates = {result.fun:.3f} N, max |c| = "
+        f"{result.max_violation:.3g}, {result.n_evals} candidates ({k * result.n_evals} walks)"
     )
+    _print_validation(target)
     typer.echo(f"optimised CPG parameters: {target / 'cpg.optimized.yaml'}")
     typer.echo(f"run directory: {target}")
+
+
+def _print_validation(run_dir: Path) -> None:
+    """The optimum's and the base parameters' f on the validation replicates, if any."""
+    v = json.loads((run_dir / "result.json").read_text()).get("validation")
+    if not v:
+        return
+    for key, name in (("optimum", "optimum"), ("base", "base (cpg:)")):
+        d = v[key]
+        typer.echo(
+            f"{name}: f = {d['f_N']:.1f} N [{d['ci_low']:.1f}, {d['ci_high']:.1f}] "
+            f"over {d['n']} replicates"
+        )
+    r = v["ratio_optimum_over_base"]
+    typer.echo(f"optimum / base: {r['ratio']:.3f} [{r['ci_low']:.3f}, {r['ci_high']:.3f}]")
 
 
 @app.command("run-experiment")
@@ -598,13 +616,32 @@ def calibrate(
     ] = None,
     backend: BackendOpt = None,
     workers: WorkersOpt = None,
+    fsr_noise: Annotated[
+        bool,
+        typer.Option(
+            "--fsr-noise",
+            help="Calibrate the FSR noise instead: its sigma so that the constant-height mean f "
+            "is --target-f (experiment spec default experiments/paper.yaml).",
+        ),
+    ] = False,
+    target_f: Annotated[
+        float, typer.Option(help="With --fsr-noise: the f to match [N] (paper: 15341.43).")
+    ] = 15341.43,
 ) -> None:
     """Scale the (unknown) leg length so that the constant-height maximum step is the paper's.
 
-    The CPG conditions' maximum step then stays a prediction, never a calibration target.
+    The CPG conditions' maximum step then stays a prediction, never a calibration target. With
+    --fsr-noise, fit instead the one unknown of the noisy-FSR variant to the paper's one datum.
 
-    Example: hsrwalk calibrate --target-cm 5.5 --out data/robots/hsrix-calibrated.yaml
+    Examples:
+
+      hsrwalk calibrate --target-cm 5.5 --out data/robots/hsrix-calibrated.yaml
+
+      hsrwalk calibrate --fsr-noise --run-dir runs/noise
     """
+    if fsr_noise:
+        _calibrate_noise(spec_file, target_f, run_dir, _backend_overrides(backend, workers))
+        return
     if not target_cm > 0:
         raise HsrwalkError(f"--target-cm: must be > 0 cm, got {target_cm:g}")
     from hsrwalk.experiment.cache import RolloutCache
@@ -652,6 +689,25 @@ def calibrate(
     typer.echo(
         f"leg scale {result.scale:.4f}: thigh = shank = {100 * legs.thigh_length:.3f} cm, "
         f"constant-height maximum step {100 * result.max_step:.2f} cm; wrote {out}"
+    )
+
+
+def _calibrate_noise(
+    spec_file: Path | None, target: float, run_dir: Path | None, overrides: dict[str, Any]
+) -> None:
+    from hsrwalk.experiment.calibrate import run_noise_calibration
+    from hsrwalk.experiment.runs import default_run_dir
+    from hsrwalk.spec.experiment import load_experiment
+
+    if not target > 0:
+        raise HsrwalkError(f"--target-f: must be > 0 N, got {target:g}")
+    spec = load_experiment(spec_file or ROOT / "experiments" / "paper.yaml", overrides)
+    where = run_dir or default_run_dir("calibrate-noise")
+    with _status("calibrating the FSR noise"):
+        result = run_noise_calibration(spec, where, target)
+    typer.echo(
+        f"FSR noise sigma = {result.noise:.4f} N per reading: constant-height mean f "
+        f"{result.f:.1f} N (target {target:g} N); wrote {where / 'fsr_noise.json'}"
     )
 
 

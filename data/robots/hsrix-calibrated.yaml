@@ -1,13 +1,15 @@
 # Calibrated by `hsrwalk calibrate --target-cm 5.5`: thigh and shank of the robot in
-# experiments/paper-uncalibrated.yaml scaled by 0.946914, so that the constant-COM-height
+# experiments/paper-uncalibrated.yaml scaled by 0.945267, so that the constant-COM-height
 # condition's maximum step is 5.50 cm (paper: 5.5 cm). Everything else as in the
 # uncalibrated spec (see data/robots/hsrix.yaml for where each number comes from).
+# Walks on the default compliant sole pads; the maximum step is the largest that 90 % of the
+# 8 paired replicates complete.
 name: hsrix
 height: 0.528
 mass: 5.5
 legs:
-  thigh_length: 0.094691358
-  shank_length: 0.094691358
+  thigh_length: 0.094526749
+  shank_length: 0.094526749
   ankle_height: 0.03
   hip_spacing: 0.07
   masses:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 from hsrwalk.errors import HsrwalkError
@@ -101,3 +102,103 @@ def calibrate_legs(
     # the scale tried whose maximum step is closest to the target (ties: the smaller scale)
     scale, step = min(trials, key=lambda t: (abs(t[1] - target), t[0]))
     return Calibration(scale, scaled_robot(spec.robot, scale), step, trials)
+
+
+@dataclass
+class NoiseCalibration:
+    """Result of :func:`calibrate_fsr_noise`.
+
+    Attributes:
+        noise: FSR noise standard deviation per reading [N].
+        f: The constant condition's mean f with it [N].
+        trials: (noise [N], mean f [N]) in the order tested.
+    """
+
+    noise: float
+    f: float
+    trials: list[tuple[float, float]] = field(default_factory=list)
+
+
+def calibrate_fsr_noise(
+    spec: ExperimentSpec,
+    runner: Runner,
+    target: float,
+    step: float,
+    rtol: float = 0.005,
+    iterations: int = 12,
+) -> NoiseCalibration:
+    """Find the FSR noise whose constant-height mean f (over the spec's replicates, at ``step``
+    [m]) is the paper's ``target`` [N] (15341.43 N): one unknown from one datum.
+
+    Regula falsi (Illinois) on f(noise), which grows with the noise; stops within ``rtol``.
+
+    Raises:
+        HsrwalkError: The target lies below the noise-free f.
+    """
+    from hsrwalk.experiment.run import walk_spec
+
+    pert, reps = spec.perturbations[0], replicates(spec.replicates)
+    trials: list[tuple[float, float]] = []
+
+    def mean_f(noise: float) -> float:
+        sim = spec.sim.model_copy(update={"fsr": spec.sim.fsr.model_copy(update={"noise": noise})})
+        sub = spec.model_copy(update={"sim": sim})
+        ms = runner.walks(
+            [walk_spec(sub, pert, "constant", step, r) for r in reps], [None] * len(reps)
+        )
+        f = sum(float(m["f_N"]) for m in ms) / len(ms)
+        trials.append((noise, f))
+        return f
+
+    a, fa = 0.0, mean_f(0.0) - target
+    if fa >= 0:
+        raise HsrwalkError(
+            f"calibration: the noise-free f {fa + target:.1f} N is already above {target:g} N"
+        )
+    b = 1.0
+    while (fb := mean_f(b) - target) < 0:
+        a, fa, b = b, fa, 2 * b
+    side = 0
+    for _ in range(iterations):
+        c = (a * fb - b * fa) / (fb - fa)
+        fc = mean_f(c) - target
+        if abs(fc) <= rtol * target:
+            return NoiseCalibration(c, fc + target, trials)
+        if fc < 0:
+            a, fa = c, fc
+            fb, side = (fb / 2, side) if side == -1 else (fb, -1)
+        else:
+            b, fb = c, fc
+            fa, side = (fa / 2, side) if side == 1 else (fa, 1)
+    noise, f = min(trials, key=lambda t: abs(t[1] - target))
+    return NoiseCalibration(noise, f, trials)
+
+
+def run_noise_calibration(spec: ExperimentSpec, out: Path, target: float) -> NoiseCalibration:
+    """`hsrwalk calibrate --fsr-noise` as a library call: the constant condition's maximum step on
+    the unperturbed robot, then :func:`calibrate_fsr_noise` there; writes ``fsr_noise.json``."""
+    from hsrwalk.experiment.cache import RolloutCache
+    from hsrwalk.experiment.run import search_max_steps
+    from hsrwalk.experiment.runs import init_run_dir
+    from hsrwalk.io import atomic_write_json
+    from hsrwalk.optim.evaluators import make_evaluator
+
+    init_run_dir(out, spec, spec.perturbations[0].seed)
+    ev = make_evaluator(spec.backend, spec.workers, spec.ray_address)
+    try:
+        runner = Runner(ev, RolloutCache(out), False)
+        nominal = replicates(spec.replicates.model_copy(update={"n": 1}))
+        maker = replicate_maker(spec, spec.perturbations[0], "constant", nominal)
+        step = search_max_steps(runner, {"constant": maker}, spec.max_step)["constant"].result
+        if math.isnan(step):
+            raise HsrwalkError("calibration: the constant condition completes no step length")
+        result = calibrate_fsr_noise(spec, runner, target, step)
+    finally:
+        ev.close()
+    atomic_write_json(
+        out / "fsr_noise.json",
+        {"noise_N": result.noise, "f_N": result.f, "target_f_N": target, "step_cm": 100 * step,
+         "replicates": spec.replicates.n,
+         "trials": [{"noise_N": s, "f_N": f} for s, f in result.trials]},
+    )  # fmt: skip
+    return result

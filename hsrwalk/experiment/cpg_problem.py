@@ -34,10 +34,14 @@ def walk_of(spec: OptimizeSpec, params: CpgParams) -> WalkSpec:
 
 @dataclass(frozen=True)
 class CpgWalkProblem:
-    """Minimise f = sum |F_l + F_r - m g| + P (fall or singularity) s.t. c1..c12 = 0 (eq. 8).
+    """Minimise f = mean over K replicates of (sum |F_l + F_r - m g| + P) s.t. c1..c12 = 0 (eq. 8).
 
-    The constraints are measured on the CPG outputs o1, o2 during the walk, with the feedback acting
-    (the walk is what the CPG must fit). Picklable, for worker processes and Ray tasks.
+    Every candidate walks the same K paired replicates (``spec.replicates``: replicate 0 is the
+    unperturbed robot), so that candidates are compared on common random numbers. P (a fall or the
+    singularity) is added per replicate that did not complete. [Reconstructed choice] The twelve
+    constraints are measured on the CPG outputs o1, o2 of replicate 0's walk, with the feedback
+    acting: the CPG's timing is what they constrain, and the micro-perturbations move it by far
+    less than the 1 % feasibility tolerance. Picklable, for worker processes and Ray tasks.
     """
 
     spec: OptimizeSpec
@@ -45,20 +49,30 @@ class CpgWalkProblem:
     n_ineq: int = 0
 
     def evaluate(self, x: Vec) -> Evaluation:
+        from hsrwalk.experiment.replicates import perturbed, replicates
+
         params = params_of(self.spec.cpg, x)
-        result = rollout(walk_of(self.spec, params), keep_trace=False)
-        m = result.metrics
+        walk = walk_of(self.spec, params)
+        results = [
+            rollout(perturbed(walk, r), keep_trace=False) for r in replicates(self.spec.replicates)
+        ]
         g = self.spec.gait.command
-        analysis = (
-            analyze(result.cpg_trace, g.single_support, g.double_support)
-            if len(result.cpg_trace)
-            else None
-        )
+        trace = results[0].cpg_trace
+        analysis = analyze(trace, g.single_support, g.double_support) if len(trace) else None
         h = tuple(float(v) for v in analysis.constraints) if analysis is not None else (1e3,) * 12
-        failed = m["outcome"] not in ("completed",)
-        f = float(m["f_N"]) + (self.spec.fall_penalty if failed else 0.0)  # type: ignore[arg-type]
+        scores = [self._score(r.metrics) for r in results]
+        f = float(np.mean(scores))
+        m = results[0].metrics
         info = {k: m[k] for k in ("outcome", "f_N", "zmp_var_x_cm2", "zmp_var_y_cm2", "n_steps")}
+        info |= {"f_replicates_N": scores, "completed": sum(_done(r.metrics) for r in results)}
         return Evaluation(f, h, (), None, info)
+
+    def _score(self, m: dict[str, object]) -> float:
+        return float(m["f_N"]) + (0.0 if _done(m) else self.spec.fall_penalty)  # type: ignore[arg-type]
+
+
+def _done(m: dict[str, object]) -> bool:
+    return m["outcome"] == "completed"
 
 
 def as_list(x: Vec) -> list[float]:

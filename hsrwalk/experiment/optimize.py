@@ -72,14 +72,50 @@ def run_optimize(
             if t.include_start
             else (),
         )
+        checked = validate_optimum(spec, result, evaluator) if spec.validation_replicates else None
     finally:
         evaluator.close()
-    write_outputs(spec, out, result, record)
+    write_outputs(spec, out, result, record, checked)
     return result
 
 
-def write_outputs(spec: OptimizeSpec, out: Path, result: TpepResult, record: bool = True) -> None:
-    """History, result, the optimised CPG file and the best walk."""
+def validate_optimum(spec: OptimizeSpec, result: TpepResult, evaluator: Any) -> dict[str, Any]:
+    """The optimum's and the base parameters' f over the same ``validation_replicates`` paired
+    replicates, with 95 % bootstrap intervals, and their paired ratio."""
+    from hsrwalk.experiment.replicates import perturbed, replicates
+    from hsrwalk.experiment.tasks import run_walks
+    from hsrwalk.stats import mean_interval, ratio_interval
+
+    reps = replicates(spec.replicates.model_copy(update={"n": spec.validation_replicates}))
+    sets = {"optimum": params_of(spec.cpg, result.x), "base": spec.cpg}
+    walks = [perturbed(walk_of(spec, p), r) for p in sets.values() for r in reps]
+    ms = run_walks(evaluator, walks)
+    n = len(reps)
+    f = {k: [float(m["f_N"]) if m.get("outcome") == "completed" else float("nan")  # type: ignore[arg-type]
+             for m in ms[i * n : (i + 1) * n]] for i, k in enumerate(sets)}  # fmt: skip
+    seed = spec.replicates.seed
+    ratio = ratio_interval(f["optimum"], f["base"], seed)
+    out: dict[str, Any] = {"replicates": n, "seed": spec.replicates.seed}
+    for k, v in f.items():
+        iv = mean_interval(v, seed)
+        out[k] = {"f_N": iv.value, "ci_low": iv.low, "ci_high": iv.high, "n": iv.n, "walks": v}
+    out["ratio_optimum_over_base"] = {
+        "ratio": ratio.value,
+        "ci_low": ratio.low,
+        "ci_high": ratio.high,
+    }
+    return out
+
+
+def write_outputs(
+    spec: OptimizeSpec,
+    out: Path,
+    result: TpepResult,
+    record: bool = True,
+    validation: dict[str, Any] | None = None,
+) -> None:
+    """History, result (with the validation on replicates), the optimised CPG file and the best
+    walk (replicate 0)."""
     history = pd.DataFrame(result.history)
     history["lambdas"] = history["lambdas"].map(lambda v: list(map(float, v)))
 
@@ -90,7 +126,8 @@ def write_outputs(spec: OptimizeSpec, out: Path, result: TpepResult, record: boo
     params = params_of(spec.cpg, result.x)
     header = (
         "# CPG parameters optimised by TPEP (hsrwalk optimize), seed "
-        f"{spec.seed}, {result.n_evals} walks; f = {result.fun:.3f} N, max |c| = {result.max_violation:.3g}\n"
+        f"{spec.seed}, {result.n_evals} candidates x {spec.replicates.n} replicates; mean f = "
+        f"{result.fun:.3f} N, max |c| = {result.max_violation:.3g}\n"
     )
     atomic_write_text(out / "cpg.optimized.yaml", header + to_yaml(params))
     atomic_write_json(
@@ -104,6 +141,7 @@ def write_outputs(spec: OptimizeSpec, out: Path, result: TpepResult, record: boo
             "walk": result.evaluation.info,
             "failures": result.failures,
             "success": result.success,
+            "validation": validation,
         },
     )
     from hsrwalk.experiment.walk import run_walk

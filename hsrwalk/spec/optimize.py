@@ -10,6 +10,7 @@ from pydantic import model_validator
 from hsrwalk.spec.base import SpecModel, check_order, field, load_spec
 from hsrwalk.spec.cpg import CpgParams
 from hsrwalk.spec.gait import GaitSpec
+from hsrwalk.spec.replicate import ReplicateSpec
 from hsrwalk.spec.robot import RobotSpec
 from hsrwalk.spec.sim import SimSpec
 
@@ -55,7 +56,9 @@ class DecisionBounds(SpecModel):
 class TpepSpec(SpecModel):
     """TPEP settings (see :class:`hsrwalk.optim.tpep.TpepOptions`)."""
 
-    max_evals: int = field("Evaluation budget: walks simulated", "1", ge=2)
+    max_evals: int = field(
+        "Evaluation budget: candidates scored (each walks every replicate)", "1", ge=2
+    )
     population: int = field("Phase-1 population mu", "1", default=12, ge=2)
     phase2_population: int = field("Phase-2 population", "1", default=6, ge=2)
     tournament: int = field(
@@ -106,6 +109,18 @@ class OptimizeSpec(SpecModel):
         ge=0,
     )
     cpg_warmup: float = field("Open-loop CPG time before each walk", "s", default=3.6, ge=0)
+    replicates: ReplicateSpec = field(
+        "K paired replicates: every candidate walks the same K micro-perturbed copies and is scored"
+        " by their mean f (also a bare count); each evaluation then costs K walks",
+        default_factory=lambda: ReplicateSpec(n=2),
+    )
+    validation_replicates: int = field(
+        "After the search, the optimum and the base parameters (cpg:, e.g. Table 3) walk this many"
+        " paired replicates, for their f with intervals (0: skip)",
+        "1",
+        default=8,
+        ge=0,
+    )
     tpep: TpepSpec = field("Optimiser settings")
     seed: int = field("Seed of every random choice", "1", default=0, ge=0)
     backend: Literal["serial", "pool", "ray"] = field("Where walks are simulated", default="pool")
