@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from hsrwalk.errors import HsrwalkError
-from hsrwalk.optim.benchmarks import G06, G11, BrackenMcCormick, Faulty
+from hsrwalk.optim.benchmarks import BRACKEN_MCCORMICK, G06, G11, Faulty
 from hsrwalk.optim.evaluators import PoolEvaluator, SerialEvaluator
 from hsrwalk.optim.tpep import minimize, minimize_problem
 
@@ -15,7 +15,7 @@ BUDGET = 20_000
 
 @pytest.mark.parametrize(
     ("problem", "rel_tol"),
-    [(BrackenMcCormick(), 1e-4), (G11(), 2e-4), (G06(), 5e-3)],
+    [(BRACKEN_MCCORMICK, 1e-4), (G11, 2e-4), (G06, 5e-3)],
     ids=["bracken-mccormick", "g11", "g06"],
 )
 @pytest.mark.parametrize("seed", [0, 1, 2, 3])
@@ -29,7 +29,7 @@ def test_reaches_known_optimum(problem, rel_tol, seed):
 
 def test_scalar_interface_matches_batch():
     """minimize() with scalar callables gives the same result as the batch problem."""
-    bm = BrackenMcCormick()
+    bm = BRACKEN_MCCORMICK
     a = minimize(
         lambda x: (x[0] - 2) ** 2 + (x[1] - 1) ** 2,
         bm.bounds,
@@ -77,7 +77,7 @@ def _same(a, b):
 
 def test_pool_is_bit_identical_to_serial():
     """A process pool of 2 (and of 1) gives the serial result bit for bit."""
-    bm = BrackenMcCormick()
+    bm = BRACKEN_MCCORMICK
     serial = minimize_problem(bm, bm.bounds, seed=3, max_evals=1200, evaluator=SerialEvaluator())
     for workers in (1, 2):
         pool = PoolEvaluator(workers)
@@ -92,7 +92,7 @@ def test_ray_is_bit_identical_to_serial():
     pytest.importorskip("ray")
     from hsrwalk.optim.evaluators import RayEvaluator
 
-    bm = BrackenMcCormick()
+    bm = BRACKEN_MCCORMICK
     serial = minimize_problem(bm, bm.bounds, seed=4, max_evals=600)
     ev = RayEvaluator(workers=2)
     try:
@@ -108,7 +108,7 @@ class _StopError(Exception):
 @pytest.mark.parametrize("stop_at", [0, 7, 40])
 def test_resume_is_bit_identical(tmp_path, stop_at):
     """Interrupted after generation k and resumed from the checkpoint: the same result and history."""
-    bm = BrackenMcCormick()
+    bm = BRACKEN_MCCORMICK
     full = minimize_problem(bm, bm.bounds, seed=9, max_evals=2400)
     ck = tmp_path / "tpep.ckpt"
 
@@ -124,7 +124,7 @@ def test_resume_is_bit_identical(tmp_path, stop_at):
 
 def test_resume_refuses_other_run(tmp_path):
     """A checkpoint of another seed is refused, not silently mixed in."""
-    bm = BrackenMcCormick()
+    bm = BRACKEN_MCCORMICK
     ck = tmp_path / "c.ckpt"
     minimize_problem(bm, bm.bounds, seed=1, max_evals=60, checkpoint=ck)
     with pytest.raises(HsrwalkError, match="checkpoint is of another run"):
@@ -134,7 +134,7 @@ def test_resume_refuses_other_run(tmp_path):
 def test_raising_evaluation_is_scored_infeasible():
     """An evaluation that raises twice is infeasible with its reason recorded; the run goes on."""
     p = Faulty(raise_above=5.0)
-    r = minimize_problem(p, BrackenMcCormick().bounds, seed=0, max_evals=BUDGET)
+    r = minimize_problem(p, BRACKEN_MCCORMICK.bounds, seed=0, max_evals=BUDGET)
     assert r.failures
     assert r.failures[0]["reason"].startswith(
         "raised twice: RuntimeError: simulated failure at x0="
@@ -145,7 +145,7 @@ def test_raising_evaluation_is_scored_infeasible():
 
 def test_killed_worker_is_retried(tmp_path):
     """A worker killed mid-run (os._exit) is replaced and its individual retried: same result."""
-    bm = BrackenMcCormick()
+    bm = BRACKEN_MCCORMICK
     clean = minimize_problem(bm, bm.bounds, seed=2, max_evals=300)
     pool = PoolEvaluator(2)
     try:

@@ -44,7 +44,7 @@ from hsrwalk.io import atomic_write
 from hsrwalk.optim.evaluators import Evaluator, SerialEvaluator
 from hsrwalk.optim.problem import Evaluation, FunctionProblem, Problem, Vec
 
-CHECKPOINT_VERSION = 1
+CHECKPOINT_VERSION = 2
 
 
 @dataclass(frozen=True)
@@ -65,6 +65,12 @@ class TpepOptions:
     feasibility_tol: float = 1e-6
     phase2_sigma: str = "spread"
     initial: tuple[tuple[float, ...], ...] = ()
+    epsilon_quantile: float = 0.0
+    epsilon_power: float = 5.0
+    restarts: int = 1
+    elite_distance: float = 0.1
+    final_fraction: float = 0.0
+    sigma_final: float = 1e-9
 
     def __post_init__(self) -> None:
         if self.population < 2:
@@ -81,6 +87,14 @@ class TpepOptions:
             )
         if self.inner_generations < 1:
             raise HsrwalkError(f"inner_generations: must be >= 1, got {self.inner_generations}")
+        if not 0.0 <= self.epsilon_quantile <= 1.0:
+            raise HsrwalkError(f"epsilon_quantile: must be in [0, 1], got {self.epsilon_quantile}")
+        if self.restarts < 1:
+            raise HsrwalkError(f"restarts: must be >= 1, got {self.restarts}")
+        if not 0.0 <= self.final_fraction < 1.0:
+            raise HsrwalkError(f"final_fraction: must be in [0, 1), got {self.final_fraction}")
+        if not 0.0 < self.sigma_final < 1.0:
+            raise HsrwalkError(f"sigma_final: must be in (0, 1), got {self.sigma_final}")
 
 
 @dataclass
@@ -129,6 +143,17 @@ class _State:
     pen: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
     prev_viol: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
     inner: int = 0
+    eps0: float = 0.0
+    p1_evals: int = 0
+    p1_x: NDArray[np.float64] = field(default_factory=lambda: np.zeros((0, 0)))
+    p1_s: NDArray[np.float64] = field(default_factory=lambda: np.zeros((0, 0)))
+    p1_e: list[Evaluation] = field(default_factory=list)
+    elites: list[int] = field(default_factory=list)
+    restart: int = 0
+    final: bool = False
+    final_start: int = 0
+    sigma_start: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
+    snapshot: dict[str, Any] | None = None
     best_x: NDArray[np.float64] | None = None
     best_e: Evaluation | None = None
     history: list[dict[str, Any]] = field(default_factory=list)
@@ -136,10 +161,12 @@ class _State:
     version: int = CHECKPOINT_VERSION
 
 
-def _penalised(e: Evaluation, r: float) -> float:
+def _penalised(e: Evaluation, r: float, eps: float = 0.0) -> float:
+    """Phase 1's F = f + r (sum max(0, |h_i| - eps)^2 + sum max(0, g_j - eps)^2)."""
     if e.failed is not None or not math.isfinite(e.f):
         return math.inf
-    v = sum(h * h for h in e.h) + sum(max(0.0, g) ** 2 for g in e.g)
+    over = [max(0.0, abs(h) - eps) for h in e.h]
+    v = sum(d * d for d in over) + sum(max(0.0, g - eps) ** 2 for g in e.g)
     out = e.f + r * v
     return out if math.isfinite(out) else math.inf
 
@@ -329,46 +356,164 @@ def _init(state: _State, problem: Problem, ev: Evaluator, opts: TpepOptions, n_c
     state.lam = np.zeros(n_con)
     state.pen = np.full(n_con, opts.penalty2_init)
     state.prev_viol = np.full(n_con, np.inf)
+    if opts.epsilon_quantile > 0.0:
+        viol = np.array([e.violation() for e in state.E])
+        finite = viol[np.isfinite(viol)]
+        state.eps0 = float(np.quantile(finite, opts.epsilon_quantile)) if len(finite) else 0.0
     _track_best(state, X, state.E, opts.feasibility_tol)
     if opts.phase1_fraction == 0.0:
         _enter_phase2(state, problem, opts)
 
 
+def _epsilon(state: _State, opts: TpepOptions) -> float:
+    """Phase 1's tolerance eps(t) = eps0 (1 - t / T1)^p after t of the T1 phase-1 evaluations."""
+    if state.eps0 <= 0.0:
+        return 0.0
+    t1 = opts.phase1_fraction * state.max_evals
+    return state.eps0 * max(0.0, 1.0 - state.n_evals / t1) ** opts.epsilon_power
+
+
 def _fitness(state: _State, E: list[Evaluation], problem: Problem, opts: TpepOptions) -> Vec:
     if state.phase == 1:
-        return np.array([_penalised(e, opts.penalty) for e in E])
+        eps = _epsilon(state, opts)
+        return np.array([_penalised(e, opts.penalty, eps) for e in E])
     return np.array([_lagrangian(e, state.lam, state.pen, problem.n_eq) for e in E])
+
+
+def _elites(state: _State, fit: Vec, opts: TpepOptions) -> list[int]:
+    """Indices of the phase-1 population that start the phase-2 restarts (method notes 4).
+
+    Greedily, best penalised fitness first, each at a normalised distance of at least
+    ``elite_distance`` from those chosen; when too few are that far apart, the best of the rest.
+    """
+    order = [int(i) for i in np.lexsort((np.arange(len(fit)), fit))]
+    span = state.bounds[:, 1] - state.bounds[:, 0]
+    Z = state.X / span
+    chosen = [order[0]]
+    for i in order[1:]:
+        if len(chosen) == opts.restarts:
+            break
+        if min(
+            float(np.linalg.norm(Z[i] - Z[j])) for j in chosen
+        ) >= opts.elite_distance * math.sqrt(len(span)):
+            chosen.append(i)
+    rest = [i for i in order if i not in chosen]
+    return (
+        (chosen + rest)[: opts.restarts]
+        if len(order) >= opts.restarts
+        else (chosen + rest) * opts.restarts
+    )
 
 
 def _enter_phase2(state: _State, problem: Problem, opts: TpepOptions) -> None:
     fit = _fitness(state, state.E, problem, opts)
-    order = np.lexsort((np.arange(len(fit)), fit))[: opts.phase2_population]
-    if state.best_x is not None and state.best_e is not None:
-        # start from phase 1's best individual (it may have been replaced in the population)
-        state.X = np.vstack([state.best_x[None, :], state.X[order[:-1]]])
-        state.S = np.vstack([state.S[order[:1]], state.S[order[:-1]]])
-        state.E = [state.best_e, *[state.E[i] for i in order[:-1]]]
+    state.p1_x, state.p1_s, state.p1_e = state.X, state.S, state.E
+    state.p1_evals = state.n_evals
+    state.elites = _elites(state, fit, opts)[: opts.restarts]
+    state.phase = 2
+    _start_restart(state, problem, opts, 0)
+
+
+def _start_restart(state: _State, problem: Problem, opts: TpepOptions, r: int) -> None:
+    """Phase 2 from elite r: the elite and its phase-1 neighbours, fresh multipliers and penalties."""
+    X, S, E = state.p1_x, state.p1_s, state.p1_e
+    m = opts.phase2_population
+    if r == 0:  # phase 1's best individual and the best by penalised fitness
+        fit = np.array([_penalised(e, opts.penalty) for e in E])
+        order = np.lexsort((np.arange(len(fit)), fit))[:m]
+        assert state.best_x is not None and state.best_e is not None
+        state.X = np.vstack([state.best_x[None, :], X[order[:-1]]])
+        state.S = np.vstack([S[order[:1]], S[order[:-1]]])
+        state.E = [state.best_e, *[E[i] for i in order[:-1]]]
+    else:
+        span = state.bounds[:, 1] - state.bounds[:, 0]
+        dist = np.linalg.norm((X - X[state.elites[r]]) / span, axis=1)
+        order = np.lexsort((np.arange(len(dist)), dist))[:m]
+        state.X, state.S, state.E = X[order], S[order], [E[i] for i in order]
     if opts.phase2_sigma == "spread":
         lo, hi = state.bounds[:, 0], state.bounds[:, 1]
         spread = np.maximum(np.std(state.X, axis=0), opts.sigma_min * (hi - lo))
         state.S = np.tile(spread, (len(state.X), 1))
-    state.phase = 2
+    n_con = problem.n_eq + problem.n_ineq
+    state.lam = np.zeros(n_con)
+    state.pen = np.full(n_con, opts.penalty2_init)
+    state.prev_viol = np.full(n_con, np.inf)
+    state.restart = r
     state.inner = 0
+
+
+def _restart_end(state: _State, opts: TpepOptions, r: int) -> int:
+    """The evaluation count at which restart r ends (the final phase takes the last share)."""
+    p2 = state.max_evals - state.p1_evals
+    explore = p2 - int(opts.final_fraction * p2)
+    return state.p1_evals + (r + 1) * explore // opts.restarts
+
+
+def _population_best(state: _State, opts: TpepOptions) -> Evaluation:
+    best: Evaluation | None = None
+    for e in state.E:
+        if _better(e, best, opts.feasibility_tol):
+            best = e
+    assert best is not None
+    return best
+
+
+def _end_restart(state: _State, problem: Problem, opts: TpepOptions) -> None:
+    """Keep the restart's state if its best is the best so far; start the next or the final phase."""
+    best = _population_best(state, opts)
+    if state.snapshot is None or _better(best, state.snapshot["best"], opts.feasibility_tol):
+        state.snapshot = {
+            "best": best, "X": state.X, "S": state.S, "E": state.E, "lam": state.lam.copy(),
+            "pen": state.pen.copy(), "prev_viol": state.prev_viol.copy(), "inner": state.inner,
+        }  # fmt: skip
+    if state.restart + 1 < opts.restarts:
+        _start_restart(state, problem, opts, state.restart + 1)
+        return
+    snap = state.snapshot
+    state.X, state.S, state.E = snap["X"], snap["S"], snap["E"]
+    state.lam, state.pen, state.prev_viol = snap["lam"], snap["pen"], snap["prev_viol"]
+    state.inner = snap["inner"]
+    state.final, state.final_start = True, state.n_evals
+    lo, hi = state.bounds[:, 0], state.bounds[:, 1]
+    state.sigma_start = np.maximum(np.median(state.S, axis=0), opts.sigma_final * (hi - lo))
+
+
+def _final_sigma(state: _State, opts: TpepOptions) -> Vec:
+    """The final phase's step: geometric from sigma_start to ``sigma_final`` of the range."""
+    span = state.bounds[:, 1] - state.bounds[:, 0]
+    done = (state.n_evals - state.final_start) / max(1, state.max_evals - state.final_start)
+    end = np.minimum(opts.sigma_final * span, state.sigma_start)
+    return state.sigma_start * (end / state.sigma_start) ** done
+
+
+def _mutate(
+    state: _State, opts: TpepOptions, rng: np.random.Generator, n_child: int
+) -> tuple[Vec, Vec]:
+    """Children of the first ``n_child`` individuals: self-adaptive Gaussian steps (log-normal),
+    or, in the final phase, the scheduled step."""
+    lo, hi = state.bounds[:, 0], state.bounds[:, 1]
+    d = state.X.shape[1]
+    tau, tau_p = 1.0 / math.sqrt(2.0 * math.sqrt(d)), 1.0 / math.sqrt(2.0 * d)
+    parents = np.arange(n_child)
+    common = rng.standard_normal((n_child, 1))
+    own = rng.standard_normal((n_child, d))
+    if state.final:
+        S = np.tile(_final_sigma(state, opts), (n_child, 1))
+    else:
+        S = state.S[parents] * np.exp(tau_p * common + tau * own)
+        S = np.maximum(S, opts.sigma_min * (hi - lo))
+    X = _reflect(state.X[parents] + S * rng.standard_normal((n_child, d)), lo, hi)
+    return X, S
 
 
 def _generation(state: _State, problem: Problem, ev: Evaluator, opts: TpepOptions) -> None:
     state.generation += 1
     rng = np.random.default_rng([state.seed, state.generation])
-    lo, hi = state.bounds[:, 0], state.bounds[:, 1]
-    mu, d = state.X.shape
+    mu = len(state.X)
     n_child = min(mu, state.max_evals - state.n_evals)
-    tau, tau_p = 1.0 / math.sqrt(2.0 * math.sqrt(d)), 1.0 / math.sqrt(2.0 * d)
-    parents = np.arange(n_child)
-    common = rng.standard_normal((n_child, 1))
-    own = rng.standard_normal((n_child, d))
-    S = state.S[parents] * np.exp(tau_p * common + tau * own)
-    S = np.maximum(S, opts.sigma_min * (hi - lo))
-    X = _reflect(state.X[parents] + S * rng.standard_normal((n_child, d)), lo, hi)
+    if state.phase == 2 and not state.final:
+        n_child = min(n_child, _restart_end(state, opts, state.restart) - state.n_evals)
+    X, S = _mutate(state, opts, rng, n_child)
     E = _evaluate(state, problem, ev, X)
     _track_best(state, X, E, opts.feasibility_tol)
     allX = np.vstack([state.X, X])
@@ -382,19 +527,27 @@ def _generation(state: _State, problem: Problem, ev: Evaluator, opts: TpepOption
         return
     state.inner += 1
     if state.inner % opts.inner_generations == 0:
-        fit = _fitness(state, state.E, problem, opts)
-        best = state.E[int(np.lexsort((np.arange(len(fit)), fit))[0])]
-        if best.failed is None and math.isfinite(best.f):
-            viol = _violations(best)
-            vals = np.array([*best.h, *best.g], dtype=float)
-            n_eq = problem.n_eq
-            state.lam[:n_eq] += state.pen[:n_eq] * vals[:n_eq]
-            state.lam[n_eq:] = np.maximum(0.0, state.lam[n_eq:] + state.pen[n_eq:] * vals[n_eq:])
-            grow = viol > 0.25 * state.prev_viol
-            state.pen = np.where(
-                grow, np.minimum(state.pen * opts.penalty_growth, opts.penalty_max), state.pen
-            )
-            state.prev_viol = viol
+        _update_multipliers(state, problem, opts)
+    if not state.final and state.n_evals >= _restart_end(state, opts, state.restart):
+        _end_restart(state, problem, opts)
+
+
+def _update_multipliers(state: _State, problem: Problem, opts: TpepOptions) -> None:
+    """lambda_i += s_i h_i, lambda_j = max(0, lambda_j + s_j g_j) at the population's best; s grows
+    by ``penalty_growth`` where the violation did not fall below a quarter of the last."""
+    fit = _fitness(state, state.E, problem, opts)
+    best = state.E[int(np.lexsort((np.arange(len(fit)), fit))[0])]
+    if best.failed is None and math.isfinite(best.f):
+        viol = _violations(best)
+        vals = np.array([*best.h, *best.g], dtype=float)
+        n_eq = problem.n_eq
+        state.lam[:n_eq] += state.pen[:n_eq] * vals[:n_eq]
+        state.lam[n_eq:] = np.maximum(0.0, state.lam[n_eq:] + state.pen[n_eq:] * vals[n_eq:])
+        grow = viol > 0.25 * state.prev_viol
+        state.pen = np.where(
+            grow, np.minimum(state.pen * opts.penalty_growth, opts.penalty_max), state.pen
+        )
+        state.prev_viol = viol
 
 
 def _after_generation(
