@@ -1,146 +1,262 @@
-"""TPEP beside scipy's differential_evolution and CMA-ES (cma) on constrained problems with known optima.
+"""TPEP beside scipy's differential evolution, CMA-ES (cma) and pymoo's ISRES on the constrained suite.
 
-Same problems, same evaluation budget, several seeds. An evaluation is one objective call (the
-constraints of the same point come with it, as in the walking problem). Success: |f - f*| <= rel_tol
-|f*| with every constraint violated by at most 1e-4. "evals to success" is the first evaluation at
-which a successful point was evaluated (median over the successful seeds).
+The suite is :data:`hsrwalk.optim.benchmarks.SUITE` (15 problems with published optima, 2 to 13
+variables, 0 to 5 equalities); every solver gets the same budget of evaluations per run and the same
+seeds. An evaluation is one point: its objective and all its constraints at once, as in the walking
+problem (a solver that asks for f and the constraints of one point separately is charged once). A
+run stops when it asks for more than the budget, so none exceeds it. Scoring
+(:mod:`hsrwalk.optim.scoring`): feasible is |h| <= 1e-4 and g <= 1e-4; success is feasible and
+f - f* <= 1e-4 max(1, |f*|); evaluations to success is the index of the first successful evaluation.
+
+Every solver is told the equality tolerance 1e-4:
+
+- ``tpep``: :func:`hsrwalk.optim.tpep.minimize_problem` with its defaults and ``feasibility_tol=1e-4``;
+  ``tpep-1997`` the same with the new options off (the scheme as reconstructed before issue 15), and
+  ``tpep-no-<option>`` with one new option off (the ablation).
+- ``scipy-de``: ``scipy.optimize.differential_evolution`` (best1bin, popsize 15, no polishing) with
+  ``NonlinearConstraint`` objects (Lampinen's feasibility rules), equalities as -1e-4 <= h <= 1e-4.
+- ``cma-es``: ``cma.fmin_con2``: CMA-ES on cma's ``ConstrainedFitnessAL`` (an augmented Lagrangian
+  with adaptive multipliers and penalties), equalities as the two inequalities |h| - 1e-4 <= 0, with
+  IPOP restarts (population doubled at each) until the budget is spent; sigma0 = 0.3 of the mean range.
+- ``pymoo-isres``: pymoo's ISRES (Runarsson & Yao 2005: stochastic ranking, differential variation
+  of the elites), 200 offspring per generation, pymoo's equality tolerance 1e-4.
 """
 
 from __future__ import annotations
 
-import contextlib
 import math
+import os
 import time
 import warnings
+from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import asdict
 from typing import Any
 
 import numpy as np
 
-from hsrwalk.optim.benchmarks import G06, G11, BrackenMcCormick
+from hsrwalk.optim.benchmarks import SUITE, Benchmark
+from hsrwalk.optim.problem import Evaluation
+from hsrwalk.optim.scoring import FEAS_TOL, Observed, score
 from hsrwalk.optim.tpep import minimize_problem
 
-PROBLEMS = {
-    "bracken-mccormick": (BrackenMcCormick(), 1e-4),
-    "g11": (G11(), 2e-4),
-    "g06": (G06(), 5e-3),
+BUDGET = 100_000
+SEEDS = (0, 1)
+
+#: The options issue 15 added, with the values that turn each off (the 1997 scheme as reconstructed).
+NEW_OPTIONS_OFF: dict[str, dict[str, Any]] = {
+    "epsilon": {"epsilon_quantile": 0.0},
+    "floor": {"sigma_floor": 0.0},
+    "hold": {"penalty_hold_feasible": False},
+    "growth": {"penalty_growth": 10.0, "penalty_max": 1e10},
+    "restarts": {"restarts": 1},
+    "final": {"final_fraction": 0.0},
 }
-FEAS = 1e-4
+TPEP_1997: dict[str, Any] = {k: v for off in NEW_OPTIONS_OFF.values() for k, v in off.items()}
 
 
-class _Counter:
-    """Wraps a problem; records the first evaluation index at which a point succeeds."""
+class _Spent(Exception):
+    """The budget is spent: the run stops here."""
 
-    def __init__(self, problem: Any, rel_tol: float) -> None:
-        self.p, self.rel_tol = problem, rel_tol
-        self.n = 0
-        self.first: int | None = None
-        self.n_eq, self.n_ineq = problem.n_eq, problem.n_ineq
 
-    def evaluate(self, x: np.ndarray) -> Any:
-        e = self.p.evaluate(x)
-        self.n += 1
-        ok = e.violation() <= FEAS and abs(e.f - self.p.f_star) <= self.rel_tol * abs(self.p.f_star)
-        if ok and self.first is None:
-            self.first = self.n
+class _Charged:
+    """An :class:`Observed` that refuses evaluations past the budget and charges a point once."""
+
+    def __init__(self, obs: Observed, budget: int) -> None:
+        self.obs, self.budget = obs, budget
+        self.n_eq, self.n_ineq = obs.n_eq, obs.n_ineq
+        self._cache: dict[bytes, Evaluation] = {}
+
+    def evaluate(self, x: Any) -> Evaluation:
+        x = np.asarray(x, dtype=float)
+        key = x.tobytes()
+        if key in self._cache:
+            return self._cache[key]
+        if self.obs.n_evals >= self.budget:
+            raise _Spent
+        if len(self._cache) > 4096:
+            self._cache.clear()
+        e = self._cache[key] = self.obs.evaluate(x)
         return e
 
 
-def _tpep(c: _Counter, seed: int, budget: int) -> None:
-    minimize_problem(c, c.p.bounds, seed=seed, max_evals=budget)
+def _tpep(options: dict[str, Any]) -> Callable[[_Charged, Benchmark, int, int], None]:
+    def run(c: _Charged, b: Benchmark, seed: int, budget: int) -> None:
+        opts = {"feasibility_tol": FEAS_TOL, **options}
+        minimize_problem(c, b.bounds, seed=seed, max_evals=budget, **opts)
+
+    return run
 
 
-def _de(c: _Counter, seed: int, budget: int) -> None:
+def _de(c: _Charged, b: Benchmark, seed: int, budget: int) -> None:
     from scipy.optimize import NonlinearConstraint, differential_evolution
 
     cons = []
-    if c.n_eq:
-        cons.append(NonlinearConstraint(lambda x: np.array(c.p.evaluate(x).h), 0.0, 0.0))
-    if c.n_ineq:
-        cons.append(NonlinearConstraint(lambda x: np.array(c.p.evaluate(x).g), -np.inf, 0.0))
+    if b.n_eq:
+        cons.append(NonlinearConstraint(lambda x: np.array(c.evaluate(x).h), -FEAS_TOL, FEAS_TOL))
+    if b.n_ineq:
+        cons.append(NonlinearConstraint(lambda x: np.array(c.evaluate(x).g), -np.inf, 0.0))
     popsize = 15
-    d = len(c.p.bounds)
-    maxiter = max(1, budget // (popsize * d) - 1)
+    maxiter = budget // (popsize * b.dim) + 1  # the budget, not maxiter, ends the run
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         differential_evolution(
-            lambda x: c.evaluate(x).f, c.p.bounds, constraints=cons, seed=seed, maxiter=maxiter,
+            lambda x: c.evaluate(x).f, b.bounds, constraints=cons, seed=seed, maxiter=maxiter,
             popsize=popsize, tol=0, atol=0, polish=False,
         )  # fmt: skip
 
 
-def _cma(c: _Counter, seed: int, budget: int) -> None:
+def _cma(c: _Charged, b: Benchmark, seed: int, budget: int) -> None:
     import cma
 
-    lo = np.array([b[0] for b in c.p.bounds])
-    hi = np.array([b[1] for b in c.p.bounds])
-    rng = np.random.default_rng(seed)
-    x0 = lo + rng.random(len(lo)) * (hi - lo)
+    lo, hi = np.array(b.bounds).T
+    x0 = lo + np.random.default_rng(seed).random(b.dim) * (hi - lo)
 
     def cons(x: np.ndarray) -> list[float]:
-        e = c.p.evaluate(x)
-        return [*(h for h in e.h), *(-h for h in e.h), *e.g]
+        e = c.evaluate(x)
+        return [*(abs(h) - FEAS_TOL for h in e.h), *e.g]
 
-    opts = {
-        "bounds": [lo.tolist(), hi.tolist()],
-        "maxfevals": budget,
-        "seed": seed + 1,
-        "verbose": -9,
-    }
+    opts = {"bounds": [lo.tolist(), hi.tolist()], "seed": seed + 1, "verbose": -9}
+    opts["maxfevals"] = budget
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         cma.fmin_con2(
-            lambda x: c.evaluate(np.asarray(x)).f,
-            x0,
-            0.3 * float(np.mean(hi - lo)),
-            cons,
-            options=opts,
-        )
+            lambda x: c.evaluate(x).f, x0, 0.3 * float(np.mean(hi - lo)), cons,
+            options=opts, restarts=9, incpopsize=2,
+        )  # fmt: skip
 
 
-SOLVERS = {"tpep": _tpep, "scipy-de": _de, "cma-es": _cma}
+def _isres(c: _Charged, b: Benchmark, seed: int, budget: int) -> None:
+    from pymoo.algorithms.soo.nonconvex.isres import ISRES
+    from pymoo.core.problem import ElementwiseProblem
+    from pymoo.optimize import minimize
+
+    class P(ElementwiseProblem):  # type: ignore[misc]
+        def __init__(self) -> None:
+            lo, hi = np.array(b.bounds).T
+            super().__init__(
+                n_var=b.dim, n_obj=1, n_ieq_constr=b.n_ineq, n_eq_constr=b.n_eq, xl=lo, xu=hi
+            )
+
+        def _evaluate(self, x: np.ndarray, out: dict[str, Any], *args: Any, **kw: Any) -> None:
+            e = c.evaluate(x)
+            out["F"] = e.f
+            if b.n_ineq:
+                out["G"] = list(e.g)
+            if b.n_eq:
+                out["H"] = list(e.h)
+
+    algo = ISRES(n_offsprings=200, rule=1.0 / 7.0, gamma=0.85, alpha=0.2)
+    minimize(P(), algo, ("n_evals", budget + 1), seed=seed, verbose=False)
 
 
-def run(seeds: int = 5, budget: int = 20_000) -> dict[str, Any]:
-    """Run every solver on every problem; return per (problem, solver) the success rate etc."""
-    out: dict[str, Any] = {}
-    for pname, (problem, rel_tol) in PROBLEMS.items():
-        for sname, solver in SOLVERS.items():
-            firsts, times = [], []
-            for seed in range(seeds):
-                c = _Counter(problem, rel_tol)
-                t0 = time.perf_counter()
-                with contextlib.suppress(Exception):  # a solver that crashes counts as a failure
-                    solver(c, seed, budget)
-                times.append(time.perf_counter() - t0)
-                if c.first is not None and c.first <= budget:
-                    firsts.append(c.first)
-            out[f"{pname}/{sname}"] = {
-                "success_rate": len(firsts) / seeds,
-                "evals_to_success_median": float(np.median(firsts)) if firsts else math.nan,
-                "wall_time_s_median": float(np.median(times)),
-            }
+def solvers(ablation: bool = True) -> dict[str, Callable[[_Charged, Benchmark, int, int], None]]:
+    """The solvers of the comparison (and, with ``ablation``, TPEP with each new option off)."""
+    out = {
+        "tpep": _tpep({}),
+        "tpep-1997": _tpep(TPEP_1997),
+        "scipy-de": _de,
+        "cma-es": _cma,
+        "pymoo-isres": _isres,
+    }
+    if ablation:
+        out.update({f"tpep-no-{k}": _tpep(off) for k, off in NEW_OPTIONS_OFF.items()})
     return out
 
 
-def table(results: dict[str, Any]) -> str:
-    """Markdown table of :func:`run`'s results."""
-    lines = [
-        "| problem | solver | success rate | evals to success (median) | wall time [s] |",
-        "|---|---|---|---|---|",
-    ]
-    for key, r in results.items():
-        p, s = key.split("/")
-        ev = (
-            "-"
-            if math.isnan(r["evals_to_success_median"])
-            else f"{r['evals_to_success_median']:.0f}"
-        )
-        lines.append(
-            f"| {p} | {s} | {r['success_rate']:.0%} | {ev} | {r['wall_time_s_median']:.2f} |"
-        )
+def run_one(solver: str, problem: str, seed: int, budget: int = BUDGET) -> dict[str, Any]:
+    """One run of ``solver`` on ``problem``: its :class:`~hsrwalk.optim.scoring.Score` and time."""
+    b = SUITE[problem]
+    obs = Observed(b)
+    t0 = time.perf_counter()
+    try:
+        solvers()[solver](_Charged(obs, budget), b, seed, budget)
+    except _Spent:
+        pass
+    except Exception as exc:  # a solver that crashes is scored on what it evaluated
+        print(f"{solver} on {problem} seed {seed}: {type(exc).__name__}: {exc}")
+    out = asdict(score(obs, seed))
+    out["wall_time_s"] = time.perf_counter() - t0
+    return {"solver": solver, **out}
+
+
+def _run_one(args: tuple[str, str, int, int]) -> dict[str, Any]:
+    return run_one(*args)
+
+
+def run(
+    budget: int = BUDGET,
+    seeds: tuple[int, ...] = SEEDS,
+    names: tuple[str, ...] | None = None,
+    workers: int | None = None,
+    ablation: bool = True,
+) -> dict[str, Any]:
+    """Every solver on every problem of the suite with every seed; runs side by side on ``workers``
+    processes (default: the CPUs). Returns the settings, the runs and the summary per solver."""
+    names = names or tuple(SUITE)
+    jobs = [(s, p, seed, budget) for s in solvers(ablation) for p in names for seed in seeds]
+    with ProcessPoolExecutor(workers or os.cpu_count() or 1) as pool:
+        runs = list(pool.map(_run_one, jobs))
+    return {"budget": budget, "seeds": list(seeds), "runs": runs, "summary": summarise(runs)}
+
+
+def summarise(runs: list[dict[str, Any]]) -> dict[str, Any]:
+    """Per solver: problems solved by at least one seed, problems feasible in every seed, and the
+    median evaluations to success over the successful runs."""
+    out: dict[str, Any] = {}
+    for solver in dict.fromkeys(r["solver"] for r in runs):
+        mine = [r for r in runs if r["solver"] == solver]
+        problems = list(dict.fromkeys(r["problem"] for r in mine))
+        solved = [p for p in problems if any(r["success"] for r in mine if r["problem"] == p)]
+        feasible = [p for p in problems if all(r["feasible"] for r in mine if r["problem"] == p)]
+        e2s = [r["evals_to_success"] for r in mine if r["evals_to_success"] is not None]
+        out[solver] = {
+            "problems": len(problems),
+            "solved": len(solved),
+            "feasible_all_seeds": len(feasible),
+            "successful_runs": sum(r["success"] for r in mine),
+            "runs": len(mine),
+            "evals_to_success_median": float(np.median(e2s)) if e2s else math.nan,
+            "wall_time_s_median": float(np.median([r["wall_time_s"] for r in mine])),
+        }
+    return out
+
+
+def _cell(rs: list[dict[str, Any]]) -> str:
+    ok = [r for r in rs if r["success"]]
+    feas = sum(r["feasible"] for r in rs)
+    if ok:
+        med = float(np.median([r["evals_to_success"] for r in ok]))
+        return f"{len(ok)}/{len(rs)} ({med / 1000:.0f}k)"
+    errs = [r["error"] for r in rs if r["feasible"]]
+    return f"0/{len(rs)} (err {min(errs):.2g})" if errs else f"0/{len(rs)} infeasible ({feas})"
+
+
+def table(results: dict[str, Any], solvers_shown: tuple[str, ...] | None = None) -> str:
+    """Markdown table: per problem and solver, successful seeds and median evaluations to success
+    (or the smallest error |f - f*| of a feasible best, or "infeasible")."""
+    runs = results["runs"]
+    shown = solvers_shown or tuple(results["summary"])
+    names = list(dict.fromkeys(r["problem"] for r in runs))
+    head = "| problem | n | h | g | " + " | ".join(shown) + " |"
+    lines = [head, "|---|---|---|---|" + "---|" * len(shown)]
+    for p in names:
+        b = SUITE[p]
+        cells = [_cell([r for r in runs if r["problem"] == p and r["solver"] == s]) for s in shown]
+        lines.append(f"| {p} | {b.dim} | {b.n_eq} | {b.n_ineq} | " + " | ".join(cells) + " |")
+    summ = results["summary"]
+    lines.append(
+        "| **solved** (either seed) | | | | "
+        + " | ".join(f"**{summ[s]['solved']}/{summ[s]['problems']}**" for s in shown)
+        + " |"
+    )
+    lines.append(
+        "| feasible (every seed) | | | | "
+        + " | ".join(f"{summ[s]['feasible_all_seeds']}/{summ[s]['problems']}" for s in shown)
+        + " |"
+    )
     return "\n".join(lines)
 
 
 if __name__ == "__main__":
-    res = run()
-    print(table(res))
+    print(table(run()))

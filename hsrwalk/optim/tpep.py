@@ -71,6 +71,9 @@ class TpepOptions:
     elite_distance: float = 0.1
     final_fraction: float = 0.0
     sigma_final: float = 1e-9
+    penalty_hold_feasible: bool = False
+    sigma_floor: float = 0.0
+    sigma_floor_end: float = 1e-5
 
     def __post_init__(self) -> None:
         if self.population < 2:
@@ -475,7 +478,10 @@ def _end_restart(state: _State, problem: Problem, opts: TpepOptions) -> None:
     state.inner = snap["inner"]
     state.final, state.final_start = True, state.n_evals
     lo, hi = state.bounds[:, 0], state.bounds[:, 1]
-    state.sigma_start = np.maximum(np.median(state.S, axis=0), opts.sigma_final * (hi - lo))
+    state.sigma_start = np.maximum(
+        np.median(state.S, axis=0),
+        np.maximum(_sigma_floor(state, opts), opts.sigma_final * (hi - lo)),
+    )
 
 
 def _final_sigma(state: _State, opts: TpepOptions) -> Vec:
@@ -484,6 +490,18 @@ def _final_sigma(state: _State, opts: TpepOptions) -> Vec:
     done = (state.n_evals - state.final_start) / max(1, state.max_evals - state.final_start)
     end = np.minimum(opts.sigma_final * span, state.sigma_start)
     return state.sigma_start * (end / state.sigma_start) ** done
+
+
+def _sigma_floor(state: _State, opts: TpepOptions) -> Vec:
+    """The lower bound of the self-adapted steps: ``sigma_min`` of the range, or with ``sigma_floor``
+    set, a dynamic bound falling geometrically from ``sigma_floor`` to ``sigma_floor_end`` of the
+    range over the evaluations before the final phase."""
+    span = state.bounds[:, 1] - state.bounds[:, 0]
+    if opts.sigma_floor <= 0.0:
+        return opts.sigma_min * span
+    end = state.max_evals * (1.0 - opts.final_fraction * (1.0 - opts.phase1_fraction))
+    done = min(1.0, state.n_evals / end)
+    return opts.sigma_floor * (opts.sigma_floor_end / opts.sigma_floor) ** done * span
 
 
 def _mutate(
@@ -501,7 +519,7 @@ def _mutate(
         S = np.tile(_final_sigma(state, opts), (n_child, 1))
     else:
         S = state.S[parents] * np.exp(tau_p * common + tau * own)
-        S = np.maximum(S, opts.sigma_min * (hi - lo))
+        S = np.maximum(S, _sigma_floor(state, opts))
     X = _reflect(state.X[parents] + S * rng.standard_normal((n_child, d)), lo, hi)
     return X, S
 
@@ -544,6 +562,8 @@ def _update_multipliers(state: _State, problem: Problem, opts: TpepOptions) -> N
         state.lam[:n_eq] += state.pen[:n_eq] * vals[:n_eq]
         state.lam[n_eq:] = np.maximum(0.0, state.lam[n_eq:] + state.pen[n_eq:] * vals[n_eq:])
         grow = viol > 0.25 * state.prev_viol
+        if opts.penalty_hold_feasible:
+            grow &= viol > opts.feasibility_tol
         state.pen = np.where(
             grow, np.minimum(state.pen * opts.penalty_growth, opts.penalty_max), state.pen
         )
