@@ -1,4 +1,9 @@
-"""Run the benchmarks and write bench/results.json: `python -m bench [--only NAME ...]`."""
+"""Run the benchmarks and write bench/results.json: `python -m bench [--only NAME ...]`.
+
+``optimizers-comparison`` (TPEP, scipy DE, CMA-ES, pymoo ISRES on the constrained suite, about 15
+minutes on 2 cores) and ``optimizers-ablation`` (TPEP with each new option off, about 6 minutes) run
+only when named: ``python -m bench --only optimizers-comparison``.
+"""
 
 from __future__ import annotations
 
@@ -14,7 +19,16 @@ from hsrwalk.io import atomic_write_json
 from . import optimizers
 
 #: Figures copied to the top level of results.json (each also sits under its suite).
-HEADLINE = ("tick_us", "rollout_overhead", "recording_overhead", "pool_speedup", "ray_speedup")
+HEADLINE = (
+    "tick_us",
+    "rollout_overhead",
+    "recording_overhead",
+    "pool_speedup",
+    "ray_speedup",
+    "tpep_solved",
+)
+#: Suites that run only when named with --only (they take many minutes).
+ON_REQUEST = ("optimizers-comparison", "optimizers-ablation")
 
 
 def _machine() -> dict[str, Any]:
@@ -32,7 +46,11 @@ def main() -> None:
     parser.add_argument("--only", nargs="*", default=None, help="benchmarks to run (default: all)")
     parser.add_argument("--out", type=Path, default=Path(__file__).parent / "results.json")
     args = parser.parse_args()
-    suites = {"optimizers": lambda: optimizers.run()}
+    suites = {
+        "optimizers": lambda: optimizers.run(),
+        "optimizers-comparison": optimizers.run_comparison,
+        "optimizers-ablation": optimizers.run_ablation,
+    }
     try:
         from . import performance
 
@@ -42,7 +60,7 @@ def main() -> None:
     results: dict[str, Any] = json.loads(args.out.read_text()) if args.out.exists() else {}
     results["machine"] = _machine()
     for name, fn in suites.items():
-        if args.only and name not in args.only:
+        if (args.only and name not in args.only) or (not args.only and name in ON_REQUEST):
             continue
         t0 = time.perf_counter()
         out = fn()
@@ -50,7 +68,7 @@ def main() -> None:
         # the headline figures also at the top level
         results.update({k: v for k, v in out.items() if k in HEADLINE})
         print(f"\n## {name} ({time.perf_counter() - t0:.1f} s)\n")
-        if name == "optimizers":
+        if name.startswith("optimizers"):
             print(optimizers.table(out))
         else:
             print(json.dumps(out, indent=2))

@@ -4,7 +4,8 @@ The suite is :data:`hsrwalk.optim.benchmarks.SUITE` (15 problems with published 
 variables, 0 to 5 equalities); every solver gets the same budget of evaluations per run and the same
 seeds. An evaluation is one point: its objective and all its constraints at once, as in the walking
 problem (a solver that asks for f and the constraints of one point separately is charged once). A
-run stops when it asks for more than the budget, so none exceeds it. Scoring
+run stops when it asks for more than the budget, so none exceeds it, or once it has evaluated a
+successful point (its score can no longer change). Scoring
 (:mod:`hsrwalk.optim.scoring`): feasible is |h| <= 1e-4 and g <= 1e-4; success is feasible and
 f - f* <= 1e-4 max(1, |f*|); evaluations to success is the index of the first successful evaluation.
 
@@ -45,22 +46,24 @@ SEEDS = (0, 1)
 
 #: The options issue 15 added, with the values that turn each off (the 1997 scheme as reconstructed).
 NEW_OPTIONS_OFF: dict[str, dict[str, Any]] = {
+    "normalise": {"normalise": False},
     "epsilon": {"epsilon_quantile": 0.0},
-    "floor": {"sigma_floor": 0.0},
     "hold": {"penalty_hold_feasible": False},
-    "growth": {"penalty_growth": 10.0, "penalty_max": 1e10},
+    "growth": {"penalty_growth": 10.0, "penalty_max": 1e10, "inner_generations": 15},
+    "floor": {"sigma_floor": 0.0},
     "restarts": {"restarts": 1},
     "final": {"final_fraction": 0.0},
 }
 TPEP_1997: dict[str, Any] = {k: v for off in NEW_OPTIONS_OFF.values() for k, v in off.items()}
 
 
-class _Spent(Exception):
+class _SpentError(Exception):
     """The budget is spent: the run stops here."""
 
 
 class _Charged:
-    """An :class:`Observed` that refuses evaluations past the budget and charges a point once."""
+    """An :class:`Observed` that charges a point once and stops the run (raises) when the budget is
+    spent or once a point was a success (nothing later changes the score)."""
 
     def __init__(self, obs: Observed, budget: int) -> None:
         self.obs, self.budget = obs, budget
@@ -72,8 +75,8 @@ class _Charged:
         key = x.tobytes()
         if key in self._cache:
             return self._cache[key]
-        if self.obs.n_evals >= self.budget:
-            raise _Spent
+        if self.obs.n_evals >= self.budget or self.obs.first_success is not None:
+            raise _SpentError
         if len(self._cache) > 4096:
             self._cache.clear()
         e = self._cache[key] = self.obs.evaluate(x)
@@ -150,18 +153,16 @@ def _isres(c: _Charged, b: Benchmark, seed: int, budget: int) -> None:
     minimize(P(), algo, ("n_evals", budget + 1), seed=seed, verbose=False)
 
 
-def solvers(ablation: bool = True) -> dict[str, Callable[[_Charged, Benchmark, int, int], None]]:
-    """The solvers of the comparison (and, with ``ablation``, TPEP with each new option off)."""
-    out = {
-        "tpep": _tpep({}),
-        "tpep-1997": _tpep(TPEP_1997),
-        "scipy-de": _de,
-        "cma-es": _cma,
-        "pymoo-isres": _isres,
-    }
-    if ablation:
-        out.update({f"tpep-no-{k}": _tpep(off) for k, off in NEW_OPTIONS_OFF.items()})
-    return out
+SOLVERS: dict[str, Callable[[_Charged, Benchmark, int, int], None]] = {
+    "tpep": _tpep({}),
+    "tpep-1997": _tpep(TPEP_1997),
+    "scipy-de": _de,
+    "cma-es": _cma,
+    "pymoo-isres": _isres,
+    **{f"tpep-no-{k}": _tpep(off) for k, off in NEW_OPTIONS_OFF.items()},
+}
+COMPARISON = ("tpep", "tpep-1997", "scipy-de", "cma-es", "pymoo-isres")
+ABLATION = ("tpep", *(f"tpep-no-{k}" for k in NEW_OPTIONS_OFF), "tpep-1997")
 
 
 def run_one(solver: str, problem: str, seed: int, budget: int = BUDGET) -> dict[str, Any]:
@@ -170,8 +171,8 @@ def run_one(solver: str, problem: str, seed: int, budget: int = BUDGET) -> dict[
     obs = Observed(b)
     t0 = time.perf_counter()
     try:
-        solvers()[solver](_Charged(obs, budget), b, seed, budget)
-    except _Spent:
+        SOLVERS[solver](_Charged(obs, budget), b, seed, budget)
+    except _SpentError:
         pass
     except Exception as exc:  # a solver that crashes is scored on what it evaluated
         print(f"{solver} on {problem} seed {seed}: {type(exc).__name__}: {exc}")
@@ -185,19 +186,35 @@ def _run_one(args: tuple[str, str, int, int]) -> dict[str, Any]:
 
 
 def run(
+    solvers: tuple[str, ...] = ("tpep", "tpep-1997"),
     budget: int = BUDGET,
     seeds: tuple[int, ...] = SEEDS,
     names: tuple[str, ...] | None = None,
     workers: int | None = None,
-    ablation: bool = True,
 ) -> dict[str, Any]:
-    """Every solver on every problem of the suite with every seed; runs side by side on ``workers``
-    processes (default: the CPUs). Returns the settings, the runs and the summary per solver."""
+    """Each solver on every problem of the suite with every seed, side by side on ``workers``
+    processes (default: the CPUs). Returns the settings, the runs, the summary per solver and the
+    headline ``tpep_solved`` (problems TPEP solves in either seed, of the suite)."""
     names = names or tuple(SUITE)
-    jobs = [(s, p, seed, budget) for s in solvers(ablation) for p in names for seed in seeds]
+    jobs = [(s, p, seed, budget) for s in solvers for p in names for seed in seeds]
     with ProcessPoolExecutor(workers or os.cpu_count() or 1) as pool:
         runs = list(pool.map(_run_one, jobs))
-    return {"budget": budget, "seeds": list(seeds), "runs": runs, "summary": summarise(runs)}
+    summary = summarise(runs)
+    out: dict[str, Any] = {"budget": budget, "seeds": list(seeds), "summary": summary}
+    if "tpep" in summary:
+        out["tpep_solved"] = f"{summary['tpep']['solved']}/{summary['tpep']['problems']}"
+    out["runs"] = runs
+    return out
+
+
+def run_comparison() -> dict[str, Any]:
+    """TPEP (new defaults and 1997), scipy DE, CMA-ES and pymoo ISRES on the suite."""
+    return run(COMPARISON)
+
+
+def run_ablation() -> dict[str, Any]:
+    """TPEP with each new option turned off in turn."""
+    return run(ABLATION)
 
 
 def summarise(runs: list[dict[str, Any]]) -> dict[str, Any]:
@@ -259,4 +276,4 @@ def table(results: dict[str, Any], solvers_shown: tuple[str, ...] | None = None)
 
 
 if __name__ == "__main__":
-    print(table(run()))
+    print(table(run_comparison()))

@@ -56,24 +56,25 @@ class TpepOptions:
     phase1_fraction: float = 0.4
     penalty: float = 1e3
     phase2_population: int = 15
-    inner_generations: int = 15
+    inner_generations: int = 50
     penalty2_init: float = 10.0
-    penalty_growth: float = 10.0
-    penalty_max: float = 1e10
+    penalty_growth: float = 2.0
+    penalty_max: float = 1e6
     sigma_init: float = 0.1
     sigma_min: float = 1e-12
     feasibility_tol: float = 1e-6
     phase2_sigma: str = "spread"
     initial: tuple[tuple[float, ...], ...] = ()
-    epsilon_quantile: float = 0.0
+    normalise: bool = True
+    epsilon_quantile: float = 0.2
     epsilon_power: float = 5.0
-    restarts: int = 1
-    elite_distance: float = 0.1
-    final_fraction: float = 0.0
-    sigma_final: float = 1e-9
-    penalty_hold_feasible: bool = False
-    sigma_floor: float = 0.0
+    penalty_hold_feasible: bool = True
+    sigma_floor: float = 0.01
     sigma_floor_end: float = 1e-5
+    restarts: int = 2
+    elite_distance: float = 0.1
+    final_fraction: float = 0.3
+    sigma_final: float = 1e-9
 
     def __post_init__(self) -> None:
         if self.population < 2:
@@ -146,7 +147,8 @@ class _State:
     pen: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
     prev_viol: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
     inner: int = 0
-    eps0: float = 0.0
+    eps0: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
+    scale: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
     p1_evals: int = 0
     p1_x: NDArray[np.float64] = field(default_factory=lambda: np.zeros((0, 0)))
     p1_s: NDArray[np.float64] = field(default_factory=lambda: np.zeros((0, 0)))
@@ -164,12 +166,20 @@ class _State:
     version: int = CHECKPOINT_VERSION
 
 
-def _penalised(e: Evaluation, r: float, eps: float = 0.0) -> float:
-    """Phase 1's F = f + r (sum max(0, |h_i| - eps)^2 + sum max(0, g_j - eps)^2)."""
+def _penalised(e: Evaluation, r: float, eps: Vec | None = None, scale: Vec | None = None) -> float:
+    """Phase 1's F = f + r sum_i max(0, v_i / scale_i - eps_i)^2 over the violations v_i = |h_i|,
+    max(0, g_j) (scale 1 and eps 0 unless given)."""
     if e.failed is not None or not math.isfinite(e.f):
         return math.inf
-    over = [max(0.0, abs(h) - eps) for h in e.h]
-    v = sum(d * d for d in over) + sum(max(0.0, g - eps) ** 2 for g in e.g)
+    if eps is None and scale is None:
+        v = sum(h * h for h in e.h) + sum(max(0.0, g) ** 2 for g in e.g)
+    else:
+        viol = _violations(e)
+        if scale is not None:
+            viol = viol / scale
+        if eps is not None:
+            viol = np.maximum(0.0, viol - eps)
+        v = float(np.sum(viol * viol))
     out = e.f + r * v
     return out if math.isfinite(out) else math.inf
 
@@ -357,21 +367,35 @@ def _init(state: _State, problem: Problem, ev: Evaluator, opts: TpepOptions, n_c
     state.S = np.tile(opts.sigma_init * (hi - lo), (opts.population, 1))
     state.E = _evaluate(state, problem, ev, X)
     state.lam = np.zeros(n_con)
-    state.pen = np.full(n_con, opts.penalty2_init)
     state.prev_viol = np.full(n_con, np.inf)
-    if opts.epsilon_quantile > 0.0:
-        viol = np.array([e.violation() for e in state.E])
-        finite = viol[np.isfinite(viol)]
-        state.eps0 = float(np.quantile(finite, opts.epsilon_quantile)) if len(finite) else 0.0
+    _init_scales(state, opts, n_con)
+    state.pen = opts.penalty2_init / state.scale**2
     _track_best(state, X, state.E, opts.feasibility_tol)
     if opts.phase1_fraction == 0.0:
         _enter_phase2(state, problem, opts)
 
 
-def _epsilon(state: _State, opts: TpepOptions) -> float:
-    """Phase 1's tolerance eps(t) = eps0 (1 - t / T1)^p after t of the T1 phase-1 evaluations."""
-    if state.eps0 <= 0.0:
-        return 0.0
+def _init_scales(state: _State, opts: TpepOptions, n_con: int) -> None:
+    """Per-constraint scales (``normalise``: the median violation of the first population over the
+    geometric mean of those medians, 1 where the median is 0) and the epsilon schedule's start (its ``epsilon_quantile`` of the scaled violations)."""
+    V = np.array([_violations(e) for e in state.E if e.failed is None]).reshape(-1, n_con)
+    V = np.where(np.isfinite(V), V, np.nan)
+    state.scale = np.ones(n_con)
+    if opts.normalise and len(V):
+        med = np.nan_to_num(np.nanmedian(V, axis=0), nan=0.0)
+        pos = med[med > 0.0]
+        if len(pos):  # relative to their geometric mean: the overall weight stays r
+            state.scale = np.where(med > 0.0, med / math.exp(float(np.mean(np.log(pos)))), 1.0)
+    state.eps0 = np.zeros(n_con)
+    if opts.epsilon_quantile > 0.0 and len(V):
+        q = np.nanquantile(V / state.scale, opts.epsilon_quantile, axis=0)
+        state.eps0 = np.nan_to_num(q, nan=0.0)
+
+
+def _epsilon(state: _State, opts: TpepOptions) -> Vec | None:
+    """Phase 1's tolerances eps(t) = eps0 (1 - t / T1)^p after t of the T1 phase-1 evaluations."""
+    if not np.any(state.eps0 > 0.0):
+        return None
     t1 = opts.phase1_fraction * state.max_evals
     return state.eps0 * max(0.0, 1.0 - state.n_evals / t1) ** opts.epsilon_power
 
@@ -379,7 +403,8 @@ def _epsilon(state: _State, opts: TpepOptions) -> float:
 def _fitness(state: _State, E: list[Evaluation], problem: Problem, opts: TpepOptions) -> Vec:
     if state.phase == 1:
         eps = _epsilon(state, opts)
-        return np.array([_penalised(e, opts.penalty, eps) for e in E])
+        scale = state.scale if opts.normalise else None
+        return np.array([_penalised(e, opts.penalty, eps, scale) for e in E])
     return np.array([_lagrangian(e, state.lam, state.pen, problem.n_eq) for e in E])
 
 
@@ -422,7 +447,8 @@ def _start_restart(state: _State, problem: Problem, opts: TpepOptions, r: int) -
     X, S, E = state.p1_x, state.p1_s, state.p1_e
     m = opts.phase2_population
     if r == 0:  # phase 1's best individual and the best by penalised fitness
-        fit = np.array([_penalised(e, opts.penalty) for e in E])
+        scale = state.scale if opts.normalise else None
+        fit = np.array([_penalised(e, opts.penalty, None, scale) for e in E])
         order = np.lexsort((np.arange(len(fit)), fit))[:m]
         assert state.best_x is not None and state.best_e is not None
         state.X = np.vstack([state.best_x[None, :], X[order[:-1]]])
@@ -439,7 +465,7 @@ def _start_restart(state: _State, problem: Problem, opts: TpepOptions, r: int) -
         state.S = np.tile(spread, (len(state.X), 1))
     n_con = problem.n_eq + problem.n_ineq
     state.lam = np.zeros(n_con)
-    state.pen = np.full(n_con, opts.penalty2_init)
+    state.pen = opts.penalty2_init / state.scale**2
     state.prev_viol = np.full(n_con, np.inf)
     state.restart = r
     state.inner = 0
@@ -565,7 +591,9 @@ def _update_multipliers(state: _State, problem: Problem, opts: TpepOptions) -> N
         if opts.penalty_hold_feasible:
             grow &= viol > opts.feasibility_tol
         state.pen = np.where(
-            grow, np.minimum(state.pen * opts.penalty_growth, opts.penalty_max), state.pen
+            grow,
+            np.minimum(state.pen * opts.penalty_growth, opts.penalty_max / state.scale**2),
+            state.pen,
         )
         state.prev_viol = viol
 

@@ -86,6 +86,30 @@ class TpepSpec(SpecModel):
         default=0.01,
         gt=0,
     )
+    normalise: bool = field(
+        "Weigh each constraint's penalty by its median violation in the first population "
+        "(TpepOptions.normalise)",
+        default=True,
+    )
+    epsilon_quantile: float = field(
+        "Phase 1 ignores violations below an epsilon falling from this quantile of the first "
+        "population's violations to 0 (TpepOptions.epsilon_quantile; 0: off)",
+        "1",
+        default=0.2,
+        ge=0,
+        le=1,
+    )
+    restarts: int = field(
+        "Phase 2 runs, each from another phase-1 elite (TpepOptions.restarts)", "1", default=2, ge=1
+    )
+    final_fraction: float = field(
+        "Share of phase 2 spent at the end with a step shrinking to sigma_final "
+        "(TpepOptions.final_fraction)",
+        "1",
+        default=0.3,
+        ge=0,
+        lt=1,
+    )
 
 
 class OptimizeSpec(SpecModel):
