@@ -1,0 +1,142 @@
+"""TPEP against CMA-ES at the same budget on an expensive constrained problem (the walk problem).
+
+:func:`walk_optimizer_comparison` takes any :class:`~hsrwalk.optim.problem.Problem` (the CPG walk
+problem of ``hsrwalk optimize``, or its replicate-mean variant) and runs both optimisers on it with
+the same evaluation budget and seeds, each population evaluated as one batch by the same evaluator
+(so walks run in parallel for both). CMA-ES (the ``cma`` package) works in the box scaled to
+[0, 1]^n and handles the constraints with cma's ``ConstrainedFitnessAL`` (an augmented Lagrangian),
+an equality as the two inequalities |h| - tol <= 0; it stops when the budget is spent. Both are
+scored the same way: the best point evaluated by the feasibility rule at ``tol`` (feasible first,
+then lower f, then lower violation).
+
+It is not run on walks in the bench (that is the replicate issue's work); tests run it on a cheap
+benchmark problem.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+import warnings
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from hsrwalk.optim.evaluators import Evaluator, SerialEvaluator
+from hsrwalk.optim.problem import Evaluation, Problem
+from hsrwalk.optim.tpep import minimize_problem
+
+
+def _better(a: Evaluation, b: Evaluation | None, tol: float) -> bool:
+    if b is None:
+        return True
+    fa, fb = a.violation() <= tol, b.violation() <= tol
+    if fa and fb:
+        return a.f < b.f
+    return fa if fa != fb else a.violation() < b.violation()
+
+
+def _row(
+    name: str, seed: int, best: Evaluation | None, x: Any, n: int, tol: float
+) -> dict[str, Any]:
+    feasible = best is not None and best.violation() <= tol
+    return {
+        "optimizer": name,
+        "seed": seed,
+        "f": best.f if best is not None else math.inf,
+        "max_violation": best.violation() if best is not None else math.inf,
+        "feasible": feasible,
+        "n_evals": n,
+        "x": [float(v) for v in x] if x is not None else None,
+    }
+
+
+def _cma_run(
+    problem: Problem,
+    bounds: np.ndarray,
+    budget: int,
+    seed: int,
+    evaluator: Evaluator,
+    tol: float,
+    x0: Sequence[float] | None,
+) -> dict[str, Any]:
+    """CMA-ES with ``ConstrainedFitnessAL`` in ask/tell form, a generation per evaluator batch."""
+    import cma
+
+    lo, span = bounds[:, 0], bounds[:, 1] - bounds[:, 0]
+    z0 = (np.asarray(x0, dtype=float) - lo) / span if x0 is not None else np.full(len(lo), 0.5)
+    cache: dict[bytes, Evaluation] = {}
+    best: list[Any] = [None, None]  # evaluation, x
+    n = 0
+
+    def lookup(z: np.ndarray) -> Evaluation:
+        return cache[np.asarray(z, dtype=float).tobytes()]
+
+    opts = {"bounds": [0.0, 1.0], "seed": seed + 1, "verbose": -9}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        cfun = cma.ConstrainedFitnessAL(
+            lambda z: lookup(z).f,
+            lambda z: [*(abs(h) - tol for h in lookup(z).h), *lookup(z).g],
+        )
+        es = cma.CMAEvolutionStrategy(np.clip(z0, 0.0, 1.0), 0.3, opts)
+        while n < budget:
+            Z = [np.asarray(z, dtype=float) for z in es.ask()][: budget - n]
+            E = evaluator.evaluate(problem, [lo + z * span for z in Z])
+            n += len(Z)
+            for z, e in zip(Z, E, strict=True):
+                cache[z.tobytes()] = e
+                if _better(e, best[0], tol):
+                    best[0], best[1] = e, lo + z * span
+            if len(Z) < es.popsize:  # the budget ends inside a generation
+                break
+            es.tell(Z, [cfun(z) for z in Z])
+            cfun.update(es)
+            cache.clear()
+    return _row("cma-es", seed, best[0], best[1], n, tol)
+
+
+def walk_optimizer_comparison(
+    problem: Problem,
+    budget: int,
+    seeds: Sequence[int],
+    *,
+    bounds: Sequence[tuple[float, float]] | None = None,
+    tol: float = 0.01,
+    evaluator: Evaluator | None = None,
+    tpep_options: dict[str, Any] | None = None,
+    x0: Sequence[float] | None = None,
+) -> list[dict[str, Any]]:
+    """TPEP and CMA-ES on ``problem`` at the same budget, for each seed.
+
+    Args:
+        problem: The constrained problem (e.g. the CPG walk problem).
+        budget: Evaluations (walks) per run, for both optimisers; never exceeded.
+        seeds: Seeds; each optimiser runs once per seed.
+        bounds: Box bounds; default ``problem.bounds``.
+        tol: Feasibility tolerance on |h| and g (the walk's ``tpep.feasibility_tol``) [1].
+        evaluator: Backend for both (default serial).
+        tpep_options: :class:`~hsrwalk.optim.tpep.TpepOptions` fields (default: TPEP's defaults).
+        x0: CMA-ES's start (default the box centre); give TPEP the same point with
+            ``tpep_options={"initial": (x0,)}``.
+
+    Returns:
+        One row per (optimiser, seed): f and max_violation of the best point, feasible, n_evals,
+        x and wall_time_s.
+    """
+    b = np.asarray(bounds if bounds is not None else problem.bounds, dtype=float)
+    ev = evaluator or SerialEvaluator()
+    rows: list[dict[str, Any]] = []
+    for seed in seeds:
+        t0 = time.perf_counter()
+        r = minimize_problem(
+            problem, [tuple(v) for v in b], seed=seed, max_evals=budget, evaluator=ev,
+            feasibility_tol=tol, **(tpep_options or {}),
+        )  # fmt: skip
+        rows.append({**_row("tpep", seed, r.evaluation, r.x, r.n_evals, tol)})
+        rows[-1]["wall_time_s"] = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        rows.append(_cma_run(problem, b, budget, seed, ev, tol, x0))
+        rows[-1]["wall_time_s"] = time.perf_counter() - t0
+    return rows
