@@ -119,7 +119,7 @@ def _cma(c: _Charged, b: Benchmark, seed: int, budget: int) -> None:
         e = c.evaluate(x)
         return [*(abs(h) - FEAS_TOL for h in e.h), *e.g]
 
-    opts = {"bounds": [lo.tolist(), hi.tolist()], "seed": seed + 1, "verbose": -9}
+    opts = {"bounds": [lo.tolist(), hi.tolist()], "seed": seed + 1, "verbose": -9, "verb_log": 0}
     opts["maxfevals"] = budget
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
