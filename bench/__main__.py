@@ -26,6 +26,9 @@ HEADLINE = (
     "pool_speedup",
     "ray_speedup",
     "tpep_solved",
+    "sensitivity_cv_f",
+    "sensitivity_cv_zmp_var_x",
+    "sensitivity_cv_zmp_var_y",
 )
 #: Suites that run only when named with --only (they take many minutes).
 ON_REQUEST = ("optimizers-comparison", "optimizers-ablation")
@@ -52,9 +55,10 @@ def main() -> None:
         "optimizers-ablation": optimizers.run_ablation,
     }
     try:
-        from . import performance
+        from . import performance, sensitivity
 
         suites.update(performance.SUITES)
+        suites.update(sensitivity.SUITES)
     except ImportError:
         pass
     results: dict[str, Any] = json.loads(args.out.read_text()) if args.out.exists() else {}

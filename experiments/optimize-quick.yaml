@@ -15,6 +15,8 @@ bounds:
   k_com:     {low: -0.005,  high: 0.001}    # 1/N
   k_foot:    {low: -0.001,  high: 0.0005}   # 1/N
 fall_penalty: 100000.0                      # N (P of eq. 8; the paper's value is lost in the OCR)
+replicates: 2               # each candidate: the mean f of 2 paired micro-perturbed walks
+validation_replicates: 4    # then the optimum and Table 3 on 4 paired replicates
 tpep:
   max_evals: 72
   population: 12
