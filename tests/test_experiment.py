@@ -19,6 +19,7 @@ REDUCED = {
     "max_step.high": 0.14,
     "max_step.resolution": 0.04,
     "record": False,
+    "replicates": {"n": 2, "kind": "ladder"},
 }
 
 
@@ -35,9 +36,11 @@ def done(spec, tmp_path_factory):
 
 
 def test_results_table(done):
-    """One row per condition and protocol with the required columns; the walks completed."""
+    """One row per condition, protocol and replicate with the required columns; the walks
+    completed; summary.csv and findings.csv beside them."""
     out, table = done
-    assert list(table["protocol"]) == ["paper"] * 3 + ["common"] * 3
+    assert list(table["protocol"]) == ["paper"] * 6 + ["common"] * 6
+    assert list(table["replicate"]) == [0, 1] * 6
     for col in (
         "condition",
         "step_length_cm",
@@ -51,12 +54,34 @@ def test_results_table(done):
     assert (table["outcome"] == "completed").all()
     assert table.equals(pd.read_parquet(out / "results.parquet"))
     assert set(pd.read_csv(out / "results.csv")["condition"]) == {"constant", "cpg", "cpg-feedback"}
+    summary = pd.read_csv(out / "summary.csv")
+    assert list(summary.columns) == ["protocol", "condition", "metric", "n", "mean", "std", "ci_low", "ci_high"]
+    assert (summary[summary["metric"] == "f_N"]["n"] == 2).all()
+    findings = pd.read_csv(out / "findings.csv")
+    assert list(findings.columns) == ["finding", "protocol", "paper_ratio", "ratio", "ci_low",
+                                      "ci_high", "verdict", "n"]  # fmt: skip
+    assert set(findings["verdict"]) <= {"reproduced", "contradicted", "inconclusive"}
+
+
+def test_replicates_are_paired_and_distinct(spec, done):
+    """Replicate r is the same micro-perturbation in every condition (its robot differs from
+    replicate 0's by r micrometres of torso COM), and replicates give different walks."""
+    from hsrwalk.experiment.replicates import replicates
+    from hsrwalk.spec.experiment import Perturbation
+
+    reps = replicates(spec.replicates)
+    for c in ("constant", "cpg"):
+        w = walk_spec(spec, Perturbation(), c, 0.04, reps[1])
+        assert w.robot.torso.com_y == spec.robot.torso.com_y + 1e-6 and w.replicate == 1
+    _, t = done
+    f = t[t["protocol"] == "paper"].groupby("condition")["f_N"]
+    assert (f.nunique() == 2).all()
 
 
 def test_protocols(done):
     """Paper: each at its maximum, feedback at the CPG's; common: all at the smallest maximum."""
     _, t = done
-    paper = t[t["protocol"] == "paper"].set_index("condition")
+    paper = t[(t["protocol"] == "paper") & (t["replicate"] == 0)].set_index("condition")
     assert paper.loc["constant", "step_length_cm"] == paper.loc["constant", "max_step_cm"]
     assert paper.loc["cpg-feedback", "step_length_cm"] == paper.loc["cpg", "max_step_cm"]
     common = t[t["protocol"] == "common"]
@@ -71,6 +96,7 @@ def test_walk_directories(done):
     for d in t["walk_dir"]:
         assert (out / d / "trace.parquet").exists()
         assert (out / d / "metrics.json").exists()
+    assert set(t["walk_dir"].str.rsplit("-", n=1).str[-1]) == {"r00", "r01"}
 
 
 def test_resume_redoes_nothing(spec, done):
