@@ -36,6 +36,17 @@ app = typer.Typer(
 F = TypeVar("F", bound=Callable[..., Any])
 BackendOpt = Annotated[str | None, typer.Option(help="serial | pool | ray (overrides the spec).")]
 WorkersOpt = Annotated[int | None, typer.Option(help="Workers (overrides the spec).", min=1)]
+RayAddressOpt = Annotated[
+    str | None,
+    typer.Option(
+        help="Ray cluster (HOST:PORT of `ray start --head`, ray://HOST:10001 or auto); implies "
+        "--backend ray. Without it, --backend ray uses RAY_ADDRESS, else starts a local Ray."
+    ),
+]
+ForceOpt = Annotated[
+    bool,
+    typer.Option(help="Start the run directory afresh, even when it holds another spec's run."),
+]
 #: The source tree (the shipped experiments/ and data/ live here).
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -45,6 +56,7 @@ def handles_errors(fn: F) -> F:
 
     @functools.wraps(fn)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
+        _show_warnings()
         try:
             return fn(*args, **kwargs)
         except HsrwalkError as exc:
@@ -52,6 +64,20 @@ def handles_errors(fn: F) -> F:
             raise typer.Exit(code=2) from None
 
     return wrapper  # type: ignore[return-value]
+
+
+def _show_warnings() -> None:
+    """Print the library's warnings (e.g. a stale lock taken over) as ``warning: <message>``."""
+    import logging
+
+    log = logging.getLogger("hsrwalk")
+    if not any(getattr(h, "hsrwalk_cli", False) for h in log.handlers):
+        handler = logging.StreamHandler()
+        handler.setFormatter(logging.Formatter("warning: %(message)s"))
+        handler.setLevel(logging.WARNING)
+        handler.hsrwalk_cli = True  # type: ignore[attr-defined]
+        log.addHandler(handler)
+        log.setLevel(logging.WARNING)
 
 
 def _version(value: bool) -> None:
@@ -260,9 +286,14 @@ def simulate(
         overrides["gait.command.step_length"] = step_length / 100.0
     spec = load_walk(spec_file, overrides)
     target = out if out is not None else default_run_dir("walk")
+    from hsrwalk.experiment.lock import RunDirLock
     from hsrwalk.experiment.walk import run_walk
 
-    result = run_walk(spec, target, record=record)
+    lock = RunDirLock(target)
+    try:
+        result = run_walk(spec, target, record=record)
+    finally:
+        lock.release()
     _print_metrics(result.metrics, target)
 
 
@@ -288,12 +319,17 @@ def _print_metrics(m: dict[str, Any], where: Path) -> None:
     typer.echo(f"run directory: {where}")
 
 
-def _backend_overrides(backend: str | None, workers: int | None) -> dict[str, Any]:
+def _backend_overrides(
+    backend: str | None, workers: int | None, ray_address: str | None = None
+) -> dict[str, Any]:
     out: dict[str, Any] = {}
     if backend is not None:
         out["backend"] = backend
     if workers is not None:
         out["workers"] = workers
+    if ray_address is not None:
+        out["backend"] = "ray"
+        out["ray_address"] = ray_address
     return out
 
 
@@ -330,13 +366,12 @@ def optimize(
     max_evals: Annotated[
         int | None, typer.Option(help="Evaluation budget (overrides the spec).", min=2)
     ] = None,
-    ray_address: Annotated[
-        str | None, typer.Option(help="Ray cluster address (implies --backend ray).")
-    ] = None,
+    ray_address: RayAddressOpt = None,
+    force: ForceOpt = False,
 ) -> None:
     """Tune the CPG with TPEP (paper eq. 8): minimise the GRF oscillation under c1..c12.
 
-    Ctrl-C leaves a checkpoint; continue with --resume RUN_DIR.
+    Ctrl-C leaves a checkpoint; continue with --resume RUN_DIR (or the same spec and --out).
 
     Examples:
 
@@ -352,10 +387,7 @@ def optimize(
     from hsrwalk.experiment.runs import default_run_dir
     from hsrwalk.spec.optimize import load_optimize
 
-    overrides = _backend_overrides(backend, workers)
-    if ray_address is not None:
-        overrides["backend"] = "ray"
-        overrides["ray_address"] = ray_address
+    overrides = _backend_overrides(backend, workers, ray_address)
     if max_evals is not None:
         overrides["tpep.max_evals"] = max_evals
     if resume is not None:
@@ -388,7 +420,9 @@ def optimize(
             )
 
         try:
-            result = run_optimize(spec, target, resume=resume is not None, callback=show)
+            result = run_optimize(
+                spec, target, resume=resume is not None, callback=show, force=force
+            )
         except KeyboardInterrupt:
             typer.echo(f"interrupted: resume with  hsrwalk optimize --resume {target}", err=True)
             raise typer.Exit(code=130) from None
@@ -406,10 +440,13 @@ def run_experiment_cmd(
         Path | None, typer.Argument(help="Experiment spec (default experiments/paper.yaml).")
     ] = None,
     out: Annotated[
-        Path | None, typer.Option(help="Run directory; an existing one is resumed.")
+        Path | None,
+        typer.Option(help="Run directory; an existing one of the same spec is resumed."),
     ] = None,
     backend: BackendOpt = None,
     workers: WorkersOpt = None,
+    ray_address: RayAddressOpt = None,
+    force: ForceOpt = False,
 ) -> None:
     """Run the paper's three conditions: maximum step length, then the seven-step walks.
 
@@ -423,6 +460,8 @@ def run_experiment_cmd(
 
       hsrwalk run-experiment experiments/paper-uncalibrated.yaml --out runs/uncal
 
+      hsrwalk run-experiment --backend ray --ray-address head:6379 --out /shared/runs/paper
+
       hsrwalk report runs/uncal
     """
     from hsrwalk.experiment.run import run_experiment
@@ -430,7 +469,8 @@ def run_experiment_cmd(
     from hsrwalk.spec.experiment import load_experiment
 
     spec = load_experiment(
-        spec_file or ROOT / "experiments" / "paper.yaml", _backend_overrides(backend, workers)
+        spec_file or ROOT / "experiments" / "paper.yaml",
+        _backend_overrides(backend, workers, ray_address),
     )
     target = out if out is not None else default_run_dir("experiment")
     from rich.console import Console
@@ -442,7 +482,7 @@ def run_experiment_cmd(
             status.update(what)
 
         try:
-            table = run_experiment(spec, target, progress=show)
+            table = run_experiment(spec, target, progress=show, force=force)
         except KeyboardInterrupt:
             typer.echo(
                 f"interrupted: resume with  hsrwalk run-experiment ... --out {target}", err=True
@@ -472,6 +512,8 @@ def calibrate(
     ] = None,
     backend: BackendOpt = None,
     workers: WorkersOpt = None,
+    ray_address: RayAddressOpt = None,
+    force: ForceOpt = False,
 ) -> None:
     """Scale the (unknown) leg length so that the constant-height maximum step is the paper's.
 
@@ -483,8 +525,9 @@ def calibrate(
         raise HsrwalkError(f"--target-cm: must be > 0 cm, got {target_cm:g}")
     from hsrwalk.experiment.cache import RolloutCache
     from hsrwalk.experiment.calibrate import calibrate_legs
+    from hsrwalk.experiment.lock import claim_run_dir
     from hsrwalk.experiment.run import Runner
-    from hsrwalk.experiment.runs import default_run_dir, init_run_dir
+    from hsrwalk.experiment.runs import default_run_dir
     from hsrwalk.io import atomic_write_json, atomic_write_text
     from hsrwalk.optim.evaluators import make_evaluator
     from hsrwalk.spec.base import to_yaml
@@ -492,23 +535,23 @@ def calibrate(
 
     spec = load_experiment(
         spec_file or ROOT / "experiments" / "paper-uncalibrated.yaml",
-        _backend_overrides(backend, workers),
+        _backend_overrides(backend, workers, ray_address),
     )
     where = run_dir or default_run_dir("calibrate")
-    init_run_dir(where, spec, spec.perturbations[0].seed)
-    ev = make_evaluator(spec.backend, spec.workers, spec.ray_address)
-    try:
-        from rich.console import Console
+    with claim_run_dir(where, spec, spec.perturbations[0].seed, force=force):
+        ev = make_evaluator(spec.backend, spec.workers, spec.ray_address)
+        try:
+            from rich.console import Console
 
-        with Console(stderr=True).status("calibrating") as status:
-            result = calibrate_legs(
-                spec,
-                Runner(ev, RolloutCache(where), False),
-                target_cm / 100,
-                progress=lambda w, r, t: status.update(w),
-            )
-    finally:
-        ev.close()
+            with Console(stderr=True).status("calibrating") as status:
+                result = calibrate_legs(
+                    spec,
+                    Runner(ev, RolloutCache(where), False),
+                    target_cm / 100,
+                    progress=lambda w, r, t: status.update(w),
+                )
+        finally:
+            ev.close()
     legs = result.robot.legs
     header = (
         f"# Calibrated by `hsrwalk calibrate --target-cm {target_cm:g}`: thigh and shank of the robot in\n"

@@ -39,3 +39,15 @@ class InfeasibleCommandError(HsrwalkError):
 
 class RunDirError(HsrwalkError):
     """A path is not a run directory, or a file in it is missing or corrupt."""
+
+
+class RunDirBusyError(RunDirError):
+    """Another process holds the run directory's lock: two runs must not write one directory."""
+
+
+class RunDirSpecError(RunDirError):
+    """The run directory belongs to another spec: it can be resumed only with its own."""
+
+
+class ClusterError(HsrwalkError):
+    """A Ray cluster cannot be reached, or refused this client (e.g. its authentication token)."""

@@ -17,7 +17,7 @@ import pandas as pd
 
 from hsrwalk.errors import RunDirError
 from hsrwalk.experiment.cpg_problem import CpgWalkProblem, as_list, params_of, walk_of
-from hsrwalk.experiment.runs import init_run_dir
+from hsrwalk.experiment.lock import claim_run_dir
 from hsrwalk.io import atomic_write, atomic_write_json, atomic_write_text
 from hsrwalk.optim.evaluators import make_evaluator
 from hsrwalk.optim.tpep import TpepResult, minimize_problem
@@ -42,23 +42,42 @@ def run_optimize(
     resume: bool = False,
     callback: Callable[[dict[str, Any]], None] | None = None,
     record: bool = True,
+    force: bool = False,
 ) -> TpepResult:
     """Optimise the CPG and write the run directory (see the module docstring).
+
+    ``out`` is locked for the run and must be new or ``spec``'s (see
+    :func:`~hsrwalk.experiment.lock.claim_run_dir`); a run of ``spec`` found there with a checkpoint
+    is continued from it, as with ``resume``.
 
     Args:
         spec: The optimisation spec.
         out: Run directory.
-        resume: Continue from ``out``'s checkpoint.
+        resume: Continue from ``out``'s checkpoint (``out`` must be a run directory).
         callback: Called after every generation with its history row (for progress bars).
         record: Write the best walk's rerun recording.
+        force: Start ``out`` afresh even when it holds a run (of this or another spec).
     """
-    if not resume:
-        init_run_dir(out, spec, spec.seed)
+    if resume:
+        load_run_spec(out)
+    with claim_run_dir(out, spec, spec.seed, force=force) as existing:
+        resume = existing and (out / CHECKPOINT).exists()
+        result = _optimize(spec, out, resume, callback)
+        write_outputs(spec, out, result, record)
+    return result
+
+
+def _optimize(
+    spec: OptimizeSpec,
+    out: Path,
+    resume: bool,
+    callback: Callable[[dict[str, Any]], None] | None,
+) -> TpepResult:
     problem = CpgWalkProblem(spec)
     t = spec.tpep
     evaluator = make_evaluator(spec.backend, spec.workers, spec.ray_address)
     try:
-        result = minimize_problem(
+        return minimize_problem(
             problem,
             spec.bounds.as_list(),
             seed=spec.seed,
@@ -74,8 +93,6 @@ def run_optimize(
         )
     finally:
         evaluator.close()
-    write_outputs(spec, out, result, record)
-    return result
 
 
 def write_outputs(spec: OptimizeSpec, out: Path, result: TpepResult, record: bool = True) -> None:

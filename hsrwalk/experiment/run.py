@@ -24,8 +24,8 @@ from typing import Any
 import pandas as pd
 
 from hsrwalk.experiment.cache import RolloutCache, walk_key
+from hsrwalk.experiment.lock import claim_run_dir
 from hsrwalk.experiment.max_step import GridSearch, worked
-from hsrwalk.experiment.runs import init_run_dir
 from hsrwalk.experiment.tasks import run_walks
 from hsrwalk.io import atomic_write, atomic_write_json
 from hsrwalk.optim.evaluators import Evaluator, make_evaluator
@@ -114,22 +114,25 @@ def run_experiment(
     out: Path,
     progress: Progress | None = None,
     evaluator: Evaluator | None = None,
+    force: bool = False,
 ) -> pd.DataFrame:
-    """Run the experiment into ``out`` (resuming what a previous run there finished).
+    """Run the experiment into ``out`` (resuming what a previous run of ``spec`` there finished).
+
+    ``out`` is locked for the run, and must be new or ``spec``'s (see
+    :func:`~hsrwalk.experiment.lock.claim_run_dir`; ``force`` starts it afresh).
 
     Returns:
         The results table (one row per repeat, condition and protocol), also written as
         ``results.csv`` and ``results.parquet``.
     """
-    if not (out / "spec.resolved.yaml").exists():
-        init_run_dir(out, spec, spec.perturbations[0].seed)
-    own = evaluator is None
-    ev = evaluator or make_evaluator(spec.backend, spec.workers, spec.ray_address)
-    try:
-        return _run(spec, out, Runner(ev, RolloutCache(out), spec.record), progress)
-    finally:
-        if own:
-            ev.close()
+    with claim_run_dir(out, spec, spec.perturbations[0].seed, force=force):
+        own = evaluator is None
+        ev = evaluator or make_evaluator(spec.backend, spec.workers, spec.ray_address)
+        try:
+            return _run(spec, out, Runner(ev, RolloutCache(out), spec.record), progress)
+        finally:
+            if own:
+                ev.close()
 
 
 def _run(

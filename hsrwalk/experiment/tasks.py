@@ -7,6 +7,7 @@ backends' ordering, retry and failure handling then apply to experiments unchang
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -33,8 +34,6 @@ class WalkTasks:
 
             metrics = rollout(self.specs[i], keep_trace=False).metrics
         else:
-            from pathlib import Path
-
             from hsrwalk.experiment.walk import run_walk
 
             metrics = run_walk(self.specs[i], Path(out), record=self.record).metrics
@@ -50,7 +49,11 @@ def run_walks(
     """Metrics of each walk, in order; a walk that failed twice gets ``{"outcome": "error", ...}``."""
     if not specs:
         return []
-    tasks = WalkTasks(tuple(specs), tuple(outs or [None] * len(specs)), record)
+    # absolute: a cluster's workers do not run in this process's working directory
+    where = tuple(
+        None if o is None else str(Path(o).resolve()) for o in outs or [None] * len(specs)
+    )
+    tasks = WalkTasks(tuple(specs), where, record)
     results = evaluator.evaluate(tasks, [np.array([float(i)]) for i in range(len(specs))])
     out = []
     for spec, e in zip(specs, results, strict=True):

@@ -13,11 +13,12 @@ import os
 from collections.abc import Sequence
 from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
+from pathlib import Path
 from typing import Any, Literal, Protocol
 
 import numpy as np
 
-from hsrwalk.errors import HsrwalkError
+from hsrwalk.errors import ClusterError, HsrwalkError
 from hsrwalk.optim.problem import Evaluation, Problem, Vec, failed_evaluation
 
 Backend = Literal["serial", "pool", "ray"]
@@ -133,13 +134,70 @@ class PoolEvaluator:
             self._pool = None
 
 
+def cluster_address(address: str | None = None) -> str | None:
+    """The Ray cluster to connect to: ``address``, else ``RAY_ADDRESS``, else None (a local Ray)."""
+    return address or os.environ.get("RAY_ADDRESS") or None
+
+
+def package_runtime_env() -> dict[str, Any]:
+    """The runtime environment that ships this process's ``hsrwalk`` package to every node.
+
+    Ray uploads the package directory once per job and puts it first on the workers' ``sys.path``,
+    so every node runs exactly the driver's code (whatever copy, if any, is installed there). The
+    third-party dependencies (PyBullet, numpy, ...) must be installed on every node.
+    """
+    import hsrwalk
+
+    return {
+        "py_modules": [str(Path(hsrwalk.__file__).resolve().parent)],
+        "excludes": ["__pycache__", "*.pyc"],
+    }
+
+
+def _connect(ray: Any, address: str | None, workers: int) -> None:
+    """``ray.init`` a local Ray (``address`` None) or connect to a cluster, with one-line errors."""
+    kwargs: dict[str, Any] = {
+        "include_dashboard": False,
+        "log_to_driver": False,
+        "configure_logging": False,
+    }
+    if address is None:
+        ray.init(num_cpus=workers, **kwargs)
+        return
+    from ray.exceptions import AuthenticationError
+
+    try:
+        ray.init(address=address, runtime_env=package_runtime_env(), **kwargs)
+    except AuthenticationError as exc:  # token authentication: Ray's own fix, on one line
+        raise ClusterError(f"ray cluster {address}: {_one_line(exc)}") from None
+    except (ConnectionError, TimeoutError, ValueError) as exc:
+        raise ClusterError(f"ray cluster {address}: cannot connect: {_one_line(exc)}") from None
+
+
+def _one_line(exc: BaseException) -> str:
+    return " ".join(str(exc).split())
+
+
 class RayEvaluator:
-    """Ray tasks, on an existing cluster (``address``) or a local one started on demand.
+    """Ray tasks, on an existing cluster (``address`` or ``RAY_ADDRESS``) or a local Ray.
+
+    Connecting to a cluster ships the package by :func:`package_runtime_env`, and authenticates as
+    Ray documents: with token authentication on (Ray's default), the token is read from
+    ``RAY_AUTH_TOKEN``, the file ``RAY_AUTH_TOKEN_PATH`` names, or ``~/.ray/auth_token``. A lost worker
+    or node is retried by Ray (:data:`SYSTEM_RETRIES` times: one lost node can take several
+    attempts); an evaluation that raises is retried once, as on the other backends.
 
     Args:
-        address: Cluster address (e.g. ``"ray://head:10001"`` or ``"auto"``); None starts a local Ray.
+        address: Cluster address (``"HOST:PORT"`` of ``ray start --head``, ``"ray://HOST:10001"``
+            or ``"auto"``); None: ``RAY_ADDRESS``, else a local Ray started here.
         workers: CPUs for a local Ray; default one per core.
+
+    Raises:
+        ClusterError: The cluster cannot be reached, or refused the token.
     """
+
+    #: Ray's retries of a task whose worker process or node was lost.
+    SYSTEM_RETRIES = 3
 
     def __init__(self, address: str | None = None, workers: int | None = None) -> None:
         try:
@@ -150,34 +208,38 @@ class RayEvaluator:
             ) from None
         self._ray = ray
         self.workers = workers or os.cpu_count() or 1
+        self.address = cluster_address(address)
         self._started = False
         if not ray.is_initialized():
-            kwargs: dict[str, Any] = {
-                "include_dashboard": False,
-                "log_to_driver": False,
-                "configure_logging": False,
-            }
-            if address is None:
-                kwargs["num_cpus"] = self.workers
-            ray.init(address=address, **kwargs)
+            _connect(ray, self.address, self.workers)
             self._started = True
-        self._task = ray.remote(max_retries=1, retry_exceptions=True)(_run)
+        self._task = ray.remote(max_retries=self.SYSTEM_RETRIES, retry_exceptions=False)(_run)
 
     def evaluate(self, problem: Problem, xs: Sequence[Vec]) -> list[Evaluation]:
         ray = self._ray
         ref = ray.put(problem)
-        refs = [self._task.remote(ref, x) for x in xs]
-        out = []
-        for r in refs:
-            try:
-                out.append(ray.get(r))
-            except Exception as exc:  # retried once by Ray already
-                out.append(
-                    failed_evaluation(
-                        f"failed twice: {_describe(exc)}", problem.n_eq, problem.n_ineq
-                    )
-                )
-        return out
+        results: list[Evaluation | None] = [None] * len(xs)
+        reasons = [""] * len(xs)
+        pending = list(range(len(xs)))
+        for _attempt in range(2):
+            refs = {i: self._task.remote(ref, xs[i]) for i in pending}
+            pending = []
+            for i, r in refs.items():
+                try:
+                    results[i] = ray.get(r)
+                except ray.exceptions.RayTaskError as exc:  # the evaluation raised: once more
+                    reasons[i] = _describe(exc.cause if exc.cause is not None else exc)
+                    pending.append(i)
+                except ray.exceptions.RayError as exc:  # lost after Ray's own retries
+                    reasons[i] = f"worker lost: {_describe(exc)}"
+            if not pending:
+                break
+        return [
+            r
+            if r is not None
+            else failed_evaluation(f"failed twice: {reasons[i]}", problem.n_eq, problem.n_ineq)
+            for i, r in enumerate(results)
+        ]
 
     def close(self) -> None:
         if self._started and self._ray.is_initialized():
