@@ -286,14 +286,9 @@ def simulate(
         overrides["gait.command.step_length"] = step_length / 100.0
     spec = load_walk(spec_file, overrides)
     target = out if out is not None else default_run_dir("walk")
-    from hsrwalk.experiment.lock import RunDirLock
     from hsrwalk.experiment.walk import run_walk
 
-    lock = RunDirLock(target)
-    try:
-        result = run_walk(spec, target, record=record)
-    finally:
-        lock.release()
+    result = run_walk(spec, target, record=record)
     _print_metrics(result.metrics, target)
 
 
