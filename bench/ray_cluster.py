@@ -74,12 +74,12 @@ class LoopbackCluster:
         self.port = free_port()
         self.address = f"{HEAD_IP}:{self.port}"
         self.groups: dict[str, subprocess.Popen[bytes]] = {}
-        self.started: list[int] = []  # every process group started, to check that all are gone
+        self.seen: set[int] = set()  # every process killed, to check that all are gone
         try:
             self._start("head", "--head", f"--port={self.port}", f"--node-ip-address={HEAD_IP}",
                         "--include-dashboard=false", f"--dashboard-port={free_port()}",
                         f"--ray-client-server-port={free_port()}", f"--temp-dir={self.dir / 'ray'}")  # fmt: skip
-            wait_for(lambda: self.nodes() == 1, 120, f"the head: see {self.dir}/head.log")
+            wait_for(self._head_up, 120, f"the head: see {self.dir}/head.log")
             if worker:
                 self.start_worker()
         except BaseException:
@@ -93,7 +93,11 @@ class LoopbackCluster:
                  f"--dashboard-agent-listen-port={free_port()}", *args],
                 env=self.env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True,
             )  # fmt: skip
-        self.started.append(self.groups[name].pid)
+
+    def _head_up(self) -> bool:
+        with socket.socket() as s:
+            s.settimeout(1)
+            return s.connect_ex((HEAD_IP, self.port)) == 0
 
     def nodes(self) -> int:
         """Alive nodes, from ``ray status``."""
@@ -106,48 +110,58 @@ class LoopbackCluster:
         self._start("worker", f"--address={self.address}", f"--node-ip-address={WORKER_IP}")
         wait_for(lambda: self.nodes() == 2, 120, f"two nodes: see {self.dir}/worker.log")
 
-    def _members(self, pgids: list[int]) -> list[int]:
-        out = []
+    def processes(self, name: str | None = None) -> list[int]:
+        """Live (not zombie) processes of ``name``'s node (default: both): its ``ray start``, that
+        one's process group, and every descendant of these (Ray's workers are sessions of their
+        own, children of the raylet)."""
+        roots = {self.groups[n].pid for n in ([name] if name else list(self.groups))}
+        table: dict[int, tuple[str, int, int]] = {}  # pid: state, ppid, pgid
         for proc in Path("/proc").glob("[0-9]*"):
             with contextlib.suppress(OSError, IndexError, ValueError):
-                fields = _stat(proc.name)
-                if fields[0] != "Z" and int(fields[2]) in pgids:
-                    out.append(int(proc.name))
-        return out
+                f = _stat(proc.name)
+                table[int(proc.name)] = (f[0], int(f[1]), int(f[2]))
+        mine = {pid for pid, (_, _, pgid) in table.items() if pid in roots or pgid in roots}
+        grew = True
+        while grew:
+            more = {pid for pid, (_, ppid, _) in table.items() if ppid in mine} - mine
+            mine |= more
+            grew = bool(more)
+        return sorted(pid for pid in mine if table[pid][0] != "Z")
 
     def alive(self) -> list[int]:
-        """Live (not zombie) processes of the process groups this cluster started."""
-        return self._members(self.started)
+        """Which of the processes this cluster ever ran are still alive."""
+        return [pid for pid in sorted(self.seen) if _alive(pid)]
 
     def worker_busy(self) -> bool:
         """Whether a process of the worker node is running an evaluation now."""
-        for pid in self._members([self.groups["worker"].pid]):
+        for pid in self.processes("worker"):
             with contextlib.suppress(OSError):
                 if Path(f"/proc/{pid}/cmdline").read_bytes().startswith(b"ray::_run"):
                     return True
         return False
 
-    def kill(self, name: str, sig: int = signal.SIGKILL) -> None:
-        """Signal the process group of ``name`` and reap its ``ray start``."""
-        p = self.groups.pop(name)
-        with contextlib.suppress(ProcessLookupError):
-            os.killpg(p.pid, sig)
-        p.wait(timeout=30)
+    def kill(self, name: str) -> None:
+        """SIGKILL ``name``'s node: every one of its processes (see :meth:`processes`)."""
+        pids = self.processes(name)
+        self.seen.update(pids)
+        for pid in pids:
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(pid, signal.SIGKILL)
+        self.groups.pop(name).wait(timeout=30)
 
     def stop(self) -> None:
-        """Stop every process group this cluster started: SIGTERM, then SIGKILL."""
+        """Stop every process this cluster started (worker node, then head), by pid."""
         for name in ("worker", "head"):
-            p = self.groups.get(name)
-            if p is None:
-                continue
-            with contextlib.suppress(ProcessLookupError, subprocess.TimeoutExpired):
-                os.killpg(p.pid, signal.SIGTERM)
-                p.wait(timeout=10)
-            self.kill(name)
-        for pgid in self.started:  # ray start's children outlive it: the whole group goes
-            with contextlib.suppress(ProcessLookupError):
-                os.killpg(pgid, signal.SIGKILL)
+            if name in self.groups:
+                self.kill(name)
         shutil.rmtree(self.dir, ignore_errors=True)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        return _stat(str(pid))[0] != "Z"
+    except (OSError, IndexError):
+        return False
 
 
 def _timed_batch(address: str | None, env: dict[str, str], n: int) -> dict[str, float]:

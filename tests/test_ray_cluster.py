@@ -84,12 +84,22 @@ def test_cluster_matches_serial_and_survives_a_lost_node(tmp_path, cluster):
     a, b = (
         json.loads((tmp_path / d / "result.json").read_text()) for d in ("opt-serial", "opt-ray")
     )
-    assert a == b and a["failures"] == b["failures"] == 0
+    assert a == b and a["failures"] == b["failures"] == []
     a, b = (pd.read_csv(tmp_path / d / "results.csv") for d in ("exp-serial", "exp-ray"))
     pd.testing.assert_frame_equal(a, b, check_exact=True)
     assert not (b["outcome"] == "error").any()
-    rollouts = {f.name for f in (tmp_path / "exp-serial" / "rollouts").glob("*.json")}
-    assert {f.name for f in (tmp_path / "exp-ray" / "rollouts").glob("*.json")} == rollouts
+    for d in a["walk_dir"].dropna():  # every final walk is there, whole, and the same
+        m = [
+            json.loads((tmp_path / r / d / "metrics.json").read_text())
+            for r in ("exp-serial", "exp-ray")
+        ]
+        assert m[0] == m[1]
+        t = [pd.read_parquet(tmp_path / r / d / "trace.parquet") for r in ("exp-serial", "exp-ray")]
+        pd.testing.assert_frame_equal(t[0], t[1], check_exact=True)
+    count = [
+        len(list((tmp_path / r / "rollouts").glob("*.json"))) for r in ("exp-serial", "exp-ray")
+    ]
+    assert count[0] == count[1]  # no walk lost or failed (failed ones are not cached)
     # no token: refused with Ray's own instructions, on one line
     from ray._private.authentication.authentication_constants import TOKEN_AUTH_ERROR_MESSAGE
 
