@@ -14,7 +14,15 @@ from hsrwalk.io import atomic_write_json
 from . import optimizers
 
 #: Figures copied to the top level of results.json (each also sits under its suite).
-HEADLINE = ("tick_us", "rollout_overhead", "recording_overhead", "pool_speedup", "ray_speedup")
+HEADLINE = (
+    "tick_us",
+    "rollout_overhead",
+    "recording_overhead",
+    "pool_speedup",
+    "ray_speedup",
+    "ray_cluster_overhead",
+    "ray_cluster_speedup",
+)
 
 
 def _machine() -> dict[str, Any]:
@@ -37,6 +45,14 @@ def main() -> None:
         from . import performance
 
         suites.update(performance.SUITES)
+    except ImportError:
+        pass
+    try:
+        import ray  # noqa: F401
+
+        from . import ray_cluster
+
+        suites["ray_cluster"] = ray_cluster.run
     except ImportError:
         pass
     results: dict[str, Any] = json.loads(args.out.read_text()) if args.out.exists() else {}
