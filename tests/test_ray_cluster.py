@@ -63,14 +63,15 @@ def _specs(d: Path) -> tuple[Path, Path]:
 
 
 def test_cluster_matches_serial_and_survives_a_lost_node(tmp_path, cluster):
-    """optimize and run-experiment through a two-node cluster equal the serial runs bit for bit; the
-    worker node killed mid-walk loses nothing; a client without the token is refused in one line."""
+    """optimize (by RAY_ADDRESS) and run-experiment (by --ray-address) through a two-node cluster
+    equal the serial runs bit for bit; the worker node killed mid-walk loses nothing; a client
+    without the token is refused in one line."""
     opt, exp = _specs(tmp_path)
     env = cluster.env
     serial = [_hsrwalk(env, "optimize", str(opt), "--out", str(tmp_path / "opt-serial")),
               _hsrwalk(env, "run-experiment", str(exp), "--out", str(tmp_path / "exp-serial"))]  # fmt: skip
-    ray_opt = _hsrwalk(env, "optimize", str(opt), "--out", str(tmp_path / "opt-ray"),
-                       "--ray-address", cluster.address)  # fmt: skip
+    ray_opt = _hsrwalk(env | {"RAY_ADDRESS": cluster.address}, "optimize", str(opt), "--out",
+                       str(tmp_path / "opt-ray"), "--backend", "ray")  # fmt: skip
     _ok(ray_opt)
     # run-experiment from another working directory, into a relative --out (the nodes' workers
     # run elsewhere), its worker node killed while it walks

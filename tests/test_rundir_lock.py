@@ -122,3 +122,34 @@ def test_lock_in_process(tmp_path, monkeypatch):
     ):
         pass
     assert (tmp_path / "r" / LOCK_NAME).read_text() == ""
+
+
+def test_optimize_refuses_a_held_or_foreign_run_dir(tmp_path):
+    """optimize: a directory held by another process, or of another spec, is refused in one line."""
+    opt = yaml.safe_load((ROOT / "experiments" / "optimize-quick.yaml").read_text())
+    opt.update(robot=ROBOT, cpg=TABLE3, backend="serial")
+    a, b = tmp_path / "a.yaml", tmp_path / "b.yaml"
+    a.write_text(yaml.safe_dump(opt))
+    b.write_text(yaml.safe_dump({**opt, "seed": opt.get("seed", 0) + 1}))
+    out = tmp_path / "run"
+    held = RunDirLock(out)
+    try:
+        started = json.loads((out / LOCK_NAME).read_text())["started"]
+        code, err = _finish(_cli("optimize", str(a), "--out", str(out)))
+    finally:
+        held.release()
+    assert code == 2
+    assert err == (
+        f"error: {out}: in use by pid {os.getpid()} on host {HOST} since {started} "
+        "(use another --out, or wait for it)\n"
+    )
+    from hsrwalk.spec.optimize import load_optimize
+
+    with claim_run_dir(out, load_optimize(a), 0):
+        pass
+    code, err = _finish(_cli("optimize", str(b), "--out", str(out)))
+    assert code == 2
+    assert err == (
+        f"error: {out}: belongs to another spec (its spec.resolved.yaml differs); "
+        "use a new --out, or --force to start it afresh\n"
+    )
