@@ -9,6 +9,7 @@ a walk. The test stops the cluster by the process groups it started, never by ``
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 from collections.abc import Iterator
@@ -110,3 +111,19 @@ def test_cluster_matches_serial_and_survives_a_lost_node(tmp_path, cluster):
     _, err = p.communicate(timeout=120)
     assert p.returncode == 2
     assert err.decode() == f"error: ray cluster {cluster.address}: {TOKEN_AUTH_ERROR_MESSAGE}\n"
+
+
+def test_no_cluster_at_the_address(tmp_path):
+    """An address where nothing listens is refused at once, in one line (Ray would retry minutes)."""
+    from bench.ray_cluster import HEAD_IP, free_port
+
+    opt, _ = _specs(tmp_path)
+    address = f"{HEAD_IP}:{free_port()}"
+    p = _hsrwalk({**os.environ, "RERUN_ANALYTICS": "0"}, "optimize", str(opt), "--out",
+                 str(tmp_path / "x"), "--ray-address", address)  # fmt: skip
+    _, err = p.communicate(timeout=120)
+    assert p.returncode == 2
+    assert err.decode() == (
+        f"error: ray cluster {address}: cannot connect: Connection refused "
+        "(is `ray start --head` running there, and the port open?)\n"
+    )

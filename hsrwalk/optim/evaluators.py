@@ -166,12 +166,30 @@ def _connect(ray: Any, address: str | None, workers: int) -> None:
         return
     from ray.exceptions import AuthenticationError
 
+    _check_reachable(address)
     try:
         ray.init(address=address, runtime_env=package_runtime_env(), **kwargs)
     except AuthenticationError as exc:  # token authentication: Ray's own fix, on one line
         raise ClusterError(f"ray cluster {address}: {_one_line(exc)}") from None
     except (ConnectionError, TimeoutError, ValueError) as exc:
         raise ClusterError(f"ray cluster {address}: cannot connect: {_one_line(exc)}") from None
+
+
+def _check_reachable(address: str, timeout: float = 10.0) -> None:
+    """Fail fast when nothing listens at a ``HOST:PORT`` (or ``ray://HOST:PORT``) address: Ray
+    itself retries for minutes. Other forms (``auto``) are left to Ray."""
+    import socket
+
+    host, sep, port = address.removeprefix("ray://").rpartition(":")
+    if not sep or not port.isdigit() or not host:
+        return
+    try:
+        socket.create_connection((host.strip("[]"), int(port)), timeout=timeout).close()
+    except OSError as exc:
+        raise ClusterError(
+            f"ray cluster {address}: cannot connect: {exc.strerror or type(exc).__name__} "
+            "(is `ray start --head` running there, and the port open?)"
+        ) from None
 
 
 def _one_line(exc: BaseException) -> str:
