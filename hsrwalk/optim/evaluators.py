@@ -2,8 +2,8 @@
 
 Every backend evaluates a population and returns the evaluations in the population's order, so that
 results never depend on the order in which workers finish. An evaluation that raises, or whose worker
-dies, is retried once; a second failure is scored as an infeasible individual with the reason
-recorded, and the run goes on.
+dies, is retried once (on Ray, a lost worker or node up to three times); a last failure is scored as
+an infeasible individual with the reason recorded, and the run goes on.
 """
 
 from __future__ import annotations
