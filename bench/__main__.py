@@ -29,6 +29,8 @@ HEADLINE = (
     "sensitivity_cv_f",
     "sensitivity_cv_zmp_var_x",
     "sensitivity_cv_zmp_var_y",
+    "ray_cluster_overhead",
+    "ray_cluster_speedup",
 )
 #: Suites that run only when named with --only (they take many minutes).
 ON_REQUEST = ("optimizers-comparison", "optimizers-ablation")
@@ -59,6 +61,14 @@ def main() -> None:
 
         suites.update(performance.SUITES)
         suites.update(sensitivity.SUITES)
+    except ImportError:
+        pass
+    try:
+        import ray  # noqa: F401
+
+        from . import ray_cluster
+
+        suites["ray_cluster"] = ray_cluster.run
     except ImportError:
         pass
     results: dict[str, Any] = json.loads(args.out.read_text()) if args.out.exists() else {}

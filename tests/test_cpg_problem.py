@@ -27,7 +27,10 @@ def test_objective_is_the_replicate_mean(spec):
     x = np.array([getattr(spec.cpg, n) for n in DECISION])
     e = CpgWalkProblem(spec).evaluate(x)
     walk = walk_of(spec, params_of(spec.cpg, x))
-    fs = [rollout(perturbed(walk, r), keep_trace=False).metrics["f_N"] for r in replicates(spec.replicates)]
+    fs = [
+        rollout(perturbed(walk, r), keep_trace=False).metrics["f_N"]
+        for r in replicates(spec.replicates)
+    ]
     assert e.f == pytest.approx(float(np.mean(fs)), rel=1e-12)
     assert e.info["f_replicates_N"] == pytest.approx(fs, rel=1e-12)
     assert fs[0] != fs[1]  # the replicates are different walks

@@ -55,7 +55,16 @@ def test_results_table(done):
     assert table.equals(pd.read_parquet(out / "results.parquet"))
     assert set(pd.read_csv(out / "results.csv")["condition"]) == {"constant", "cpg", "cpg-feedback"}
     summary = pd.read_csv(out / "summary.csv")
-    assert list(summary.columns) == ["protocol", "condition", "metric", "n", "mean", "std", "ci_low", "ci_high"]
+    assert list(summary.columns) == [
+        "protocol",
+        "condition",
+        "metric",
+        "n",
+        "mean",
+        "std",
+        "ci_low",
+        "ci_high",
+    ]
     assert (summary[summary["metric"] == "f_N"]["n"] == 2).all()
     findings = pd.read_csv(out / "findings.csv")
     assert list(findings.columns) == ["finding", "protocol", "paper_ratio", "ratio", "ci_low",

@@ -51,7 +51,9 @@ def test_worked_means_completed():
 # ----- the replicated search ------------------------------------------------------------------
 
 
-def _search(maxima: list[int], fraction: float, method: str = "bisect") -> tuple[ReplicatedSearch, int]:
+def _search(
+    maxima: list[int], fraction: float, method: str = "bisect"
+) -> tuple[ReplicatedSearch, int]:
     """Search a 0..40 grid (1 mm) where replicate r completes every grid index <= maxima[r]."""
     s = ReplicatedSearch(GridSearch(0.01, 0.05, 0.001, method), len(maxima), fraction)
     walks = 0

@@ -44,4 +44,6 @@ def test_run_sensitivity_writes_the_figures(tmp_path):
     assert set(on_disk["conditions"]) == {"constant", "cpg"}
     assert on_disk["worst_cv_f"] == pytest.approx(r["worst_cv_f"])
     cvs = [c["f_N"]["cv"] for c in r["conditions"].values()]
-    assert r["worst_cv_f"] == max(cvs) and all(c["outcomes"] == {"completed": 3} for c in r["conditions"].values())
+    assert r["worst_cv_f"] == max(cvs) and all(
+        c["outcomes"] == {"completed": 3} for c in r["conditions"].values()
+    )

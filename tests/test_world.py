@@ -44,7 +44,9 @@ def test_compliant_pads_sink_as_their_springs_say(robot_spec):
     mg = robot_spec.mass * sim.gravity
     assert _sinkage(robot_spec, sim) == pytest.approx(mg / (8 * k), rel=0.25)
     soft = validate(SimSpec, {"contact": {"pad": {"youngs_modulus": 1e5, "viscosity": 0.0}}})
-    assert _sinkage(robot_spec, soft) == pytest.approx(mg / (8 * soft.contact.pad.stiffness), rel=0.03)
+    assert _sinkage(robot_spec, soft) == pytest.approx(
+        mg / (8 * soft.contact.pad.stiffness), rel=0.03
+    )
     assert _sinkage(robot_spec, _sim("rigid")) < 0.3 * _sinkage(robot_spec, sim)
 
 

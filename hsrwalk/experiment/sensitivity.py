@@ -115,21 +115,21 @@ def run_sensitivity(
             the maximum-step search.
     """
     from hsrwalk.experiment.cache import RolloutCache
+    from hsrwalk.experiment.lock import claim_run_dir
     from hsrwalk.experiment.run import Runner
-    from hsrwalk.experiment.runs import init_run_dir
     from hsrwalk.optim.evaluators import make_evaluator
 
-    init_run_dir(out, spec, spec.perturbations[0].seed)
-    ev = make_evaluator(spec.backend, spec.workers, spec.ray_address)
-    try:
-        runner = Runner(ev, RolloutCache(out), False)
-        steps: dict[str, float] = (
-            {str(c): step for c in spec.conditions}
-            if step is not None
-            else experiment_steps(spec, runner)
-        )
-        result = sensitivity(spec, steps, runner, family)
-    finally:
-        ev.close()
-    write_sensitivity(result, out)
+    with claim_run_dir(out, spec, spec.perturbations[0].seed):
+        ev = make_evaluator(spec.backend, spec.workers, spec.ray_address)
+        try:
+            runner = Runner(ev, RolloutCache(out), False)
+            steps: dict[str, float] = (
+                {str(c): step for c in spec.conditions}
+                if step is not None
+                else experiment_steps(spec, runner)
+            )
+            result = sensitivity(spec, steps, runner, family)
+        finally:
+            ev.close()
+        write_sensitivity(result, out)
     return result

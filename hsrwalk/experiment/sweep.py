@@ -144,13 +144,20 @@ def run_sweep(
     Returns:
         (one row per walk, the per-point summary); both also written, with the figures.
     """
-    from hsrwalk.experiment.cache import RolloutCache
-    from hsrwalk.experiment.run import Runner
-    from hsrwalk.experiment.runs import init_run_dir
-    from hsrwalk.optim.evaluators import make_evaluator
+    from hsrwalk.experiment.lock import claim_run_dir
 
     specs = check(sweep)
-    init_run_dir(out, sweep, sweep.seed)
+    with claim_run_dir(out, sweep, sweep.seed):
+        return _run_sweep(sweep, specs, out, progress)
+
+
+def _run_sweep(
+    sweep: SweepSpec, specs: list[ExperimentSpec], out: Path, progress: Progress | None
+) -> tuple[pd.DataFrame, pd.DataFrame]:
+    from hsrwalk.experiment.cache import RolloutCache
+    from hsrwalk.experiment.run import Runner
+    from hsrwalk.optim.evaluators import make_evaluator
+
     ev = make_evaluator(sweep.backend, sweep.workers, sweep.ray_address)
     rows: list[dict[str, Any]] = []
     seconds: dict[int, float] = {}
