@@ -25,11 +25,15 @@ def test_pipeline(tmp_path):
     opt.update(robot=ROBOT, cpg=TABLE3, backend="serial")
     opt["gait"]["n_steps"] = 2
     opt["tpep"].update(max_evals=8, population=4, phase2_population=2, tournament=2)
+    opt.update(replicates=2, validation_replicates=2)
     (tmp_path / "opt.yaml").write_text(yaml.safe_dump(opt))
     r = runner.invoke(app, ["optimize", str(tmp_path / "opt.yaml"), "--out", str(tmp_path / "opt")])
     assert r.exit_code == 0, r.output
     result = json.loads((tmp_path / "opt" / "result.json").read_text())
     assert result["n_evals"] == 8 and len(result["constraints"]) == 12
+    v = result["validation"]
+    assert v["replicates"] == 2 and v["optimum"]["n"] == 2 and v["base"]["n"] == 2
+    assert v["optimum"]["ci_low"] <= v["optimum"]["f_N"] <= v["optimum"]["ci_high"]
     history = pd.read_parquet(tmp_path / "opt" / "history.parquet")
     assert list(history["n_evals"]) == [4, 8]
     params = validate(CpgParams, load_yaml(tmp_path / "opt" / "cpg.optimized.yaml"))
@@ -40,13 +44,14 @@ def test_pipeline(tmp_path):
     exp.update(robot=ROBOT, cpg=str(tmp_path / "opt" / "cpg.optimized.yaml"), backend="serial")
     exp["gait"]["n_steps"] = 2
     exp["max_step"] = {"low": 0.02, "high": 0.1, "resolution": 0.04, "method": "stepped"}
+    exp["replicates"] = 2
     (tmp_path / "exp.yaml").write_text(yaml.safe_dump(exp))
     r = runner.invoke(
         app, ["run-experiment", str(tmp_path / "exp.yaml"), "--out", str(tmp_path / "exp")]
     )
     assert r.exit_code == 0, r.output
     table = pd.read_csv(tmp_path / "exp" / "results.csv")
-    assert len(table) == 6
+    assert len(table) == 12  # 3 conditions x 2 protocols x 2 replicates
     resolved = load_yaml(tmp_path / "exp" / "spec.resolved.yaml")
     assert resolved["cpg"]["c"] == params.c  # the optimised parameters were used
 
@@ -56,12 +61,13 @@ def test_pipeline(tmp_path):
     )
     assert r.exit_code == 0, r.output
     md = (tmp_path / "exp" / "report.md").read_text()
-    paper_const = table[(table.protocol == "paper") & (table.condition == "constant")].iloc[0]
-    assert f"{paper_const['f_N']:.3f}" in md
+    paper_const = table[(table.protocol == "paper") & (table.condition == "constant")]
+    assert f"{paper_const['f_N'].mean():.3f}" in md
     figs = {p.name for p in (tmp_path / "exp" / "figures").iterdir()}
     walked = set(table[(table.protocol == "paper") & table.walk_dir.notna()].condition)
     assert "constant" in walked  # the constant-height walk does not depend on the optimisation
-    expected = {"tpep_convergence.png", "fig07_10_12_zmp.png", "fig08_11_13_grf.png"}
+    expected = {"tpep_convergence.png", "fig07_10_12_zmp.png", "fig08_11_13_grf.png",
+                "grf_band.png", "f_box.png"}  # fmt: skip
     if "cpg" in walked:
         expected.add("fig09_cpg.png")
     if "cpg-feedback" in walked:
