@@ -1,7 +1,7 @@
 # The CPG optimisation of Hong & Lee 2016, section 2.3 (eq. 8), on the HanSaRam-IX-like robot.
 # Decision vector x = (c, tau, tau', a, k_com, k_foot); objective f = sum over the seven-step walk of
 # |F_l + F_r - m g| plus P when the robot falls; twelve equality constraints c1..c12 on the CPG outputs.
-# Run: hsrwalk optimize experiments/optimize.yaml     (720 candidates x 2 walks: about 30 minutes on 2 cores)
+# Run: hsrwalk optimize experiments/optimize.yaml     (480 candidates x 2 walks: about 20 minutes on 2 cores)
 robot: ../data/robots/hsrix-calibrated.yaml   # legs calibrated to the paper's 5.5 cm (hsrwalk calibrate)
 cpg: ../data/cpg/paper-table3.yaml     # Table 1 weights and initial states; Table 3 as a reference point
 gait:
@@ -18,7 +18,7 @@ fall_penalty: 100000.0                      # N (P of eq. 8; the paper's value i
 replicates: 2               # each candidate: the mean f of 2 paired micro-perturbed walks
 validation_replicates: 8    # then the optimum and Table 3 on 8 paired replicates, with intervals
 tpep:
-  max_evals: 720
+  max_evals: 480
   population: 12
   phase2_population: 6
   tournament: 6

@@ -13,4 +13,5 @@ perturbations:
   - {name: com-right-3mm, seed: 0, torso_com_y: -0.003}
   - {name: com-front-3mm, seed: 0, torso_com_x: 0.003}
   - {name: com-back-3mm, seed: 0, torso_com_x: -0.003}
+replicates: 4     # per named perturbation: 5 x 4 paired walks per condition
 backend: pool

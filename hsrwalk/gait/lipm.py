@@ -126,13 +126,16 @@ def solve_two_level(
     c2, s2 = math.cosh(t2 / tc), math.sinh(t2 / tc)
     ct, st = math.cosh(duration / tc), math.sinh(duration / tc)
     # Homogeneous final state [x; Tc v]
-    h = np.array([ct * x0 + tc * st * v0, st * x0 + tc * ct * v0])
+    h0, h1 = ct * x0 + tc * st * v0, st * x0 + tc * ct * v0
     # Effect of a unit P1 (on [0, t1]) and a unit P2 (on [t1, T]) on [x; Tc v] at T
-    e1 = np.array([c2 * (1 - c1) + s2 * (-s1), s2 * (1 - c1) + c2 * (-s1)])
-    e2 = np.array([1 - c2, -s2])
-    A = np.column_stack([e1, e2])
-    rhs = np.array([x_f, tc * v_f]) - h
-    p1, p2 = np.linalg.solve(A, rhs)
+    a0, a1 = c2 * (1 - c1) + s2 * (-s1), s2 * (1 - c1) + c2 * (-s1)
+    b0, b1 = 1 - c2, -s2
+    r0, r1 = x_f - h0, tc * v_f - h1
+    # Cramer's rule in scalar arithmetic (LAPACK's result depends on the CPU's BLAS kernel)
+    det = a0 * b1 - b0 * a1
+    if det == 0.0 or not math.isfinite(det):
+        raise np.linalg.LinAlgError("Singular matrix")
+    p1, p2 = (r0 * b1 - b0 * r1) / det, (a0 * r1 - r0 * a1) / det
     return PiecewiseZmp((0.0, t1), (float(p1), float(p2)))
 
 

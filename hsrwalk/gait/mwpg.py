@@ -38,6 +38,7 @@ from hsrwalk.gait.lipm import (
     time_constant,
 )
 from hsrwalk.gait.swing import Cycloid, eval_quintic, hermite, quintic
+from hsrwalk.scalar import mat_t_vec, mat_vec
 
 Vec = NDArray[np.float64]
 Phase = Literal["init", "single", "double", "final", "rest"]
@@ -379,8 +380,8 @@ class Mwpg:
         """Plan (or re-plan from ``start``) a single support; raises ValueError when infeasible."""
         sup = self.feet[support]
         R = _rot(sup.yaw)
-        local = R.T @ (com - sup.pos[:2])
-        lvel = R.T @ vel
+        local = mat_t_vec(R, com - sup.pos[:2])
+        lvel = mat_t_vec(R, vel)
         tx, ty, s_len = self._targets(cmd, step, support)
         T = duration - start
         zx = self._solve((local[0], lvel[0]), tx, T)
@@ -391,7 +392,7 @@ class Mwpg:
                 f"(limit {self.limit_x:.4f}), lateral {max(abs(p) for p in zy.levels):.4f} m (limit {self.limit_y:.4f})"
             )
         sig = self._sigma(support)
-        to = sup.pos[:2] + R @ np.array([s_len, -sig * cmd.lateral_step])
+        to = sup.pos[:2] + mat_vec(R, [s_len, -sig * cmd.lateral_step])
         return _SinglePlan(
             support,
             sup.pos[:2].copy(),
@@ -445,7 +446,7 @@ class Mwpg:
         zx = ss.zmp_x.levels[-1]
         zy = ss.zmp_y.levels[-1]
         R = _rot(ss.sup_yaw)
-        zmp_end = ss.sup_pos + R @ np.array([zx, zy])
+        zmp_end = ss.sup_pos + mat_vec(R, [zx, zy])
         acc = (self.com - zmp_end) / self.tc**2
         self._final = [
             quintic(self.com[i], self.com_vel[i], acc[i], mid[i], 0.0, 0.0, self.stop_time)

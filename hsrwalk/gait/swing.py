@@ -77,18 +77,13 @@ def quintic(
     p0: float, v0: float, a0: float, p1: float, v1: float, a1: float, T: float
 ) -> np.ndarray:
     """Coefficients c0..c5 of the quintic with the given end positions, velocities, accelerations."""
-    A = np.array(
-        [
-            [1, 0, 0, 0, 0, 0],
-            [0, 1, 0, 0, 0, 0],
-            [0, 0, 2, 0, 0, 0],
-            [1, T, T**2, T**3, T**4, T**5],
-            [0, 1, 2 * T, 3 * T**2, 4 * T**3, 5 * T**4],
-            [0, 0, 2, 6 * T, 12 * T**2, 20 * T**3],
-        ],
-        dtype=float,
-    )
-    return np.linalg.solve(A, np.array([p0, v0, a0, p1, v1, a1]))
+    # the closed form of the 6x6 boundary-value solve, in scalar arithmetic (LAPACK's result
+    # depends on the CPU's BLAS kernel)
+    h = p1 - p0
+    c3 = (20 * h - (8 * v1 + 12 * v0) * T - (3 * a0 - a1) * T * T) / (2 * T**3)
+    c4 = (-30 * h + (14 * v1 + 16 * v0) * T + (3 * a0 - 2 * a1) * T * T) / (2 * T**4)
+    c5 = (12 * h - 6 * (v1 + v0) * T - (a0 - a1) * T * T) / (2 * T**5)
+    return np.array([p0, v0, a0 / 2, c3, c4, c5])
 
 
 def eval_quintic(c: np.ndarray, t: float) -> tuple[float, float, float]:

@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 from hsrwalk.errors import HsrwalkError, WorkspaceBoundaryError
 from hsrwalk.robot import kernels
 from hsrwalk.robot.rotations import Mat3
+from hsrwalk.scalar import mat_vec
 from hsrwalk.spec.robot import RobotSpec
 
 Vec = NDArray[np.float64]
@@ -81,7 +82,7 @@ class LegIK:
 
     def ankle_from_sole(self, p_sole: Vec, R_sole: Mat3) -> Vec:
         """The ankle joint position for a sole frame (sole centre, bottom face) [m]."""
-        return p_sole + R_sole @ np.array([-self.ankle_x, 0.0, self.ankle_height])
+        return p_sole + mat_vec(R_sole, [-self.ankle_x, 0.0, self.ankle_height])
 
     def solve(
         self, side: str, p_torso: Vec, R_torso: Mat3, p_sole: Vec, R_sole: Mat3
@@ -175,7 +176,7 @@ class ComTrackingIK:
         return q, stretch
 
     def _com(self, p_torso: Vec, R_torso: Mat3, q: Vec) -> Vec:
-        return p_torso + R_torso @ self.model.com_local(q)
+        return p_torso + mat_vec(R_torso, self.model.com_local(q))
 
     def _sensitivity(self) -> Vec:
         half = self.spec.foot_spacing / 2
@@ -215,7 +216,7 @@ class ComTrackingIK:
                 target.
         """
         if p_torso_guess is None:
-            p0 = com - R_torso @ self.model.com_local(np.zeros(12))
+            p0 = com - mat_vec(R_torso, self.model.com_local(np.zeros(12)))
         else:
             p0 = _f64(p_torso_guess)
         q, p, c = np.empty(12), np.empty(3), np.empty(3)
