@@ -95,7 +95,7 @@ def main(
     """hsrwalk command line."""
 
 
-SCHEMAS = ("robot", "sim", "walk", "cpg")
+SCHEMAS = ("robot", "sim", "walk", "cpg", "experiment", "optimize", "sweep")
 
 
 @app.command()
@@ -109,6 +109,9 @@ def schema(
     """
     from hsrwalk.spec import RobotSpec, SimSpec
     from hsrwalk.spec.cpg import CpgParams
+    from hsrwalk.spec.experiment import ExperimentSpec
+    from hsrwalk.spec.optimize import OptimizeSpec
+    from hsrwalk.spec.sweep import SweepSpec
     from hsrwalk.spec.walk import WalkSpec
 
     models: dict[str, Any] = {
@@ -116,6 +119,9 @@ def schema(
         "sim": SimSpec,
         "walk": WalkSpec,
         "cpg": CpgParams,
+        "experiment": ExperimentSpec,
+        "optimize": OptimizeSpec,
+        "sweep": SweepSpec,
     }
     if kind not in models:
         raise HsrwalkError(

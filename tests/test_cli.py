@@ -60,7 +60,8 @@ def test_unknown_schema_family():
     result = runner.invoke(app, ["schema", "nope"])
     assert result.exit_code == 2
     assert (
-        "error: schema: unknown spec family 'nope' (choose from robot, sim, walk, cpg)"
+        "error: schema: unknown spec family 'nope' (choose from robot, sim, walk, cpg, experiment, "
+        "optimize, sweep)"
         in result.output
     )
 
