@@ -1,7 +1,8 @@
 # The sources of chaos and of fidelity, one at a time (issue: walks that are not chaotic).
 # Every case changes one thing from the default spec; every case walks the three conditions at
 # the common step of 5.5 cm with 4 paired replicates (seeded 1 um / 1 urad perturbations).
-# The CPG is the paper's Table 3, so that this study does not depend on our optimisation.
+# The CPG is the paper's Table 3, so that this study does not depend on our optimisation. The
+# noisy-FSR variant, calibrated to the paper's constant-height f, is experiments/sweep-fsr-noise.yaml.
 # Run: hsrwalk sweep experiments/sweep-fidelity.yaml --out runs/fidelity
 experiment: paper-table3.yaml
 cases:
@@ -18,7 +19,6 @@ cases:
   solver-100it:     {sim.solver_iterations: 100}
   fsr-lag-30Hz:     {sim.fsr.bandwidth: 30.0}
   fsr-adc-0.1N:     {sim.fsr.resolution: 0.1}
-  fsr-noise-NOISE:  {sim.fsr.noise: NOISE}
   servo-kp-0.1:     {sim.position_gain: 0.1}
   servo-kp-1.0:     {sim.position_gain: 1.0}
 grid:
