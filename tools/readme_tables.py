@@ -1,0 +1,82 @@
+"""Markdown tables for the README, made from run directories' files (nothing typed by hand).
+
+python tools/readme_tables.py experiment RUN_DIR     # means and findings (summary/findings.csv)
+python tools/readme_tables.py fidelity SWEEP_DIR     # one row per case of a sweep with cases
+python tools/readme_tables.py feedback SWEEP_DIR     # paired cpg-feedback / cpg per case
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import pandas as pd
+
+from hsrwalk.paper import PAPER
+from hsrwalk.stats import ratio_interval
+
+
+def _md(rows: list[list[str]], head: list[str]) -> str:
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    return "\n".join(lines + ["| " + " | ".join(r) + " |" for r in rows])
+
+
+def _pm(mean: float, low: float, high: float, nd: int) -> str:
+    return f"{mean:.{nd}f} ± {(high - low) / 2:.{nd}f}"
+
+
+def experiment(run: Path) -> str:
+    s = pd.read_csv(run / "summary.csv")
+    f = pd.read_csv(run / "findings.csv")
+    rows = []
+    for (protocol, cond), g in s.groupby(["protocol", "condition"], sort=False):
+        m = g.set_index("metric")
+        cells = [_pm(*m.loc[k, ["mean", "ci_low", "ci_high"]], nd) for k, nd in
+                 (("f_N", 1), ("zmp_var_x_cm2", 3), ("zmp_var_y_cm2", 3))]  # fmt: skip
+        ms = m.loc["replicate_max_step_cm"]
+        rows.append([protocol, cond, str(int(m.loc["f_N", "n"])), cells[0],
+                     f"{PAPER[cond]['f_N']:.1f}", cells[1], cells[2], f"{ms['mean']:.1f}",
+                     f"{PAPER[cond]['max_step_cm']:.1f}"])  # fmt: skip
+    head = ["protocol", "condition", "n", "f [N]", "paper f [N]", "ZMP var x [cm²]",
+            "ZMP var y [cm²]", "max step [cm]", "paper [cm]"]  # fmt: skip
+    frows = [[r.finding, r.protocol, "-" if pd.isna(r.paper_ratio) else f"{r.paper_ratio:.2f}",
+              f"{r.ratio:.3f}", f"{r.ci_low:.3f} to {r.ci_high:.3f}", f"**{r.verdict}**", str(r.n)]
+             for r in f.itertuples()]  # fmt: skip
+    fhead = ["finding", "protocol", "paper", "ours", "95 % interval", "verdict", "pairs"]
+    return _md(rows, head) + "\n\n" + _md(frows, fhead)
+
+
+def fidelity(sweep: Path) -> str:
+    s = pd.read_csv(sweep / "sweep-summary.csv")
+    rows = []
+    for case, g in s.groupby("case", sort=False):
+        by = {m: g[g["metric"] == m].set_index("condition") for m in set(g["metric"])}
+        f = by["f_N"]
+        cv_var = max(by["zmp_var_x_cm2"]["cv"].max(), by["zmp_var_y_cm2"]["cv"].max())
+        rows.append([case, *[f"{f.loc[c, 'mean']:.0f}" for c in ("constant", "cpg", "cpg-feedback")],
+                     f"{100 * f['cv'].max():.1f}", f"{100 * cv_var:.1f}",
+                     f"{by['zmp_var_x_cm2'].loc['constant', 'mean']:.3f}",
+                     f"{int(f['n'].sum())}/{int(f['walks'].sum())}", f"{f['s_per_walk'].mean():.1f}"])  # fmt: skip
+    head = ["case", "f const [N]", "f cpg [N]", "f cpg-fb [N]", "worst CV f [%]",
+            "worst CV ZMP var [%]", "ZMP var x const [cm²]", "completed", "s / walk"]  # fmt: skip
+    return _md(rows, head)
+
+
+def feedback(sweep: Path) -> str:
+    t = pd.read_csv(sweep / "sweep.csv")
+    t = t[t["outcome"] == "completed"]
+    rows = []
+    for case, g in t.groupby("case", sort=False):
+        by = {c: g[g["condition"] == c].set_index("replicate")["f_N"] for c in set(g["condition"])}
+        pairs = by["cpg-feedback"].index.intersection(by["cpg"].index)
+        iv = ratio_interval(by["cpg-feedback"].loc[pairs].tolist(), by["cpg"].loc[pairs].tolist())
+        const = by["constant"].mean()
+        rows.append([case, f"{const:.0f}", f"{by['cpg'].mean():.0f}", f"{by['cpg-feedback'].mean():.0f}",
+                     f"{iv.value:.3f} ({iv.low:.3f} to {iv.high:.3f})", str(iv.n)])  # fmt: skip
+    head = ["case", "f const [N]", "f cpg [N]", "f cpg-fb [N]", "cpg-fb / cpg (95 %)", "pairs"]
+    return _md(rows, head)
+
+
+if __name__ == "__main__":
+    kind, where = sys.argv[1], Path(sys.argv[2])
+    print({"experiment": experiment, "fidelity": fidelity, "feedback": feedback}[kind](where))
