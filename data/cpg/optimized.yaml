@@ -1,12 +1,10 @@
-# Shipped result of a full default run: hsrwalk optimize experiments/optimize.yaml (seed 0, 720 walks,
-# 14 min on 2 idle cores, git 3e1a73a). Convergence: optimized-history.parquet; details: optimized-result.json.
-# CPG parameters optimised by TPEP (hsrwalk optimize), seed 0, 720 walks; f = 1879.515 N, max |c| = 0.00839
-c: 3.0011472362015024
-tau: 0.31356838585482333
-tau_prime: 0.20413973240593963
-a: 0.5033388010774987
-k_com: -0.000297921009571105
-k_foot: 0.00031901214500844896
+# CPG parameters optimised by TPEP (hsrwalk optimize), seed 0, 480 candidates x 2 replicates; mean f = 1987.337 N, max |c| = 0.0408
+c: 2.977
+tau: 0.313
+tau_prime: 0.204
+a: 0.522
+k_com: -0.001959
+k_foot: -0.000165
 beta: 2.5
 w_fe: 2.0
 cross:
