@@ -66,6 +66,7 @@ def opt_spec(tmp_path_factory) -> Path:
     opt.update(robot=ROBOT, cpg=TABLE3, backend="serial")
     opt["gait"]["n_steps"] = 1
     opt["tpep"].update(max_evals=12, population=3, phase2_population=2, tournament=2)
+    opt.update(replicates=2, validation_replicates=2)
     f = d / "opt.yaml"
     f.write_text(yaml.safe_dump(opt))
     return f
@@ -119,6 +120,7 @@ def test_run_experiment_killed_and_resumed(tmp_path, sig):
     exp.update(robot=ROBOT, cpg=TABLE3, backend="serial", record=False)
     exp["gait"]["n_steps"] = 1
     exp["max_step"] = {"low": 0.02, "high": 0.10, "resolution": 0.02, "method": "stepped"}
+    exp["replicates"] = 2
     spec = tmp_path / "exp.yaml"
     spec.write_text(yaml.safe_dump(exp))
     ref = tmp_path / "ref"

@@ -54,10 +54,12 @@ def _specs(d: Path) -> tuple[Path, Path]:
     opt.update(robot=ROBOT, cpg=TABLE3, backend="serial")
     opt["gait"]["n_steps"] = 1
     opt["tpep"].update(max_evals=8, population=4, phase2_population=2, tournament=2)
+    opt.update(replicates=2, validation_replicates=2)
     exp = yaml.safe_load((ROOT / "experiments" / "paper-table3.yaml").read_text())
     exp.update(robot=ROBOT, cpg=TABLE3, backend="serial", record=False)
     exp["gait"]["n_steps"] = 2
     exp["max_step"] = {"low": 0.02, "high": 0.10, "resolution": 0.04, "method": "stepped"}
+    exp["replicates"] = 2
     (d / "opt.yaml").write_text(yaml.safe_dump(opt))
     (d / "exp.yaml").write_text(yaml.safe_dump(exp))
     return d / "opt.yaml", d / "exp.yaml"

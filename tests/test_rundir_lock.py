@@ -31,6 +31,7 @@ def _spec(tmp_path: Path, name: str, resolution: float) -> Path:
     exp.update(robot=ROBOT, cpg=TABLE3, backend="serial", record=False)
     exp["gait"]["n_steps"] = 1
     exp["max_step"] = {"low": 0.02, "high": 0.10, "resolution": resolution, "method": "stepped"}
+    exp["replicates"] = 2
     f = tmp_path / name
     f.write_text(yaml.safe_dump(exp))
     return f
@@ -127,7 +128,7 @@ def test_lock_in_process(tmp_path, monkeypatch):
 def test_optimize_refuses_a_held_or_foreign_run_dir(tmp_path):
     """optimize: a directory held by another process, or of another spec, is refused in one line."""
     opt = yaml.safe_load((ROOT / "experiments" / "optimize-quick.yaml").read_text())
-    opt.update(robot=ROBOT, cpg=TABLE3, backend="serial")
+    opt.update(robot=ROBOT, cpg=TABLE3, backend="serial", replicates=2, validation_replicates=2)
     a, b = tmp_path / "a.yaml", tmp_path / "b.yaml"
     a.write_text(yaml.safe_dump(opt))
     b.write_text(yaml.safe_dump({**opt, "seed": opt.get("seed", 0) + 1}))
