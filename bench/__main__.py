@@ -1,7 +1,8 @@
 """Run the benchmarks and write bench/results.json: `python -m bench [--only NAME ...]`.
 
-``optimizers-comparison`` (TPEP, scipy DE, CMA-ES, pymoo ISRES on the constrained suite, about 15
-minutes on 2 cores) and ``optimizers-ablation`` (TPEP with each new option off, about 6 minutes) run
+``optimizers`` runs TPEP (its defaults and the 1997 scheme) on the constrained suite, two seeds at
+100,000 evaluations, in about two minutes on 2 cores. ``optimizers-comparison`` adds scipy DE, CMA-ES,
+pymoo ISRES and the TPEP ablation (each new option off in turn); it takes about half an hour and runs
 only when named: ``python -m bench --only optimizers-comparison``.
 """
 
@@ -28,7 +29,7 @@ HEADLINE = (
     "tpep_solved",
 )
 #: Suites that run only when named with --only (they take many minutes).
-ON_REQUEST = ("optimizers-comparison", "optimizers-ablation")
+ON_REQUEST = ("optimizers-comparison",)
 
 
 def _machine() -> dict[str, Any]:
@@ -49,7 +50,6 @@ def main() -> None:
     suites = {
         "optimizers": lambda: optimizers.run(),
         "optimizers-comparison": optimizers.run_comparison,
-        "optimizers-ablation": optimizers.run_ablation,
     }
     try:
         from . import performance

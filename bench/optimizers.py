@@ -39,7 +39,7 @@ import numpy as np
 from hsrwalk.optim.benchmarks import SUITE, Benchmark
 from hsrwalk.optim.problem import Evaluation
 from hsrwalk.optim.scoring import FEAS_TOL, Observed, score
-from hsrwalk.optim.tpep import minimize_problem
+from hsrwalk.optim.tpep import OPTIONS_1997, minimize_problem
 
 BUDGET = 100_000
 SEEDS = (0, 1)
@@ -55,6 +55,7 @@ NEW_OPTIONS_OFF: dict[str, dict[str, Any]] = {
     "final": {"final_fraction": 0.0},
 }
 TPEP_1997: dict[str, Any] = {k: v for off in NEW_OPTIONS_OFF.values() for k, v in off.items()}
+assert TPEP_1997 == OPTIONS_1997
 
 
 class _SpentError(Exception):
@@ -162,7 +163,7 @@ SOLVERS: dict[str, Callable[[_Charged, Benchmark, int, int], None]] = {
     **{f"tpep-no-{k}": _tpep(off) for k, off in NEW_OPTIONS_OFF.items()},
 }
 COMPARISON = ("tpep", "tpep-1997", "scipy-de", "cma-es", "pymoo-isres")
-ABLATION = ("tpep", *(f"tpep-no-{k}" for k in NEW_OPTIONS_OFF), "tpep-1997")
+ABLATION = tuple(f"tpep-no-{k}" for k in NEW_OPTIONS_OFF)
 
 
 def run_one(solver: str, problem: str, seed: int, budget: int = BUDGET) -> dict[str, Any]:
@@ -208,13 +209,9 @@ def run(
 
 
 def run_comparison() -> dict[str, Any]:
-    """TPEP (new defaults and 1997), scipy DE, CMA-ES and pymoo ISRES on the suite."""
-    return run(COMPARISON)
-
-
-def run_ablation() -> dict[str, Any]:
-    """TPEP with each new option turned off in turn."""
-    return run(ABLATION)
+    """TPEP (new defaults and 1997), scipy DE, CMA-ES and pymoo ISRES on the suite, and TPEP with
+    each new option turned off in turn (the ablation)."""
+    return run(COMPARISON + ABLATION)
 
 
 def summarise(runs: list[dict[str, Any]]) -> dict[str, Any]:
@@ -241,12 +238,12 @@ def summarise(runs: list[dict[str, Any]]) -> dict[str, Any]:
 
 def _cell(rs: list[dict[str, Any]]) -> str:
     ok = [r for r in rs if r["success"]]
-    feas = sum(r["feasible"] for r in rs)
+
     if ok:
         med = float(np.median([r["evals_to_success"] for r in ok]))
         return f"{len(ok)}/{len(rs)} ({med / 1000:.0f}k)"
     errs = [r["error"] for r in rs if r["feasible"]]
-    return f"0/{len(rs)} (err {min(errs):.2g})" if errs else f"0/{len(rs)} infeasible ({feas})"
+    return f"0/{len(rs)} (err {min(errs):.2g})" if errs else f"0/{len(rs)} infeasible"
 
 
 def table(results: dict[str, Any], solvers_shown: tuple[str, ...] | None = None) -> str:

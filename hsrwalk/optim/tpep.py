@@ -59,7 +59,7 @@ class TpepOptions:
     inner_generations: int = 50
     penalty2_init: float = 10.0
     penalty_growth: float = 2.0
-    penalty_max: float = 1e6
+    penalty_max: float = 1e8
     sigma_init: float = 0.1
     sigma_min: float = 1e-12
     feasibility_tol: float = 1e-6
@@ -99,6 +99,21 @@ class TpepOptions:
             raise HsrwalkError(f"final_fraction: must be in [0, 1), got {self.final_fraction}")
         if not 0.0 < self.sigma_final < 1.0:
             raise HsrwalkError(f"sigma_final: must be in (0, 1), got {self.sigma_final}")
+
+
+#: The options that issue 15 added or retuned, at the values that give back the scheme as first
+#: reconstructed (before the constrained benchmark suite), for comparison and ablation.
+OPTIONS_1997: dict[str, Any] = {
+    "normalise": False,
+    "epsilon_quantile": 0.0,
+    "penalty_hold_feasible": False,
+    "penalty_growth": 10.0,
+    "penalty_max": 1e10,
+    "inner_generations": 15,
+    "sigma_floor": 0.0,
+    "restarts": 1,
+    "final_fraction": 0.0,
+}
 
 
 @dataclass
