@@ -172,3 +172,14 @@ def test_killed_worker_is_retried(tmp_path):
     assert (tmp_path / "died").exists()
     assert not r.failures
     _same(clean, r)
+
+
+def test_walk_spec_defaults_are_tpep_defaults():
+    """The optimisation spec's TPEP options that issue 15 added default to TpepOptions' values, so
+    that ``hsrwalk optimize`` runs the new scheme."""
+    from hsrwalk.optim.tpep import TpepOptions
+    from hsrwalk.spec.optimize import TpepSpec
+
+    spec = TpepSpec(max_evals=100)
+    for name in ("normalise", "epsilon_quantile", "restarts", "final_fraction"):
+        assert getattr(spec, name) == getattr(TpepOptions(), name), name

@@ -20,6 +20,35 @@ Reconstructed details (the paper's text is not available here; method notes sect
 - phase 2's schedule: an outer loop of multiplier updates, each after ``inner_generations`` EP
   generations at fixed multipliers (markedly more robust than updating every generation).
 
+Reconstructed for accuracy (issue 15; the paper is silent on all of them; each is an option, measured
+on the constrained suite of :mod:`hsrwalk.optim.benchmarks` by ``python -m bench --only
+optimizers-comparison``, and :data:`OPTIONS_1997` turns them all off):
+- ``normalise``: each constraint's penalty, in both phases, is weighted by 1/scale_i^2, scale_i its
+  median violation in the first population over the geometric mean of those medians (badly scaled
+  equalities, as in g21, otherwise leave the small ones unmet);
+- ``epsilon_quantile``, ``epsilon_power``: an epsilon-feasibility schedule in phase 1 (after Takahama
+  & Sakai 2006): violations below eps_i(t) = eps0_i (1 - t/T1)^p are not penalised, eps0_i the
+  ``epsilon_quantile`` of the first population's scaled violations, falling to 0 at the switch to
+  phase 2; the population first spreads along thin equality manifolds towards low f;
+- ``penalty_hold_feasible``: a constraint whose violation is already within ``feasibility_tol`` keeps
+  its penalty s (growing it makes the Lagrangian ill-conditioned and the multiplier updates noise);
+  ``penalty_growth`` 2 up to ``penalty_max`` 1e8 (scaled by 1/scale_i^2) every ``inner_generations``
+  50 (the 1997 reconstruction: 10, 1e10, 15);
+- ``sigma_floor``, ``sigma_floor_end``: a dynamic lower bound of the self-adapted steps, falling
+  geometrically from ``sigma_floor`` to ``sigma_floor_end`` of each variable's range over the budget
+  before the final phase (self-adaptation under (mu + mu) tournaments collapses the steps long
+  before the optimum: after Liang, Yao & Newton 2001);
+- ``restarts``, ``elite_distance``: phase 2's budget (less the final phase) is split into
+  ``restarts`` runs, each from another phase-1 elite (greedily the best that lie ``elite_distance``
+  of the box diagonal apart) with its phase-1 neighbours, fresh multipliers and penalties; the best
+  run's state goes on into the final phase;
+- ``final_fraction``, ``sigma_final``: the last share of phase 2 is EP on the Lagrangian with steps
+  no longer self-adapted but shrinking geometrically from the population's median step to
+  ``sigma_final`` of the range.
+
+With the defaults, on the 15-problem suite at 100,000 evaluations, TPEP reaches the published optimum
+on 12 problems in one of two seeds (3 with :data:`OPTIONS_1997`); see the README.
+
 Reproducibility: generation k draws all its random numbers from ``numpy.random.default_rng([seed, k])``
 and a population is evaluated as a whole, its results placed by index, so that the result is
 bit-identical whatever the backend or the number of workers. With ``checkpoint`` set, the complete
