@@ -187,7 +187,7 @@ def _run_one(args: tuple[str, str, int, int]) -> dict[str, Any]:
 
 
 def run(
-    solvers: tuple[str, ...] = ("tpep", "tpep-1997"),
+    solvers: tuple[str, ...] = ("tpep",),
     budget: int = BUDGET,
     seeds: tuple[int, ...] = SEEDS,
     names: tuple[str, ...] | None = None,
