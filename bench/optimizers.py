@@ -120,13 +120,13 @@ def _cma(c: _Charged, b: Benchmark, seed: int, budget: int) -> None:
         e = c.evaluate(x)
         return [*(abs(h) - FEAS_TOL for h in e.h), *e.g]
 
-    opts = {"bounds": [lo.tolist(), hi.tolist()], "seed": seed + 1, "verbose": -9}
+    opts = {"bounds": [lo.tolist(), hi.tolist()], "seed": seed + 1, "verbose": -9, "verb_log": 0}
     opts["maxfevals"] = budget
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         cma.fmin_con2(
             lambda x: c.evaluate(x).f, x0, 0.3 * float(np.mean(hi - lo)), cons,
-            options=opts, restarts=9, incpopsize=2,
+            options=opts, restarts=9, incpopsize=2, kwargs_confit={"logging": False},
         )  # fmt: skip
 
 

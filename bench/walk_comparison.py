@@ -73,12 +73,13 @@ def _cma_run(
     def lookup(z: np.ndarray) -> Evaluation:
         return cache[np.asarray(z, dtype=float).tobytes()]
 
-    opts = {"bounds": [0.0, 1.0], "seed": seed + 1, "verbose": -9}
+    opts = {"bounds": [0.0, 1.0], "seed": seed + 1, "verbose": -9, "verb_log": 0}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         cfun = cma.ConstrainedFitnessAL(
             lambda z: lookup(z).f,
             lambda z: [*(abs(h) - tol for h in lookup(z).h), *lookup(z).g],
+            logging=False,
         )
         es = cma.CMAEvolutionStrategy(np.clip(z0, 0.0, 1.0), 0.3, opts)
         while n < budget:
