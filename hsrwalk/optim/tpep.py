@@ -47,7 +47,8 @@ optimizers-comparison``, and :data:`OPTIONS_1997` turns them all off):
   ``sigma_final`` of the range.
 
 With the defaults, on the 15-problem suite at 100,000 evaluations, TPEP reaches the published optimum
-on 12 problems in one of two seeds (3 with :data:`OPTIONS_1997`); see the README.
+on 12 problems in one of two seeds and is feasible on all 15 (5 and 14 with
+:data:`OPTIONS_1997`); see the README.
 
 Reproducibility: generation k draws all its random numbers from ``numpy.random.default_rng([seed, k])``
 and a population is evaluated as a whole, its results placed by index, so that the result is
