@@ -1,7 +1,7 @@
 """Run the benchmarks and write bench/results.json: `python -m bench [--only NAME ...]`.
 
 ``optimizers`` runs TPEP (its defaults) on the constrained suite, two seeds at 100,000 evaluations,
-in about two minutes on 2 cores. ``optimizers-comparison`` adds the 1997 scheme, scipy DE, CMA-ES,
+in about a minute on 2 cores. ``optimizers-comparison`` adds the 1997 scheme, scipy DE, CMA-ES,
 pymoo ISRES and the TPEP ablation (each new option off in turn); it takes about half an hour and runs
 only when named: ``python -m bench --only optimizers-comparison``.
 """
