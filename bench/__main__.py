@@ -1,7 +1,8 @@
 """Run the benchmarks and write bench/results.json: `python -m bench [--only NAME ...]`.
 
-``optimizers-comparison`` (TPEP, scipy DE, CMA-ES, pymoo ISRES on the constrained suite, about 15
-minutes on 2 cores) and ``optimizers-ablation`` (TPEP with each new option off, about 6 minutes) run
+``optimizers`` runs TPEP (its defaults) on the constrained suite, two seeds at 100,000 evaluations,
+in about a minute on 2 cores. ``optimizers-comparison`` adds the 1997 scheme, scipy DE, CMA-ES,
+pymoo ISRES and the TPEP ablation (each new option off in turn); it takes about half an hour and runs
 only when named: ``python -m bench --only optimizers-comparison``.
 """
 
@@ -33,7 +34,7 @@ HEADLINE = (
     "ray_cluster_speedup",
 )
 #: Suites that run only when named with --only (they take many minutes).
-ON_REQUEST = ("optimizers-comparison", "optimizers-ablation")
+ON_REQUEST = ("optimizers-comparison",)
 
 
 def _machine() -> dict[str, Any]:
@@ -54,7 +55,6 @@ def main() -> None:
     suites = {
         "optimizers": lambda: optimizers.run(),
         "optimizers-comparison": optimizers.run_comparison,
-        "optimizers-ablation": optimizers.run_ablation,
     }
     try:
         from . import performance, sensitivity

@@ -79,6 +79,7 @@ def _cma_run(
         cfun = cma.ConstrainedFitnessAL(
             lambda z: lookup(z).f,
             lambda z: [*(abs(h) - tol for h in lookup(z).h), *lookup(z).g],
+            logging=False,
         )
         es = cma.CMAEvolutionStrategy(np.clip(z0, 0.0, 1.0), 0.3, opts)
         while n < budget:
