@@ -31,9 +31,10 @@ def test_pipeline(tmp_path):
     assert r.exit_code == 0, r.output
     result = json.loads((tmp_path / "opt" / "result.json").read_text())
     assert result["n_evals"] == 8 and len(result["constraints"]) == 12
-    v = result["validation"]
-    assert v["replicates"] == 2 and v["optimum"]["n"] == 2 and v["base"]["n"] == 2
-    assert v["optimum"]["ci_low"] <= v["optimum"]["f_N"] <= v["optimum"]["ci_high"]
+    v = result["validation"]  # the optimum of 8 candidates may fall; Table 3 walks
+    assert v["replicates"] == 2 and len(v["optimum"]["walks"]) == 2 and v["base"]["n"] == 2
+    assert v["base"]["ci_low"] <= v["base"]["f_N"] <= v["base"]["ci_high"]
+    assert v["optimum"]["n"] == sum(f == f for f in v["optimum"]["walks"])  # NaN: not completed
     history = pd.read_parquet(tmp_path / "opt" / "history.parquet")
     assert list(history["n_evals"]) == [4, 8]
     params = validate(CpgParams, load_yaml(tmp_path / "opt" / "cpg.optimized.yaml"))
