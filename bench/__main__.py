@@ -34,7 +34,7 @@ HEADLINE = (
     "ray_cluster_speedup",
 )
 #: Suites that run only when named with --only (they take many minutes).
-ON_REQUEST = ("optimizers-comparison",)
+ON_REQUEST = ("optimizers-comparison", "walk-optimizers")
 
 
 def _machine() -> dict[str, Any]:
@@ -57,10 +57,11 @@ def main() -> None:
         "optimizers-comparison": optimizers.run_comparison,
     }
     try:
-        from . import performance, sensitivity
+        from . import performance, sensitivity, walk_comparison
 
         suites.update(performance.SUITES)
         suites.update(sensitivity.SUITES)
+        suites.update(walk_comparison.SUITES)
     except ImportError:
         pass
     try:

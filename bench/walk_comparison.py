@@ -141,3 +141,33 @@ def walk_optimizer_comparison(
         rows.append(_cma_run(problem, b, budget, seed, ev, tol, x0))
         rows[-1]["wall_time_s"] = time.perf_counter() - t0
     return rows
+
+
+def walk_suite() -> dict[str, Any]:
+    """TPEP (the quick spec's settings) and CMA-ES on the quick optimisation's walk problem (the
+    mean f of 2 paired replicates per candidate), 72 candidates each, seed 0, both started from
+    Table 3, walks in a 2-worker pool: ``python -m bench --only walk-optimizers`` (about 10 min)."""
+    from pathlib import Path
+
+    from hsrwalk.experiment.cpg_problem import CpgWalkProblem
+    from hsrwalk.optim.evaluators import make_evaluator
+    from hsrwalk.spec.optimize import DECISION, load_optimize
+
+    spec = load_optimize(
+        Path(__file__).resolve().parents[1] / "experiments" / "optimize-quick.yaml"
+    )
+    x0 = tuple(float(getattr(spec.cpg, n)) for n in DECISION)
+    t = spec.tpep
+    opts = {**t.model_dump(exclude={"max_evals", "include_start"}), "initial": (x0,)}
+    ev = make_evaluator("pool", 2, None)
+    try:
+        rows = walk_optimizer_comparison(
+            CpgWalkProblem(spec), t.max_evals, [0], bounds=spec.bounds.as_list(),
+            tol=t.feasibility_tol, evaluator=ev, tpep_options=opts, x0=x0,
+        )  # fmt: skip
+    finally:
+        ev.close()
+    return {"budget": t.max_evals, "replicates": spec.replicates.n, "runs": rows}
+
+
+SUITES = {"walk-optimizers": walk_suite}
