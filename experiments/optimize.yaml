@@ -1,7 +1,7 @@
 # The CPG optimisation of Hong & Lee 2016, section 2.3 (eq. 8), on the HanSaRam-IX-like robot.
 # Decision vector x = (c, tau, tau', a, k_com, k_foot); objective f = sum over the seven-step walk of
 # |F_l + F_r - m g| plus P when the robot falls; twelve equality constraints c1..c12 on the CPG outputs.
-# Run: hsrwalk optimize experiments/optimize.yaml     (480 candidates x 2 walks: about 20 minutes on 2 cores)
+# Run: hsrwalk optimize experiments/optimize.yaml     (480 candidates x 2 walks: about 15 minutes on 2 cores)
 robot: ../data/robots/hsrix-calibrated.yaml   # legs calibrated to the paper's 5.5 cm (hsrwalk calibrate)
 cpg: ../data/cpg/paper-table3.yaml     # Table 1 weights and initial states; Table 3 as a reference point
 gait:
