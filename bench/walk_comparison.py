@@ -158,7 +158,10 @@ def walk_suite() -> dict[str, Any]:
     )
     x0 = tuple(float(getattr(spec.cpg, n)) for n in DECISION)
     t = spec.tpep
-    opts = {**t.model_dump(exclude={"max_evals", "include_start"}), "initial": (x0,)}
+    opts = {
+        **t.model_dump(exclude={"max_evals", "include_start", "feasibility_tol"}),
+        "initial": (x0,),
+    }
     ev = make_evaluator("pool", 2, None)
     try:
         rows = walk_optimizer_comparison(
