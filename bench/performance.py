@@ -48,8 +48,9 @@ def tick() -> dict[str, float]:
     from hsrwalk.robot.ik import ComTrackingIK
     from hsrwalk.robot.model import RobotModel
     from hsrwalk.robot.rotations import rot_z
-    from hsrwalk.sim.rollout import cpg_start_state, make_pattern
+    from hsrwalk.sim.rollout import make_pattern
     from hsrwalk.sim.sensors import foot_reading, zmp
+    from hsrwalk.sim.vertical import cpg_start_state
 
     spec = _spec()
     assert spec.cpg is not None
@@ -78,8 +79,8 @@ def tick() -> dict[str, float]:
             t2 = time.perf_counter()
             com = np.array([smp.com[0], smp.com[1], 0.2395 + 0.01 * (o1 - 1)])
             feet = {
-                "l": (smp.left.pos, rot_z(smp.left.yaw)),
-                "r": (smp.right.pos, rot_z(smp.right.yaw)),
+                "left": (smp.left.pos, rot_z(smp.left.yaw)),
+                "right": (smp.right.pos, rot_z(smp.right.yaw)),
             }
             guess = None if p_guess is None else p_guess + (com - com_prev)
             sol = ik.solve(com, np.eye(3), feet, guess)
@@ -126,8 +127,8 @@ def rollout_overhead() -> dict[str, float]:
     """
     import pybullet
 
+    from hsrwalk.sim.pybullet_engine import PybulletEngine as World
     from hsrwalk.sim.rollout import rollout
-    from hsrwalk.sim.world import World
 
     spec = _spec()
     samples = round((spec.sim.settle_time + 10.5) / spec.sim.control_period)
@@ -172,8 +173,8 @@ def recording_overhead() -> dict[str, float]:
     """
     from hsrwalk.record.rerun import record_walk
     from hsrwalk.record.trace import write_trace
+    from hsrwalk.sim.pybullet_engine import PybulletEngine as World
     from hsrwalk.sim.rollout import rollout
-    from hsrwalk.sim.world import World
 
     spec = _spec()
     runs: dict[str, list[float]] = defaultdict(list)
@@ -318,7 +319,7 @@ def fidelity() -> dict[str, Any]:
     for name, ov in profiles.items():
         spec = _spec(**ov)
         t0 = time.perf_counter()
-        m = rollout(spec, keep_trace=False).metrics
+        m = rollout(spec, keep_trace=False).metrics.to_dict()
         out[name] = {"time_s": time.perf_counter() - t0, "f_N": m["f_N"], "zmp_var_x_cm2": m["zmp_var_x_cm2"],
                      "zmp_var_y_cm2": m["zmp_var_y_cm2"], "outcome": m["outcome"]}  # fmt: skip
     base = out["1ms-50it (default)"]["time_s"]

@@ -295,7 +295,7 @@ def simulate(
     from hsrwalk.experiment.walk import run_walk
 
     result = run_walk(spec, target, record=record)
-    _print_metrics(result.metrics, target)
+    _print_metrics(result.metrics.to_dict(), target)
 
 
 def _print_metrics(m: dict[str, Any], where: Path) -> None:

@@ -28,7 +28,7 @@ def test_objective_is_the_replicate_mean(spec):
     e = CpgWalkProblem(spec).evaluate(x)
     walk = walk_of(spec, params_of(spec.cpg, x))
     fs = [
-        rollout(perturbed(walk, r), keep_trace=False).metrics["f_N"]
+        rollout(perturbed(walk, r), keep_trace=False).metrics.f_N
         for r in replicates(spec.replicates)
     ]
     assert e.f == pytest.approx(float(np.mean(fs)), rel=1e-12)

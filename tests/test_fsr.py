@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from hsrwalk.sim.fsr import FsrModel
+from hsrwalk.sim.pybullet_engine import PybulletEngine as World
 from hsrwalk.sim.sensors import FootReading
-from hsrwalk.sim.world import World
 from hsrwalk.spec import SimSpec, validate
 from hsrwalk.spec.sim import FsrSpec
 

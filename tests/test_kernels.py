@@ -48,7 +48,7 @@ def test_track_com_reaches_the_target(model, robot_spec, x, y, z, yaw):
     ik = ComTrackingIK(robot_spec, model)
     R = rot_z(yaw)
     half = robot_spec.foot_spacing / 2
-    feet = {"l": (R @ [0.0, half, 0.0], R), "r": (R @ [0.0, -half, 0.0], R)}
+    feet = {"left": (R @ [0.0, half, 0.0], R), "right": (R @ [0.0, -half, 0.0], R)}
     com = np.array([x, y, z])
     sol = ik.solve(com, R, feet)
     reached = sol.p_torso + R @ model.com_local(sol.q)

@@ -5,7 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hsrwalk.sim.rollout import TRACE_COLUMNS, cpg_start_state, rollout
+from hsrwalk.sim.rollout import rollout
+from hsrwalk.sim.tracing import TRACE_COLUMNS
+from hsrwalk.sim.vertical import cpg_start_state
 from hsrwalk.spec.walk import load_walk
 
 from .conftest import ROOT
@@ -24,12 +26,12 @@ def walks():
 def test_seven_steps_without_falling(walks, condition):
     """At S = 4 cm the robot walks seven steps, its measured ZMP inside the planned support polygon."""
     m = walks[condition].metrics
-    assert m["outcome"] == "completed"
-    assert m["fell"] is False
-    assert m["n_steps"] == 7
-    assert m["zmp_outside_frac"] == 0.0
+    assert m.outcome == "completed"
+    assert m.fell is False
+    assert m.n_steps == 7
+    assert m.zmp_outside_frac == 0.0
     assert (
-        m["zmp_max_outside_cm"] < 0.05 + 0.5
+        m.zmp_max_outside_cm < 0.05 + 0.5
     )  # within ZMP_TOL (0.05 cm) of the polygon, 5 mm at most
 
 
@@ -44,8 +46,8 @@ def test_f_is_sum_of_grf_error(walks):
     r = walks["cpg"]
     tr = r.trace
     scored = tr["phase"].isin([1, 2])
-    assert r.metrics["f_N"] == pytest.approx(float(np.abs(tr.loc[scored, "grf_error"]).sum()))
-    assert r.metrics["samples_scored"] == int(scored.sum()) == 7 * 160 + 6 * 80
+    assert r.metrics.f_N == pytest.approx(float(np.abs(tr.loc[scored, "grf_error"]).sum()))
+    assert r.metrics.samples_scored == int(scored.sum()) == 7 * 160 + 6 * 80
 
 
 def test_cpg_sets_the_com_height(walks):
@@ -89,19 +91,19 @@ def test_bit_identical(walks):
 def test_singularity_is_an_outcome():
     """A 12 cm step reaches the knee-stretch singularity: reported in the metrics, not raised."""
     m = rollout(load_walk(WALK, {"gait.command.step_length": 0.12}), keep_trace=False).metrics
-    assert m["outcome"] == "singularity"
-    assert m["singularity"] is True
-    assert m["singularity_at"]["leg"] in ("left", "right")
-    assert m["fell"] is False
+    assert m.outcome == "singularity"
+    assert m.singularity is True
+    assert m.singularity_at["leg"] in ("left", "right")
+    assert m.fell is False
 
 
 def test_blowup_is_an_outcome():
     """An absurd position gain makes PyBullet diverge or the robot fall: a scored outcome, no crash."""
     spec = load_walk(WALK, {"sim.position_gain": 50.0, "gait.n_steps": 2})
     m = rollout(spec, keep_trace=False).metrics
-    assert m["outcome"] in ("fall", "blowup")
-    assert m["fell"] is True
-    assert m["fall_time_s"] is not None
+    assert m.outcome in ("fall", "blowup")
+    assert m.fell is True
+    assert m.fall_time_s is not None
 
 
 def test_cpg_start_state_is_upward_crossing():
@@ -119,7 +121,7 @@ def test_turning_walk_in_pybullet():
     import math
 
     r = rollout(load_walk(WALK, {"gait.command.turn": 0.1, "gait.command.step_length": 0.03}))
-    assert r.metrics["outcome"] == "completed" and r.metrics["zmp_outside_frac"] == 0.0
+    assert r.metrics.outcome == "completed" and r.metrics.zmp_outside_frac == 0.0
     qx, qy, qz, qw = r.trace[["base_qx", "base_qy", "base_qz", "base_qw"]].iloc[-1]
     yaw = math.atan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz))
     assert yaw == pytest.approx(0.6, abs=0.05)
@@ -129,7 +131,7 @@ def test_eased_touchdown_lands_at_zero_speed():
     """With ``gait.foot_touchdown: eased`` the CPG's swing foot reaches z = 0 at the end of every
     single support with a vanishing last height change; eq. (6) as it is keeps the CPG's own
     descent (the smoothstep's last sample is 3 (dt / T)^2 of the height T before)."""
-    from hsrwalk.sim.rollout import touchdown_ease
+    from hsrwalk.sim.vertical import touchdown_ease
 
     assert touchdown_ease.__doc__ is not None
     spec = load_walk(WALK, {"condition": "cpg", "gait.n_steps": 2, "gait.foot_touchdown": "eased"})

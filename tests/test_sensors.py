@@ -45,7 +45,7 @@ def test_zmp_is_force_weighted_cops():
 def test_world_sensing_matches_reference(robot_spec):
     """The world's FSR readings (one contact query for both soles, plain-float arithmetic) equal
     fsr_split / cop_from_fsr on the left sole's own contact query."""
-    from hsrwalk.sim.world import World
+    from hsrwalk.sim.pybullet_engine import PybulletEngine as World
     from hsrwalk.spec import SimSpec
 
     with World(robot_spec, SimSpec()) as w:
@@ -55,8 +55,8 @@ def test_world_sensing_matches_reference(robot_spec):
             w.step(q)
         reading = w.sense().left
         c = w.client
-        pts = c.getContactPoints(bodyA=w.body, bodyB=w.plane, linkIndexA=w.feet["l"])
-        state = c.getLinkState(w.body, w.feet["l"], computeForwardKinematics=True)
+        pts = c.getContactPoints(bodyA=w.body, bodyB=w.plane, linkIndexA=w.feet["left"])
+        state = c.getLinkState(w.body, w.feet["left"], computeForwardKinematics=True)
         R = np.array(c.getMatrixFromQuaternion(state[5])).reshape(3, 3)
         centre = np.array(state[4]) + R @ np.array([0.0, 0.0, -robot_spec.legs.ankle_height])
         local = (np.array([p[6] for p in pts]) - centre) @ R

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from hsrwalk.errors import SpecError
+from hsrwalk.sim.pybullet_engine import PybulletEngine as World
 from hsrwalk.sim.stand import stand
-from hsrwalk.sim.world import World
 from hsrwalk.spec import RobotSpec, SimSpec, validate
 
 

@@ -9,6 +9,7 @@ import numpy as np
 from hsrwalk.cpg.analysis import analyze
 from hsrwalk.optim.problem import Evaluation, Vec
 from hsrwalk.sim.rollout import rollout
+from hsrwalk.sim.scoring import WalkMetrics
 from hsrwalk.spec.cpg import CpgParams
 from hsrwalk.spec.optimize import DECISION, OptimizeSpec
 from hsrwalk.spec.walk import WalkSpec
@@ -62,17 +63,17 @@ class CpgWalkProblem:
         h = tuple(float(v) for v in analysis.constraints) if analysis is not None else (1e3,) * 12
         scores = [self._score(r.metrics) for r in results]
         f = float(np.mean(scores))
-        m = results[0].metrics
+        m = results[0].metrics.to_dict()
         info = {k: m[k] for k in ("outcome", "f_N", "zmp_var_x_cm2", "zmp_var_y_cm2", "n_steps")}
         info |= {"f_replicates_N": scores, "completed": sum(_done(r.metrics) for r in results)}
         return Evaluation(f, h, (), None, info)
 
-    def _score(self, m: dict[str, object]) -> float:
-        return float(m["f_N"]) + (0.0 if _done(m) else self.spec.fall_penalty)  # type: ignore[arg-type]
+    def _score(self, m: WalkMetrics) -> float:
+        return m.f_N + (0.0 if _done(m) else self.spec.fall_penalty)
 
 
-def _done(m: dict[str, object]) -> bool:
-    return m["outcome"] == "completed"
+def _done(m: WalkMetrics) -> bool:
+    return m.outcome == "completed"
 
 
 def as_list(x: Vec) -> list[float]:

@@ -37,7 +37,7 @@ def reference_intervals(setup: dict[str, Any] = SETUP) -> dict[str, Any]:
     out: dict[str, Any] = {"setup": setup, "conditions": {}}
     for c in setup["conditions"]:
         walk = load_walk(ROOT / setup["spec"], {**setup["overrides"], "condition": c})
-        fs = [_f(rollout(perturbed(walk, r), keep_trace=False).metrics) for r in reps]
+        fs = [rollout(perturbed(walk, r), keep_trace=False).metrics.f_N for r in reps]
         iv = mean_interval(fs, reps[0].number)
         out["conditions"][c] = {
             "mean_f_N": iv.value,
@@ -46,9 +46,3 @@ def reference_intervals(setup: dict[str, Any] = SETUP) -> dict[str, Any]:
             "f_N": fs,
         }
     return out
-
-
-def _f(metrics: dict[str, object]) -> float:
-    value = metrics["f_N"]
-    assert isinstance(value, float)
-    return value

@@ -33,12 +33,12 @@ class WalkTasks:
         if out is None:
             from hsrwalk.sim.rollout import rollout
 
-            metrics = rollout(self.specs[i], keep_trace=False).metrics
+            metrics = rollout(self.specs[i], keep_trace=False).metrics.to_dict()
         else:
             from hsrwalk.experiment.walk import run_walk
 
-            metrics = run_walk(self.specs[i], Path(out), record=self.records[i]).metrics
-        return Evaluation(float(metrics["f_N"]), info=dict(metrics))  # type: ignore[arg-type]
+            metrics = run_walk(self.specs[i], Path(out), record=self.records[i]).metrics.to_dict()
+        return Evaluation(float(metrics["f_N"]), info=dict(metrics))
 
 
 def run_walks(

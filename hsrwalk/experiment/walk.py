@@ -12,6 +12,7 @@ from hsrwalk.record.rerun import record_walk
 from hsrwalk.record.trace import write_trace
 from hsrwalk.robot.ik import ComTrackingIK
 from hsrwalk.robot.model import RobotModel
+from hsrwalk.robot.sides import Side
 from hsrwalk.sim.rollout import Rollout, command_of, rollout
 from hsrwalk.spec.walk import WalkSpec
 
@@ -36,9 +37,9 @@ def check_reachable(spec: WalkSpec) -> None:
         z -= spec.cpg.a_com * (2.0 if spec.cpg.com_reading == "dip" else 1.0)
     ik = ComTrackingIK(robot, RobotModel(robot))
     half = cmd.lateral_step / 2
-    feet = {
-        "l": (np.array([0.0, half, 0.0]), np.eye(3)),
-        "r": (np.array([cmd.step_length, -half, 0.0]), np.eye(3)),
+    feet: dict[Side, tuple[np.ndarray, np.ndarray]] = {
+        "left": (np.array([0.0, half, 0.0]), np.eye(3)),
+        "right": (np.array([cmd.step_length, -half, 0.0]), np.eye(3)),
     }
     try:
         ik.solve(np.array([cmd.step_length / 2, 0.0, z]), np.eye(3), feet)
@@ -58,7 +59,7 @@ def run_walk(spec: WalkSpec, out: Path, record: bool = True) -> Rollout:
     check_reachable(spec)
     init_run_dir(out, spec, spec.seed)
     result = rollout(spec)
-    metrics = dict(result.metrics)
+    metrics = result.metrics.to_dict()
     metrics["events"] = [
         {"time_s": e.time, "status": e.status, "fraction": e.fraction, "reason": e.reason,
          "requested_step_length_m": e.requested.step_length, "applied_step_length_m": e.applied.step_length}

@@ -23,7 +23,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Literal, NamedTuple
+from typing import Literal, NamedTuple, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
@@ -75,6 +75,40 @@ class Command:
             mix(self.t_ss, other.t_ss),
             mix(self.t_ds, other.t_ds),
         )
+
+    def updated(self, change: CommandFields) -> Command:
+        """This command with every field that ``change`` sets (not None) replaced.
+
+        Args:
+            change: A command change or command spec: ``step_length`` [m], ``lateral_step`` [m],
+                ``turn`` [rad], ``single_support`` [s], ``double_support`` [s], each None to keep.
+        """
+
+        def pick(new: float | None, old: float) -> float:
+            return old if new is None else new
+
+        return Command(
+            pick(change.step_length, self.step_length),
+            pick(change.lateral_step, self.lateral_step),
+            pick(change.turn, self.turn),
+            pick(change.single_support, self.t_ss),
+            pick(change.double_support, self.t_ds),
+        )
+
+
+class CommandFields(Protocol):
+    """What :meth:`Command.updated` reads: the spec's names of the command state, None to keep."""
+
+    @property
+    def step_length(self) -> float | None: ...
+    @property
+    def lateral_step(self) -> float | None: ...
+    @property
+    def turn(self) -> float | None: ...
+    @property
+    def single_support(self) -> float | None: ...
+    @property
+    def double_support(self) -> float | None: ...
 
 
 @dataclass(frozen=True)

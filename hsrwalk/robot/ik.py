@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 from hsrwalk.errors import HsrwalkError, WorkspaceBoundaryError
 from hsrwalk.robot import kernels
 from hsrwalk.robot.rotations import Mat3
+from hsrwalk.robot.sides import SIDES, Side, lateral_sign
 from hsrwalk.scalar import mat_vec
 from hsrwalk.spec.robot import RobotSpec
 
@@ -68,29 +69,27 @@ class LegIK:
             ]
         )
 
-    def error(self, status: int, side: str, distance: float) -> HsrwalkError:
+    def error(self, status: int, side: Side, distance: float) -> HsrwalkError:
         """The exception for a failing :func:`~hsrwalk.robot.kernels.leg_ik` status."""
-        leg = "left" if side == "l" else "right"
         if status == kernels.STRETCHED:
-            return WorkspaceBoundaryError(leg, distance, self.limit)
-        return HsrwalkError(f"{leg} leg: target too close to the hip ({distance:.6f} m)")
+            return WorkspaceBoundaryError(side, distance, self.limit)
+        return HsrwalkError(f"{side} leg: target too close to the hip ({distance:.6f} m)")
 
-    def hip_offset(self, side: str) -> Vec:
+    def hip_offset(self, side: Side) -> Vec:
         """The hip joint in the torso frame [m]."""
-        sign = 1.0 if side == "l" else -1.0
-        return np.array([0.0, sign * self.half_spacing, 0.0])
+        return np.array([0.0, lateral_sign(side) * self.half_spacing, 0.0])
 
     def ankle_from_sole(self, p_sole: Vec, R_sole: Mat3) -> Vec:
         """The ankle joint position for a sole frame (sole centre, bottom face) [m]."""
         return p_sole + mat_vec(R_sole, [-self.ankle_x, 0.0, self.ankle_height])
 
     def solve(
-        self, side: str, p_torso: Vec, R_torso: Mat3, p_sole: Vec, R_sole: Mat3
+        self, side: Side, p_torso: Vec, R_torso: Mat3, p_sole: Vec, R_sole: Mat3
     ) -> LegSolution:
         """Joint angles that put the sole frame of leg ``side`` at (p_sole, R_sole).
 
         Args:
-            side: ``"l"`` or ``"r"``.
+            side: ``"left"`` or ``"right"``.
             p_torso: Torso origin in the world [m].
             R_torso: Torso orientation in the world.
             p_sole: Sole frame origin in the world [m].
@@ -102,7 +101,7 @@ class LegIK:
         """
         q = np.empty(6)
         status, C = kernels.leg_ik(
-            1.0 if side == "l" else -1.0,
+            lateral_sign(side),
             _f64(p_torso),
             _f64(R_torso),
             _f64(p_sole),
@@ -165,11 +164,11 @@ class ComTrackingIK:
         self._gain = self._sensitivity()
 
     def _legs(
-        self, p_torso: Vec, R_torso: Mat3, feet: dict[str, tuple[Vec, Mat3]]
+        self, p_torso: Vec, R_torso: Mat3, feet: dict[Side, tuple[Vec, Mat3]]
     ) -> tuple[Vec, float]:
         q = np.empty(12)
         stretch = 0.0
-        for k, side in enumerate(("l", "r")):
+        for k, side in enumerate(SIDES):
             sol = self.leg.solve(side, p_torso, R_torso, *feet[side])
             q[6 * k : 6 * k + 6] = sol.q
             stretch = max(stretch, sol.stretch)
@@ -179,11 +178,7 @@ class ComTrackingIK:
         return p_torso + mat_vec(R_torso, self.model.com_local(q))
 
     def _sensitivity(self) -> Vec:
-        half = self.spec.foot_spacing / 2
-        feet = {
-            "l": (np.array([0.0, half, 0.0]), np.eye(3)),
-            "r": (np.array([0.0, -half, 0.0]), np.eye(3)),
-        }
+        feet = standing_feet(self.spec)
         z = self.spec.leg_length * 0.92
         h = 1e-4
         gain = np.empty(3)
@@ -200,7 +195,7 @@ class ComTrackingIK:
         self,
         com: Vec,
         R_torso: Mat3,
-        feet: dict[str, tuple[Vec, Mat3]],
+        feet: dict[Side, tuple[Vec, Mat3]],
         p_torso_guess: Vec | None = None,
     ) -> BodySolution:
         """Joint angles and torso position that put the whole-body COM at ``com``.
@@ -208,7 +203,7 @@ class ComTrackingIK:
         Args:
             com: Target COM in the world [m].
             R_torso: Torso orientation (upright, with the walking yaw).
-            feet: Sole frame pose per side ``"l"``/``"r"``: (position [m], rotation).
+            feet: Sole frame pose per side ``"left"``/``"right"``: (position [m], rotation).
             p_torso_guess: Start of the passes, e.g. the previous sample's torso position [m].
 
         Raises:
@@ -220,7 +215,7 @@ class ComTrackingIK:
         else:
             p0 = _f64(p_torso_guess)
         q, p, c = np.empty(12), np.empty(3), np.empty(3)
-        (pl, Rl), (pr, Rr) = feet["l"], feet["r"]
+        (pl, Rl), (pr, Rr) = feet["left"], feet["right"]
         status, it, side, distance, stretch = kernels.track_com(
             _f64(com),
             _f64(R_torso),
@@ -239,8 +234,17 @@ class ComTrackingIK:
             c,
         )
         if status != kernels.OK:
-            raise self.leg.error(status, "lr"[side], distance)
+            raise self.leg.error(status, SIDES[side], distance)
         return BodySolution(q, p, c, stretch, it)
+
+
+def standing_feet(spec: RobotSpec) -> dict[Side, tuple[Vec, Mat3]]:
+    """Sole poses of the nominal stance: side by side at the foot spacing, on z = 0 [m]."""
+    half = spec.foot_spacing / 2
+    return {
+        "left": (np.array([0.0, half, 0.0]), np.eye(3)),
+        "right": (np.array([0.0, -half, 0.0]), np.eye(3)),
+    }
 
 
 def _f64(x: object) -> Vec:

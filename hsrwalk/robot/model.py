@@ -12,6 +12,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
+from hsrwalk.robot.sides import SIDES, Side, prefix
 from hsrwalk.robot.urdf import generate_urdf, joint_names
 from hsrwalk.spec.robot import RobotSpec
 
@@ -40,12 +41,13 @@ class RobotModel:
         placement = pin.SE3(
             np.eye(3), np.array([foot.ankle_x_offset, 0.0, -spec.legs.ankle_height])
         )
-        self.sole_frames: dict[str, int] = {}
-        for side in ("l", "r"):
-            parent_joint = self.model.getJointId(f"{side}_ankle_roll")
-            parent_frame = self.model.getFrameId(f"{side}_foot")
+        self.sole_frames: dict[Side, int] = {}
+        for side in SIDES:
+            p = prefix(side)
+            parent_joint = self.model.getJointId(f"{p}_ankle_roll")
+            parent_frame = self.model.getFrameId(f"{p}_foot")
             frame = pin.Frame(
-                f"{side}_sole", parent_joint, parent_frame, placement, pin.FrameType.OP_FRAME
+                f"{p}_sole", parent_joint, parent_frame, placement, pin.FrameType.OP_FRAME
             )
             self.sole_frames[side] = self.model.addFrame(frame)
         self.data = self.model.createData()
@@ -83,13 +85,13 @@ class RobotModel:
         """Whole-body COM in the torso frame [m]."""
         return np.asarray(pin.centerOfMass(self.model, self.data, self.to_pin(q), False)).copy()
 
-    def sole_pose(self, q: Vec, side: str) -> tuple[Vec, NDArray[np.float64]]:
+    def sole_pose(self, q: Vec, side: Side) -> tuple[Vec, NDArray[np.float64]]:
         """Sole frame position [m] and rotation in the torso frame."""
         pin.framesForwardKinematics(self.model, self.data, self.to_pin(q))
         placement = self.data.oMf[self.sole_frames[side]]
         return placement.translation.copy(), placement.rotation.copy()
 
-    def sole_jacobian(self, q: Vec, side: str) -> NDArray[np.float64]:
+    def sole_jacobian(self, q: Vec, side: Side) -> NDArray[np.float64]:
         """6x12 Jacobian of the sole frame (LOCAL_WORLD_ALIGNED, linear then angular), our joint order."""
         qp = self.to_pin(q)
         pin.computeJointJacobians(self.model, self.data, qp)
@@ -102,5 +104,5 @@ class RobotModel:
 
     def height(self) -> float:
         """Sole bottom to torso top with all joints at zero (straight legs) [m]."""
-        p, _ = self.sole_pose(np.zeros(12), "l")
+        p, _ = self.sole_pose(np.zeros(12), "left")
         return float(self.spec.torso_height - p[2])

@@ -38,3 +38,23 @@ def quat_matrix(q: NDArray[np.float64] | list[float]) -> Mat3:
             [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
         ]
     )
+
+
+def bullet_quat_matrix(q: NDArray[np.float64] | list[float]) -> list[float]:
+    """Row-major rotation matrix of the quaternion ``q`` = (x, y, z, w), Bullet's arithmetic.
+
+    The same operations in the same order as ``btMatrix3x3::setRotation`` (and so as
+    ``pybullet.getMatrixFromQuaternion``), bit for bit, without a physics client; ``q`` need not be
+    of unit norm.
+    """
+    x, y, z, w = (float(v) for v in q)
+    s = 2.0 / (x * x + y * y + z * z + w * w)
+    xs, ys, zs = x * s, y * s, z * s
+    wx, wy, wz = w * xs, w * ys, w * zs
+    xx, xy, xz = x * xs, x * ys, x * zs
+    yy, yz, zz = y * ys, y * zs, z * zs
+    return [
+        1.0 - (yy + zz), xy - wz, xz + wy,
+        xy + wz, 1.0 - (xx + zz), yz - wx,
+        xz - wy, yz + wx, 1.0 - (xx + yy),
+    ]  # fmt: skip

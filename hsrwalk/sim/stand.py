@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hsrwalk.sim.world import World
+from hsrwalk.sim.engine import make_world
 from hsrwalk.spec.robot import RobotSpec
 from hsrwalk.spec.sim import SimSpec
 
@@ -47,7 +47,7 @@ def stand(
         duration: Simulated standing time [s].
         settle: Initial time not scored [s].
     """
-    with World(robot, sim) as world:
+    with make_world(robot, sim) as world:
         mg = world.mass * sim.gravity
         n = round(duration / sim.control_period)
         skip = round(settle / sim.control_period)

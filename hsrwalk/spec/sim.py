@@ -118,8 +118,15 @@ class FallSpec(SpecModel):
 
 
 class SimSpec(SpecModel):
-    """PyBullet world settings. Control runs at the paper's 5 ms sample; physics is finer."""
+    """Physics settings. Control runs at the paper's 5 ms sample; physics is finer.
 
+    ``engine`` chooses PyBullet (the default) or MuJoCo; every other field means the same in both
+    (see :mod:`hsrwalk.sim.mujoco_engine` for how the servo gains and the pads are mapped).
+    """
+
+    engine: Literal["pybullet", "mujoco"] = field(
+        "Physics engine: 'pybullet' (default) or 'mujoco'", default="pybullet"
+    )
     time_step: float = field("Physics time step", "s", default=0.001, gt=0, le=0.01)
     control_period: float = field(
         "Controller sample time (the paper's 5 ms)", "s", default=0.005, gt=0, le=0.05

@@ -1,7 +1,7 @@
-"""The PyBullet world: ground, the robot from the generated URDF, position-controlled joints, sensors.
+"""The PyBullet engine: ground, the robot from the generated URDF, position-controlled joints, sensors.
 
-One :class:`World` owns one PyBullet client (DIRECT by default), so that worlds in different processes
-or threads never share state. Joint targets given once per control sample are interpolated linearly on
+One :class:`PybulletEngine` owns one PyBullet client (DIRECT by default), so that worlds in different
+processes or threads never share state. Joint targets given once per control sample are interpolated linearly on
 every physics step: a target that jumps once per 5 ms makes GRF spikes that swamp the paper's metric.
 """
 
@@ -11,7 +11,6 @@ import contextlib
 import math
 import tempfile
 from pathlib import Path
-from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -22,10 +21,10 @@ with quiet_stdout():
     import pybullet
     from pybullet_utils import bullet_client
 
-from hsrwalk.robot.ik import BodySolution, ComTrackingIK
 from hsrwalk.robot.model import RobotModel
+from hsrwalk.robot.sides import SIDES, prefix
 from hsrwalk.robot.urdf import generate_urdf, joint_names
-from hsrwalk.sim.fsr import FsrModel
+from hsrwalk.sim.engine import Engine, Sensing
 from hsrwalk.sim.sensors import FootReading, sole_readings
 from hsrwalk.spec.robot import JOINT_ORDER, RobotSpec
 from hsrwalk.spec.sim import SimSpec
@@ -35,59 +34,7 @@ Vec = NDArray[np.float64]
 FLOOR_STIFFNESS_RATIO = 1e6
 
 
-class Sensing(NamedTuple):
-    """What the robot senses at one control sample.
-
-    Attributes:
-        left: Left sole reading.
-        right: Right sole reading.
-        zmp: Total ZMP [m] (NaN when neither foot touches).
-        q: Measured joint angles [rad], :func:`~hsrwalk.robot.urdf.joint_names` order.
-        base_pos: Torso origin [m].
-        base_quat: Torso orientation quaternion (x, y, z, w).
-        tilt: Torso tilt from upright [rad].
-        max_speed: Largest base linear/angular speed or joint speed [m/s or rad/s].
-        finite: Whether the joint angles and the torso position are all finite.
-    """
-
-    left: FootReading
-    right: FootReading
-    zmp: Vec
-    q: Vec
-    base_pos: Vec
-    base_quat: Vec
-    tilt: float
-    max_speed: float
-    finite: bool
-
-
-def nominal_feet(spec: RobotSpec) -> dict[str, tuple[Vec, NDArray[np.float64]]]:
-    """Sole poses of the nominal standing posture: side by side at the foot spacing, on z = 0."""
-    half = spec.foot_spacing / 2
-    return {
-        "l": (np.array([0.0, half, 0.0]), np.eye(3)),
-        "r": (np.array([0.0, -half, 0.0]), np.eye(3)),
-    }
-
-
-def nominal_posture(spec: RobotSpec, ik: ComTrackingIK) -> BodySolution:
-    """The nominal posture: COM above the feet's midpoint at the spec's Zc.
-
-    Raises:
-        SpecError: The legs cannot reach that COM height (names ``robot.nominal.com_height``).
-    """
-    from hsrwalk.errors import HsrwalkError, SpecError
-
-    com = np.array([0.0, 0.0, spec.nominal.com_height])
-    try:
-        return ik.solve(com, np.eye(3), nominal_feet(spec))
-    except HsrwalkError as exc:
-        raise SpecError(
-            f"robot.nominal.com_height: unreachable posture ({exc}), got {spec.nominal.com_height}"
-        ) from None
-
-
-class World:
+class PybulletEngine(Engine):
     """A PyBullet world holding one robot.
 
     Args:
@@ -97,11 +44,7 @@ class World:
     """
 
     def __init__(self, robot: RobotSpec, sim: SimSpec, model: RobotModel | None = None) -> None:
-        self.robot_spec = robot
-        self.sim = sim
-        self.model = model or RobotModel(robot)
-        self.ik = ComTrackingIK(robot, self.model)
-        self.nominal = nominal_posture(robot, self.ik)
+        super().__init__(robot, sim, model)
         # PyBullet places a base by its inertial frame, not its link frame
         t = robot.torso
         self._com_offset = np.array([t.com_x, t.com_y, t.com_height])
@@ -133,8 +76,8 @@ class World:
             c.getJointInfo(self.body, j)[1].decode(): j for j in range(c.getNumJoints(self.body))
         }
         self.joints = [names[n] for n in joint_names()]
-        self.feet = {"l": names["l_ankle_roll"], "r": names["r_ankle_roll"]}
-        self.torques = [robot.joints.of(j).torque for _ in ("l", "r") for j in JOINT_ORDER]
+        self.feet = {side: names[f"{prefix(side)}_ankle_roll"] for side in SIDES}
+        self.torques = [robot.joints.of(j).torque for _ in SIDES for j in JOINT_ORDER]
         #: Advances the physics one step (given ``physicsClientId``); a benchmark may wrap it to time it.
         self.physics_step = pybullet.stepSimulation
         self._kp = [sim.position_gain] * 12
@@ -147,12 +90,6 @@ class World:
         for link in self.feet.values():
             self._set_contact(self.body, link, sole=True)
         self._set_contact(self.plane, -1, sole=False)
-        legs = robot.legs
-        self.fsr = (
-            None
-            if sim.fsr.ideal
-            else FsrModel(sim.fsr, sim.control_period, legs.foot, legs.ankle_height)
-        )
         self.reset()
 
     def _set_contact(self, body: int, link: int, sole: bool) -> None:
@@ -254,7 +191,7 @@ class World:
 
     def _soles(self) -> tuple[FootReading, FootReading, Vec]:
         body, cid = self.body, self.cid
-        left, right = self.feet["l"], self.feet["r"]
+        left, right = self.feet["left"], self.feet["right"]
         # one query for both soles, split by link (getContactPoints keeps the manifold order)
         rows: dict[int, list[float]] = {left: [], right: []}
         for p in pybullet.getContactPoints(body, self.plane, physicsClientId=cid):
@@ -303,22 +240,7 @@ class World:
             finite,
         )
 
-    def outcome(self, s: Sensing) -> str | None:
-        """``None`` while all is well, else why the run ends: ``"fall"`` or ``"blowup"``."""
-        fall = self.sim.fall
-        if not s.finite or s.max_speed > fall.max_speed:
-            return "blowup"
-        if s.base_pos[2] < fall.min_torso_height or s.tilt > fall.max_tilt:
-            return "fall"
-        return None
-
     def close(self) -> None:
         """Disconnect the PyBullet client."""
         with contextlib.suppress(pybullet.error):
             self.client.disconnect()
-
-    def __enter__(self) -> World:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()

@@ -1,0 +1,161 @@
+"""The physics-engine interface that the rollout, the standing check and the benchmarks drive.
+
+An :class:`Engine` holds one robot on a flat floor. Once per control sample the controller gives it
+joint targets (:meth:`Engine.step`, which interpolates them over the physics steps) and reads back
+a :class:`Sensing` (:meth:`Engine.sense`): the same FSR readings, ZMP, joint angles and torso state
+in every engine. What is common to all engines lives here: the nominal posture, the FSR model and
+the fall and blow-up tests. :func:`make_world` builds the engine that ``sim.engine`` names.
+"""
+
+from __future__ import annotations
+
+import abc
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hsrwalk.errors import HsrwalkError, SpecError
+from hsrwalk.robot.ik import BodySolution, ComTrackingIK, standing_feet
+from hsrwalk.robot.model import RobotModel
+from hsrwalk.sim.fsr import FsrModel
+from hsrwalk.sim.sensors import FootReading
+from hsrwalk.spec.robot import RobotSpec
+from hsrwalk.spec.sim import SimSpec
+
+Vec = NDArray[np.float64]
+
+
+class Sensing(NamedTuple):
+    """What the robot senses at one control sample.
+
+    Attributes:
+        left: Left sole reading.
+        right: Right sole reading.
+        zmp: Total ZMP [m] (NaN when neither foot touches).
+        q: Measured joint angles [rad], :func:`~hsrwalk.robot.urdf.joint_names` order.
+        base_pos: Torso origin [m].
+        base_quat: Torso orientation quaternion (x, y, z, w).
+        tilt: Torso tilt from upright [rad].
+        max_speed: Largest base linear/angular speed or joint speed [m/s or rad/s].
+        finite: Whether the joint angles and the torso position are all finite.
+    """
+
+    left: FootReading
+    right: FootReading
+    zmp: Vec
+    q: Vec
+    base_pos: Vec
+    base_quat: Vec
+    tilt: float
+    max_speed: float
+    finite: bool
+
+
+def nominal_posture(spec: RobotSpec, ik: ComTrackingIK) -> BodySolution:
+    """The nominal posture: COM above the feet's midpoint at the spec's Zc.
+
+    Raises:
+        SpecError: The legs cannot reach that COM height (names ``robot.nominal.com_height``).
+    """
+    com = np.array([0.0, 0.0, spec.nominal.com_height])
+    try:
+        return ik.solve(com, np.eye(3), standing_feet(spec))
+    except HsrwalkError as exc:
+        raise SpecError(
+            f"robot.nominal.com_height: unreachable posture ({exc}), got {spec.nominal.com_height}"
+        ) from None
+
+
+class Engine(abc.ABC):
+    """One robot in one physics engine, stepped at the control sample.
+
+    Args:
+        robot: Robot spec.
+        sim: Simulation spec.
+        model: Its pinocchio model (built from ``robot`` if not given).
+
+    Attributes:
+        robot_spec: The robot spec.
+        sim: The simulation spec.
+        model: The pinocchio model (COM, inertias, kinematics).
+        ik: The COM-tracking IK of the model.
+        nominal: The nominal standing posture.
+        fsr: The FSR lag/noise/ADC model, or None for ideal sensors.
+        mass: Total mass in the engine [kg] (set by the subclass).
+        time: Simulated time since the last reset [s].
+    """
+
+    def __init__(self, robot: RobotSpec, sim: SimSpec, model: RobotModel | None = None) -> None:
+        self.robot_spec = robot
+        self.sim = sim
+        self.model = model or RobotModel(robot)
+        self.ik = ComTrackingIK(robot, self.model)
+        self.nominal = nominal_posture(robot, self.ik)
+        legs = robot.legs
+        self.fsr = (
+            None
+            if sim.fsr.ideal
+            else FsrModel(sim.fsr, sim.control_period, legs.foot, legs.ankle_height)
+        )
+        self.mass = 0.0
+        self.time = 0.0
+
+    @abc.abstractmethod
+    def reset(
+        self, q: Vec | None = None, p_torso: Vec | None = None, fsr_seed: tuple[int, int] = (0, 0)
+    ) -> None:
+        """Put the robot in a posture at rest (default: the nominal one) and hold it there.
+
+        Args:
+            q: Joint angles [rad].
+            p_torso: Torso origin [m].
+            fsr_seed: Seed of the FSR noise (the walk's seed and replicate).
+        """
+
+    @abc.abstractmethod
+    def step(self, q_target: Vec) -> None:
+        """Advance one control sample, interpolating the joint targets on every physics step.
+
+        Args:
+            q_target: Joint targets at the end of this sample [rad].
+        """
+
+    @abc.abstractmethod
+    def sense(self) -> Sensing:
+        """Read the FSRs, the joint angles and the torso state."""
+
+    @abc.abstractmethod
+    def close(self) -> None:
+        """Release the engine's resources."""
+
+    @property
+    @abc.abstractmethod
+    def q_target(self) -> Vec:
+        """The joint targets reached at the end of the last sample [rad]."""
+
+    def outcome(self, s: Sensing) -> str | None:
+        """``None`` while all is well, else why the run ends: ``"fall"`` or ``"blowup"``."""
+        fall = self.sim.fall
+        if not s.finite or s.max_speed > fall.max_speed:
+            return "blowup"
+        if s.base_pos[2] < fall.min_torso_height or s.tilt > fall.max_tilt:
+            return "fall"
+        return None
+
+    def __enter__(self) -> Engine:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def make_world(robot: RobotSpec, sim: SimSpec, model: RobotModel | None = None) -> Engine:
+    """The engine that ``sim.engine`` names, holding ``robot``."""
+    if sim.engine == "mujoco":
+        from hsrwalk.sim.mujoco_engine import MujocoEngine
+
+        return MujocoEngine(robot, sim, model)
+    from hsrwalk.sim.pybullet_engine import PybulletEngine
+
+    return PybulletEngine(robot, sim, model)

@@ -1,0 +1,191 @@
+"""A walk's score: the paper's f (eq. 8), the ZMP deviation statistics, and how the walk ended.
+
+:class:`WalkScorer` takes each control sample's plan and sensing; :meth:`WalkScorer.metrics` turns
+them into a :class:`WalkMetrics` once the walk ends.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hsrwalk.gait.mwpg import Mwpg, Sample
+from hsrwalk.geometry import outside_support
+from hsrwalk.sim.engine import Sensing
+from hsrwalk.spec.walk import WalkSpec
+
+Vec = NDArray[np.float64]
+#: A planned sole this close to the ground counts as support (FSRs touch before the plan lands) [m].
+GROUND_TOL = 1e-3
+#: A measured ZMP further than this outside the planned support polygon counts as outside [m].
+ZMP_TOL = 5e-4
+
+
+@dataclass
+class WalkEnd:
+    """Why a walk stopped early; all None for a walk that ran to its end.
+
+    Attributes:
+        outcome: ``"fall"`` or ``"blowup"`` from the engine's test of the sensing.
+        singular: Where the IK met the knee-stretch singularity: time_s, step, leg, phase.
+        error: The message of an infeasible command or an IK failure.
+    """
+
+    outcome: str | None = None
+    singular: dict[str, object] | None = None
+    error: str | None = None
+
+    @property
+    def status(self) -> str:
+        """``fall``, ``blowup``, ``singularity``, ``infeasible`` or ``completed``."""
+        if self.outcome:
+            return self.outcome
+        if self.singular:
+            return "singularity"
+        return "infeasible" if self.error else "completed"
+
+
+@dataclass(frozen=True)
+class WalkMetrics:
+    """The walk's scalar results.
+
+    Attributes:
+        condition: ``constant``, ``cpg`` or ``cpg-feedback``.
+        step_length_cm: The commanded step length S [cm].
+        outcome: ``completed``, ``fall``, ``blowup``, ``singularity`` or ``infeasible``.
+        fell: Whether it fell or blew up.
+        fall_time_s: When it fell [s], else None.
+        f_N: Paper eq. 8's sum over the scored samples of |F_l + F_r - m g| [N].
+        zmp_var_x_cm2: Variance of the measured minus planned ZMP in x over the scored samples
+            with a ZMP [cm^2].
+        zmp_var_y_cm2: The same in y [cm^2].
+        zmp_rms_cm: RMS of that deviation's norm [cm].
+        n_steps: Single supports completed.
+        singularity: Whether the IK met the knee-stretch singularity.
+        singularity_at: Where (time_s, step, leg, phase), else None.
+        error: An infeasible command's or an IK failure's message, else None.
+        samples_scored: Samples in the metrics window.
+        duration_s: Walk time simulated [s].
+        zmp_outside_frac: Fraction of scored samples with a ZMP whose measured ZMP lies more than
+            :data:`ZMP_TOL` outside the planned support polygon (NaN without any).
+        zmp_max_outside_cm: The largest such distance [cm].
+    """
+
+    condition: str
+    step_length_cm: float
+    outcome: str
+    fell: bool
+    fall_time_s: float | None
+    f_N: float  # noqa: N815 (the paper's f, in N: the column name everywhere)
+    zmp_var_x_cm2: float
+    zmp_var_y_cm2: float
+    zmp_rms_cm: float
+    n_steps: int
+    singularity: bool
+    singularity_at: dict[str, object] | None
+    error: str | None
+    samples_scored: int
+    duration_s: float
+    zmp_outside_frac: float
+    zmp_max_outside_cm: float
+
+    def to_dict(self) -> dict[str, Any]:
+        """The metrics as a JSON-ready mapping, in field order."""
+        return asdict(self)
+
+
+def completed_steps(pattern: Mwpg, end: WalkEnd) -> int:
+    """Single supports completed when the walk stopped (a running one that ends cleanly counts)."""
+    steps = pattern.step + (1 if pattern.phase not in ("init", "single") else 0)
+    clean = end.outcome is None and end.singular is None and end.error is None
+    if pattern.phase == "single" and clean:
+        steps += 1
+    return max(steps, 0)
+
+
+@dataclass
+class WalkScorer:
+    """Per-sample GRF error, ZMP deviation and ZMP excursion, for :class:`WalkMetrics`.
+
+    Args:
+        spec: The walk.
+        n_max: The most samples the walk can have.
+        mg: The robot's weight in the engine [N].
+    """
+
+    spec: WalkSpec
+    n_max: int
+    mg: float
+    grf: Vec = field(init=False)
+    dev: Vec = field(init=False)
+    outside: Vec = field(init=False)
+    scored: NDArray[np.bool_] = field(init=False)
+    k: int = 0
+
+    def __post_init__(self) -> None:
+        self.grf = np.zeros(self.n_max)
+        self.dev = np.full((self.n_max, 2), np.nan)
+        self.outside = np.zeros(self.n_max)
+        self.scored = np.zeros(self.n_max, dtype=bool)
+        # metrics.window "walk": every sample but the rest; "steps": single and double supports
+        self.phases = {"walk": ("init", "single", "double", "final")}.get(
+            self.spec.metrics.window, ("single", "double")
+        )
+        self.foot = self.spec.robot.legs.foot
+
+    def add(self, smp: Sample, s: Sensing) -> float:
+        """Score one sample; returns its GRF error F_l + F_r - m g [N]."""
+        k = self.k
+        self.grf[k] = s.left.force + s.right.force - self.mg
+        scored = smp.phase in self.phases
+        self.scored[k] = scored
+        zx, zy, _ = s.zmp.tolist()
+        if math.isfinite(zx) and math.isfinite(zy):
+            px, py, _ = smp.zmp.tolist()
+            self.dev[k, 0], self.dev[k, 1] = zx - px, zy - py
+            if scored:
+                ground = [
+                    (f.pos[0], f.pos[1], f.yaw)
+                    for f in (smp.left, smp.right)
+                    if f.pos[2] <= GROUND_TOL
+                ]
+                self.outside[k] = outside_support(
+                    (zx, zy), ground, self.foot.length, self.foot.width
+                )
+        self.k += 1
+        return float(self.grf[k])
+
+    def metrics(self, pattern: Mwpg, end: WalkEnd) -> WalkMetrics:
+        """The walk's :class:`WalkMetrics` from the samples scored so far."""
+        k, dt = self.k, self.spec.sim.control_period
+        scored, dev = self.scored[:k], self.dev[:k]
+        d = dev[scored]
+        d = d[np.all(np.isfinite(d), axis=1)]
+        var = (d * 100.0).var(axis=0) if len(d) > 1 else np.array([math.nan, math.nan])
+        rms = float(np.sqrt(np.mean(np.sum((d * 100.0) ** 2, axis=1)))) if len(d) else math.nan
+        fell = end.outcome in ("fall", "blowup")
+        n_zmp = int(np.sum(scored & np.all(np.isfinite(dev), axis=1)))
+        n_out = int(np.sum(self.outside[:k] > ZMP_TOL))
+        return WalkMetrics(
+            condition=self.spec.condition,
+            step_length_cm=100.0 * self.spec.gait.command.step_length,
+            outcome=end.status,
+            fell=bool(fell),
+            fall_time_s=float(k * dt) if fell else None,
+            f_N=float(np.sum(np.abs(self.grf[:k][scored]))),
+            zmp_var_x_cm2=float(var[0]),
+            zmp_var_y_cm2=float(var[1]),
+            zmp_rms_cm=rms,
+            n_steps=completed_steps(pattern, end),
+            singularity=end.singular is not None,
+            singularity_at=end.singular,
+            error=end.error,
+            samples_scored=int(np.sum(scored)),
+            duration_s=float(k * dt),
+            zmp_outside_frac=float(n_out / n_zmp) if n_zmp else float("nan"),
+            zmp_max_outside_cm=float(100 * np.max(self.outside[:k])) if k else 0.0,
+        )
