@@ -104,3 +104,18 @@ def test_turning_walk_rotates_footsteps():
     d = last.left.pos[:2] - last.right.pos[:2]
     assert np.hypot(*d) == pytest.approx(0.07, abs=1e-9)
     assert np.arctan2(d[1], d[0]) == pytest.approx(0.6 + np.pi / 2)
+
+
+def test_command_updated_replaces_only_what_a_change_sets():
+    """Command.updated takes every field a change sets and keeps those it leaves None."""
+    from hsrwalk.spec.gait import CommandChange
+
+    base = Command(0.04, 0.07, 0.0, 0.8, 0.4)
+    assert base.updated(CommandChange(time=1.0)) == base
+    new = base.updated(CommandChange(time=1.0, step_length=0.06, double_support=0.3))
+    assert new == Command(0.06, 0.07, 0.0, 0.8, 0.3)
+    every = CommandChange(
+        time=0.0, step_length=0.05, lateral_step=0.08, turn=0.1, single_support=0.7,
+        double_support=0.2,
+    )  # fmt: skip
+    assert base.updated(every) == Command(0.05, 0.08, 0.1, 0.7, 0.2)

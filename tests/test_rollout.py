@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from hsrwalk.sim.rollout import rollout
+from hsrwalk.sim.scoring import GROUND_TOL, ZMP_TOL
 from hsrwalk.sim.tracing import TRACE_COLUMNS
 from hsrwalk.sim.vertical import cpg_start_state
 from hsrwalk.spec.walk import load_walk
@@ -30,9 +31,32 @@ def test_seven_steps_without_falling(walks, condition):
     assert m.fell is False
     assert m.n_steps == 7
     assert m.zmp_outside_frac == 0.0
-    assert (
-        m.zmp_max_outside_cm < 0.05 + 0.5
-    )  # within ZMP_TOL (0.05 cm) of the polygon, 5 mm at most
+    # recomputed from the trace, independently of the scorer: the same excursion, within ZMP_TOL
+    assert m.zmp_max_outside_cm == pytest.approx(100 * _max_outside(walks[condition].trace))
+    assert m.zmp_max_outside_cm <= 100 * ZMP_TOL
+
+
+def _max_outside(tr) -> float:
+    """The largest distance of the measured ZMP outside the planned soles on the ground [m], over
+    the single and double supports."""
+    from hsrwalk.geometry import outside_support
+
+    foot = load_walk(WALK).robot.legs.foot
+    worst = 0.0
+    for row in tr[tr["phase"].isin([1, 2])].itertuples():
+        feet = [
+            (
+                getattr(row, f"foot_{s}_x"),
+                getattr(row, f"foot_{s}_y"),
+                getattr(row, f"foot_{s}_yaw"),
+            )
+            for s in "lr"
+            if getattr(row, f"foot_{s}_z") <= GROUND_TOL
+        ]
+        if np.isfinite(row.zmp_x):
+            d = outside_support((row.zmp_x, row.zmp_y), feet, foot.length, foot.width)
+            worst = max(worst, d)
+    return worst
 
 
 def test_robot_advances_seven_steps(walks):
