@@ -183,3 +183,13 @@ def test_walk_spec_defaults_are_tpep_defaults():
     spec = TpepSpec(max_evals=100)
     for name in ("normalise", "epsilon_quantile", "restarts", "final_fraction"):
         assert getattr(spec, name) == getattr(TpepOptions(), name), name
+
+
+def test_unconstrained_problem():
+    """Without constraints (normalisation and epsilon on, nothing to scale) TPEP minimises a
+    shifted sphere to its known minimum 0 at (0.3, -0.2, 0.1)."""
+    centre = np.array([0.3, -0.2, 0.1])
+    r = minimize(lambda x: float(np.sum((x - centre) ** 2)), [(-1.0, 1.0)] * 3, max_evals=4000)
+    assert r.max_violation == 0.0
+    assert r.fun < 1e-8
+    assert np.allclose(r.x, centre, atol=1e-4)

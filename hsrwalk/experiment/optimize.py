@@ -76,6 +76,7 @@ def _optimize(
     """The search, then its optimum validated on replicates (see :func:`validate_optimum`)."""
     problem = CpgWalkProblem(spec)
     t = spec.tpep
+    initial = initial_population(spec, out)
     evaluator = make_evaluator(spec.backend, spec.workers, spec.ray_address)
     try:
         result = minimize_problem(
@@ -88,14 +89,29 @@ def _optimize(
             resume=resume,
             callback=callback,
             **t.model_dump(exclude={"max_evals", "include_start"}),
-            initial=(tuple(float(getattr(spec.cpg, n)) for n in DECISION),)
-            if t.include_start
-            else (),
+            initial=initial,
         )
         checked = validate_optimum(spec, result, evaluator) if spec.validation_replicates else None
     finally:
         evaluator.close()
     return result, checked
+
+
+def initial_population(spec: OptimizeSpec, out: Path) -> tuple[tuple[float, ...], ...]:
+    """The known points of TPEP's first population: the base parameters (``tpep.include_start``)
+    and the presolve's two starts (``presolve`` > 0), which it also writes to ``presolve.json``."""
+    points: list[tuple[float, ...]] = []
+    if spec.tpep.include_start:
+        points.append(tuple(float(getattr(spec.cpg, n)) for n in DECISION))
+    if spec.presolve:
+        from dataclasses import asdict
+
+        from hsrwalk.experiment.presolve import presolve
+
+        found = presolve(spec, spec.presolve)
+        atomic_write_json(out / "presolve.json", asdict(found))
+        points += found.starts(spec.cpg)
+    return tuple(points)
 
 
 def validate_optimum(spec: OptimizeSpec, result: TpepResult, evaluator: Any) -> dict[str, Any]:

@@ -423,7 +423,8 @@ def _init(state: _State, problem: Problem, ev: Evaluator, opts: TpepOptions, n_c
 def _init_scales(state: _State, opts: TpepOptions, n_con: int) -> None:
     """Per-constraint scales (``normalise``: the median violation of the first population over the
     geometric mean of those medians, 1 where the median is 0) and the epsilon schedule's start (its ``epsilon_quantile`` of the scaled violations)."""
-    V = np.array([_violations(e) for e in state.E if e.failed is None]).reshape(-1, n_con)
+    rows = [_violations(e) for e in state.E if e.failed is None]
+    V = np.array(rows, dtype=float).reshape(len(rows), n_con)  # (0 constraints: no columns)
     V = np.where(np.isfinite(V), V, np.nan)
     state.scale = np.ones(n_con)
     if opts.normalise and len(V):

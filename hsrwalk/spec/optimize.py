@@ -146,6 +146,13 @@ class OptimizeSpec(SpecModel):
         ge=0,
     )
     tpep: TpepSpec = field("Optimiser settings")
+    presolve: int = field(
+        "Open-loop CPG runs of the feasibility presolve, whose result joins TPEP's first population"
+        " twice (feedback gains 0 and the base's; hsrwalk.experiment.presolve); 0: off",
+        "1",
+        default=2000,
+        ge=0,
+    )
     seed: int = field("Seed of every random choice", "1", default=0, ge=0)
     backend: Literal["serial", "pool", "ray"] = field("Where walks are simulated", default="pool")
     workers: int | None = field(
