@@ -9,8 +9,8 @@ an equality as the two inequalities |h| - tol <= 0; it stops when the budget is 
 scored the same way: the best point evaluated by the feasibility rule at ``tol`` (feasible first,
 then lower f, then lower violation).
 
-It is not run on walks in the bench (that is the replicate issue's work); tests run it on a cheap
-benchmark problem.
+``python -m bench --only walk-optimizers`` runs it on the quick optimisation's walk problem
+(:func:`walk_suite`); tests run it on a cheap benchmark problem.
 """
 
 from __future__ import annotations
@@ -143,34 +143,51 @@ def walk_optimizer_comparison(
     return rows
 
 
-def walk_suite() -> dict[str, Any]:
+#: Seeds of :func:`walk_suite`.
+WALK_SEEDS = (0, 1, 2)
+
+
+def walk_suite(overrides: dict[str, Any] | None = None) -> dict[str, Any]:
     """TPEP (the quick spec's settings) and CMA-ES on the quick optimisation's walk problem (the
-    mean f of 2 paired replicates per candidate), 72 candidates each, seed 0, both started from
-    Table 3, walks in a 2-worker pool: ``python -m bench --only walk-optimizers`` (about 10 min)."""
+    mean f of 2 paired replicates per candidate), 72 candidates each, seeds :data:`WALK_SEEDS`,
+    walks in a 2-worker pool: ``python -m bench --only walk-optimizers`` (about 20 min).
+
+    Both start where ``hsrwalk optimize`` starts: TPEP's first population holds Table 3 and the
+    presolve's two points (:func:`~hsrwalk.experiment.optimize.initial_population`); CMA-ES's
+    mean starts at the presolve's point with Table 3's feedback gains.
+    """
     from pathlib import Path
 
     from hsrwalk.experiment.cpg_problem import CpgWalkProblem
+    from hsrwalk.experiment.optimize import initial_population
     from hsrwalk.optim.evaluators import make_evaluator
-    from hsrwalk.spec.optimize import DECISION, load_optimize
+    from hsrwalk.spec.optimize import load_optimize
 
     spec = load_optimize(
-        Path(__file__).resolve().parents[1] / "experiments" / "optimize-quick.yaml"
+        Path(__file__).resolve().parents[1] / "experiments" / "optimize-quick.yaml", overrides
     )
-    x0 = tuple(float(getattr(spec.cpg, n)) for n in DECISION)
+    initial = initial_population(spec, None)
+    x0 = initial[-1]
     t = spec.tpep
     opts = {
         **t.model_dump(exclude={"max_evals", "include_start", "feasibility_tol"}),
-        "initial": (x0,),
+        "initial": initial,
     }
     ev = make_evaluator("pool", 2, None)
     try:
         rows = walk_optimizer_comparison(
-            CpgWalkProblem(spec), t.max_evals, [0], bounds=spec.bounds.as_list(),
+            CpgWalkProblem(spec), t.max_evals, WALK_SEEDS, bounds=spec.bounds.as_list(),
             tol=t.feasibility_tol, evaluator=ev, tpep_options=opts, x0=x0,
         )  # fmt: skip
     finally:
         ev.close()
-    return {"budget": t.max_evals, "replicates": spec.replicates.n, "runs": rows}
+    return {
+        "budget": t.max_evals,
+        "replicates": spec.replicates.n,
+        "engine": spec.sim.engine,
+        "presolve": spec.presolve,
+        "runs": rows,
+    }
 
 
 SUITES = {"walk-optimizers": walk_suite}

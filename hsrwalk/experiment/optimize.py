@@ -97,9 +97,10 @@ def _optimize(
     return result, checked
 
 
-def initial_population(spec: OptimizeSpec, out: Path) -> tuple[tuple[float, ...], ...]:
+def initial_population(spec: OptimizeSpec, out: Path | None) -> tuple[tuple[float, ...], ...]:
     """The known points of TPEP's first population: the base parameters (``tpep.include_start``)
-    and the presolve's two starts (``presolve`` > 0), which it also writes to ``presolve.json``."""
+    and the presolve's two starts (``presolve`` > 0), which it also writes to ``out/presolve.json``
+    (unless ``out`` is None)."""
     points: list[tuple[float, ...]] = []
     if spec.tpep.include_start:
         points.append(tuple(float(getattr(spec.cpg, n)) for n in DECISION))
@@ -109,7 +110,8 @@ def initial_population(spec: OptimizeSpec, out: Path) -> tuple[tuple[float, ...]
         from hsrwalk.experiment.presolve import presolve
 
         found = presolve(spec, spec.presolve)
-        atomic_write_json(out / "presolve.json", asdict(found))
+        if out is not None:
+            atomic_write_json(out / "presolve.json", asdict(found))
         points += found.starts(spec.cpg)
     return tuple(points)
 
