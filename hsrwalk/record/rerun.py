@@ -25,7 +25,7 @@ import pyarrow as pa
 from hsrwalk.geometry import convex_hull, sole_corners
 from hsrwalk.io import atomic_write
 from hsrwalk.robot.urdf import generate_urdf, joint_names
-from hsrwalk.spec.robot import RobotSpec
+from hsrwalk.spec.robot import FootSpec, RobotSpec
 
 os.environ.setdefault("RERUN_ANALYTICS", "0")
 
@@ -173,6 +173,14 @@ def record_walk(
     return atomic_write(path, write)
 
 
+Columns = dict[str, np.ndarray]
+
+
+def _cols(c: Columns, *names: str) -> np.ndarray:
+    """The named trace columns side by side, one row a sample."""
+    return np.column_stack([c[name] for name in names])
+
+
 def _log(
     rec: rr.RecordingStream,
     trace: pd.DataFrame,
@@ -181,24 +189,29 @@ def _log(
     cpg: bool,
     mg: float | None,
 ) -> None:
+    """Log a walk into ``rec``: the robot, its motion, COM and ZMP, footprints, time series."""
     c = {name: trace[name].to_numpy() for name in trace.columns}  # pandas indexing is slow
-
-    def cols(*names: str) -> np.ndarray:
-        return np.column_stack([c[name] for name in names])
-
     t = c["t"]
-    n = len(t)
     idx = [rr.TimeColumn("time", duration=t)]
     rec.log(WORLD, rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
     tree = UrdfTree.from_file_path(urdf, entity_path_prefix="robot")
     tree.log_urdf_to_recording(rec)
-    # Torso pose, then the 12 joints from the measured angles
+    _log_motion(rec, c, idx, tree)
+    _log_com_zmp(rec, c)
+    _log_footprints(rec, c, robot.legs.foot)
+    _log_support_polygon(rec, c, robot.legs.foot)
+    _log_series(rec, c, idx, cpg, mg)
+
+
+def _log_motion(rec: rr.RecordingStream, c: Columns, idx: list, tree: UrdfTree) -> None:
+    """Torso pose, then the 12 joints from the measured angles."""
+    n = len(c["t"])
     rec.send_columns(
         "transforms/base",
         indexes=idx,
         columns=rr.Transform3D.columns(
-            translation=cols("base_x", "base_y", "base_z"),
-            quaternion=cols("base_qx", "base_qy", "base_qz", "base_qw"),
+            translation=_cols(c, "base_x", "base_y", "base_z"),
+            quaternion=_cols(c, "base_qx", "base_qy", "base_qz", "base_qw"),
             parent_frame=[WORLD_FRAME] * n,
             child_frame=[tree.root_link().name] * n,
         ),
@@ -207,21 +220,17 @@ def _log(
         joint = tree.get_joint_by_name(jname)
         assert joint is not None, jname
         _send_joint(rec, f"transforms/{jname}", joint, idx, c[f"q_{jname}"])
-    # COM and ZMP, planned and measured, as moving points in the world
+
+
+def _log_com_zmp(rec: rr.RecordingStream, c: Columns) -> None:
+    """COM and ZMP, planned and measured, as moving points in the world (non-finite samples left out)."""
+    t = c["t"]
+    ground = np.zeros(len(t))
     points = {
-        "com/planned": (
-            cols("com_plan_x", "com_plan_y", "com_plan_z"),
-            [40, 120, 255],
-        ),
-        "com/measured": (cols("com_x", "com_y", "com_z"), [255, 140, 0]),
-        "zmp/planned": (
-            np.column_stack([c["zmp_plan_x"], c["zmp_plan_y"], np.zeros(n)]),
-            [40, 200, 80],
-        ),
-        "zmp/measured": (
-            np.column_stack([c["zmp_x"], c["zmp_y"], np.zeros(n)]),
-            [230, 30, 30],
-        ),
+        "com/planned": (_cols(c, "com_plan_x", "com_plan_y", "com_plan_z"), [40, 120, 255]),
+        "com/measured": (_cols(c, "com_x", "com_y", "com_z"), [255, 140, 0]),
+        "zmp/planned": (np.column_stack([c["zmp_plan_x"], c["zmp_plan_y"], ground]), [40, 200, 80]),
+        "zmp/measured": (np.column_stack([c["zmp_x"], c["zmp_y"], ground]), [230, 30, 30]),
     }
     for ent, (xyz, color) in points.items():
         ok = np.all(np.isfinite(xyz), axis=1)
@@ -233,11 +242,13 @@ def _log(
             indexes=[rr.TimeColumn("time", duration=t[ok])],
             columns=rr.Points3D.columns(positions=xyz[ok]),
         )
-    # Footprints (every landing), static, and the support polygon per phase change
-    foot = robot.legs.foot
+
+
+def _log_footprints(rec: rr.RecordingStream, c: Columns, foot: FootSpec) -> None:
+    """Every landing's sole outline, static (a foot is grounded where its z is 0)."""
     prints: list[np.ndarray] = []
     for side in ("l", "r"):
-        poses = cols(f"foot_{side}_x", f"foot_{side}_y", f"foot_{side}_z", f"foot_{side}_yaw")
+        poses = _cols(c, f"foot_{side}_x", f"foot_{side}_y", f"foot_{side}_z", f"foot_{side}_yaw")
         grounded = poses[np.abs(poses[:, 2]) < 1e-9]
         uniq = np.unique(np.round(grounded[:, [0, 1, 3]], 6), axis=0)
         prints.extend(_rect(x, y, yaw, foot.length, foot.width) for x, y, yaw in uniq)
@@ -246,7 +257,11 @@ def _log(
         rr.LineStrips3D(prints, colors=[[150, 150, 150]], radii=[0.0008]),
         static=True,
     )
-    support = c["support"]
+
+
+def _log_support_polygon(rec: rr.RecordingStream, c: Columns, foot: FootSpec) -> None:
+    """The support polygon (convex hull of the grounded soles), one row per phase change."""
+    t, support = c["t"], c["support"]
     changes = np.flatnonzero(np.diff(support, prepend=-1))
     strips, lengths = [], []
     for k in changes:
@@ -276,13 +291,19 @@ def _log(
         indexes=[rr.TimeColumn("time", duration=t[changes])],
         columns=rr.LineStrips3D.columns(strips=strips).partition(lengths),
     )
-    # Time series
+
+
+def _log_series(
+    rec: rr.RecordingStream, c: Columns, idx: list, cpg: bool, mg: float | None
+) -> None:
+    """The time series (:data:`SERIES`, with :data:`CPG_SERIES` for ``cpg``) and the m g line [N]."""
     series = dict(SERIES)
     if cpg:
         series.update(CPG_SERIES)
     for ent, col in series.items():
         rec.send_columns(ent, indexes=idx, columns=rr.Scalars.columns(scalars=c[col].astype(float)))
     if mg is not None:
+        n = len(c["t"])
         rec.send_columns("grf/mg", indexes=idx, columns=rr.Scalars.columns(scalars=np.full(n, mg)))
 
 
