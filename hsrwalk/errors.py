@@ -49,5 +49,29 @@ class RunDirSpecError(RunDirError):
     """The run directory belongs to another spec: it can be resumed only with its own."""
 
 
-class ClusterError(HsrwalkError):
+class ArgumentError(HsrwalkError):
+    """An argument is out of range: the message names the option (or parameter) and the value."""
+
+
+class OptionsError(HsrwalkError):
+    """An optimiser's options, bounds or evaluation budget are invalid: the message names which."""
+
+
+class CheckpointError(HsrwalkError):
+    """A TPEP checkpoint is unreadable, of another version, or of another run."""
+
+
+class CalibrationError(HsrwalkError):
+    """A calibration target cannot be met within the search range (the message names both)."""
+
+
+class BackendError(HsrwalkError):
+    """An evaluation backend is unknown, or its optional dependency is not installed."""
+
+
+class MissingToolError(HsrwalkError):
+    """An external program hsrwalk runs (e.g. the rerun viewer) is not on PATH."""
+
+
+class ClusterError(BackendError):
     """A Ray cluster cannot be reached, or refused this client (e.g. its authentication token)."""

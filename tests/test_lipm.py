@@ -8,6 +8,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from hsrwalk.gait._infeasible import InfeasiblePlanError
 from hsrwalk.gait.lipm import (
     PiecewiseZmp,
     integrate,
@@ -96,6 +97,6 @@ def test_step_zmp_reaches_state_when_it_can():
     x, v = zmp.state(0.0, 0.0, 0.8, TC)
     assert x == pytest.approx(x_f, abs=1e-12)
     assert v == pytest.approx(v_f, abs=1e-12)
-    with pytest.raises(ValueError, match="no step ZMP reaches the state"):
+    with pytest.raises(InfeasiblePlanError, match="no step ZMP reaches the state"):
         solve_step(0.0, 0.0, 0.01, -0.05, 0.8, TC)
     assert math.isfinite(zmp.levels[0])

@@ -104,3 +104,36 @@ def test_turning_walk_rotates_footsteps():
     d = last.left.pos[:2] - last.right.pos[:2]
     assert np.hypot(*d) == pytest.approx(0.07, abs=1e-9)
     assert np.arctan2(d[1], d[0]) == pytest.approx(0.6 + np.pi / 2)
+
+
+def test_numerical_error_is_not_read_as_infeasible(monkeypatch):
+    """A ValueError inside the ZMP solve (a numerical bug, e.g. a math domain error) propagates as
+    itself: it is neither reported as an infeasible command nor bisected away."""
+    import hsrwalk.gait.mwpg as mwpg
+
+    def broken(*args, **kwargs):
+        raise ValueError("math domain error")
+
+    g = _walk()
+    while g.t < 3.6 - 1e-9:
+        g.next()
+    monkeypatch.setattr(mwpg, "solve_two_level", broken)
+    with pytest.raises(ValueError, match="math domain error"):
+        g.set_command(Command(0.06, 0.07, 0.0, 0.8, 0.4))
+        g.samples()
+    assert g.events == []
+    with pytest.raises(ValueError, match="math domain error"):
+        _walk().samples()
+
+
+def test_singular_solve_is_an_infeasible_command():
+    """A single support with no time left has no ZMP variation: an InfeasibleCommandError."""
+    from hsrwalk.errors import InfeasibleCommandError
+    from hsrwalk.gait._infeasible import InfeasiblePlanError
+    from hsrwalk.gait.lipm import solve_two_level
+
+    assert not issubclass(InfeasiblePlanError, ValueError)
+    with pytest.raises(InfeasiblePlanError, match="Singular matrix"):
+        solve_two_level(0.0, 0.1, 0.02, 0.1, 0.0, 0.156)
+    with pytest.raises(InfeasibleCommandError, match=r"^step 0: Singular matrix$"):
+        Mwpg(Command(0.04, 0.07, 0.0, 1e-300, 0.4), ZC, 0.10, 0.06).samples()

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hsrwalk.errors import HsrwalkError
+from hsrwalk.errors import CheckpointError, OptionsError
 from hsrwalk.optim.benchmarks import BRACKEN_MCCORMICK, G03, G06, G11, HS071, Faulty
 from hsrwalk.optim.evaluators import PoolEvaluator, SerialEvaluator
 from hsrwalk.optim.scoring import is_success
@@ -70,18 +70,18 @@ def test_never_exceeds_budget(budget, restarts):
 def test_bad_arguments():
     """Inverted bounds, a population of 1 and a budget below the population are refused by name."""
     with pytest.raises(
-        HsrwalkError, match=r"^bounds\[1\]: low must be < high and both finite, got \(2.0, 1.0\)$"
+        OptionsError, match=r"^bounds\[1\]: low must be < high and both finite, got \(2.0, 1.0\)$"
     ):
         minimize(lambda x: 0.0, [(0, 1), (2, 1)])
-    with pytest.raises(HsrwalkError, match=r"^population: must be >= 2, got 1$"):
+    with pytest.raises(OptionsError, match=r"^population: must be >= 2, got 1$"):
         minimize(lambda x: 0.0, [(0, 1)], population=1)
-    with pytest.raises(HsrwalkError, match=r"^max_evals: must be >= population \(30\), got 10$"):
+    with pytest.raises(OptionsError, match=r"^max_evals: must be >= population \(30\), got 10$"):
         minimize(lambda x: 0.0, [(0, 1)], max_evals=10)
-    with pytest.raises(HsrwalkError, match=r"^restarts: must be >= 1, got 0$"):
+    with pytest.raises(OptionsError, match=r"^restarts: must be >= 1, got 0$"):
         minimize(lambda x: 0.0, [(0, 1)], restarts=0)
-    with pytest.raises(HsrwalkError, match=r"^final_fraction: must be in \[0, 1\), got 1.0$"):
+    with pytest.raises(OptionsError, match=r"^final_fraction: must be in \[0, 1\), got 1.0$"):
         minimize(lambda x: 0.0, [(0, 1)], final_fraction=1.0)
-    with pytest.raises(HsrwalkError, match=r"^epsilon_quantile: must be in \[0, 1\], got 2.0$"):
+    with pytest.raises(OptionsError, match=r"^epsilon_quantile: must be in \[0, 1\], got 2.0$"):
         minimize(lambda x: 0.0, [(0, 1)], epsilon_quantile=2.0)
 
 
@@ -143,7 +143,7 @@ def test_resume_refuses_other_run(tmp_path):
     bm = BRACKEN_MCCORMICK
     ck = tmp_path / "c.ckpt"
     minimize_problem(bm, bm.bounds, seed=1, max_evals=60, checkpoint=ck)
-    with pytest.raises(HsrwalkError, match="checkpoint is of another run"):
+    with pytest.raises(CheckpointError, match="checkpoint is of another run"):
         minimize_problem(bm, bm.bounds, seed=2, max_evals=60, checkpoint=ck, resume=True)
 
 

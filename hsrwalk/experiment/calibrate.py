@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from hsrwalk.errors import HsrwalkError
+from hsrwalk.errors import CalibrationError
 from hsrwalk.experiment.replicates import replicates
 from hsrwalk.experiment.run import Maker, Runner, replicate_maker, search_max_steps
 from hsrwalk.spec.experiment import ExperimentSpec
@@ -64,7 +64,7 @@ def calibrate_legs(
     assumes the maximum step grows with the leg length.
 
     Raises:
-        HsrwalkError: The target lies outside what the scale bracket can reach.
+        CalibrationError: The target lies outside what the scale bracket can reach.
     """
     pert = spec.perturbations[0]
     reps = replicates(spec.replicates)
@@ -83,7 +83,7 @@ def calibrate_legs(
 
     lo_step, hi_step = measure([low, high])
     if not (lo_step <= target <= hi_step):
-        raise HsrwalkError(
+        raise CalibrationError(
             f"calibration: target {100 * target:g} cm outside the reachable range "
             f"[{100 * lo_step:g}, {100 * hi_step:g}] cm for leg scales [{low}, {high}]"
         )
@@ -133,7 +133,7 @@ def calibrate_fsr_noise(
     Regula falsi (Illinois) on f(noise), which grows with the noise; stops within ``rtol``.
 
     Raises:
-        HsrwalkError: The target lies below the noise-free f.
+        CalibrationError: The target lies below the noise-free f.
     """
     from hsrwalk.experiment.run import walk_spec
 
@@ -152,7 +152,7 @@ def calibrate_fsr_noise(
 
     a, fa = 0.0, mean_f(0.0) - target
     if fa >= 0:
-        raise HsrwalkError(
+        raise CalibrationError(
             f"calibration: the noise-free f {fa + target:.1f} N is already above {target:g} N"
         )
     b = 1.0
@@ -191,7 +191,7 @@ def run_noise_calibration(spec: ExperimentSpec, out: Path, target: float) -> Noi
         maker = replicate_maker(spec, spec.perturbations[0], "constant", nominal)
         step = search_max_steps(runner, {"constant": maker}, spec.max_step)["constant"].result
         if math.isnan(step):
-            raise HsrwalkError("calibration: the constant condition completes no step length")
+            raise CalibrationError("calibration: the constant condition completes no step length")
         result = calibrate_fsr_noise(spec, runner, target, step)
     finally:
         ev.close()

@@ -19,6 +19,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from hsrwalk.gait._infeasible import InfeasiblePlanError
+
 
 def time_constant(com_height: float, gravity: float = 9.81) -> float:
     """Tc = sqrt(Zc / g) [s]. For Zc = 0.2395 m, Tc = 0.1562 s (method notes, section 1)."""
@@ -119,6 +121,9 @@ def solve_two_level(
         duration: Remaining single-support time T [s].
         tc: Time constant [s].
         split: Where the level changes, as a fraction of ``duration``.
+
+    Raises:
+        InfeasiblePlanError: The linear system is singular (e.g. no time left).
     """
     t1 = split * duration
     t2 = duration - t1
@@ -134,7 +139,7 @@ def solve_two_level(
     # Cramer's rule in scalar arithmetic (LAPACK's result depends on the CPU's BLAS kernel)
     det = a0 * b1 - b0 * a1
     if det == 0.0 or not math.isfinite(det):
-        raise np.linalg.LinAlgError("Singular matrix")
+        raise InfeasiblePlanError("Singular matrix")
     p1, p2 = (r0 * b1 - b0 * r1) / det, (a0 * r1 - r0 * a1) / det
     return PiecewiseZmp((0.0, t1), (float(p1), float(p2)))
 
@@ -148,7 +153,7 @@ def solve_step(
     [reconstructed, method notes section 2].
 
     Raises:
-        ValueError: No step ZMP reaches the state (|d1/d2| >= 1, or t_p outside (0, T]).
+        InfeasiblePlanError: No step ZMP reaches the state (|d1/d2| >= 1, or t_p outside (0, T]).
     """
     ct, st = math.cosh(duration / tc), math.sinh(duration / tc)
     d1 = ct * x0 + tc * st * v0 - x_f
@@ -156,10 +161,12 @@ def solve_step(
     if abs(d1) < 1e-15 and abs(d2) < 1e-15:
         return PiecewiseZmp((0.0,), (0.0,))
     if d2 == 0 or abs(d1 / d2) >= 1:
-        raise ValueError(f"no step ZMP reaches the state: d1/d2 = {d1 / d2 if d2 else math.inf}")
+        raise InfeasiblePlanError(
+            f"no step ZMP reaches the state: d1/d2 = {d1 / d2 if d2 else math.inf}"
+        )
     t_p = 2 * duration - 2 * tc * math.atanh(d1 / d2)
     if not 0 < t_p <= duration + 1e-12:
-        raise ValueError(
+        raise InfeasiblePlanError(
             f"no step ZMP reaches the state: t_p = {t_p:.6f} s outside (0, {duration}]"
         )
     t_p = min(t_p, duration)

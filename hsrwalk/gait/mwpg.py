@@ -29,6 +29,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hsrwalk.errors import InfeasibleCommandError
+from hsrwalk.gait._infeasible import InfeasiblePlanError
 from hsrwalk.gait.lipm import (
     PiecewiseZmp,
     periodic_lateral,
@@ -377,7 +378,7 @@ class Mwpg:
         swing_yaw: float,
         duration: float,
     ) -> _SinglePlan:
-        """Plan (or re-plan from ``start``) a single support; raises ValueError when infeasible."""
+        """Plan (or re-plan from ``start``) a single support; raises InfeasiblePlanError when infeasible."""
         sup = self.feet[support]
         R = _rot(sup.yaw)
         local = mat_t_vec(R, com - sup.pos[:2])
@@ -387,7 +388,7 @@ class Mwpg:
         zx = self._solve((local[0], lvel[0]), tx, T)
         zy = self._solve((local[1], lvel[1]), ty, T)
         if not self._feasible(zx, zy):
-            raise ValueError(
+            raise InfeasiblePlanError(
                 f"ZMP variation leaves the allowable area: sagittal {max(abs(p) for p in zx.levels):.4f} m "
                 f"(limit {self.limit_x:.4f}), lateral {max(abs(p) for p in zy.levels):.4f} m (limit {self.limit_y:.4f})"
             )
@@ -433,7 +434,7 @@ class Mwpg:
 
         try:
             self._ss = attempt(self.command)
-        except ValueError as exc:
+        except InfeasiblePlanError as exc:
             raise InfeasibleCommandError(f"step {step}: {exc}") from None
         if self._deferred is not None:
             new, self._deferred = self._deferred, None
@@ -498,7 +499,7 @@ class Mwpg:
             self._ss, self.command = attempt(new), new
             self.events.append(CommandEvent(when, new, new, 1.0, "applied"))
             return
-        except ValueError as exc:
+        except InfeasiblePlanError as exc:
             reason = str(exc)
         lo, hi = 0.0, 1.0
         plan = attempt(old)  # the command in force is feasible: the walk got here with it
@@ -506,7 +507,7 @@ class Mwpg:
             mid = (lo + hi) / 2
             try:
                 plan, lo = attempt(old.blend(new, mid)), mid
-            except ValueError:
+            except InfeasiblePlanError:
                 hi = mid
         applied = old.blend(new, lo)
         self._ss, self.command = plan, applied

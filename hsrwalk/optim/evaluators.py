@@ -18,7 +18,7 @@ from typing import Any, Literal, Protocol
 
 import numpy as np
 
-from hsrwalk.errors import ClusterError, HsrwalkError
+from hsrwalk.errors import BackendError, ClusterError
 from hsrwalk.optim.problem import Evaluation, Problem, Vec, failed_evaluation
 
 Backend = Literal["serial", "pool", "ray"]
@@ -221,7 +221,7 @@ class RayEvaluator:
         try:
             import ray
         except ImportError:
-            raise HsrwalkError(
+            raise BackendError(
                 "backend 'ray' needs the ray extra: pip install -e '.[ray]'"
             ) from None
         self._ray = ray
@@ -275,4 +275,4 @@ def make_evaluator(
         return PoolEvaluator(workers)
     if backend == "ray":
         return RayEvaluator(address, workers)
-    raise HsrwalkError(f"backend: must be one of serial, pool, ray, got {backend!r}")
+    raise BackendError(f"backend: must be one of serial, pool, ray, got {backend!r}")

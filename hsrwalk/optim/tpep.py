@@ -69,7 +69,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from hsrwalk.errors import HsrwalkError
+from hsrwalk.errors import CheckpointError, OptionsError
 from hsrwalk.io import atomic_write
 from hsrwalk.optim.evaluators import Evaluator, SerialEvaluator
 from hsrwalk.optim.problem import Evaluation, FunctionProblem, Problem, Vec
@@ -108,27 +108,27 @@ class TpepOptions:
 
     def __post_init__(self) -> None:
         if self.population < 2:
-            raise HsrwalkError(f"population: must be >= 2, got {self.population}")
+            raise OptionsError(f"population: must be >= 2, got {self.population}")
         if self.phase2_population < 2:
-            raise HsrwalkError(f"phase2_population: must be >= 2, got {self.phase2_population}")
+            raise OptionsError(f"phase2_population: must be >= 2, got {self.phase2_population}")
         if self.tournament < 1:
-            raise HsrwalkError(f"tournament: must be >= 1, got {self.tournament}")
+            raise OptionsError(f"tournament: must be >= 1, got {self.tournament}")
         if not 0.0 <= self.phase1_fraction <= 1.0:
-            raise HsrwalkError(f"phase1_fraction: must be in [0, 1], got {self.phase1_fraction}")
+            raise OptionsError(f"phase1_fraction: must be in [0, 1], got {self.phase1_fraction}")
         if self.phase2_sigma not in ("spread", "inherit"):
-            raise HsrwalkError(
+            raise OptionsError(
                 f"phase2_sigma: must be 'spread' or 'inherit', got {self.phase2_sigma!r}"
             )
         if self.inner_generations < 1:
-            raise HsrwalkError(f"inner_generations: must be >= 1, got {self.inner_generations}")
+            raise OptionsError(f"inner_generations: must be >= 1, got {self.inner_generations}")
         if not 0.0 <= self.epsilon_quantile <= 1.0:
-            raise HsrwalkError(f"epsilon_quantile: must be in [0, 1], got {self.epsilon_quantile}")
+            raise OptionsError(f"epsilon_quantile: must be in [0, 1], got {self.epsilon_quantile}")
         if self.restarts < 1:
-            raise HsrwalkError(f"restarts: must be >= 1, got {self.restarts}")
+            raise OptionsError(f"restarts: must be >= 1, got {self.restarts}")
         if not 0.0 <= self.final_fraction < 1.0:
-            raise HsrwalkError(f"final_fraction: must be in [0, 1), got {self.final_fraction}")
+            raise OptionsError(f"final_fraction: must be in [0, 1), got {self.final_fraction}")
         if not 0.0 < self.sigma_final < 1.0:
-            raise HsrwalkError(f"sigma_final: must be in (0, 1), got {self.sigma_final}")
+            raise OptionsError(f"sigma_final: must be in (0, 1), got {self.sigma_final}")
 
 
 #: The options that issue 15 added or retuned, at the values that give back the scheme as first
@@ -332,12 +332,12 @@ def minimize_problem(
     opts = TpepOptions(**options)
     b = np.asarray(bounds, dtype=float)
     if b.ndim != 2 or b.shape[1] != 2 or len(b) == 0:
-        raise HsrwalkError(f"bounds: must be a sequence of (low, high) pairs, got {bounds!r}")
+        raise OptionsError(f"bounds: must be a sequence of (low, high) pairs, got {bounds!r}")
     for i, (lo, hi) in enumerate(b):
         if not (math.isfinite(lo) and math.isfinite(hi)) or lo >= hi:
-            raise HsrwalkError(f"bounds[{i}]: low must be < high and both finite, got ({lo}, {hi})")
+            raise OptionsError(f"bounds[{i}]: low must be < high and both finite, got ({lo}, {hi})")
     if max_evals < opts.population:
-        raise HsrwalkError(f"max_evals: must be >= population ({opts.population}), got {max_evals}")
+        raise OptionsError(f"max_evals: must be >= population ({opts.population}), got {max_evals}")
     ev = evaluator or SerialEvaluator()
     path = Path(checkpoint) if checkpoint is not None else None
     state = (
@@ -366,15 +366,17 @@ def _load(path: Path, seed: int, max_evals: int, opts: TpepOptions, bounds: Vec)
         with open(path, "rb") as fh:
             state = pickle.load(fh)
     except (OSError, pickle.UnpicklingError, EOFError, AttributeError) as exc:
-        raise HsrwalkError(f"{path}: not a readable TPEP checkpoint ({exc})") from None
+        raise CheckpointError(f"{path}: not a readable TPEP checkpoint ({exc})") from None
     if not isinstance(state, _State) or state.version != CHECKPOINT_VERSION:
-        raise HsrwalkError(f"{path}: not a TPEP checkpoint of version {CHECKPOINT_VERSION}")
+        raise CheckpointError(f"{path}: not a TPEP checkpoint of version {CHECKPOINT_VERSION}")
     if (
         state.seed != seed
         or state.options != asdict(opts)
         or not np.array_equal(state.bounds, bounds)
     ):
-        raise HsrwalkError(f"{path}: checkpoint is of another run (seed, options or bounds differ)")
+        raise CheckpointError(
+            f"{path}: checkpoint is of another run (seed, options or bounds differ)"
+        )
     state.max_evals = max_evals
     return state
 

@@ -356,9 +356,9 @@ def rerun_cli() -> str:
         return str(beside)
     found = shutil.which("rerun")
     if found is None:
-        from hsrwalk.errors import HsrwalkError
+        from hsrwalk.errors import MissingToolError
 
-        raise HsrwalkError("the rerun executable (from rerun-sdk) is not on PATH")
+        raise MissingToolError("the rerun executable (from rerun-sdk) is not on PATH")
     return found
 
 
