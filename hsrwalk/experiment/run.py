@@ -26,6 +26,7 @@ from typing import Any
 import pandas as pd
 
 from hsrwalk.experiment.cache import RolloutCache, walk_key
+from hsrwalk.experiment.layout import walk_dir_name
 from hsrwalk.experiment.lock import claim_run_dir
 from hsrwalk.experiment.max_step import GridSearch, ReplicatedSearch, worked
 from hsrwalk.experiment.replicates import Replicate, perturbed, replicates
@@ -75,11 +76,6 @@ def walk_spec(
         seed=pert.seed,
     )
     return walk if rep is None else perturbed(walk, rep)
-
-
-def walk_dir_name(condition: str, step: float, replicate: int) -> str:
-    """The directory name of a final walk, e.g. ``cpg-S0850-r00`` (step in 0.1 mm)."""
-    return f"{condition}-S{round(step * 1e4):04d}-r{replicate:02d}"
 
 
 def paper_step(spec: ExperimentSpec, max_step: dict[Any, float], condition: str) -> float:
@@ -219,15 +215,73 @@ def final_walks(
 def _run(
     spec: ExperimentSpec, out: Path, runner: Runner, progress: Progress | None
 ) -> pd.DataFrame:
-    perts = {p.name: p for p in spec.perturbations}
+    """Search the maximum steps, walk the final walks, and write the results into ``out``.
+
+    Args:
+        spec: The experiment.
+        out: The run directory (already claimed).
+        runner: Where walks run, cached in ``out``.
+        progress: Called with a status line per round.
+
+    Returns:
+        The results table (see :func:`result_table`).
+    """
     reps = replicates(spec.replicates)
+    searches, plan = _plan(spec, runner, reps, progress)
+    done, dirs = _walk_finals(spec, out, runner, plan, reps, progress)
+    table = result_table(spec, plan, searches, done, dirs)
+    write_results(out, spec, table, searches)
+    return table
+
+
+def _plan(
+    spec: ExperimentSpec, runner: Runner, reps: list[Replicate], progress: Progress | None
+) -> tuple[dict[Any, ReplicatedSearch], list[tuple[str, str, str, float]]]:
+    """Planning: every (perturbation, condition)'s maximum-step search, then the protocols' walks.
+
+    Args:
+        spec: The experiment.
+        runner: Where the search walks run.
+        reps: The replicates every search walks.
+        progress: Called with a status line per search round.
+
+    Returns:
+        The searches by (perturbation name, condition), and the plan of
+        :func:`plan_protocols` (perturbation, condition, protocol, step [m]).
+    """
     makers: dict[Any, Maker] = {
         (p.name, c): replicate_maker(spec, p, c, reps)
         for p in spec.perturbations
         for c in spec.conditions
     }
     searches = search_max_steps(runner, makers, spec.max_step, len(reps), progress)
-    plan = plan_protocols(spec, {key: s.result for key, s in searches.items()})
+    return searches, plan_protocols(spec, {key: s.result for key, s in searches.items()})
+
+
+def _walk_finals(
+    spec: ExperimentSpec,
+    out: Path,
+    runner: Runner,
+    plan: list[tuple[str, str, str, float]],
+    reps: list[Replicate],
+    progress: Progress | None,
+) -> tuple[dict[FinalWalk, dict[str, Any]], dict[FinalWalk, str]]:
+    """The final walks of a plan, every replicate, each written to its directory under ``out``.
+
+    Replicate 0's walks keep a rerun recording.
+
+    Args:
+        spec: The experiment.
+        out: The run directory.
+        runner: Where the walks run.
+        plan: The protocols' walks (see :func:`plan_protocols`).
+        reps: The replicates.
+        progress: Called once, before the walks.
+
+    Returns:
+        Each final walk's metrics, and its directory relative to ``out``.
+    """
+    perts = {p.name: p for p in spec.perturbations}
     walks = final_walks(spec, plan, len(reps))
     if progress:
         progress(f"final walks ({len(walks)})", 0, 0)
@@ -240,11 +294,7 @@ def _run(
         [w.replicate == 0 for w in walks],
     )
     done = dict(zip(walks, metrics, strict=True))
-    table = result_table(
-        spec, plan, searches, done, {w: str(d.relative_to(out)) for w, d in dirs.items()}
-    )
-    write_results(out, spec, table, searches)
-    return table
+    return done, {w: str(d.relative_to(out)) for w, d in dirs.items()}
 
 
 def replicate_maker(
@@ -261,7 +311,20 @@ def result_table(
     done: dict[FinalWalk, dict[str, Any]],
     dirs: dict[FinalWalk, str],
 ) -> pd.DataFrame:
-    """One row per protocol walk and replicate (see :data:`RESULT_COLUMNS`)."""
+    """Result rows: one per protocol walk and replicate (see :data:`RESULT_COLUMNS`).
+
+    A walk the plan has no step for (no step length completed) is a ``no-step`` row with NaN metrics.
+
+    Args:
+        spec: The experiment.
+        plan: The protocols' walks (see :func:`plan_protocols`).
+        searches: The maximum-step searches by (perturbation name, condition).
+        done: The final walks' metrics.
+        dirs: The final walks' directories, relative to the run directory.
+
+    Returns:
+        The results table, steps and maximum steps in cm.
+    """
     seeds = {p.name: p.seed for p in spec.perturbations}
     rows = []
     for pname, c, protocol, step in plan:
@@ -288,7 +351,14 @@ def result_table(
 def write_results(
     out: Path, spec: ExperimentSpec, table: pd.DataFrame, searches: dict[Any, ReplicatedSearch]
 ) -> None:
-    """Write results.csv/.parquet, summary.csv, findings.csv and max_step.json atomically."""
+    """Writing: results.csv/.parquet, summary.csv, findings.csv and max_step.json, atomically.
+
+    Args:
+        out: The run directory.
+        spec: The experiment (its replicates' seed seeds the bootstrap intervals).
+        table: The results table (see :func:`result_table`).
+        searches: The maximum-step searches by (perturbation name, condition).
+    """
     from hsrwalk.experiment.findings import findings, summary
 
     atomic_write(out / "results.csv", lambda tmp: table.to_csv(tmp, index=False))
