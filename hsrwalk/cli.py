@@ -8,14 +8,18 @@ from __future__ import annotations
 
 import functools
 import json
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
-from typing import Annotated, Any, TypeVar
+from typing import TYPE_CHECKING, Annotated, Any, TypeVar
 
 import typer
 
 from hsrwalk import __version__
-from hsrwalk.errors import HsrwalkError
+from hsrwalk.errors import ArgumentError, HsrwalkError
+
+if TYPE_CHECKING:
+    from hsrwalk.spec.optimize import OptimizeSpec
 
 app = typer.Typer(
     name="hsrwalk",
@@ -95,39 +99,37 @@ def main(
     """hsrwalk command line."""
 
 
-SCHEMAS = ("robot", "sim", "walk", "cpg", "experiment", "optimize", "sweep")
-
-
 @app.command()
 @handles_errors
 def schema(
-    kind: Annotated[str, typer.Argument(help=f"Spec family: one of {', '.join(SCHEMAS)}.")],
+    kind: Annotated[
+        str | None,
+        typer.Argument(
+            help="Spec family: one of robot, sim, walk, cpg, experiment, optimize, sweep."
+        ),
+    ] = None,
+    all_: Annotated[
+        bool, typer.Option("--all", help="Write every family's schema to --out/<kind>.json.")
+    ] = False,
+    out: Annotated[Path, typer.Option(help="With --all: the directory.")] = Path("docs/schemas"),
 ) -> None:
     """Print the JSON Schema of a spec family, for editors to complete and check YAML.
 
-    Example: hsrwalk schema robot > robot.schema.json
-    """
-    from hsrwalk.spec import RobotSpec, SimSpec
-    from hsrwalk.spec.cpg import CpgParams
-    from hsrwalk.spec.experiment import ExperimentSpec
-    from hsrwalk.spec.optimize import OptimizeSpec
-    from hsrwalk.spec.sweep import SweepSpec
-    from hsrwalk.spec.walk import WalkSpec
+    Examples:
 
-    models: dict[str, Any] = {
-        "robot": RobotSpec,
-        "sim": SimSpec,
-        "walk": WalkSpec,
-        "cpg": CpgParams,
-        "experiment": ExperimentSpec,
-        "optimize": OptimizeSpec,
-        "sweep": SweepSpec,
-    }
-    if kind not in models:
-        raise HsrwalkError(
-            f"schema: unknown spec family {kind!r} (choose from {', '.join(models)})"
-        )
-    typer.echo(json.dumps(models[kind].model_json_schema(), indent=2))
+      hsrwalk schema robot > robot.schema.json
+
+      hsrwalk schema --all --out docs/schemas      # the shipped copies
+    """
+    from hsrwalk.spec.schema import schema_text, write_schemas
+
+    if all_:
+        for path in write_schemas(out):
+            typer.echo(f"wrote {path}")
+        return
+    if kind is None:
+        raise ArgumentError("schema: name a spec family, or --all")
+    typer.echo(schema_text(kind), nl=False)
 
 
 @app.command()
@@ -162,28 +164,14 @@ def robot(
 
     Example: hsrwalk robot data/robots/hsrix.yaml --seconds 10
     """
-    from rich.console import Console
-    from rich.table import Table
-
+    from hsrwalk.report.tables import print_tables, robot_table
+    from hsrwalk.robot.model import RobotModel
+    from hsrwalk.sim.stand import stand
     from hsrwalk.spec import SimSpec, load_robot
 
     spec = load_robot(robot_file)
-    from hsrwalk.robot.model import RobotModel
-    from hsrwalk.sim.stand import stand
-
-    model = RobotModel(spec)
     report = stand(spec, SimSpec(), duration=seconds, settle=min(1.0, seconds / 2))
-    table = Table(title=f"robot {spec.name}", highlight=False)
-    table.add_column("quantity")
-    table.add_column("value", justify="right")
-    table.add_row("mass [kg]", f"{model.mass:.4f}")
-    table.add_row("height [cm]", f"{100 * model.height():.2f}")
-    table.add_row("nominal COM height Zc [cm]", f"{100 * spec.nominal.com_height:.2f}")
-    table.add_row("standing: max |F_l+F_r-mg| after settle [N]", f"{report.max_grf_error:.3g}")
-    table.add_row("standing: ZMP inside support", str(report.zmp_inside))
-    table.add_row("standing: torso drift [mm]", f"{1000 * report.drift:.3f}")
-    table.add_row("standing: outcome", report.outcome or "stood")
-    Console().print(table, markup=False)
+    print_tables([robot_table(spec.name, RobotModel(spec), spec.nominal.com_height, report)])
 
 
 @app.command()
@@ -217,6 +205,7 @@ def cpg(
     """
     from hsrwalk.cpg.analysis import analyze
     from hsrwalk.cpg.matsuoka import run_open_loop
+    from hsrwalk.report.tables import constraints_line, cpg_table, print_tables
     from hsrwalk.spec import load_yaml, validate
     from hsrwalk.spec.cpg import CpgParams
 
@@ -230,29 +219,8 @@ def cpg(
     if as_json:
         typer.echo(json.dumps(result.to_dict(), indent=2))
         return
-    from rich.console import Console
-    from rich.table import Table
-
-    table = Table(title=f"CPG open loop, {duration:g} s", highlight=False)
-    table.add_column("quantity")
-    table.add_column("o1 (COM)", justify="right")
-    table.add_column("o2 (foot)", justify="right")
-    table.add_column("target", justify="right")
-    rows = [
-        ("positive half [s]", "positive_half_s", t_ss),
-        ("negative half [s]", "negative_half_s", t_ds),
-        ("start to maximum [s]", "time_to_max_s", t_ss / 2),
-        ("start to minimum [s]", "time_to_min_s", t_ds / 2),
-        ("amplitude, first period", "amplitude_first", 1.0),
-        ("amplitude, final period", "amplitude_final", 1.0),
-    ]
-    for label, key, target in rows:
-        table.add_row(
-            label, f"{getattr(result.o1, key):.4f}", f"{getattr(result.o2, key):.4f}", f"{target:g}"
-        )
-    Console().print(table, markup=False)
-    cons = "  ".join(f"c{i + 1}={v:+.4f}" for i, v in enumerate(result.constraints))
-    typer.echo(f"constraints: {cons}")
+    print_tables([cpg_table(result, duration, t_ss, t_ds)])
+    typer.echo(constraints_line(result))
     if plot is not None:
         typer.echo(f"wrote {plot}")
 
@@ -288,36 +256,16 @@ def simulate(
         overrides["condition"] = condition
     if step_length is not None:
         if not step_length >= 0:
-            raise HsrwalkError(f"--step-length: must be >= 0 cm, got {step_length:g}")
+            raise ArgumentError(f"--step-length: must be >= 0 cm, got {step_length:g}")
         overrides["gait.command.step_length"] = step_length / 100.0
     spec = load_walk(spec_file, overrides)
     target = out if out is not None else default_run_dir("walk")
     from hsrwalk.experiment.walk import run_walk
+    from hsrwalk.report.tables import metrics_table, print_tables
 
     result = run_walk(spec, target, record=record)
-    _print_metrics(result.metrics, target)
-
-
-def _print_metrics(m: dict[str, Any], where: Path) -> None:
-    from rich.console import Console
-    from rich.table import Table
-
-    table = Table(title=f"{m['condition']} walk, S = {m['step_length_cm']:g} cm", highlight=False)
-    table.add_column("metric")
-    table.add_column("value", justify="right")
-    rows = [
-        ("outcome", str(m["outcome"])),
-        ("steps completed", str(m["n_steps"])),
-        ("f = sum |F_l + F_r - m g| [N]", f"{m['f_N']:.2f}"),
-        ("ZMP variance x (vs planned) [cm^2]", f"{m['zmp_var_x_cm2']:.4f}"),
-        ("ZMP variance y (vs planned) [cm^2]", f"{m['zmp_var_y_cm2']:.4f}"),
-        ("fell", str(m["fell"])),
-        ("singularity", str(m["singularity"])),
-    ]
-    for k, v in rows:
-        table.add_row(k, v)
-    Console().print(table, markup=False)
-    typer.echo(f"run directory: {where}")
+    print_tables([metrics_table(result.metrics)])
+    typer.echo(f"run directory: {target}")
 
 
 def _backend_overrides(
@@ -384,49 +332,19 @@ def optimize(
 
       hsrwalk optimize --ray-address auto      # on a Ray cluster
     """
-    from hsrwalk.experiment.optimize import load_run_spec, run_optimize
-    from hsrwalk.experiment.runs import default_run_dir
-    from hsrwalk.spec.optimize import load_optimize
+    from hsrwalk.experiment.optimize import run_optimize
 
     overrides = _backend_overrides(backend, workers, ray_address)
     if max_evals is not None:
         overrides["tpep.max_evals"] = max_evals
-    if resume is not None:
-        spec = load_run_spec(resume)
-        if overrides:
-            from hsrwalk.spec.base import set_path, validate
-            from hsrwalk.spec.optimize import OptimizeSpec
-
-            data = spec.model_dump(mode="json")
-            for key, value in overrides.items():
-                set_path(data, key.split("."), value)
-            spec = validate(OptimizeSpec, data)
-        target = resume
-    else:
-        default = ROOT / "experiments" / ("optimize-quick.yaml" if quick else "optimize.yaml")
-        spec = load_optimize(spec_file or default, overrides)
-        target = out if out is not None else default_run_dir("optimize")
-    total = spec.tpep.max_evals
-    with _progress("TPEP") as bar:
-        task = bar.add_task("tpep", total=total, status="")
+    spec, target = _optimize_spec(spec_file, out, resume, quick, overrides)
+    with _progress("TPEP") as bar, _resumable(f"hsrwalk optimize --resume {target}"):
+        task = bar.add_task("tpep", total=spec.tpep.max_evals, status="")
 
         def show(row: dict[str, Any]) -> None:
-            bar.update(
-                task,
-                completed=row["n_evals"],
-                status=(
-                    f"gen {row['generation']} phase {row['phase']} "
-                    f"best f {row['best_f']:.1f} N max|c| {row['max_violation']:.3g}"
-                ),
-            )
+            bar.update(task, completed=row["n_evals"], status=_tpep_status(row))
 
-        try:
-            result = run_optimize(
-                spec, target, resume=resume is not None, callback=show, force=force
-            )
-        except KeyboardInterrupt:
-            typer.echo(f"interrupted: resume with  hsrwalk optimize --resume {target}", err=True)
-            raise typer.Exit(code=130) from None
+        result = run_optimize(spec, target, resume=resume is not None, callback=show, force=force)
     k = spec.replicates.n
     typer.echo(
         f"best mean f over {k} replicates = {result.fun:.3f} N, max |c| = "
@@ -435,6 +353,33 @@ def optimize(
     _print_validation(target)
     typer.echo(f"optimised CPG parameters: {target / 'cpg.optimized.yaml'}")
     typer.echo(f"run directory: {target}")
+
+
+def _optimize_spec(
+    spec_file: Path | None,
+    out: Path | None,
+    resume: Path | None,
+    quick: bool,
+    overrides: dict[str, Any],
+) -> tuple[OptimizeSpec, Path]:
+    """`optimize`'s spec and run directory: the resumed run's, or the spec file's and --out."""
+    from hsrwalk.experiment.optimize import load_run_spec
+    from hsrwalk.experiment.runs import default_run_dir
+    from hsrwalk.spec.optimize import load_optimize
+
+    if resume is not None:
+        return load_run_spec(resume, overrides), resume
+    default = ROOT / "experiments" / ("optimize-quick.yaml" if quick else "optimize.yaml")
+    spec = load_optimize(spec_file or default, overrides)
+    return spec, out if out is not None else default_run_dir("optimize")
+
+
+def _tpep_status(row: dict[str, Any]) -> str:
+    """The progress bar's status of a TPEP history row."""
+    return (
+        f"gen {row['generation']} phase {row['phase']} "
+        f"best f {row['best_f']:.1f} N max|c| {row['max_violation']:.3g}"
+    )
 
 
 def _print_validation(run_dir: Path) -> None:
@@ -495,18 +440,11 @@ def run_experiment_cmd(
     from rich.console import Console
 
     console = Console(stderr=True)
-    with console.status("starting") as status:
-
-        def show(what: str, _round: int, _total: int) -> None:
-            status.update(what)
-
-        try:
-            table = run_experiment(spec, target, progress=show, force=force)
-        except KeyboardInterrupt:
-            typer.echo(
-                f"interrupted: resume with  hsrwalk run-experiment ... --out {target}", err=True
-            )
-            raise typer.Exit(code=130) from None
+    with (
+        console.status("starting") as status,
+        _resumable(f"hsrwalk run-experiment ... --out {target}"),
+    ):
+        table = run_experiment(spec, target, progress=lambda w, r, t: status.update(w), force=force)
     from hsrwalk.experiment.findings import findings
     from hsrwalk.report.report import means
     from hsrwalk.report.tables import print_report
@@ -555,23 +493,14 @@ def sensitivity(
 
       hsrwalk sensitivity experiments/paper.yaml --step-length 5.6 --out runs/sens
     """
-    from hsrwalk.errors import SpecError
     from hsrwalk.experiment.runs import default_run_dir
     from hsrwalk.experiment.sensitivity import run_sensitivity
     from hsrwalk.report.tables import print_sensitivity
-    from hsrwalk.spec.base import validate
     from hsrwalk.spec.experiment import load_experiment
-    from hsrwalk.spec.replicate import ReplicateSpec
 
     if step_length is not None and not step_length > 0:
-        raise HsrwalkError(f"--step-length: must be > 0 cm, got {step_length:g}")
-    try:
-        family = validate(
-            ReplicateSpec,
-            {"n": n, "kind": kind, "com_offset": offset * 1e-6, "posture_offset": offset * 1e-6},
-        )
-    except SpecError as exc:  # name the option, not the model's field
-        raise SpecError(f"--{str(exc).replace('_', '-')}") from None
+        raise ArgumentError(f"--step-length: must be > 0 cm, got {step_length:g}")
+    family = _replicate_family(n, kind, offset)
     spec = load_experiment(
         spec_file or ROOT / "experiments" / "paper.yaml", _backend_overrides(backend, workers)
     )
@@ -582,6 +511,22 @@ def sensitivity(
         )
     print_sensitivity(result)
     typer.echo(f"wrote {target / 'sensitivity.json'}")
+
+
+def _replicate_family(n: int, kind: str, offset: float) -> Any:
+    """The ReplicateSpec of `sensitivity`'s --n, --kind and --offset [um, urad]; errors name the
+    option, not the model's field."""
+    from hsrwalk.errors import SpecError
+    from hsrwalk.spec.base import validate
+    from hsrwalk.spec.replicate import ReplicateSpec
+
+    try:
+        return validate(
+            ReplicateSpec,
+            {"n": n, "kind": kind, "com_offset": offset * 1e-6, "posture_offset": offset * 1e-6},
+        )
+    except SpecError as exc:
+        raise SpecError(f"--{str(exc).replace('_', '-')}") from None
 
 
 @app.command()
@@ -622,15 +567,20 @@ def sweep(
         def show(done: int, total: int) -> None:
             bar.update(task, completed=done, total=total, status=f"point {done}/{total}")
 
-        try:
+        with _resumable(f"hsrwalk sweep {spec_file} --out {target}"):
             _, summary = run_sweep(spec, target, show)
-        except KeyboardInterrupt:
-            typer.echo(
-                f"interrupted: resume with  hsrwalk sweep {spec_file} --out {target}", err=True
-            )
-            raise typer.Exit(code=130) from None
     print_sweep(summary)
     typer.echo(f"run directory: {target}")
+
+
+@contextmanager
+def _resumable(command: str) -> Iterator[None]:
+    """On Ctrl-C: ``interrupted: resume with  <command>`` on stderr, and exit code 130."""
+    try:
+        yield
+    except KeyboardInterrupt:
+        typer.echo(f"interrupted: resume with  {command}", err=True)
+        raise typer.Exit(code=130) from None
 
 
 def _status(what: str) -> Any:
@@ -684,54 +634,41 @@ def calibrate(
     """
     if fsr_noise:
         _calibrate_noise(spec_file, target_f, run_dir, _backend_overrides(backend, workers))
-        return
-    if not target_cm > 0:
-        raise HsrwalkError(f"--target-cm: must be > 0 cm, got {target_cm:g}")
-    from hsrwalk.experiment.cache import RolloutCache
-    from hsrwalk.experiment.calibrate import calibrate_legs
-    from hsrwalk.experiment.lock import claim_run_dir
-    from hsrwalk.experiment.run import Runner
+    else:
+        overrides = _backend_overrides(backend, workers, ray_address)
+        _calibrate_legs(spec_file, target_cm, out, run_dir, overrides, force)
+
+
+def _calibrate_legs(
+    spec_file: Path | None,
+    target_cm: float,
+    out: Path,
+    run_dir: Path | None,
+    overrides: dict[str, Any],
+    force: bool,
+) -> None:
+    """`calibrate` without --fsr-noise: the leg scale, written to ``out``."""
+    from hsrwalk.experiment.calibrate import run_leg_calibration
     from hsrwalk.experiment.runs import default_run_dir
-    from hsrwalk.io import atomic_write_json, atomic_write_text
-    from hsrwalk.optim.evaluators import make_evaluator
-    from hsrwalk.spec.base import to_yaml
     from hsrwalk.spec.experiment import load_experiment
 
-    spec = load_experiment(
-        spec_file or ROOT / "experiments" / "paper-uncalibrated.yaml",
-        _backend_overrides(backend, workers, ray_address),
-    )
+    if not target_cm > 0:
+        raise ArgumentError(f"--target-cm: must be > 0 cm, got {target_cm:g}")
+    spec = load_experiment(spec_file or ROOT / "experiments" / "paper-uncalibrated.yaml", overrides)
     where = run_dir or default_run_dir("calibrate")
-    with claim_run_dir(where, spec, spec.perturbations[0].seed, force=force):
-        ev = make_evaluator(spec.backend, spec.workers, spec.ray_address)
-        try:
-            from rich.console import Console
-
-            with Console(stderr=True).status("calibrating") as status:
-                result = calibrate_legs(
-                    spec,
-                    Runner(ev, RolloutCache(where), False),
-                    target_cm / 100,
-                    progress=lambda w, r, t: status.update(w),
-                )
-        finally:
-            ev.close()
-    legs = result.robot.legs
-    header = (
-        f"# Calibrated by `hsrwalk calibrate --target-cm {target_cm:g}`: thigh and shank of the robot in\n"
-        f"# {spec_file or 'experiments/paper-uncalibrated.yaml'} scaled by {result.scale:.6f}, so that the constant-COM-height\n"
-        f"# condition's maximum step is {100 * result.max_step:.2f} cm (paper: {target_cm:g} cm). Everything else as in the\n"
-        "# uncalibrated spec (see data/robots/hsrix.yaml for where each number comes from).\n"
-    )
-    atomic_write_text(out, header + to_yaml(result.robot))
-    atomic_write_json(
-        where / "calibration.json",
-        {"scale": result.scale, "max_step_cm": 100 * result.max_step, "target_cm": target_cm,
-         "thigh_length_m": legs.thigh_length, "shank_length_m": legs.shank_length,
-         "trials": [{"scale": s, "max_step_cm": 100 * m} for s, m in result.trials]},
-    )  # fmt: skip
+    source = str(spec_file or "experiments/paper-uncalibrated.yaml")
+    with _status("calibrating") as status:
+        result = run_leg_calibration(
+            spec,
+            out,
+            where,
+            target_cm,
+            source,
+            progress=lambda w, r, t: status.update(w),
+            force=force,
+        )
     typer.echo(
-        f"leg scale {result.scale:.4f}: thigh = shank = {100 * legs.thigh_length:.3f} cm, "
+        f"leg scale {result.scale:.4f}: thigh = shank = {100 * result.robot.legs.thigh_length:.3f} cm, "
         f"constant-height maximum step {100 * result.max_step:.2f} cm; wrote {out}"
     )
 
@@ -744,7 +681,7 @@ def _calibrate_noise(
     from hsrwalk.spec.experiment import load_experiment
 
     if not target > 0:
-        raise HsrwalkError(f"--target-f: must be > 0 N, got {target:g}")
+        raise ArgumentError(f"--target-f: must be > 0 N, got {target:g}")
     spec = load_experiment(spec_file or ROOT / "experiments" / "paper.yaml", overrides)
     where = run_dir or default_run_dir("calibrate-noise")
     with _status("calibrating the FSR noise"):
@@ -804,17 +741,10 @@ def view(
     """
     import subprocess
 
-    from hsrwalk.errors import RunDirError
+    from hsrwalk.experiment.layout import find_recordings
     from hsrwalk.record.rerun import rerun_cli
 
-    if not run_dir.is_dir():
-        raise RunDirError(f"{run_dir}: not a directory")
-    files = sorted(run_dir.rglob("*.rrd"))
-    if condition is not None:
-        files = [f for f in files if f.parent.name.startswith(f"{condition}-S")]
-    if not files:
-        what = f" for condition {condition!r}" if condition else ""
-        raise RunDirError(f"{run_dir}: no recordings (.rrd){what}")
+    files = find_recordings(run_dir, condition)
     cmd = [rerun_cli(), *map(str, files)]
     if dry_run:
         typer.echo(" ".join(cmd))

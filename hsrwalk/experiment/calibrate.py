@@ -10,13 +10,20 @@ prediction to hold against the paper's 6.5 cm, never a calibration target.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from hsrwalk.errors import CalibrationError
+from hsrwalk.experiment.cache import RolloutCache
+from hsrwalk.experiment.lock import claim_run_dir
 from hsrwalk.experiment.replicates import replicates
-from hsrwalk.experiment.run import Maker, Runner, replicate_maker, search_max_steps
+from hsrwalk.experiment.run import Maker, Progress, Runner, replicate_maker, search_max_steps
+from hsrwalk.io import atomic_write_json, atomic_write_text
+from hsrwalk.optim.evaluators import make_evaluator
+from hsrwalk.spec.base import to_yaml
 from hsrwalk.spec.experiment import ExperimentSpec
 from hsrwalk.spec.robot import RobotSpec
 
@@ -174,27 +181,91 @@ def calibrate_fsr_noise(
     return NoiseCalibration(noise, f, trials)
 
 
+@contextmanager
+def _runner(spec: ExperimentSpec, out: Path) -> Iterator[Runner]:
+    """A runner on the spec's backend, caching in ``out``, without recordings; closed on exit."""
+    ev = make_evaluator(spec.backend, spec.workers, spec.ray_address)
+    try:
+        yield Runner(ev, RolloutCache(out), False)
+    finally:
+        ev.close()
+
+
+def run_leg_calibration(
+    spec: ExperimentSpec,
+    robot_out: Path,
+    run_dir: Path,
+    target_cm: float,
+    source: str,
+    *,
+    progress: Progress | None = None,
+    force: bool = False,
+) -> Calibration:
+    """`hsrwalk calibrate` as a library call: :func:`calibrate_legs`, walks cached in ``run_dir``.
+
+    Writes the calibrated robot (see :func:`write_calibrated_robot`) and
+    ``run_dir/calibration.json``.
+
+    Args:
+        spec: The (uncalibrated) experiment.
+        robot_out: The calibrated robot YAML to write.
+        run_dir: Where the calibration's walks are kept (locked, see
+            :func:`~hsrwalk.experiment.lock.claim_run_dir`).
+        target_cm: The constant-height maximum step to match [cm] (paper: 5.5).
+        source: The experiment spec's file, as named in the robot file's header.
+        progress: Called with a status line per search round.
+        force: Start ``run_dir`` afresh even when it holds another spec's run.
+
+    Raises:
+        CalibrationError: The target lies outside what the scale bracket can reach.
+    """
+    with (
+        claim_run_dir(run_dir, spec, spec.perturbations[0].seed, force=force),
+        _runner(spec, run_dir) as runner,
+    ):
+        result = calibrate_legs(spec, runner, target_cm / 100, progress=progress)
+    write_calibrated_robot(robot_out, result, target_cm, source)
+    legs = result.robot.legs
+    atomic_write_json(
+        run_dir / "calibration.json",
+        {"scale": result.scale, "max_step_cm": 100 * result.max_step, "target_cm": target_cm,
+         "thigh_length_m": legs.thigh_length, "shank_length_m": legs.shank_length,
+         "trials": [{"scale": s, "max_step_cm": 100 * m} for s, m in result.trials]},
+    )  # fmt: skip
+    return result
+
+
+def write_calibrated_robot(path: Path, result: Calibration, target_cm: float, source: str) -> Path:
+    """Write the calibrated robot YAML, its header saying how it was made (atomically).
+
+    Args:
+        path: The robot YAML to write.
+        result: The calibration.
+        target_cm: The maximum step it matched [cm].
+        source: The experiment spec's file whose robot was scaled.
+    """
+    header = (
+        f"# Calibrated by `hsrwalk calibrate --target-cm {target_cm:g}`: thigh and shank of the robot in\n"
+        f"# {source} scaled by {result.scale:.6f}, so that the constant-COM-height\n"
+        f"# condition's maximum step is {100 * result.max_step:.2f} cm (paper: {target_cm:g} cm). Everything else as in the\n"
+        "# uncalibrated spec (see data/robots/hsrix.yaml for where each number comes from).\n"
+    )
+    return atomic_write_text(path, header + to_yaml(result.robot))
+
+
 def run_noise_calibration(spec: ExperimentSpec, out: Path, target: float) -> NoiseCalibration:
     """`hsrwalk calibrate --fsr-noise` as a library call: the constant condition's maximum step on
     the unperturbed robot, then :func:`calibrate_fsr_noise` there; writes ``fsr_noise.json``."""
-    from hsrwalk.experiment.cache import RolloutCache
-    from hsrwalk.experiment.run import search_max_steps
     from hsrwalk.experiment.runs import init_run_dir
-    from hsrwalk.io import atomic_write_json
-    from hsrwalk.optim.evaluators import make_evaluator
 
     init_run_dir(out, spec, spec.perturbations[0].seed)
-    ev = make_evaluator(spec.backend, spec.workers, spec.ray_address)
-    try:
-        runner = Runner(ev, RolloutCache(out), False)
+    with _runner(spec, out) as runner:
         nominal = replicates(spec.replicates.model_copy(update={"n": 1}))
         maker = replicate_maker(spec, spec.perturbations[0], "constant", nominal)
         step = search_max_steps(runner, {"constant": maker}, spec.max_step)["constant"].result
         if math.isnan(step):
             raise CalibrationError("calibration: the constant condition completes no step length")
         result = calibrate_fsr_noise(spec, runner, target, step)
-    finally:
-        ev.close()
     atomic_write_json(
         out / "fsr_noise.json",
         {"noise_N": result.noise, "f_N": result.f, "target_f_N": target, "step_cm": 100 * step,

@@ -21,18 +21,28 @@ from hsrwalk.experiment.lock import claim_run_dir
 from hsrwalk.io import atomic_write, atomic_write_json, atomic_write_text
 from hsrwalk.optim.evaluators import make_evaluator
 from hsrwalk.optim.tpep import TpepResult, minimize_problem
-from hsrwalk.spec.base import load_yaml, to_yaml, validate
+from hsrwalk.spec.base import load_spec, to_yaml
 from hsrwalk.spec.optimize import DECISION, OptimizeSpec
 
 CHECKPOINT = "tpep.ckpt"
 
 
-def load_run_spec(run_dir: Path) -> OptimizeSpec:
-    """The resolved spec of an optimisation run directory (for ``--resume``)."""
+def load_run_spec(run_dir: Path, overrides: dict[str, Any] | None = None) -> OptimizeSpec:
+    """The resolved spec of an optimisation run directory (for ``--resume``).
+
+    Args:
+        run_dir: The run directory.
+        overrides: Values to set before validating, by dotted YAML path (e.g.
+            ``{"workers": 2}``), as :func:`~hsrwalk.spec.base.load_spec` does.
+
+    Raises:
+        RunDirError: ``run_dir`` holds no ``spec.resolved.yaml``.
+        SpecError: The spec, with the overrides set, is invalid.
+    """
     f = run_dir / "spec.resolved.yaml"
     if not run_dir.is_dir() or not f.exists():
         raise RunDirError(f"{run_dir}: not an optimisation run directory (no spec.resolved.yaml)")
-    return validate(OptimizeSpec, load_yaml(f))
+    return load_spec(OptimizeSpec, f, overrides)
 
 
 def run_optimize(

@@ -3,9 +3,15 @@
 from __future__ import annotations
 
 import math
-from typing import Any
+from collections.abc import Collection
+from typing import TYPE_CHECKING, Any
 
 import pandas as pd
+
+if TYPE_CHECKING:
+    from hsrwalk.cpg.analysis import CpgAnalysis
+    from hsrwalk.robot.model import RobotModel
+    from hsrwalk.sim.stand import StandReport
 
 LABELS = {
     "constant": "constant COM height, cycloid foot",
@@ -40,13 +46,21 @@ def short(text: str) -> str:
 
 
 def _table(title: str, cols: list[str], left: int) -> Any:
-    """A rich table whose cells fold rather than being cut; the first ``left`` columns text."""
+    """A results table (condition legend below) whose cells fold rather than being cut; the
+    first ``left`` columns text."""
     from rich import box
+
+    return _plain_table(title, cols, cols[:left], box=box.SIMPLE_HEAD, caption=LEGEND)
+
+
+def _plain_table(title: str, cols: list[str], text: Collection[str], **kwargs: Any) -> Any:
+    """A rich table whose cells fold rather than being cut; the ``text`` columns left-justified,
+    the others (numbers) right-justified. ``kwargs`` go to :class:`rich.table.Table`."""
     from rich.table import Table
 
-    t = Table(title=title, box=box.SIMPLE_HEAD, highlight=False, caption=LEGEND)
-    for i, col in enumerate(cols):
-        t.add_column(col, justify="left" if i < left else "right", overflow="fold")
+    t = Table(title=title, highlight=False, **kwargs)
+    for col in cols:
+        t.add_column(col, justify="left" if col in text else "right", overflow="fold")
     return t
 
 
@@ -99,14 +113,84 @@ def print_report(m: pd.DataFrame, f: pd.DataFrame) -> str:
     return print_tables([*means_tables(m), findings_table(f)])
 
 
-def print_sensitivity(result: dict[str, object]) -> None:
-    """Print a sensitivity result: per condition, the spread of f and of the ZMP variances."""
-    from rich.console import Console
-    from rich.table import Table
+def robot_table(name: str, model: RobotModel, com_height: float, report: StandReport) -> Any:
+    """`hsrwalk robot`: mass, height, nominal COM height and the standing test of a robot.
 
-    t = Table(title="spread under micro-perturbations (CV = std / mean)", highlight=False)
-    for col in ("condition", "S cm", "done", "f N", "CV f", "CV var x", "CV var y"):
-        t.add_column(col, justify="left" if col == "condition" else "right")
+    Args:
+        name: The robot's name.
+        model: Its kinematic model (mass [kg], height [m]).
+        com_height: The nominal COM height Zc [m].
+        report: The standing test's result.
+    """
+    t = _plain_table(f"robot {name}", ["quantity", "value"], ["quantity"])
+    t.add_row("mass [kg]", f"{model.mass:.4f}")
+    t.add_row("height [cm]", f"{100 * model.height():.2f}")
+    t.add_row("nominal COM height Zc [cm]", f"{100 * com_height:.2f}")
+    t.add_row("standing: max |F_l+F_r-mg| after settle [N]", f"{report.max_grf_error:.3g}")
+    t.add_row("standing: ZMP inside support", str(report.zmp_inside))
+    t.add_row("standing: torso drift [mm]", f"{1000 * report.drift:.3f}")
+    t.add_row("standing: outcome", report.outcome or "stood")
+    return t
+
+
+def cpg_table(result: CpgAnalysis, duration: float, t_ss: float, t_ds: float) -> Any:
+    """`hsrwalk cpg`: both oscillators' half periods, peak times and amplitudes beside the targets.
+
+    Args:
+        result: The open-loop analysis.
+        duration: Open-loop time [s].
+        t_ss: Single-support time Tss [s] (the positive half's target).
+        t_ds: Double-support time Tds [s] (the negative half's target).
+    """
+    t = _plain_table(
+        f"CPG open loop, {duration:g} s",
+        ["quantity", "o1 (COM)", "o2 (foot)", "target"],
+        ["quantity"],
+    )
+    rows = [
+        ("positive half [s]", "positive_half_s", t_ss),
+        ("negative half [s]", "negative_half_s", t_ds),
+        ("start to maximum [s]", "time_to_max_s", t_ss / 2),
+        ("start to minimum [s]", "time_to_min_s", t_ds / 2),
+        ("amplitude, first period", "amplitude_first", 1.0),
+        ("amplitude, final period", "amplitude_final", 1.0),
+    ]
+    for label, key, target in rows:
+        t.add_row(
+            label, f"{getattr(result.o1, key):.4f}", f"{getattr(result.o2, key):.4f}", f"{target:g}"
+        )
+    return t
+
+
+def constraints_line(result: CpgAnalysis) -> str:
+    """The constraints c1..c12 of a CPG analysis on one line, e.g. ``c1=+0.0012  c2=...``."""
+    cons = "  ".join(f"c{i + 1}={v:+.4f}" for i, v in enumerate(result.constraints))
+    return f"constraints: {cons}"
+
+
+def metrics_table(m: dict[str, Any]) -> Any:
+    """`hsrwalk simulate`: one walk's outcome, f and ZMP variances (``metrics.json``'s keys)."""
+    t = _plain_table(
+        f"{m['condition']} walk, S = {m['step_length_cm']:g} cm", ["metric", "value"], ["metric"]
+    )
+    rows = [
+        ("outcome", str(m["outcome"])),
+        ("steps completed", str(m["n_steps"])),
+        ("f = sum |F_l + F_r - m g| [N]", f"{m['f_N']:.2f}"),
+        ("ZMP variance x (vs planned) [cm^2]", f"{m['zmp_var_x_cm2']:.4f}"),
+        ("ZMP variance y (vs planned) [cm^2]", f"{m['zmp_var_y_cm2']:.4f}"),
+        ("fell", str(m["fell"])),
+        ("singularity", str(m["singularity"])),
+    ]
+    for k, v in rows:
+        t.add_row(k, v)
+    return t
+
+
+def sensitivity_table(result: dict[str, object]) -> Any:
+    """A sensitivity result: per condition, the spread of f and of the ZMP variances."""
+    cols = ["condition", "S cm", "done", "f N", "CV f", "CV var x", "CV var y"]
+    t = _plain_table("spread under micro-perturbations (CV = std / mean)", cols, ["condition"])
     conditions: dict[str, dict[str, object]] = result["conditions"]  # type: ignore[assignment]
     for c, s in conditions.items():
         f: dict[str, float] = s["f_N"]  # type: ignore[assignment]
@@ -116,29 +200,29 @@ def print_sensitivity(result: dict[str, object]) -> None:
         done = f"{outcomes.get('completed', 0)}/{sum(outcomes.values())}"
         pct = [_fmt(100 * d["cv"], 1) + " %" for d in (f, vx, vy)]
         t.add_row(c, _fmt(s["step_length_cm"], 1), done, _fmt(f["mean"], 1), *pct)
-    Console().print(t, markup=False)
+    return t
+
+
+def print_sensitivity(result: dict[str, object]) -> str:
+    """Print :func:`sensitivity_table`; returns the text."""
+    return print_tables([sensitivity_table(result)])
 
 
 def _value(v: object) -> str:
     return f"{v:g}" if isinstance(v, float) else str(v)
 
 
-def print_sweep(summary: pd.DataFrame) -> None:
-    """Print a sweep's summary: one row per point and condition, f and the ZMP variances."""
-    from rich.console import Console
-    from rich.table import Table
-
+def sweep_table(summary: pd.DataFrame) -> Any:
+    """A sweep's summary: one row per point and condition, f and the ZMP variances."""
     fixed = {"point", "condition", "step_length_cm", "metric", "walks", "n", "mean", "std", "cv",
              "ci_low", "ci_high", "s_per_walk", "max_step_cm"}  # fmt: skip
     fields = [c for c in summary.columns if c not in fixed]
-    t = Table(
-        title="sweep: means of completed replicates +- 95 % interval half-width", highlight=False
-    )
     heads = [f if f == "case" else f"x{i + 1}" for i, f in enumerate(fields)]  # paths: caption
-    t.caption = "; ".join(f"{h} = {f}" for h, f in zip(heads, fields, strict=True) if h != f)
-    for col in ("#", *heads, "condition", "S cm", "done", "f N", "+-", "CV f", "var x", "var y"):
-        left = col in ("condition", *heads)
-        t.add_column(col, justify="left" if left else "right", overflow="fold")
+    cols = ["#", *heads, "condition", "S cm", "done", "f N", "+-", "CV f", "var x", "var y"]
+    t = _plain_table(
+        "sweep: means of completed replicates +- 95 % interval half-width", cols, [*heads, "condition"],
+        caption="; ".join(f"{h} = {f}" for h, f in zip(heads, fields, strict=True) if h != f),
+    )  # fmt: skip
     for (point, cond, step), g in summary.groupby(
         ["point", "condition", "step_length_cm"], sort=False
     ):
@@ -150,4 +234,9 @@ def print_sweep(summary: pd.DataFrame) -> None:
             _fmt((f["ci_high"] - f["ci_low"]) / 2, 1),
             _fmt(100 * f["cv"], 1) + " %", _fmt(vx["mean"], 3), _fmt(vy["mean"], 3),
         )  # fmt: skip
-    Console().print(t, markup=False)
+    return t
+
+
+def print_sweep(summary: pd.DataFrame) -> str:
+    """Print :func:`sweep_table`; returns the text."""
+    return print_tables([sweep_table(summary)])
