@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 
 import pytest
+import typer
 from typer.testing import CliRunner
 
 from hsrwalk import __version__
@@ -18,11 +20,17 @@ runner = CliRunner()
 
 
 def test_help_lists_commands_with_examples():
-    """--help names every command; a command's help shows an example."""
-    result = runner.invoke(app, ["--help"])
+    """The main --help names every registered command, and every command's --help shows an example
+    (``Example:`` or ``Examples:`` followed by an ``hsrwalk <command>`` line)."""
+    commands = typer.main.get_command(app).commands
+    assert len(commands) >= 10
+    result = runner.invoke(app, ["--help"], env={"COLUMNS": "200"})
     assert result.exit_code == 0
-    for cmd in ("schema", "urdf", "robot"):
-        assert cmd in result.output
+    for name in commands:
+        assert re.search(rf"^\W*{re.escape(name)}\s", result.output, re.MULTILINE), name
+        sub = runner.invoke(app, [name, "--help"], env={"COLUMNS": "200"})
+        assert sub.exit_code == 0, name
+        assert re.search(rf"Examples?:.*?hsrwalk {re.escape(name)}\b", sub.output, re.DOTALL), name
     sub = runner.invoke(app, ["urdf", "--help"])
     assert "Example: hsrwalk urdf data/robots/hsrix.yaml" in sub.output
 
