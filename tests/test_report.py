@@ -79,17 +79,102 @@ def test_report_files(tmp_path):
     assert (tmp_path / "figures" / "f_box.png").exists()
 
 
+def _cells(table) -> list[str]:
+    """Every header line and cell of a rich table, as printed when nothing is cut or folded."""
+    out = []
+    for col in table.columns:
+        out.extend(str(col.header).split("\n"))
+        out.extend(str(c) for c in col._cells)
+    return [c for c in out if c]
+
+
+def _assert_whole_at_80(tables) -> str:
+    """Print ``tables`` at 80 columns: no line longer, no ellipsis, and every header and cell
+    whole on one line (not folded across lines)."""
+    text = print_tables(tables, width=80)
+    assert max(len(line) for line in text.splitlines()) <= 80
+    assert "…" not in text
+    for t in tables:
+        for cell in _cells(t):
+            assert any(cell in line for line in text.splitlines()), cell
+    return text
+
+
 def test_tables_cut_no_cell_at_80_columns():
     """At 80 columns every number of the means and findings tables is printed whole."""
     t = _table()
     m, f = means(t), findings(t)
-    text = print_tables([*means_tables(m), findings_table(f)], width=80)
-    assert max(len(line) for line in text.splitlines()) <= 80
-    assert "…" not in text
+    text = _assert_whole_at_80([*means_tables(m), findings_table(f)])
     for v in (*m["f_N"], *m["paper_f_N"], *f["ratio"]):
         assert re.search(rf"(^|\s){v:.1f}" if v > 100 else rf"{v:.3f}", text)
     for v in f["verdict"]:
         assert v in text
+
+
+def test_report_command_cuts_nothing_at_80_columns(tmp_path):
+    """`hsrwalk report RUN` in an 80-column terminal prints no cut cell and no line over 80."""
+    from typer.testing import CliRunner
+
+    from hsrwalk.cli import app
+
+    _table().to_csv(tmp_path / "results.csv", index=False)
+    result = CliRunner().invoke(app, ["report", str(tmp_path)], env={"COLUMNS": "80"})
+    assert result.exit_code == 0, result.output
+    tables = result.output.split("\nwrote ")[0]  # the file names after the tables are paths
+    assert "…" not in tables
+    assert max(len(line) for line in tables.splitlines()) <= 80
+    assert "protocol" in tables
+    for verdict in findings(_table())["verdict"]:
+        assert verdict in tables
+
+
+def test_command_tables_cut_nothing_at_80_columns():
+    """The robot, cpg, simulate, sensitivity and sweep tables print whole at 80 columns."""
+    import numpy as np
+
+    from hsrwalk.cpg.analysis import analyze
+    from hsrwalk.cpg.matsuoka import run_open_loop
+    from hsrwalk.experiment.sensitivity import summarise
+    from hsrwalk.report.tables import (
+        cpg_table,
+        metrics_table,
+        robot_table,
+        sensitivity_table,
+        sweep_table,
+    )
+    from hsrwalk.robot.model import RobotModel
+    from hsrwalk.sim.stand import StandReport
+    from hsrwalk.spec import load_robot, load_yaml, validate
+    from hsrwalk.spec.cpg import CpgParams
+
+    from .conftest import ROBOT_YAML, ROOT
+
+    spec = load_robot(ROBOT_YAML)
+    stood = StandReport(3.0, 1.0, 0.123, True, 1.2e-4, None, np.zeros(1), np.zeros((1, 2)))
+    params = validate(CpgParams, load_yaml(ROOT / "data" / "cpg" / "paper-table3.yaml"))
+    cpg = analyze(run_open_loop(params, 8.4), 0.8, 0.4)
+    metrics = {"condition": "cpg-feedback", "step_length_cm": 5.6, "outcome": "completed",
+               "n_steps": 7, "f_N": 13513.123, "zmp_var_x_cm2": 0.3456, "zmp_var_y_cm2": 0.1234,
+               "fell": False, "singularity": False}  # fmt: skip
+    walks = [{"outcome": "completed", "f_N": 1000.0 + k, "zmp_var_x_cm2": 0.3 + k / 100,
+              "zmp_var_y_cm2": 0.1} for k in range(8)]  # fmt: skip
+    sens = {"conditions": {c: {"step_length_cm": 5.5, **summarise(walks)} for c in F}}
+    means_of = {"f_N": 15341.43, "zmp_var_x_cm2": 0.3456, "zmp_var_y_cm2": 0.1234}
+    rows = [{"point": p, "case": case, "sim.fsr.noise": noise, "condition": c,
+             "step_length_cm": 5.5, "metric": metric, "walks": 4, "n": 4, "mean": mean,
+             "std": mean / 100, "cv": 0.0123, "ci_low": 0.98 * mean, "ci_high": 1.02 * mean,
+             "s_per_walk": 3.2}
+            for p, (case, noise) in enumerate([("compliant", 0.0), ("rigid", 4.3228)])
+            for c in F for metric, mean in means_of.items()]  # fmt: skip
+    _assert_whole_at_80(
+        [
+            robot_table(spec.name, RobotModel(spec), spec.nominal.com_height, stood),
+            cpg_table(cpg, 8.4, 0.8, 0.4),
+            metrics_table(metrics),
+            sensitivity_table(sens),
+            sweep_table(pd.DataFrame(rows)),
+        ]
+    )
 
 
 def test_not_a_run_directory(tmp_path):

@@ -73,7 +73,7 @@ def _pm(row: Any, key: str, nd: int) -> tuple[str, str]:
 def means_tables(m: pd.DataFrame) -> list[Any]:
     """The means with their 95 % intervals, as two tables that fit 80 columns."""
     t1 = _table("f and the maximum step (means, +- 95 % interval)", ["protocol", "cond", "S cm",
-                "done", "f N", "+-", "paper f N", "max S cm", "paper cm"], 2)  # fmt: skip
+                "done", "f N", "+-", "paper\nf N", "max S\ncm", "paper\ncm"], 2)  # fmt: skip
     t2 = _table("ZMP variance vs planned, cm^2 (means, +- 95 % interval)",
                 ["protocol", "cond", "var x", "+-", "var y", "+-"], 2)  # fmt: skip
     for _, r in m.iterrows():
@@ -214,14 +214,17 @@ def _value(v: object) -> str:
 
 def sweep_table(summary: pd.DataFrame) -> Any:
     """A sweep's summary: one row per point and condition, f and the ZMP variances."""
+    from rich import box
+
     fixed = {"point", "condition", "step_length_cm", "metric", "walks", "n", "mean", "std", "cv",
              "ci_low", "ci_high", "s_per_walk", "max_step_cm"}  # fmt: skip
     fields = [c for c in summary.columns if c not in fixed]
     heads = [f if f == "case" else f"x{i + 1}" for i, f in enumerate(fields)]  # paths: caption
-    cols = ["#", *heads, "condition", "S cm", "done", "f N", "+-", "CV f", "var x", "var y"]
+    cols = ["#", *heads, "cond", "S cm", "done", "f N", "+-", "CV f", "var x", "var y"]
+    legend = [f"{h} = {f}" for h, f in zip(heads, fields, strict=True) if h != f]
     t = _plain_table(
-        "sweep: means of completed replicates +- 95 % interval half-width", cols, [*heads, "condition"],
-        caption="; ".join(f"{h} = {f}" for h, f in zip(heads, fields, strict=True) if h != f),
+        "sweep: means of completed replicates +- 95 % interval half-width", cols, [*heads, "cond"],
+        box=box.SIMPLE_HEAD, collapse_padding=True, pad_edge=False, caption="; ".join([*legend, LEGEND]),
     )  # fmt: skip
     for (point, cond, step), g in summary.groupby(
         ["point", "condition", "step_length_cm"], sort=False
@@ -229,7 +232,7 @@ def sweep_table(summary: pd.DataFrame) -> Any:
         by = {r["metric"]: r for _, r in g.iterrows()}
         f, vx, vy = by["f_N"], by["zmp_var_x_cm2"], by["zmp_var_y_cm2"]
         t.add_row(
-            str(point), *[_value(f[c]) for c in fields], str(cond), _fmt(step, 1),
+            str(point), *[_value(f[c]) for c in fields], SHORT.get(str(cond), str(cond)), _fmt(step, 1),
             f"{int(f['n'])}/{int(f['walks'])}", _fmt(f["mean"], 1),
             _fmt((f["ci_high"] - f["ci_low"]) / 2, 1),
             _fmt(100 * f["cv"], 1) + " %", _fmt(vx["mean"], 3), _fmt(vy["mean"], 3),
