@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/schemas/optimize.json
 # A quick (small-budget) version of the CPG optimisation of Hong & Lee 2016, section 2.3 (eq. 8), on the HanSaRam-IX-like robot.
 # Decision vector x = (c, tau, tau', a, k_com, k_foot); objective f = sum over the seven-step walk of
 # |F_l + F_r - m g| plus P when the robot falls; twelve equality constraints c1..c12 on the CPG outputs.

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/schemas/experiment.json
 # experiments/paper.yaml repeated over mass asymmetries (the real HSR-IX's left and right GRFs differ),
 # so that each finding comes with its spread.
 # Run: hsrwalk run-experiment experiments/paper-repeats.yaml

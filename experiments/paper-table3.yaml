@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/schemas/experiment.json
 # Hong & Lee 2016, section 3, with the paper's own Table 3 CPG parameters.
 #   1. constant COM height, cycloid swing foot;
 #   2. vertical COM and foot motions from the CPG, no feedback (k_com = k_foot = 0);

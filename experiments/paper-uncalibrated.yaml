@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/schemas/experiment.json
 # Hong & Lee 2016, section 3, on the uncalibrated HanSaRam-IX-like robot (thigh = shank = 10 cm,
 # our choice). Same protocol as experiments/paper.yaml.
 # Run: hsrwalk run-experiment experiments/paper-uncalibrated.yaml

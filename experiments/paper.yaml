@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/schemas/experiment.json
 # Hong & Lee 2016, section 3: the three walking experiments on the HanSaRam-IX-like robot.
 #   1. constant COM height, cycloid swing foot;
 #   2. vertical COM and foot motions from the CPG, no feedback (k_com = k_foot = 0);

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/schemas/sweep.json
 # The sources of chaos and of fidelity, one at a time (issue: walks that are not chaotic).
 # Every case changes one thing from the default spec; every case walks the three conditions at
 # the common step of 5.5 cm with 4 paired replicates (seeded 1 um / 1 urad perturbations).

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/schemas/sweep.json
 # Noisy FSRs: does the GRF feedback, which reads |F_l + F_r - m g| from them, then behave as the
 # paper's? The noise sigma is the one unknown, calibrated to the paper's one datum, the
 # constant-height f of 15341 N (hsrwalk calibrate --fsr-noise: sigma = 4.3228 N per reading,

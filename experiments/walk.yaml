@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/schemas/walk.json
 # A constant-COM-height walk of the HanSaRam-IX-like robot: seven steps of 4 cm.
 # Run: hsrwalk simulate experiments/walk.yaml --out runs/walk
 robot: ../data/robots/hsrix.yaml

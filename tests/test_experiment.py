@@ -153,7 +153,7 @@ def test_scaled_robot_keeps_height(spec):
 def test_shipped_calibrated_robot_documents_itself():
     """The calibrated robot YAML says how it was made, and its legs are shorter than the default."""
     text = (ROOT / "data" / "robots" / "hsrix-calibrated.yaml").read_text()
-    assert text.startswith("# Calibrated by `hsrwalk calibrate --target-cm 5.5`")
+    assert text.split("\n", 1)[1].startswith("# Calibrated by `hsrwalk calibrate --target-cm 5.5`")
     from hsrwalk.spec import load_robot
 
     cal, raw = (

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../docs/schemas/cpg.json
 # CPG parameters optimised by TPEP (hsrwalk optimize), seed 0, 480 candidates x 2 replicates; mean f = 1987.337 N, max |c| = 0.0408
 c: 2.977
 tau: 0.313

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../docs/schemas/cpg.json
 # Hong & Lee 2016, Table 3: CPG parameters optimised by TPEP (with Table 1's weights and initial
 # states and Table 2's amplitude scaling factors, which are the defaults of the other fields).
 c: 2.977

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../docs/schemas/robot.json
 # Calibrated by `hsrwalk calibrate --target-cm 5.5`: thigh and shank of the robot in
 # experiments/paper-uncalibrated.yaml scaled by 0.945267, so that the constant-COM-height
 # condition's maximum step is 5.50 cm (paper: 5.5 cm). Everything else as in the

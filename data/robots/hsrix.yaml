@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../docs/schemas/robot.json
 # HanSaRam-IX-like humanoid (HSR-IX, Hong & Lee 2016, section 3).
 # Paper: 52.8 cm tall, 5.5 kg, 6 DC motors with harmonic drives per leg, 4 FSRs per sole,
 # Zc = 23.95 cm. Link lengths, hip spacing and foot size of HSR-IX are not public: the numbers marked

@@ -26,6 +26,7 @@ from hsrwalk.optim.evaluators import make_evaluator
 from hsrwalk.spec.base import to_yaml
 from hsrwalk.spec.experiment import ExperimentSpec
 from hsrwalk.spec.robot import RobotSpec
+from hsrwalk.spec.schema import schema_comment
 
 
 @dataclass
@@ -236,7 +237,8 @@ def run_leg_calibration(
 
 
 def write_calibrated_robot(path: Path, result: Calibration, target_cm: float, source: str) -> Path:
-    """Write the calibrated robot YAML, its header saying how it was made (atomically).
+    """Write the calibrated robot YAML (atomically): its schema line (see
+    :func:`~hsrwalk.spec.schema.schema_comment`), then a header saying how it was made.
 
     Args:
         path: The robot YAML to write.
@@ -250,7 +252,7 @@ def write_calibrated_robot(path: Path, result: Calibration, target_cm: float, so
         f"# condition's maximum step is {100 * result.max_step:.2f} cm (paper: {target_cm:g} cm). Everything else as in the\n"
         "# uncalibrated spec (see data/robots/hsrix.yaml for where each number comes from).\n"
     )
-    return atomic_write_text(path, header + to_yaml(result.robot))
+    return atomic_write_text(path, schema_comment("robot", path) + header + to_yaml(result.robot))
 
 
 def run_noise_calibration(spec: ExperimentSpec, out: Path, target: float) -> NoiseCalibration:

@@ -255,11 +255,15 @@ def set_path(data: dict[str, Any], path: list[str], value: object) -> None:
     node[path[-1]] = value
 
 
+#: Keys of a spec file that may hold a path to another YAML file (relative to the file) to inline.
+INCLUDES = ("robot", "cpg")
+
+
 def load_spec(
     model: type[M],
     path: str | Path,
     overrides: dict[str, Any] | None = None,
-    includes: tuple[str, ...] = ("robot", "cpg"),
+    includes: tuple[str, ...] = INCLUDES,
 ) -> M:
     """Load a spec file: ``includes`` keys may hold paths (relative to the file) to other YAML files.
 
@@ -275,7 +279,7 @@ def load_spec(
     return validate(model, data)
 
 
-def load_data(path: str | Path, includes: tuple[str, ...] = ("robot", "cpg")) -> dict[str, Any]:
+def load_data(path: str | Path, includes: tuple[str, ...] = INCLUDES) -> dict[str, Any]:
     """A spec file's mapping with the ``includes`` keys that hold paths (relative to the file)
     replaced by those files' mappings; not validated."""
     p = Path(path)

@@ -10,7 +10,9 @@ from __future__ import annotations
 
 from typing import Any, Literal
 
-from pydantic import model_validator
+from pydantic import GetJsonSchemaHandler, model_validator
+from pydantic.json_schema import JsonSchemaValue
+from pydantic_core import CoreSchema
 
 from hsrwalk.spec.base import SpecModel, field
 
@@ -52,3 +54,13 @@ class ReplicateSpec(SpecModel):
         if isinstance(data, int) and not isinstance(data, bool):
             return {"n": data}
         return data
+
+    @classmethod
+    def __get_pydantic_json_schema__(
+        cls, core_schema: CoreSchema, handler: GetJsonSchemaHandler
+    ) -> JsonSchemaValue:
+        """The JSON Schema: the mapping, or its shorthand, a bare count (``n``)."""
+        mapping = handler(core_schema)
+        n = dict(handler.resolve_ref_schema(mapping)["properties"]["n"])
+        n.pop("default", None)
+        return {"anyOf": [mapping, n]}
