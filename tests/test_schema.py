@@ -97,3 +97,10 @@ def test_unknown_family_is_an_argument_error():
         ArgumentError, match=r"^schema: unknown spec family 'nope' \(choose from robot, "
     ):
         schema("nope")
+
+
+def test_schema_help_names_every_family():
+    """`hsrwalk schema --help` names every spec family the library knows."""
+    result = CliRunner().invoke(app, ["schema", "--help"], env={"COLUMNS": "200"})
+    for kind in FAMILIES:
+        assert kind in result.output

@@ -17,8 +17,9 @@ from hsrwalk.record.trace import read_trace, write_trace
 @settings(max_examples=20, deadline=None)
 @given(hnp.arrays(np.float64, st.integers(0, 50)))
 def test_round_trip_is_exact(tmp_path_factory, x):
-    """Every float (NaN, infinities and signed zeros included), int and bool comes back bit for bit,
-    columns and their order unchanged; only the trace is left in the directory."""
+    """Every float comes back bit for bit (infinities and signed zeros included; a NaN as a NaN,
+    its sign and payload not kept by parquet), ints and bools exactly, columns and their order
+    unchanged; only the trace is left in the directory."""
     d = tmp_path_factory.mktemp("trace")
     trace = pd.DataFrame(
         {"t": np.arange(len(x)) * 0.005, "zmp_x": x, "n": np.arange(len(x)), "fell": x > 0}
@@ -27,7 +28,10 @@ def test_round_trip_is_exact(tmp_path_factory, x):
     back = read_trace(path)
     assert list(back.columns) == list(trace.columns)
     assert list(back.dtypes) == list(trace.dtypes)
-    assert back["zmp_x"].to_numpy().tobytes() == x.tobytes()
+    got = back["zmp_x"].to_numpy()
+    nan = np.isnan(x)
+    assert np.array_equal(np.isnan(got), nan)
+    assert got[~nan].tobytes() == x[~nan].tobytes()
     pd.testing.assert_frame_equal(back, trace, check_exact=True)
     assert os.listdir(d) == ["trace.parquet"]
 
