@@ -114,3 +114,17 @@ def test_com_tracking_reaches_target(robot_spec, model, x, y, z):
     p_torso, R = sol.p_torso, np.eye(3)
     com_check = p_torso + R @ model.com_local(sol.q)
     assert np.max(np.abs(com_check - com)) < 1e-7
+
+
+def test_target_at_the_hip_is_a_fold_limit_error(robot_spec):
+    """An ankle target 0.2 um below the hip is closer than equal thigh and shank can fold
+    (|thigh - shank| + 1 um): a FoldLimitError, not the singularity, naming the leg."""
+    from hsrwalk.errors import FoldLimitError
+
+    ik = LegIK(robot_spec)
+    hip = ik.hip_offset("right")
+    ankle_h = robot_spec.legs.ankle_height
+    p_torso = np.array([0.0, 0.0, ankle_h + 2e-7])
+    with pytest.raises(FoldLimitError) as info:
+        ik.solve("right", p_torso, np.eye(3), np.array([0.0, hip[1], 0.0]), np.eye(3))
+    assert str(info.value) == "right leg: target too close to the hip (0.000000 m)"

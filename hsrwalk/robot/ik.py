@@ -18,7 +18,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from hsrwalk.errors import HsrwalkError, WorkspaceBoundaryError
+from hsrwalk.errors import FoldLimitError, HsrwalkError, WorkspaceBoundaryError
 from hsrwalk.robot import kernels
 from hsrwalk.robot.rotations import Mat3
 from hsrwalk.robot.sides import SIDES, Side, lateral_sign
@@ -73,7 +73,7 @@ class LegIK:
         """The exception for a failing :func:`~hsrwalk.robot.kernels.leg_ik` status."""
         if status == kernels.STRETCHED:
             return WorkspaceBoundaryError(side, distance, self.limit)
-        return HsrwalkError(f"{side} leg: target too close to the hip ({distance:.6f} m)")
+        return FoldLimitError(f"{side} leg: target too close to the hip ({distance:.6f} m)")
 
     def hip_offset(self, side: Side) -> Vec:
         """The hip joint in the torso frame [m]."""
@@ -97,7 +97,7 @@ class LegIK:
 
         Raises:
             WorkspaceBoundaryError: The hip-ankle distance is >= thigh + shank - knee_margin.
-            HsrwalkError: The target is closer than |thigh - shank| (the leg cannot fold that far).
+            FoldLimitError: The target is closer than |thigh - shank| (the leg cannot fold that far).
         """
         q = np.empty(6)
         status, C = kernels.leg_ik(
