@@ -47,6 +47,10 @@ RayAddressOpt = Annotated[
         "--backend ray. Without it, --backend ray uses RAY_ADDRESS, else starts a local Ray."
     ),
 ]
+EngineOpt = Annotated[
+    str | None,
+    typer.Option(help="pybullet | mujoco: the physics engine (overrides the spec's sim.engine)."),
+]
 ForceOpt = Annotated[
     bool,
     typer.Option(help="Start the run directory afresh, even when it holds another spec's run."),
@@ -239,19 +243,22 @@ def simulate(
         Path | None, typer.Option(help="Run directory (default: runs/<time>-walk).")
     ] = None,
     record: Annotated[bool, typer.Option(help="Write the rerun recording run.rrd.")] = True,
+    engine: EngineOpt = None,
 ) -> None:
-    """Walk once in PyBullet and write metrics.json, trace.parquet, run.rrd and the resolved spec.
+    """Walk once and write metrics.json, trace.parquet, run.rrd and the resolved spec.
 
     Examples:
 
       hsrwalk simulate experiments/walk.yaml
 
       hsrwalk simulate experiments/walk.yaml --condition cpg-feedback --step-length 5 --out runs/fb
+
+      hsrwalk simulate experiments/walk.yaml --engine mujoco
     """
     from hsrwalk.experiment.runs import default_run_dir
     from hsrwalk.spec.walk import load_walk
 
-    overrides: dict[str, Any] = {}
+    overrides = _engine_override({}, engine)
     if condition is not None:
         overrides["condition"] = condition
     if step_length is not None:
@@ -266,6 +273,15 @@ def simulate(
     result = run_walk(spec, target, record=record)
     print_tables([metrics_table(result.metrics.to_dict())])
     typer.echo(f"run directory: {target}")
+
+
+def _engine_override(
+    overrides: dict[str, Any], engine: str | None, key: str = "sim.engine"
+) -> dict[str, Any]:
+    """``overrides`` with ``--engine`` set at ``key`` (the spec validates the name)."""
+    if engine is not None:
+        overrides[key] = engine
+    return overrides
 
 
 def _backend_overrides(
@@ -316,6 +332,7 @@ def optimize(
         int | None, typer.Option(help="Evaluation budget (overrides the spec).", min=2)
     ] = None,
     ray_address: RayAddressOpt = None,
+    engine: EngineOpt = None,
     force: ForceOpt = False,
 ) -> None:
     """Tune the CPG with TPEP (paper eq. 8): minimise the GRF oscillation under c1..c12.
@@ -330,11 +347,13 @@ def optimize(
 
       hsrwalk optimize --resume runs/opt
 
+      hsrwalk optimize --engine mujoco --out runs/opt-mujoco
+
       hsrwalk optimize --ray-address auto      # on a Ray cluster
     """
     from hsrwalk.experiment.optimize import run_optimize
 
-    overrides = _backend_overrides(backend, workers, ray_address)
+    overrides = _engine_override(_backend_overrides(backend, workers, ray_address), engine)
     if max_evals is not None:
         overrides["tpep.max_evals"] = max_evals
     spec, target = _optimize_spec(spec_file, out, resume, quick, overrides)
@@ -410,6 +429,7 @@ def run_experiment_cmd(
     backend: BackendOpt = None,
     workers: WorkersOpt = None,
     ray_address: RayAddressOpt = None,
+    engine: EngineOpt = None,
     force: ForceOpt = False,
 ) -> None:
     """Run the paper's three conditions: maximum step length, then the seven-step walks.
@@ -424,6 +444,8 @@ def run_experiment_cmd(
 
       hsrwalk run-experiment experiments/paper-uncalibrated.yaml --out runs/uncal
 
+      hsrwalk run-experiment experiments/paper-mujoco.yaml --out runs/paper-mujoco
+
       hsrwalk run-experiment --backend ray --ray-address head:6379 --out /shared/runs/paper
 
       hsrwalk report runs/uncal
@@ -434,7 +456,7 @@ def run_experiment_cmd(
 
     spec = load_experiment(
         spec_file or ROOT / "experiments" / "paper.yaml",
-        _backend_overrides(backend, workers, ray_address),
+        _engine_override(_backend_overrides(backend, workers, ray_address), engine),
     )
     target = out if out is not None else default_run_dir("experiment")
     from rich.console import Console
@@ -479,6 +501,7 @@ def sensitivity(
     ] = None,
     backend: BackendOpt = None,
     workers: WorkersOpt = None,
+    engine: EngineOpt = None,
 ) -> None:
     """Measure how chaotic the walks are: CV of f and of the ZMP variances under micro-perturbations.
 
@@ -502,7 +525,8 @@ def sensitivity(
         raise ArgumentError(f"--step-length: must be > 0 cm, got {step_length:g}")
     family = _replicate_family(n, kind, offset)
     spec = load_experiment(
-        spec_file or ROOT / "experiments" / "paper.yaml", _backend_overrides(backend, workers)
+        spec_file or ROOT / "experiments" / "paper.yaml",
+        _engine_override(_backend_overrides(backend, workers), engine),
     )
     target = out if out is not None else default_run_dir("sensitivity")
     with _status("walking the perturbed copies"):
@@ -540,6 +564,7 @@ def sweep(
     ] = None,
     backend: BackendOpt = None,
     workers: WorkersOpt = None,
+    engine: EngineOpt = None,
 ) -> None:
     """Walk a grid over spec fields, every point with paired replicates; summaries with intervals.
 
@@ -558,7 +583,10 @@ def sweep(
     from hsrwalk.report.tables import print_sweep
     from hsrwalk.spec.sweep import load_sweep
 
-    spec = load_sweep(spec_file, _backend_overrides(backend, workers))
+    overrides = _engine_override(
+        _backend_overrides(backend, workers), engine, "experiment.sim.engine"
+    )
+    spec = load_sweep(spec_file, overrides)
     check(spec)  # every grid point valid before the first walk
     target = out if out is not None else default_run_dir("sweep")
     with _progress("sweep") as bar:

@@ -114,6 +114,10 @@ def test_simulate_writes_run_directory(tmp_path):
         ),
         (["--step-length", "-1"], "error: --step-length: must be >= 0 cm, got -1\n"),
         (
+            ["--engine", "bullet"],
+            "error: sim.engine: input should be 'pybullet' or 'mujoco', got 'bullet'\n",
+        ),
+        (
             ["--step-length", "25"],
             "error: gait.command.step_length: the legs cannot reach a 25 cm step with the COM at 23.95 cm "
             "(left leg: target at the workspace boundary (knee-stretch singularity): hip-ankle distance "

@@ -63,7 +63,9 @@ class ExperimentSpec(SpecModel):
     """The paper's experiment: constant COM height, CPG without feedback, CPG with feedback."""
 
     robot: RobotSpec = field("The robot (or a path to its YAML)")
-    sim: SimSpec = field("PyBullet settings", default_factory=SimSpec)
+    sim: SimSpec = field(
+        "Physics settings (engine, time step, contact, FSRs)", default_factory=SimSpec
+    )
     gait: GaitSpec = field(
         "The walk (its step length is set by the protocols)", default_factory=GaitSpec
     )

@@ -120,7 +120,9 @@ class OptimizeSpec(SpecModel):
     feedback, subject to the twelve equality constraints c1..c12 (paper eq. 8)."""
 
     robot: RobotSpec = field("The robot (or a path to its YAML)")
-    sim: SimSpec = field("PyBullet settings", default_factory=SimSpec)
+    sim: SimSpec = field(
+        "Physics settings (engine, time step, contact, FSRs)", default_factory=SimSpec
+    )
     gait: GaitSpec = field("The walk each evaluation simulates", default_factory=GaitSpec)
     cpg: CpgParams = field(
         "Base CPG parameters: Table 1's weights and the start of the search (or a path)"

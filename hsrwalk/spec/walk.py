@@ -31,7 +31,9 @@ class WalkSpec(SpecModel):
     """One walking run: the paper's three conditions differ only in ``condition``."""
 
     robot: RobotSpec = field("The robot (or a path to its YAML, relative to this file)")
-    sim: SimSpec = field("PyBullet settings", default_factory=SimSpec)
+    sim: SimSpec = field(
+        "Physics settings (engine, time step, contact, FSRs)", default_factory=SimSpec
+    )
     gait: GaitSpec = field(
         "The MWPG's command state and the walk around it", default_factory=GaitSpec
     )
