@@ -726,16 +726,38 @@ def report(
     run_dir: Annotated[
         Path, typer.Argument(help="An experiment run directory (from run-experiment).")
     ],
+    other: Annotated[
+        Path | None,
+        typer.Argument(help="A second run to put beside the first (e.g. the other engine's)."),
+    ] = None,
     history: Annotated[
         Path | None, typer.Option(help="TPEP history.parquet to draw the convergence from.")
     ] = None,
 ) -> None:
     """Tabulate f, ZMP variance and maximum step beside the paper's numbers; draw the paper's figures.
 
-    Writes report.md, report.csv, ratios.csv and figures/*.png into RUN_DIR.
+    Writes report.md, report.csv, findings.csv and figures/*.png into RUN_DIR. With a second run,
+    prints both runs' means and findings side by side instead and writes compare-<OTHER>.md/.csv
+    into RUN_DIR.
 
-    Example: hsrwalk report runs/20261212-150000-experiment --history data/cpg/optimized-history.parquet
+    Examples:
+
+      hsrwalk report runs/paper --history data/cpg/optimized-history.parquet
+
+      hsrwalk report runs/paper runs/paper-mujoco
     """
+    from hsrwalk.report.tables import print_tables
+
+    if other is not None:
+        from hsrwalk.report.compare import make_comparison
+        from hsrwalk.report.tables import compare_findings_table, compare_means_table
+
+        c = make_comparison(run_dir, other)
+        labels = c["labels"]
+        print_tables([compare_means_table(c["means"], labels),  # type: ignore[arg-type]
+                      compare_findings_table(c["findings"], labels)])  # type: ignore[arg-type]  # fmt: skip
+        typer.echo(f"wrote {c['path']}")
+        return
     from hsrwalk.report.report import make_report
     from hsrwalk.report.tables import print_report
 

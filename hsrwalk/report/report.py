@@ -65,7 +65,8 @@ def means(table: pd.DataFrame, seed: int = 0) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def _md(df: pd.DataFrame, floatfmt: str = ".3f") -> str:
+def markdown_table(df: pd.DataFrame, floatfmt: str = ".3f") -> str:
+    """A Markdown table of ``df`` (floats with ``floatfmt``, NaN as "-")."""
     cols = list(df.columns)
     lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
     for _, row in df.iterrows():
@@ -80,12 +81,14 @@ def _md(df: pd.DataFrame, floatfmt: str = ".3f") -> str:
     return "\n".join(lines)
 
 
-def _seed(run_dir: Path) -> int:
-    spec = _spec(run_dir)
+def run_seed(run_dir: Path) -> int:
+    """The seed of a run's intervals (its replicates' seed; 0 without a resolved spec)."""
+    spec = run_spec(run_dir)
     return spec.replicates.seed if spec is not None else 0
 
 
-def _spec(run_dir: Path) -> ExperimentSpec | None:
+def run_spec(run_dir: Path) -> ExperimentSpec | None:
+    """A run directory's resolved experiment spec, or None when it has none."""
     f = run_dir / "spec.resolved.yaml"
     return validate(ExperimentSpec, load_yaml(f)) if f.exists() else None
 
@@ -93,7 +96,7 @@ def _spec(run_dir: Path) -> ExperimentSpec | None:
 def make_report(run_dir: Path, history: Path | None = None) -> dict[str, object]:
     """Write ``report.md``, ``report.csv`` (means), ``findings.csv`` and ``figures/*.png``."""
     table = load_results(run_dir)
-    seed = _seed(run_dir)
+    seed = run_seed(run_dir)
     m, f = means(table, seed), findings(table, seed)
     atomic_write(run_dir / "report.csv", lambda tmp: m.to_csv(tmp, index=False))
     atomic_write(run_dir / "findings.csv", lambda tmp: f.to_csv(tmp, index=False))
@@ -118,14 +121,14 @@ def _markdown(
             "variance of the measured minus the planned ZMP [cm^2]; maximum step before the "
             "knee-stretch singularity or a fall [cm]. The paper's values are from the real HSR-IX.",
             "",
-            _md(m[[c for c in cols if c in m.columns]]),
+            markdown_table(m[[c for c in cols if c in m.columns]]),
             "",
             "## The paper's findings",
             "",
             "Paired ratios of means with 95 % bootstrap intervals; `reproduced` when the interval "
             "lies on the paper's side of 1, `contradicted` on the other, `inconclusive` across it.",
             "",
-            _md(f),
+            markdown_table(f),
             "",
             "## Figures",
             "",
@@ -149,7 +152,7 @@ def _traces(run_dir: Path, rows: pd.DataFrame) -> dict[str, list[pd.DataFrame]]:
 def _figures(run_dir: Path, table: pd.DataFrame, history: Path | None) -> list[Path]:
     out = run_dir / "figures"
     made: list[Path] = []
-    spec = _spec(run_dir)
+    spec = run_spec(run_dir)
     first = table["perturbation"].iloc[0]
     paper = table[(table["protocol"] == "paper") & (table["perturbation"] == first)]
     every = _traces(run_dir, paper)
@@ -171,4 +174,4 @@ def _figures(run_dir: Path, table: pd.DataFrame, history: Path | None) -> list[P
     return made
 
 
-__all__ = ["load_results", "make_report", "means"]
+__all__ = ["load_results", "make_report", "markdown_table", "means", "run_seed", "run_spec"]

@@ -243,3 +243,42 @@ def sweep_table(summary: pd.DataFrame) -> Any:
 def print_sweep(summary: pd.DataFrame) -> str:
     """Print :func:`sweep_table`; returns the text."""
     return print_tables([sweep_table(summary)])
+
+
+def compare_findings_table(f: pd.DataFrame, labels: tuple[str, str]) -> Any:
+    """Two runs' findings: under each finding (and the paper's ratio, as run "paper"), per protocol
+    one row per run with its ratio, 95 % interval and verdict; ``*`` before a protocol marks
+    verdicts that differ."""
+    t = _table("the paper's findings in two runs (paired ratios of means)",
+               ["finding, protocol", "run", "ours", "95 % CI", "verdict"], 2)  # fmt: skip
+    for finding, g in f.groupby("finding", sort=False):
+        paper = _fmt(float(g["paper_ratio"].iloc[0]), 2)
+        t.add_row(short(str(finding)), "paper", paper, "", "")
+        for i, (_, r) in enumerate(g.iterrows()):
+            for k, label in enumerate(labels):
+                ci = f"{_fmt(r[f'ci_low_{label}'], 3)}-{_fmt(r[f'ci_high_{label}'], 3)}"
+                last = i == len(g) - 1 and k == len(labels) - 1
+                mark = "  " if r["agree"] else "* "
+                t.add_row(f"{mark}{r['protocol']}" if k == 0 else "", label,
+                          _fmt(r[f"ratio_{label}"], 3), ci, str(r[f"verdict_{label}"]),
+                          end_section=last)  # fmt: skip
+    t.caption = LEGEND + "; * verdicts differ"
+    return t
+
+
+def compare_means_table(m: pd.DataFrame, labels: tuple[str, str]) -> Any:
+    """Two runs' means (f, ZMP variances, maximum step) with 95 % interval half-widths."""
+    names = {"f_N": "f N", "zmp_var_x_cm2": "var x", "zmp_var_y_cm2": "var y",
+             "max_step_cm": "max S cm"}  # fmt: skip
+    a, b = labels
+    t = _table("means in two runs (+- 95 % interval)",
+               ["proto", "cond", "metric", a, "+-", b, "+-"], 3)  # fmt: skip
+    for _, r in m.iterrows():
+        nd = 1 if r["metric"] in ("f_N", "max_step_cm") else 3
+        cells = []
+        for label in labels:
+            half = (r[f"ci_high_{label}"] - r[f"ci_low_{label}"]) / 2
+            cells += [_fmt(float(r[f"mean_{label}"]), nd), _fmt(float(half), nd)]
+        t.add_row(str(r["protocol"]), SHORT.get(str(r["condition"]), str(r["condition"])),
+                  names[str(r["metric"])], *cells)  # fmt: skip
+    return t
