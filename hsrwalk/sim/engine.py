@@ -10,6 +10,7 @@ the fall and blow-up tests. :func:`make_world` builds the engine that ``sim.engi
 from __future__ import annotations
 
 import abc
+from collections.abc import Sequence
 from typing import NamedTuple
 
 import numpy as np
@@ -19,7 +20,7 @@ from hsrwalk.errors import HsrwalkError, SpecError
 from hsrwalk.robot.ik import BodySolution, ComTrackingIK, standing_feet
 from hsrwalk.robot.model import RobotModel
 from hsrwalk.sim.fsr import FsrModel
-from hsrwalk.sim.sensors import FootReading
+from hsrwalk.sim.sensors import FootReading, sole_readings
 from hsrwalk.spec.robot import RobotSpec
 from hsrwalk.spec.sim import SimSpec
 
@@ -133,6 +134,26 @@ class Engine(abc.ABC):
     @abc.abstractmethod
     def q_target(self) -> Vec:
         """The joint targets reached at the end of the last sample [rad]."""
+
+    def sole_sensing(
+        self, left: Sequence[float], right: Sequence[float], frames: Sequence[float]
+    ) -> tuple[FootReading, FootReading, Vec]:
+        """Both soles' readings, through the FSR model when there is one.
+
+        Args:
+            left: The left sole's contacts, rows (x, y, z on the ground [m], normal force [N]),
+                flattened or (m, 4).
+            right: The right sole's, the same.
+            frames: Left then right foot link pose: position [m], quaternion (x, y, z, w).
+
+        Returns:
+            (left reading, right reading, total ZMP [m]), as :func:`~hsrwalk.sim.sensors.sole_readings`.
+        """
+        legs = self.robot_spec.legs
+        readings = sole_readings(left, right, frames, legs.foot, legs.ankle_height)
+        if self.fsr is None:
+            return readings
+        return self.fsr.read(readings[0], readings[1], frames)
 
     def outcome(self, s: Sensing) -> str | None:
         """``None`` while all is well, else why the run ends: ``"fall"`` or ``"blowup"``."""

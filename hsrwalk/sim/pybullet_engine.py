@@ -25,7 +25,7 @@ from hsrwalk.robot.model import RobotModel
 from hsrwalk.robot.sides import SIDES, prefix
 from hsrwalk.robot.urdf import generate_urdf, joint_names
 from hsrwalk.sim.engine import Engine, Sensing
-from hsrwalk.sim.sensors import FootReading, sole_readings
+from hsrwalk.sim.sensors import FootReading
 from hsrwalk.spec.robot import JOINT_ORDER, RobotSpec
 from hsrwalk.spec.sim import SimSpec
 
@@ -205,11 +205,7 @@ class PybulletEngine(Engine):
         ):
             frames += state[4]
             frames += state[5]
-        legs = self.robot_spec.legs
-        readings = sole_readings(rows[left], rows[right], frames, legs.foot, legs.ankle_height)
-        if self.fsr is None:
-            return readings
-        return self.fsr.read(readings[0], readings[1], frames)
+        return self.sole_sensing(rows[left], rows[right], frames)
 
     def sense(self) -> Sensing:
         """Read the FSRs, the joint angles and the torso state."""

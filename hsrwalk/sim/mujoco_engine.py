@@ -1,0 +1,212 @@
+"""The MuJoCo engine: the same robot, floor, servos, pads and sensors as PyBullet's, in MuJoCo.
+
+The model comes from :mod:`hsrwalk.sim.mjcf` (the generated URDF through ``MjSpec``; its docstring
+states how the servo gains, the pads and the friction map onto MuJoCo). One :class:`MujocoEngine` owns
+one ``MjModel``/``MjData`` pair, so worlds in different processes or threads never share state, and
+a walk is bit-identical for a given spec on one machine (MuJoCo is deterministic and the engine keeps
+no state outside ``MjData`` but the targets).
+
+Step: once per control sample the targets are interpolated linearly over the ``sim.substeps``
+physics steps (one numpy expression per sample); each physics step writes its row into the servo
+equalities' ``eq_data`` and calls ``mj_step`` once. Torque limits: after a step, if a servo's
+equality force exceeds the joint's torque limit, the step is redone from the saved state with those
+joints' equalities off and their limit torque applied (``qfrc_applied``), until no active servo
+exceeds its limit: the active-set solution of Bullet's clamped motor impulse. It costs nothing while
+no joint saturates (a walk stays below half the limits).
+
+FSRs: each pad contact's normal force is its elliptic cone's normal row (``efc_force`` at
+``efc_address``, what ``mj_contactForce`` returns along the contact frame's normal), at the contact
+point moved onto the floor (PyBullet reports the point on the plane). Those rows and the two foot link
+frames go through :meth:`~hsrwalk.sim.engine.Engine.sole_sensing`, the same bilinear four-FSR split,
+CoP, ZMP and FSR model as PyBullet's. The contacts and the foot frames are those at the start of the
+last physics step (the ones its forces were solved at); the torso and the joints are read after it.
+
+What differs from PyBullet: see :mod:`hsrwalk.sim.mjcf`; also ``sim.gui`` is not available (a
+``SpecError``), and the base speed in the blow-up test is that of the torso origin, not its COM.
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+from numpy.typing import NDArray
+
+from hsrwalk.errors import SpecError
+from hsrwalk.robot.model import RobotModel
+from hsrwalk.robot.sides import SIDES
+from hsrwalk.sim.engine import Engine, Sensing
+from hsrwalk.sim.mjcf import build_model
+from hsrwalk.sim.sensors import FootReading
+from hsrwalk.spec.robot import JOINT_ORDER, RobotSpec
+from hsrwalk.spec.sim import SimSpec
+
+Vec = NDArray[np.float64]
+#: Quaternion (w, x, y, z) to (x, y, z, w).
+_XYZW = [1, 2, 3, 0]
+
+
+class MujocoEngine(Engine):
+    """A MuJoCo world holding one robot.
+
+    Args:
+        robot: Robot spec.
+        sim: Simulation spec.
+        model: Its pinocchio model (built from ``robot`` if not given).
+        free: Give the torso a free joint (False: bolted to the world where :meth:`reset` puts it
+            at construction, for tests).
+
+    Raises:
+        SpecError: ``sim.gui`` is set (MuJoCo runs headless here).
+    """
+
+    def __init__(
+        self, robot: RobotSpec, sim: SimSpec, model: RobotModel | None = None, free: bool = True
+    ) -> None:
+        if sim.gui:
+            raise SpecError("sim.gui: the mujoco engine has no GUI (use engine: pybullet), got true")
+        super().__init__(robot, sim, model)
+        self.mj = build_model(robot, sim, free)
+        m = self.mj.model
+        self.mjmodel = m
+        self.data = mujoco.MjData(m)
+        self.mass = float(np.sum(m.body_mass))
+        #: Advances the physics one step (model, data); a benchmark may wrap it to time it.
+        self.physics_step = mujoco.mj_step
+        self._goal = m.eq_data[:, 0]  # the servo targets, a view into the model
+        self._limits = np.array([robot.joints.of(j).torque for _ in SIDES for j in JOINT_ORDER])
+        n = sim.substeps
+        self._fractions = (np.arange(1, n + 1) / n)[:, None]
+        d = self.data
+        self._saved = (np.empty(m.nq), np.empty(m.nv), np.empty(m.nv))
+        self._live = (d.qpos, d.qvel, d.qacc_warmstart)
+        self._frames = np.empty(14)
+        self._saved_time = 0.0
+        if not free:
+            # where reset() will hold it: the nominal torso pose
+            m.body_pos[self.mj.torso] = self.nominal.p_torso
+        self.reset()
+
+    def reset(
+        self, q: Vec | None = None, p_torso: Vec | None = None, fsr_seed: tuple[int, int] = (0, 0)
+    ) -> None:
+        """Put the robot in a posture at rest (default: the nominal one) and hold it there.
+
+        Args:
+            q: Joint angles [rad].
+            p_torso: Torso origin [m] (ignored when the torso is bolted to the world).
+            fsr_seed: Seed of the FSR noise (the walk's seed and replicate).
+        """
+        if self.fsr is not None:
+            self.fsr.reset(fsr_seed)
+        q = self.nominal.q if q is None else q
+        p = self.nominal.p_torso if p_torso is None else p_torso
+        m, d = self.mjmodel, self.data
+        mujoco.mj_resetData(m, d)
+        if self.mj.free:
+            d.qpos[0:3] = p
+            d.qpos[3:7] = (1.0, 0.0, 0.0, 0.0)
+        d.qpos[self.mj.qpos] = q
+        self._goal[:] = q
+        self._target = np.array(q, dtype=np.float64)
+        mujoco.mj_forward(m, d)
+        self.time = 0.0
+
+    @property
+    def q_target(self) -> Vec:
+        """The joint targets reached at the end of the last sample [rad]."""
+        return self._target.copy()
+
+    def step(self, q_target: Vec) -> None:
+        """Advance one control sample, interpolating the joint targets on every physics step.
+
+        Args:
+            q_target: Joint targets at the end of this sample [rad].
+        """
+        end = np.array(q_target, dtype=np.float64)
+        goal, step = self._goal, self._physics_step
+        if self.sim.interpolate_targets:
+            # physics step k gets start + (k / n) * (end - start)
+            for row in self._target + self._fractions * (end - self._target):
+                goal[:] = row
+                step()
+        else:
+            goal[:] = end  # held for the whole sample
+            for _ in range(len(self._fractions)):
+                step()
+        self._target = end
+        self.time += len(self._fractions) * self.sim.time_step
+
+    def _physics_step(self) -> None:
+        """One ``mj_step``; redone with the saturated servos torque-limited when any exceeds its limit."""
+        for saved, live in zip(self._saved, self._live, strict=True):
+            np.copyto(saved, live)
+        self._saved_time = self.data.time
+        self.physics_step(self.mjmodel, self.data)
+        if np.any(np.abs(self.data.efc_force[:12]) > self._limits):
+            self._limited_step()
+
+    def _limited_step(self) -> None:
+        """Redo the last step with every over-limit servo off and its limit torque applied."""
+        m, d = self.mjmodel, self.data
+        active = np.ones(12, dtype=bool)
+        torque = np.zeros(12)
+        while True:
+            rows = np.flatnonzero(active)
+            force = d.efc_force[: len(rows)]
+            over = np.abs(force) > self._limits[rows]
+            if not over.any():
+                break
+            joints = rows[over]
+            active[joints] = False
+            torque[joints] = np.sign(force[over]) * self._limits[joints]
+            for saved, live in zip(self._saved, self._live, strict=True):
+                np.copyto(live, saved)
+            d.time = self._saved_time
+            d.eq_active[:] = active
+            d.qfrc_applied[self.mj.dof] = torque
+            self.physics_step(m, d)
+        d.eq_active[:] = True
+        d.qfrc_applied[:] = 0.0
+
+    def _soles(self) -> tuple[FootReading, FootReading, Vec]:
+        d = self.data
+        c = d.contact
+        side = self.mj.geom_side[c.geom].max(axis=1) if d.ncon else np.zeros(0, dtype=np.int64)
+        rows = np.empty((len(side), 4))
+        if d.ncon:
+            # the contact midpoint moved onto the floor along the normal; the cone's normal force
+            rows[:, :3] = c.pos - 0.5 * c.dist[:, None] * c.frame[:, :3]
+            rows[:, 3] = d.efc_force[c.efc_address]
+        f = self._frames
+        for i, body in enumerate(self.mj.feet):
+            f[7 * i : 7 * i + 3] = d.xpos[body]
+            f[7 * i + 3 : 7 * i + 7] = d.xquat[body][_XYZW]
+        return self.sole_sensing(rows[side == 0], rows[side == 1], f)
+
+    def sense(self) -> Sensing:
+        """Read the FSRs, the joint angles and the torso state."""
+        d = self.data
+        left, right, total_zmp = self._soles()
+        q = d.qpos[self.mj.qpos]
+        v = d.qvel
+        if self.mj.free:
+            base, quat, twist = d.qpos[0:3].copy(), d.qpos[3:7][_XYZW], v[0:6]
+        else:
+            base, quat, twist = d.xpos[self.mj.torso].copy(), d.xquat[self.mj.torso][_XYZW], None
+        x, y = quat[0], quat[1]
+        tilt = math.acos(max(-1.0, min(1.0, 1.0 - 2.0 * (x * x + y * y))))
+        speeds = np.abs(v[self.mj.dof])
+        max_speed = float(speeds.max())
+        if twist is not None:
+            max_speed = max(
+                max_speed, math.hypot(*twist[0:3].tolist()), math.hypot(*twist[3:6].tolist())
+            )
+        if not np.isfinite(v).all():
+            max_speed = math.inf  # a NaN speed is a blow-up
+        finite = bool(np.isfinite(q).all() and np.isfinite(base).all())
+        return Sensing(left, right, total_zmp, q, base, quat, tilt, max_speed, finite)
+
+    def close(self) -> None:
+        """Nothing to release: the model and data go with the engine."""
