@@ -80,7 +80,8 @@ class MjRobot:
         dof: qvel address of each joint, the same order.
         feet: Body ids of the left and right foot links (the ankle_roll children).
         torso: Body id of the torso.
-        geom_side: Per geom: 0 for a left pad, 1 for a right pad, -1 for any other geom.
+        pads: Geom ids of the eight pads, left sole then right, each (front-left, front-right,
+            back-left, back-right); their touch sensors are ``sensordata[0:8]`` in the same order.
         free: Whether the torso has a free joint (False: bolted to the world, for tests).
     """
 
@@ -89,7 +90,7 @@ class MjRobot:
     dof: IntArray
     feet: tuple[int, int]
     torso: int
-    geom_side: IntArray
+    pads: IntArray
     free: bool
 
 
@@ -120,16 +121,13 @@ def build_model(robot: RobotSpec, sim: SimSpec, free: bool = True) -> MjRobot:
     if sim.contact.model == "compliant":
         _tune_pads(model, sim, pads)
     names = joint_names()
-    geom_side = np.full(model.ngeom, -1, dtype=np.int64)
-    for side, geoms in enumerate(pads):
-        geom_side[[model.geom(g).id for g in geoms]] = side
     return MjRobot(
         model=model,
         qpos=np.array([model.joint(n).qposadr[0] for n in names], dtype=np.int64),
         dof=np.array([model.joint(n).dofadr[0] for n in names], dtype=np.int64),
         feet=(model.body("l_foot").id, model.body("r_foot").id),
         torso=model.body("torso").id,
-        geom_side=geom_side,
+        pads=np.array([model.geom(g).id for side in pads for g in side], dtype=np.int64),
         free=free,
     )
 
@@ -193,6 +191,14 @@ def _add_pads(spec: mujoco.MjSpec, robot: RobotSpec, sim: SimSpec) -> list[list[
                 name=name, type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[PAD_RADIUS, 0, 0], pos=pos
             )
             g.contype = g.conaffinity = 0  # it touches the floor through its pair only
+            # the pad's FSR: the normal force of the contacts in a site around it
+            body.add_site(name=name, size=[2.0 * PAD_RADIUS, 0, 0], pos=pos)
+            spec.add_sensor(
+                name=name,
+                type=mujoco.mjtSensor.mjSENS_TOUCH,
+                objtype=mujoco.mjtObj.mjOBJ_SITE,
+                objname=name,
+            )
             pair = spec.add_pair(name=name, geomname1="floor", geomname2=name)
             pair.condim = _condim(sim)
             pair.friction = [k.lateral_friction, k.lateral_friction] + [k.spinning_friction] + [

@@ -31,6 +31,7 @@ import math
 
 import mujoco
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 
 from hsrwalk.errors import SpecError
@@ -45,6 +46,17 @@ from hsrwalk.spec.sim import SimSpec
 Vec = NDArray[np.float64]
 #: Quaternion (w, x, y, z) to (x, y, z, w).
 _XYZW = [1, 2, 3, 0]
+#: What a step that is redone starts from: time, qpos, qvel, warm start, applied forces, eq_active.
+_STATE = mujoco.mjtState.mjSTATE_INTEGRATION
+
+
+@njit(cache=True)
+def _over_limit(force: Vec, limits: Vec) -> bool:
+    """Whether any of the first ``len(limits)`` constraint forces exceeds its limit in magnitude."""
+    for i in range(limits.shape[0]):
+        if abs(force[i]) > limits[i]:
+            return True
+    return False
 
 
 class MujocoEngine(Engine):
@@ -78,11 +90,10 @@ class MujocoEngine(Engine):
         self._limits = np.array([robot.joints.of(j).torque for _ in SIDES for j in JOINT_ORDER])
         n = sim.substeps
         self._fractions = (np.arange(1, n + 1) / n)[:, None]
-        d = self.data
-        self._saved = (np.empty(m.nq), np.empty(m.nv), np.empty(m.nv))
-        self._live = (d.qpos, d.qvel, d.qacc_warmstart)
-        self._frames = np.empty(14)
-        self._saved_time = 0.0
+        self._saved = np.empty(mujoco.mj_stateSize(m, _STATE))
+        self._rows = np.zeros((8, 4))  # (x, y, z = the floor's 0 [m], normal force [N]) per pad
+        self._frames = np.empty((2, 7))
+        self._feet = np.array(self.mj.feet)
         if not free:
             # where reset() will hold it: the nominal torso pose
             m.body_pos[self.mj.torso] = self.nominal.p_torso
@@ -140,11 +151,10 @@ class MujocoEngine(Engine):
 
     def _physics_step(self) -> None:
         """One ``mj_step``; redone with the saturated servos torque-limited when any exceeds its limit."""
-        for saved, live in zip(self._saved, self._live, strict=True):
-            np.copyto(saved, live)
-        self._saved_time = self.data.time
-        self.physics_step(self.mjmodel, self.data)
-        if np.any(np.abs(self.data.efc_force[:12]) > self._limits):
+        m, d = self.mjmodel, self.data
+        mujoco.mj_getState(m, d, self._saved, _STATE)
+        self.physics_step(m, d)
+        if _over_limit(d.efc_force, self._limits):
             self._limited_step()
 
     def _limited_step(self) -> None:
@@ -154,16 +164,14 @@ class MujocoEngine(Engine):
         torque = np.zeros(12)
         while True:
             rows = np.flatnonzero(active)
-            force = d.efc_force[: len(rows)]
+            force = d.efc_force[: len(rows)]  # the active equalities' rows come first, in order
             over = np.abs(force) > self._limits[rows]
             if not over.any():
                 break
             joints = rows[over]
             active[joints] = False
             torque[joints] = np.sign(force[over]) * self._limits[joints]
-            for saved, live in zip(self._saved, self._live, strict=True):
-                np.copyto(live, saved)
-            d.time = self._saved_time
+            mujoco.mj_setState(m, d, self._saved, _STATE)
             d.eq_active[:] = active
             d.qfrc_applied[self.mj.dof] = torque
             self.physics_step(m, d)
@@ -172,18 +180,14 @@ class MujocoEngine(Engine):
 
     def _soles(self) -> tuple[FootReading, FootReading, Vec]:
         d = self.data
-        c = d.contact
-        side = self.mj.geom_side[c.geom].max(axis=1) if d.ncon else np.zeros(0, dtype=np.int64)
-        rows = np.empty((len(side), 4))
-        if d.ncon:
-            # the contact midpoint moved onto the floor along the normal; the cone's normal force
-            rows[:, :3] = c.pos - 0.5 * c.dist[:, None] * c.frame[:, :3]
-            rows[:, 3] = d.efc_force[c.efc_address]
+        rows = self._rows
+        # each pad's contact point on the floor (below its sphere) and its FSR's normal force
+        rows[:, 0:2] = d.geom_xpos[self.mj.pads, 0:2]
+        rows[:, 3] = d.sensordata[0:8]
         f = self._frames
-        for i, body in enumerate(self.mj.feet):
-            f[7 * i : 7 * i + 3] = d.xpos[body]
-            f[7 * i + 3 : 7 * i + 7] = d.xquat[body][_XYZW]
-        return self.sole_sensing(rows[side == 0], rows[side == 1], f)
+        f[:, 0:3] = d.xpos[self._feet]
+        f[:, 3:7] = d.xquat[self._feet][:, _XYZW]
+        return self.sole_sensing(rows[0:4], rows[4:8], f.ravel())
 
     def sense(self) -> Sensing:
         """Read the FSRs, the joint angles and the torso state."""
