@@ -94,6 +94,7 @@ class MujocoEngine(Engine):
         self._rows = np.zeros((8, 4))  # (x, y, z = the floor's 0 [m], normal force [N]) per pad
         self._frames = np.empty((2, 7))
         self._feet = np.array(self.mj.feet)
+        self._limited: tuple[float, Vec] | None = None  # (time, servo torques) of a limited step
         if not free:
             # where reset() will hold it: the nominal torso pose
             m.body_pos[self.mj.torso] = self.nominal.p_torso
@@ -122,6 +123,7 @@ class MujocoEngine(Engine):
         self._goal[:] = q
         self._target = np.array(q, dtype=np.float64)
         mujoco.mj_forward(m, d)
+        self._limited = None
         self.time = 0.0
 
     @property
@@ -158,25 +160,44 @@ class MujocoEngine(Engine):
             self._limited_step()
 
     def _limited_step(self) -> None:
-        """Redo the last step with every over-limit servo off and its limit torque applied."""
-        m, d = self.mjmodel, self.data
-        active = np.ones(12, dtype=bool)
-        torque = np.zeros(12)
-        while True:
-            rows = np.flatnonzero(active)
-            force = d.efc_force[: len(rows)]  # the active equalities' rows come first, in order
-            over = np.abs(force) > self._limits[rows]
-            if not over.any():
+        """Redo the last step with the saturated servos torque-limited: Bullet's clamped impulses.
+
+        An active-set search for the box-constrained solution Bullet's solver converges to: the
+        servo most over its limit is switched to its limit torque, and a limited servo whose limit
+        torque overshoots the velocity its motor asks for is switched back, one change per redo.
+        """
+        m, d, lim = self.mjmodel, self.data, self._limits
+        # the velocity each motor asks for: v+ = v - (Kp / h) r - Kd v, r = q - q_d at the step start
+        v, r, h = d.efc_vel[:12], d.efc_pos[:12], self.sim.time_step
+        wanted = v - self.sim.position_gain / h * r - self.sim.velocity_gain * v
+        sign = np.zeros(12)  # 0: servo on; +-1: at +- its torque limit
+        for _ in range(4 * 12):
+            rows = np.flatnonzero(sign == 0)
+            ratio = np.abs(d.efc_force[: len(rows)]) / lim[rows]
+            back = np.flatnonzero(sign * (d.qvel[self.mj.dof] - wanted) > 0.0)
+            if len(back):
+                sign[back[0]] = 0.0
+            elif len(rows) and ratio.max() > 1.0:
+                k = int(np.argmax(ratio))
+                sign[rows[k]] = np.sign(d.efc_force[k])
+            else:
                 break
-            joints = rows[over]
-            active[joints] = False
-            torque[joints] = np.sign(force[over]) * self._limits[joints]
             mujoco.mj_setState(m, d, self._saved, _STATE)
-            d.eq_active[:] = active
-            d.qfrc_applied[self.mj.dof] = torque
+            d.eq_active[:] = sign == 0
+            d.qfrc_applied[self.mj.dof] = sign * lim
             self.physics_step(m, d)
+        torque = sign * lim
+        torque[sign == 0] = d.efc_force[: int(np.sum(sign == 0))]
+        self._limited = (d.time, torque)
         d.eq_active[:] = True
         d.qfrc_applied[:] = 0.0
+
+    @property
+    def servo_torque(self) -> Vec:
+        """Each servo's torque in the last physics step [N*m], limited or not (for tests)."""
+        if self._limited is not None and self._limited[0] == self.data.time:
+            return self._limited[1].copy()
+        return np.array(self.data.efc_force[:12])
 
     def _soles(self) -> tuple[FootReading, FootReading, Vec]:
         d = self.data
