@@ -30,12 +30,13 @@ end). A MuJoCo constraint row with impedance ``d``, ``solref = (-k_u, -b_u)`` an
 ``d / (1 - d) = h (c + h k) A``, ``k_u = k (1 - d) A``, ``b_u = (c + h k) (1 - d) A``: each pad is
 Bullet's pad in force units, whatever its effective mass (:func:`pad_solref`).
 ``sim.contact.model: rigid`` gives the pads a stiff contact instead: ``solref = (2 h, 1)`` (MuJoCo's
-stiffest recommended time constant) and the default impedance (0.9, 0.95, 0.001).
+stiffest recommended time constant) and an impedance of :data:`RIGID_IMPEDANCE`.
 
 Friction: ``lateral_friction`` is the cone's tangential coefficient, ``spinning_friction`` the
 torsional one (condim 4) and ``rolling_friction`` the rolling one (condim 6, when non-zero). Friction
-rows are made nearly hard: ``impratio`` :data:`IMPRATIO` and a damping-only ``solreffriction`` of
-``-1 / h`` (the sliding velocity is removed in one step).
+rows are made nearly hard: ``impratio`` :data:`IMPRATIO` (their regulariser is the normal row's over
+it) and a damping-only ``solreffriction`` whose reference acceleration is ``-v / h``, the sliding
+velocity removed in one step (:func:`friction_solref`).
 
 What differs from PyBullet: no friction anchors (MuJoCo friction has no position memory; the hard
 friction rows leave a creep of order ``h R_f f_t``, measured by the standing-drift test); no
@@ -61,9 +62,11 @@ from hsrwalk.spec.sim import SimSpec
 #: Radius of the sphere that stands for each pad's contact [m] (its bottom is the sole corner).
 PAD_RADIUS = 1e-3
 #: Friction-to-normal impedance ratio of the elliptic cones (friction rows nearly hard).
-IMPRATIO = 100.0
+IMPRATIO = 1000.0
 #: The servo equalities' impedance (MuJoCo's largest: the requested acceleration is reached).
 SERVO_IMPEDANCE = 0.9999
+#: The rigid contact's impedance (MuJoCo's default solimp is 0.9 to 0.95: harder here).
+RIGID_IMPEDANCE = 0.99
 #: Impedance bounds MuJoCo accepts (mjMINIMP, mjMAXIMP).
 MIN_IMPEDANCE, MAX_IMPEDANCE = 1e-4, 0.9999
 
@@ -204,10 +207,10 @@ def _add_pads(spec: mujoco.MjSpec, robot: RobotSpec, sim: SimSpec) -> list[list[
             pair.friction = [k.lateral_friction, k.lateral_friction] + [k.spinning_friction] + [
                 k.rolling_friction
             ] * 2
-            pair.solreffriction = [0.0, -1.0 / sim.time_step]
             if k.model == "rigid":
                 pair.solref = [2.0 * sim.time_step, 1.0]
-                pair.solimp = [0.9, 0.95, 0.001, 0.5, 2.0]
+                pair.solimp = [RIGID_IMPEDANCE, RIGID_IMPEDANCE, 0.001, 0.5, 2.0]
+                pair.solreffriction = friction_solref(RIGID_IMPEDANCE, sim.time_step)
             names.append(name)
         pads.append(names)
     return pads
@@ -245,6 +248,12 @@ def pad_solref(
     return d, stiffness * (1.0 - d) * inv_mass, c_eff * (1.0 - d) * inv_mass
 
 
+def friction_solref(impedance: float, time_step: float) -> list[float]:
+    """Damping-only ``solreffriction`` whose reference ``-(b_u / d) v`` is ``-v / h``: the sliding
+    velocity removed in one step (MuJoCo divides a negative solref's damping by the impedance d)."""
+    return [0.0, -impedance / time_step]
+
+
 def contact_inv_mass(model: mujoco.MjModel, body: int) -> float:
     """The normal row's ``efc_diagApprox`` of a pad on ``body`` against the (static) floor [1/kg]."""
     return float(model.body_invweight0[body, 0])
@@ -255,10 +264,11 @@ def _tune_pads(model: mujoco.MjModel, sim: SimSpec, pads: list[list[str]]) -> No
     pad = sim.contact.pad
     for names in pads:
         for name in names:
-            p = model.pair(name)
+            i = model.pair(name).id
             body = int(model.geom_bodyid[model.geom(name).id])
             d, k_u, b_u = pad_solref(
                 pad.stiffness, pad.damping, sim.time_step, contact_inv_mass(model, body)
             )
-            p.solref[:] = [-k_u, -b_u]
-            p.solimp[:] = [d, d, 0.001, 0.5, 2.0]
+            model.pair_solref[i] = [-k_u, -b_u]
+            model.pair_solimp[i] = [d, d, 0.001, 0.5, 2.0]
+            model.pair_solreffriction[i] = friction_solref(d, sim.time_step)
