@@ -40,7 +40,9 @@ def test_masses_and_inertias_equal_pinocchio(robot_spec):
     assert w.mass == pytest.approx(w.model.mass, abs=1e-9)
     assert w.mass == pytest.approx(robot_spec.mass, abs=1e-9)
     bodies = {"torso": pin_model.getJointId("root_joint")}
-    bodies |= {m.body(m.jnt_bodyid[m.joint(n).id]).name: pin_model.getJointId(n) for n in joint_names()}
+    bodies |= {
+        m.body(m.jnt_bodyid[m.joint(n).id]).name: pin_model.getJointId(n) for n in joint_names()
+    }
     for name, joint in bodies.items():
         b, inertia = m.body(name), pin_model.inertias[joint]
         R = _quat_matrix(b.iquat)
@@ -150,9 +152,7 @@ def test_pads_sink_as_their_springs_say(robot_spec):
     sim = SimSpec()
     assert _sink(robot_spec, sim) == pytest.approx(mg / (8 * sim.contact.pad.stiffness), rel=0.02)
     soft = validate(SimSpec, {"contact": {"pad": {"youngs_modulus": 1e5, "viscosity": 0.0}}})
-    assert _sink(robot_spec, soft) == pytest.approx(
-        mg / (8 * soft.contact.pad.stiffness), rel=0.02
-    )
+    assert _sink(robot_spec, soft) == pytest.approx(mg / (8 * soft.contact.pad.stiffness), rel=0.02)
     rigid = validate(SimSpec, {"contact": {"model": "rigid"}})
     assert _sink(robot_spec, rigid) < 0.05 * _sink(robot_spec, sim)
 

@@ -11,7 +11,6 @@ from hsrwalk.sim.engine import make_world
 from hsrwalk.sim.stand import stand
 from hsrwalk.spec import RobotSpec, SimSpec, validate
 
-
 ENGINES = ["pybullet", "mujoco"]
 #: How much more than m g / (8 k) each engine's compliant pads may sink: Bullet's soft contact adds
 #: up to 25 % at this stiffness and damping; MuJoCo's pads are mapped exactly (:mod:`hsrwalk.sim.mjcf`).
@@ -64,7 +63,9 @@ def test_compliant_pads_sink_as_their_springs_say(robot_spec, engine):
 @pytest.mark.parametrize("engine", ENGINES)
 def test_bit_identical_sensor_traces(robot_spec, engine):
     """Two worlds from the same spec give bit-identical sensor traces."""
-    runs = [stand(robot_spec, _sim("compliant", engine), duration=0.5, settle=0.1) for _ in range(2)]
+    runs = [
+        stand(robot_spec, _sim("compliant", engine), duration=0.5, settle=0.1) for _ in range(2)
+    ]
     assert np.array_equal(runs[0].grf_error, runs[1].grf_error)
     assert np.array_equal(runs[0].zmp, runs[1].zmp)
 

@@ -10,7 +10,6 @@ the fall and blow-up tests. :func:`make_world` builds the engine that ``sim.engi
 from __future__ import annotations
 
 import abc
-from collections.abc import Sequence
 from typing import NamedTuple
 
 import numpy as np
@@ -20,7 +19,7 @@ from hsrwalk.errors import HsrwalkError, SpecError
 from hsrwalk.robot.ik import BodySolution, ComTrackingIK, standing_feet
 from hsrwalk.robot.model import RobotModel
 from hsrwalk.sim.fsr import FsrModel
-from hsrwalk.sim.sensors import FootReading, sole_readings
+from hsrwalk.sim.sensors import Floats, FootReading, sole_readings
 from hsrwalk.spec.robot import RobotSpec
 from hsrwalk.spec.sim import SimSpec
 
@@ -136,7 +135,7 @@ class Engine(abc.ABC):
         """The joint targets reached at the end of the last sample [rad]."""
 
     def sole_sensing(
-        self, left: Sequence[float], right: Sequence[float], frames: Sequence[float]
+        self, left: Floats, right: Floats, frames: Floats
     ) -> tuple[FootReading, FootReading, Vec]:
         """Both soles' readings, through the FSR model when there is one.
 

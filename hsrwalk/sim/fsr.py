@@ -4,13 +4,12 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import NDArray
 
 from hsrwalk.robot.rotations import quat_matrix
-from hsrwalk.sim.sensors import NO_CONTACT, FootReading, cop_from_fsr, zmp
+from hsrwalk.sim.sensors import NO_CONTACT, Floats, FootReading, cop_from_fsr, zmp
 from hsrwalk.spec.robot import FootSpec
 from hsrwalk.spec.sim import FsrSpec
 
@@ -41,7 +40,7 @@ class FsrModel:
         self._rng = np.random.default_rng(list(seed))
 
     def read(
-        self, left: FootReading, right: FootReading, frames: Sequence[float]
+        self, left: FootReading, right: FootReading, frames: Floats
     ) -> tuple[FootReading, FootReading, Vec]:
         """The readings as sensed, from the true ones and the feet's link poses.
 

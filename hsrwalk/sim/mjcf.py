@@ -204,9 +204,11 @@ def _add_pads(spec: mujoco.MjSpec, robot: RobotSpec, sim: SimSpec) -> list[list[
             )
             pair = spec.add_pair(name=name, geomname1="floor", geomname2=name)
             pair.condim = _condim(sim)
-            pair.friction = [k.lateral_friction, k.lateral_friction] + [k.spinning_friction] + [
-                k.rolling_friction
-            ] * 2
+            pair.friction = (
+                [k.lateral_friction, k.lateral_friction]
+                + [k.spinning_friction]
+                + [k.rolling_friction] * 2
+            )
             if k.model == "rigid":
                 pair.solref = [2.0 * sim.time_step, 1.0]
                 pair.solimp = [RIGID_IMPEDANCE, RIGID_IMPEDANCE, 0.001, 0.5, 2.0]

@@ -53,10 +53,10 @@ _STATE = mujoco.mjtState.mjSTATE_INTEGRATION
 @njit(cache=True)
 def _over_limit(force: Vec, limits: Vec) -> bool:
     """Whether any of the first ``len(limits)`` constraint forces exceeds its limit in magnitude."""
-    for i in range(limits.shape[0]):
-        if abs(force[i]) > limits[i]:
-            return True
-    return False
+    i, n = 0, limits.shape[0]
+    while i < n and abs(force[i]) <= limits[i]:
+        i += 1
+    return i < n
 
 
 class MujocoEngine(Engine):
@@ -77,7 +77,9 @@ class MujocoEngine(Engine):
         self, robot: RobotSpec, sim: SimSpec, model: RobotModel | None = None, free: bool = True
     ) -> None:
         if sim.gui:
-            raise SpecError("sim.gui: the mujoco engine has no GUI (use engine: pybullet), got true")
+            raise SpecError(
+                "sim.gui: the mujoco engine has no GUI (use engine: pybullet), got true"
+            )
         super().__init__(robot, sim, model)
         self.mj = build_model(robot, sim, free)
         m = self.mj.model

@@ -21,6 +21,8 @@ from numpy.typing import NDArray
 from hsrwalk.spec.robot import FootSpec
 
 Vec = NDArray[np.float64]
+#: Numbers given as a sequence or an array.
+Floats = Sequence[float] | NDArray[np.float64]
 
 
 class FootReading(NamedTuple):
@@ -197,9 +199,9 @@ def _soles_kernel(left, right, frames, ox, oz, L, W, out, zmp_out):
 
 
 def sole_readings(
-    left: Sequence[float],
-    right: Sequence[float],
-    frames: Sequence[float],
+    left: Floats,
+    right: Floats,
+    frames: Floats,
     foot: FootSpec,
     ankle_height: float,
 ) -> tuple[FootReading, FootReading, Vec]:
