@@ -32,6 +32,8 @@ HEADLINE = (
     "sensitivity_cv_zmp_var_y",
     "ray_cluster_overhead",
     "ray_cluster_speedup",
+    "mujoco_walk_speedup",
+    "mujoco_rollout_overhead",
 )
 #: Suites that run only when named with --only (they take many minutes).
 ON_REQUEST = ("optimizers-comparison", "walk-optimizers")
@@ -57,9 +59,10 @@ def main() -> None:
         "optimizers-comparison": optimizers.run_comparison,
     }
     try:
-        from . import performance, sensitivity, walk_comparison
+        from . import engines, performance, sensitivity, walk_comparison
 
         suites.update(performance.SUITES)
+        suites.update(engines.SUITES)
         suites.update(sensitivity.SUITES)
         suites.update(walk_comparison.SUITES)
     except ImportError:

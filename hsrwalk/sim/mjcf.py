@@ -16,7 +16,8 @@ reference acceleration is exactly that: ``solref = (-Kp / h^2, -Kd / h)`` and an
 (MuJoCo's hardest), so MuJoCo's solver, like Bullet's, finds the coupled forces that reach the
 requested joint accelerations alongside the contacts. The torque limit is applied by
 :class:`~hsrwalk.sim.mujoco_engine.MujocoEngine` (an equality has no force bound): a step whose servo
-torque exceeds a joint's limit is redone with that joint's equality off and the limit torque applied.
+torque exceeds a joint's limit is solved again with that joint's equality off and the limit torque
+applied.
 
 Sole pads (``sim.contact.model: compliant``). Four pads per sole at the sole's bottom corners, where
 PyBullet's box-plane manifold puts its four points: spheres of :data:`PAD_RADIUS` touching the floor

@@ -8,11 +8,13 @@ no state outside ``MjData`` but the targets).
 
 Step: once per control sample the targets are interpolated linearly over the ``sim.substeps``
 physics steps (one numpy expression per sample); each physics step writes its row into the servo
-equalities' ``eq_data`` and calls ``mj_step`` once. Torque limits: after a step, if a servo's
-equality force exceeds the joint's torque limit, the step is redone from the saved state with those
-joints' equalities off and their limit torque applied (``qfrc_applied``), until no active servo
-exceeds its limit: the active-set solution of Bullet's clamped motor impulse. It costs nothing while
-no joint saturates (a walk stays below half the limits).
+equalities' ``eq_data``, computes the forward dynamics (``mj_forward``) and integrates
+(``mj_Euler``): ``mj_step`` split in two, without its NaN checks (a NaN is a blow-up outcome here,
+not a silent reset). Torque limits: if a servo's equality force exceeds the joint's torque limit,
+the forward dynamics are solved again with that joint's equality off and its limit torque applied
+(``qfrc_applied``), by an active-set search for the box-constrained solution Bullet's solver
+converges to (:meth:`MujocoEngine._limit_servos`), before the step is integrated. It costs nothing
+while no joint saturates (a walk stays mostly below half the limits).
 
 FSRs: each pad contact's normal force is its elliptic cone's normal row (``efc_force`` at
 ``efc_address``, what ``mj_contactForce`` returns along the contact frame's normal), at the contact
@@ -46,8 +48,6 @@ from hsrwalk.spec.sim import SimSpec
 Vec = NDArray[np.float64]
 #: Quaternion (w, x, y, z) to (x, y, z, w).
 _XYZW = [1, 2, 3, 0]
-#: What a step that is redone starts from: time, qpos, qvel, warm start, applied forces, eq_active.
-_STATE = mujoco.mjtState.mjSTATE_INTEGRATION
 
 
 @njit(cache=True)
@@ -86,13 +86,12 @@ class MujocoEngine(Engine):
         self.mjmodel = m
         self.data = mujoco.MjData(m)
         self.mass = float(np.sum(m.body_mass))
-        #: Advances the physics one step (model, data); a benchmark may wrap it to time it.
-        self.physics_step = mujoco.mj_step
+        #: The forward dynamics of one physics step (model, data); a benchmark may wrap it to time it.
+        self.physics_step = mujoco.mj_forward
         self._goal = m.eq_data[:, 0]  # the servo targets, a view into the model
         self._limits = np.array([robot.joints.of(j).torque for _ in SIDES for j in JOINT_ORDER])
         n = sim.substeps
         self._fractions = (np.arange(1, n + 1) / n)[:, None]
-        self._saved = np.empty(mujoco.mj_stateSize(m, _STATE))
         self._rows = np.zeros((8, 4))  # (x, y, z = the floor's 0 [m], normal force [N]) per pad
         self._frames = np.empty((2, 7))
         self._feet = np.array(self.mj.feet)
@@ -154,29 +153,31 @@ class MujocoEngine(Engine):
         self.time += len(self._fractions) * self.sim.time_step
 
     def _physics_step(self) -> None:
-        """One ``mj_step``; redone with the saturated servos torque-limited when any exceeds its limit."""
+        """One physics step: the forward dynamics, re-solved with the saturated servos
+        torque-limited when any exceeds its limit, then the Euler integration (``mj_step``'s)."""
         m, d = self.mjmodel, self.data
-        mujoco.mj_getState(m, d, self._saved, _STATE)
         self.physics_step(m, d)
         if _over_limit(d.efc_force, self._limits):
-            self._limited_step()
+            self._limit_servos()
+        mujoco.mj_Euler(m, d)
 
-    def _limited_step(self) -> None:
-        """Redo the last step with the saturated servos torque-limited: Bullet's clamped impulses.
+    def _limit_servos(self) -> None:
+        """Re-solve this step with the saturated servos torque-limited: Bullet's clamped impulses.
 
         An active-set search for the box-constrained solution Bullet's solver converges to: the
         servo most over its limit is switched to its limit torque, and a limited servo whose limit
-        torque overshoots the velocity its motor asks for is switched back, one change per redo.
+        torque overshoots the velocity its motor asks for is switched back, one change per solve.
         """
-        m, d, lim = self.mjmodel, self.data, self._limits
-        # the velocity each motor asks for: v+ = v - (Kp / h) r - Kd v, r = q - q_d at the step start
-        v, r, h = d.efc_vel[:12], d.efc_pos[:12], self.sim.time_step
+        m, d, lim, h = self.mjmodel, self.data, self._limits, self.sim.time_step
+        # the velocity each motor asks for: v+ = v - (Kp / h) r - Kd v, r = q - q_d
+        v, r = d.efc_vel[:12], d.efc_pos[:12]
         wanted = v - self.sim.position_gain / h * r - self.sim.velocity_gain * v
+        now = d.qvel[self.mj.dof]
         sign = np.zeros(12)  # 0: servo on; +-1: at +- its torque limit
         for _ in range(4 * 12):
             rows = np.flatnonzero(sign == 0)
             ratio = np.abs(d.efc_force[: len(rows)]) / lim[rows]
-            back = np.flatnonzero(sign * (d.qvel[self.mj.dof] - wanted) > 0.0)
+            back = np.flatnonzero(sign * (now + h * d.qacc[self.mj.dof] - wanted) > 0.0)
             if len(back):
                 sign[back[0]] = 0.0
             elif len(rows) and ratio.max() > 1.0:
@@ -184,13 +185,13 @@ class MujocoEngine(Engine):
                 sign[rows[k]] = np.sign(d.efc_force[k])
             else:
                 break
-            mujoco.mj_setState(m, d, self._saved, _STATE)
             d.eq_active[:] = sign == 0
             d.qfrc_applied[self.mj.dof] = sign * lim
             self.physics_step(m, d)
         torque = sign * lim
         torque[sign == 0] = d.efc_force[: int(np.sum(sign == 0))]
-        self._limited = (d.time, torque)
+        self._limited = (d.time + h, torque)  # the time once integrated
+        # the Euler integration uses qacc alone (no joint damping): the servos can be restored now
         d.eq_active[:] = True
         d.qfrc_applied[:] = 0.0
 

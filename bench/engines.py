@@ -1,0 +1,128 @@
+"""Engines: the same seven-step walk in PyBullet and in MuJoCo, measured side by side in one run.
+
+- ``mujoco_walk_speedup``: the PyBullet walk's wall time over MuJoCo's (same spec, controller and
+  robot: the cpg-feedback walk of experiments/walk.yaml, calibrated robot), PyBullet and MuJoCo
+  walks alternating; the median of the pairs' ratios.
+- ``mujoco_rollout_overhead``: the MuJoCo walk over bare physics for the same simulated time (one
+  ``mj_step`` call advancing the standing robot all the steps in C), alternating with the walks;
+  ``mujoco_rollout_overhead_in_walk`` divides by the ``mj_step`` time inside the walk instead.
+- Where a MuJoCo walk's time goes, per 5 ms sample: ``mujoco_physics_us`` (mj_step),
+  ``mujoco_engine_us`` (target ramps, torque-limit checks, sensing: step and sense beyond mj_step)
+  and ``mujoco_controller_us`` (pattern, CPG, IK, scoring: the rest).
+- ``mujoco_candidate_s``: one optimisation candidate of experiments/optimize.yaml (two walks,
+  worlds built) in MuJoCo, and ``mujoco_optimize_estimate_s``: its 480 candidates on 2 workers
+  with a perfect pool (``pybullet_candidate_s`` and ``pybullet_optimize_estimate_s`` alike).
+"""
+
+from __future__ import annotations
+
+import time
+from collections import defaultdict
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from .performance import REPEATS, ROOT, _medians, _spec
+
+#: Candidates of a default optimisation and the cores they share.
+CANDIDATES, CORES = 480, 2
+
+
+class _Timer:
+    """Wraps a callable and adds up the wall time spent inside it."""
+
+    def __init__(self, fn: Callable[..., Any]) -> None:
+        self.fn = fn
+        self.total = 0.0
+
+    def __call__(self, *args: Any) -> Any:
+        t0 = time.perf_counter()
+        out = self.fn(*args)
+        self.total += time.perf_counter() - t0
+        return out
+
+
+def _walk_pairs(runs: dict[str, list[float]]) -> None:
+    """PyBullet and MuJoCo walks alternating; MuJoCo's against bare mj_step of the same steps."""
+    import mujoco
+
+    from hsrwalk.sim.engine import make_world
+    from hsrwalk.sim.rollout import rollout
+
+    specs = {e: _spec(**{"sim.engine": e}) for e in ("pybullet", "mujoco")}
+    worlds = {e: make_world(s.robot, s.sim) for e, s in specs.items()}
+    mj = worlds["mujoco"]
+    steps = round((specs["mujoco"].sim.settle_time + 10.5) / specs["mujoco"].sim.time_step)
+    for e, w in worlds.items():
+        rollout(specs[e], keep_trace=False, world=w)  # warm up (compiled kernels, caches)
+    for _ in range(max(REPEATS, 5)):
+        t = {}
+        for e, w in worlds.items():
+            t0 = time.perf_counter()
+            rollout(specs[e], keep_trace=False, world=w)
+            t[e] = time.perf_counter() - t0
+        mj.reset()
+        t0 = time.perf_counter()
+        mujoco.mj_step(mj.mjmodel, mj.data, steps)
+        t_bare = time.perf_counter() - t0
+        runs["mujoco_walk_speedup"].append(t["pybullet"] / t["mujoco"])
+        runs["mujoco_rollout_overhead"].append(t["mujoco"] / t_bare)
+        runs["pybullet_walk_s"].append(t["pybullet"])
+        runs["mujoco_walk_s"].append(t["mujoco"])
+        runs["mujoco_bare_physics_s"].append(t_bare)
+    for w in worlds.values():
+        w.close()
+
+
+def _split(runs: dict[str, list[float]]) -> None:
+    """Where the MuJoCo walk's time goes: mj_step, the engine's Python, the controller."""
+    from hsrwalk.sim.mujoco_engine import MujocoEngine
+    from hsrwalk.sim.rollout import rollout
+
+    spec = _spec(**{"sim.engine": "mujoco"})
+    samples = round((spec.sim.settle_time + 10.5) / spec.sim.control_period)
+    with MujocoEngine(spec.robot, spec.sim) as w:
+        physics, step, sense = _Timer(w.physics_step), _Timer(w.step), _Timer(w.sense)
+        w.physics_step, w.step, w.sense = physics, step, sense  # type: ignore[method-assign]
+        rollout(spec, keep_trace=False, world=w)
+        for _ in range(max(REPEATS, 3)):
+            physics.total = step.total = sense.total = 0.0
+            t0 = time.perf_counter()
+            rollout(spec, keep_trace=False, world=w)
+            t_walk = time.perf_counter() - t0
+            engine = step.total + sense.total - physics.total
+            runs["mujoco_rollout_overhead_in_walk"].append(t_walk / physics.total)
+            runs["mujoco_physics_us"].append(1e6 * physics.total / samples)
+            runs["mujoco_engine_us"].append(1e6 * engine / samples)
+            runs["mujoco_controller_us"].append(1e6 * (t_walk - step.total - sense.total) / samples)
+
+
+def _candidates(runs: dict[str, list[float]]) -> None:
+    """One candidate of the default optimisation (two walks, worlds built), in each engine."""
+    from hsrwalk.experiment.cpg_problem import CpgWalkProblem
+    from hsrwalk.spec.optimize import DECISION, load_optimize
+
+    for engine in ("pybullet", "mujoco"):
+        spec = load_optimize(ROOT / "experiments" / "optimize.yaml", {"sim.engine": engine})
+        problem = CpgWalkProblem(spec)
+        x = np.array([getattr(spec.cpg, n) for n in DECISION])
+        problem.evaluate(x)  # warm up
+        for _ in range(max(REPEATS, 2) if engine == "mujoco" else 1):
+            t0 = time.perf_counter()
+            problem.evaluate(x)
+            t = time.perf_counter() - t0
+            runs[f"{engine}_candidate_s"].append(t)
+            runs[f"{engine}_optimize_estimate_s"].append(CANDIDATES * t / CORES)
+
+
+def run() -> dict[str, float]:
+    """All the engine figures of this module's docstring (medians over the repeats)."""
+    runs: dict[str, list[float]] = defaultdict(list)
+    _walk_pairs(runs)
+    _split(runs)
+    _candidates(runs)
+    return _medians(runs)
+
+
+SUITES = {"mujoco": run}
