@@ -226,3 +226,24 @@ def test_bit_identical_walks(walks):
     a, b = walks["cpg-feedback"].trace, again.trace
     assert np.array_equal(a.to_numpy(), b.to_numpy(), equal_nan=True)
     assert np.array_equal(walks["cpg-feedback"].cpg_trace, again.cpg_trace)
+
+
+def test_sensing_reads_the_torso_link_frame(robot_spec):
+    """Sensing's torso position is the torso link's origin (not its COM) and its quaternion is
+    (x, y, z, w): both equal MuJoCo's body frame; tilt is the angle from upright; mass is the total."""
+    with MujocoEngine(robot_spec, SimSpec()) as w:
+        q = w.nominal.q.copy()
+        q[1] += 0.1  # lean on the left hip roll: the torso tilts
+        for _ in range(40):
+            w.step(q)
+        s = w.sense()
+        d = w.data
+        mujoco.mj_kinematics(w.mjmodel, d)
+        torso = w.mj.torso
+        assert np.array_equal(s.base_pos, d.xpos[torso])
+        assert np.allclose(s.base_quat, d.xquat[torso][[1, 2, 3, 0]], atol=1e-15)
+        assert s.tilt == pytest.approx(np.arccos(d.xmat[torso][8]), abs=1e-9)
+        assert s.tilt > 1e-3
+        assert np.abs(s.base_pos - d.xipos[torso]).max() > 0.05  # the COM is 9 cm up
+        assert w.mass == pytest.approx(float(np.sum(w.mjmodel.body_mass)))
+        assert s.finite and np.isfinite(s.max_speed)
