@@ -104,22 +104,24 @@ def test_servo_step_response_matches_pybullet(robot_spec):
     assert np.abs(pb - mj).max() < 1e-4
 
 
-def test_servo_torque_never_exceeds_its_limit(robot_spec):
+def test_servo_torque_never_exceeds_its_limit(robot_spec, monkeypatch):
     """A 1 rad knee jump of the hung robot saturates the knee and the hip pitch: every physics step
     keeps every servo torque within its limit (the limited ones at it), and the joints still track
     PyBullet's to 1 % of the jump."""
     w = _hung_mujoco(robot_spec, SimSpec())
     limits = np.array([robot_spec.joints.of(n.split("_", 1)[1]).torque for n in joint_names()])
     torques = []
-    original = w._physics_step
+    integrate = mujoco.mj_Euler
 
-    def recording() -> None:
-        original()
+    def recording(m: mujoco.MjModel, d: mujoco.MjData) -> None:
+        integrate(m, d)
         torques.append(w.servo_torque)
 
-    w._physics_step = recording  # type: ignore[method-assign]
+    monkeypatch.setattr(mujoco, "mj_Euler", recording)
     mj = _step_response(w, 3, 1.0)
+    monkeypatch.undo()
     t = np.abs(np.array(torques))
+    assert len(t) == 30 * SimSpec().substeps
     assert np.all(t <= limits + 1e-9)
     assert np.any(np.isclose(t[:, 3], limits[3]))
     pb = _step_response(_hung_pybullet(robot_spec, SimSpec()), 3, 1.0)

@@ -59,6 +59,28 @@ def _over_limit(force: Vec, limits: Vec) -> bool:
     return i < n
 
 
+@njit(cache=True)
+def _torso_state(
+    quat: Vec, base: Vec, q: Vec, v: Vec, dof: NDArray[np.int64], free: bool
+) -> tuple[float, float, bool]:
+    """(tilt [rad], largest joint or torso speed [rad/s or m/s], all finite) of the sensed state.
+
+    The torso's linear and angular speeds count when it is free; a NaN speed is infinite (a blow-up).
+    """
+    x, y = quat[0], quat[1]
+    tilt = math.acos(max(-1.0, min(1.0, 1.0 - 2.0 * (x * x + y * y))))
+    top = 0.0
+    for i in dof:
+        top = max(top, abs(v[i]))
+    if free:
+        top = max(top, math.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2))
+        top = max(top, math.sqrt(v[3] ** 2 + v[4] ** 2 + v[5] ** 2))
+    if not np.all(np.isfinite(v)):
+        top = math.inf
+    finite = bool(np.all(np.isfinite(q)) and np.all(np.isfinite(base)))
+    return tilt, top, finite
+
+
 class MujocoEngine(Engine):
     """A MuJoCo world holding one robot.
 
@@ -139,27 +161,21 @@ class MujocoEngine(Engine):
             q_target: Joint targets at the end of this sample [rad].
         """
         end = np.array(q_target, dtype=np.float64)
-        goal, step = self._goal, self._physics_step
         if self.sim.interpolate_targets:
             # physics step k gets start + (k / n) * (end - start)
-            for row in self._target + self._fractions * (end - self._target):
-                goal[:] = row
-                step()
+            rows = self._target + self._fractions * (end - self._target)
         else:
-            goal[:] = end  # held for the whole sample
-            for _ in range(len(self._fractions)):
-                step()
+            rows = np.broadcast_to(end, self._fractions.shape[:1] + end.shape)  # held
+        m, d, goal, limits = self.mjmodel, self.data, self._goal, self._limits
+        forward, integrate = self.physics_step, mujoco.mj_Euler
+        for row in rows:  # the engine's hot path: one physics step per row
+            goal[:] = row
+            forward(m, d)
+            if _over_limit(d.efc_force, limits):
+                self._limit_servos()
+            integrate(m, d)
         self._target = end
-        self.time += len(self._fractions) * self.sim.time_step
-
-    def _physics_step(self) -> None:
-        """One physics step: the forward dynamics, re-solved with the saturated servos
-        torque-limited when any exceeds its limit, then the Euler integration (``mj_step``'s)."""
-        m, d = self.mjmodel, self.data
-        self.physics_step(m, d)
-        if _over_limit(d.efc_force, self._limits):
-            self._limit_servos()
-        mujoco.mj_Euler(m, d)
+        self.time += len(rows) * self.sim.time_step
 
     def _limit_servos(self) -> None:
         """Re-solve this step with the saturated servos torque-limited: Bullet's clamped impulses.
@@ -220,20 +236,10 @@ class MujocoEngine(Engine):
         q = d.qpos[self.mj.qpos]
         v = d.qvel
         if self.mj.free:
-            base, quat, twist = d.qpos[0:3].copy(), d.qpos[3:7][_XYZW], v[0:6]
+            base, quat = d.qpos[0:3].copy(), d.qpos[3:7][_XYZW]
         else:
-            base, quat, twist = d.xpos[self.mj.torso].copy(), d.xquat[self.mj.torso][_XYZW], None
-        x, y = quat[0], quat[1]
-        tilt = math.acos(max(-1.0, min(1.0, 1.0 - 2.0 * (x * x + y * y))))
-        speeds = np.abs(v[self.mj.dof])
-        max_speed = float(speeds.max())
-        if twist is not None:
-            max_speed = max(
-                max_speed, math.hypot(*twist[0:3].tolist()), math.hypot(*twist[3:6].tolist())
-            )
-        if not np.isfinite(v).all():
-            max_speed = math.inf  # a NaN speed is a blow-up
-        finite = bool(np.isfinite(q).all() and np.isfinite(base).all())
+            base, quat = d.xpos[self.mj.torso].copy(), d.xquat[self.mj.torso][_XYZW]
+        tilt, max_speed, finite = _torso_state(quat, base, q, v, self.mj.dof, self.mj.free)
         return Sensing(left, right, total_zmp, q, base, quat, tilt, max_speed, finite)
 
     def close(self) -> None:
