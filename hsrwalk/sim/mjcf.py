@@ -21,15 +21,18 @@ applied.
 
 Sole pads (``sim.contact.model: compliant``). Four pads per sole at the sole's bottom corners, where
 PyBullet's box-plane manifold puts its four points: spheres of :data:`PAD_RADIUS` touching the floor
-through explicit ``<pair>`` elements, elliptic cones. Bullet turns a contact's stiffness ``k`` and
-damping ``c`` into ERP/CFM, which is the implicit-Euler Kelvin-Voigt pad: the normal force is
-``f = -k r - (c + h k) v - h (c + h k) a`` (r penetration, v its rate, a its acceleration at the step's
-end). A MuJoCo constraint row with impedance ``d``, ``solref = (-k_u, -b_u)`` and regulariser
-``R = (1 - d) / d * A`` (``A`` = ``efc_diagApprox``, the row's approximate inverse mass, from
-``body_invweight0``) gives ``f = (a_ref - a) / R`` with ``a_ref = -(b_u v + k_u r) / d``, i.e.
+through explicit ``<pair>`` elements, elliptic cones (the sole boxes themselves do not collide).
+Bullet turns a contact's stiffness ``k`` and damping ``c`` into ``ERP = h k / (h k + c)`` and
+``CFM = 1 / (h k + c)``, which is the implicit-Euler Kelvin-Voigt pad: the normal force is
+``f = -k r - (c + h k) v - h (c + h k) a`` (r penetration, v its rate, a its acceleration at the
+step's end). A MuJoCo constraint row with constant impedance ``d``, ``solref = (-k_u, -b_u)``
+(MuJoCo then uses ``b = b_u / d``, ``k = k_u / d^2``, ``a_ref = -b v - k d r``) and regulariser
+``R = (1 - d) / d * A`` (``A`` = the row's ``efc_diagA``, MuJoCo's approximate inverse mass: for a pad
+its foot's ``body_invweight0``, constant) gives ``f = (a_ref - a) / R``, i.e.
 ``f = -[k_u r + b_u v] / ((1 - d) A) - d a / ((1 - d) A)``. Matching term by term:
 ``d / (1 - d) = h (c + h k) A``, ``k_u = k (1 - d) A``, ``b_u = (c + h k) (1 - d) A``: each pad is
-Bullet's pad in force units, whatever its effective mass (:func:`pad_solref`).
+Bullet's pad in force units, whatever its effective mass (:func:`pad_solref`; with the defaults
+``d = 0.61``). Each pad also carries a site and a touch sensor, its FSR (``sensordata[0:8]``).
 ``sim.contact.model: rigid`` gives the pads a stiff contact instead: ``solref = (2 h, 1)`` (MuJoCo's
 stiffest recommended time constant) and an impedance of :data:`RIGID_IMPEDANCE`.
 
@@ -240,7 +243,7 @@ def pad_solref(
         stiffness: Pad stiffness k [N/m].
         damping: Pad damping c [N*s/m].
         time_step: Physics step h [s].
-        inv_mass: The row's ``efc_diagApprox`` A [1/kg].
+        inv_mass: The row's ``efc_diagA`` A [1/kg].
 
     Returns:
         (d, k_u, b_u): impedance [1] and ``solref = (-k_u, -b_u)`` [1/s^2, 1/s].
@@ -258,7 +261,7 @@ def friction_solref(impedance: float, time_step: float) -> list[float]:
 
 
 def contact_inv_mass(model: mujoco.MjModel, body: int) -> float:
-    """The normal row's ``efc_diagApprox`` of a pad on ``body`` against the (static) floor [1/kg]."""
+    """The normal row's ``efc_diagA`` of a pad on ``body`` against the (static) floor [1/kg]."""
     return float(model.body_invweight0[body, 0])
 
 

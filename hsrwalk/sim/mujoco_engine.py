@@ -16,9 +16,10 @@ the forward dynamics are solved again with that joint's equality off and its lim
 converges to (:meth:`MujocoEngine._limit_servos`), before the step is integrated. It costs nothing
 while no joint saturates (a walk stays mostly below half the limits).
 
-FSRs: each pad contact's normal force is its elliptic cone's normal row (``efc_force`` at
-``efc_address``, what ``mj_contactForce`` returns along the contact frame's normal), at the contact
-point moved onto the floor (PyBullet reports the point on the plane). Those rows and the two foot link
+FSRs: each pad's FSR is a touch sensor on a site around the pad, the normal force of the pad's
+contact (``mj_contactForce`` along the contact frame's normal, which for an elliptic cone is the
+normal row's ``efc_force``; a test holds the two equal), at the point of the floor (z = 0) below the
+pad sphere's centre (PyBullet reports the point on the plane). The eight rows and the two foot link
 frames go through :meth:`~hsrwalk.sim.engine.Engine.sole_sensing`, the same bilinear four-FSR split,
 CoP, ZMP and FSR model as PyBullet's. The contacts and the foot frames are those at the start of the
 last physics step (the ones its forces were solved at); the torso and the joints are read after it.
