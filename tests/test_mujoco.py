@@ -249,3 +249,33 @@ def test_sensing_reads_the_torso_link_frame(robot_spec):
         assert np.abs(s.base_pos - d.xipos[torso]).max() > 0.05  # the COM is 9 cm up
         assert w.mass == pytest.approx(float(np.sum(w.mjmodel.body_mass)))
         assert s.finite and np.isfinite(s.max_speed)
+
+
+def test_pad_rows_are_bullets_implicit_kelvin_voigt(robot_spec):
+    """Mid-stride of a sway (left ankle rolled), every pad's normal row obeys Bullet's ERP/CFM pad
+    law f = -k r - (c + h k) v - h (c + h k) a in force units (r depth, v its rate, a its
+    acceleration, from MuJoCo's own row quantities) to 1e-6 relative, its inverse mass being the
+    foot's body_invweight0 that the mapping assumed."""
+    from hsrwalk.sim.mjcf import contact_inv_mass
+
+    sim = SimSpec()
+    k, c, h = sim.contact.pad.stiffness, sim.contact.pad.damping, sim.time_step
+    with MujocoEngine(robot_spec, sim) as w:
+        q = w.nominal.q.copy()
+        for i in range(30):
+            q[5] = w.nominal.q[5] + 0.03 * np.sin(i / 5)
+            w.step(q)
+        m, d = w.mjmodel, w.data
+        mujoco.mj_forward(m, d)  # row quantities and the acceleration of the same solve
+        rows = d.contact.efc_address
+        J = d.efc_J.reshape(d.nefc, m.nv)
+        pads = [i for i in range(d.ncon) if np.isin(d.contact.geom[i], w.mj.pads).any()]
+        assert len(pads) == 8
+        for i in pads:
+            row = rows[i]
+            foot = m.geom_bodyid[d.contact.geom[i]].max()
+            assert d.efc_diagA[row] == pytest.approx(contact_inv_mass(m, foot), rel=1e-12)
+            r, v, a = d.efc_pos[row] - d.efc_margin[row], d.efc_vel[row], J[row] @ d.qacc
+            law = -k * r - (c + h * k) * v - h * (c + h * k) * a
+            assert d.efc_force[row] == pytest.approx(law, rel=1e-6, abs=1e-9)
+            assert d.efc_force[row] > 1.0
