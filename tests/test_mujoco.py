@@ -252,7 +252,7 @@ def test_sensing_reads_the_torso_link_frame(robot_spec):
 
 
 def test_pad_rows_are_bullets_implicit_kelvin_voigt(robot_spec):
-    """Mid-stride of a sway (left ankle rolled), every pad's normal row obeys Bullet's ERP/CFM pad
+    """Mid-way through a fore-aft sway (both ankles pitching), every pad's normal row obeys Bullet's ERP/CFM pad
     law f = -k r - (c + h k) v - h (c + h k) a in force units (r depth, v its rate, a its
     acceleration, from MuJoCo's own row quantities) to 1e-6 relative, its inverse mass being the
     foot's body_invweight0 that the mapping assumed."""
@@ -263,7 +263,7 @@ def test_pad_rows_are_bullets_implicit_kelvin_voigt(robot_spec):
     with MujocoEngine(robot_spec, sim) as w:
         q = w.nominal.q.copy()
         for i in range(30):
-            q[5] = w.nominal.q[5] + 0.03 * np.sin(i / 5)
+            q[[4, 10]] = w.nominal.q[[4, 10]] + 0.01 * np.sin(i / 5)
             w.step(q)
         m, d = w.mjmodel, w.data
         mujoco.mj_forward(m, d)  # row quantities and the acceleration of the same solve
