@@ -252,7 +252,7 @@ def test_sensing_reads_the_torso_link_frame(robot_spec):
 
 
 def test_pad_rows_are_bullets_implicit_kelvin_voigt(robot_spec):
-    """Mid-way through a fore-aft sway (both ankles pitching), every pad's normal row obeys Bullet's ERP/CFM pad
+    """While the robot settles onto its pads (5 ms after the reset), every pad's normal row obeys Bullet's ERP/CFM pad
     law f = -k r - (c + h k) v - h (c + h k) a in force units (r depth, v its rate, a its
     acceleration, from MuJoCo's own row quantities) to 1e-6 relative, its inverse mass being the
     foot's body_invweight0 that the mapping assumed."""
@@ -261,10 +261,7 @@ def test_pad_rows_are_bullets_implicit_kelvin_voigt(robot_spec):
     sim = SimSpec()
     k, c, h = sim.contact.pad.stiffness, sim.contact.pad.damping, sim.time_step
     with MujocoEngine(robot_spec, sim) as w:
-        q = w.nominal.q.copy()
-        for i in range(30):
-            q[[4, 10]] = w.nominal.q[[4, 10]] + 0.01 * np.sin(i / 5)
-            w.step(q)
+        w.step(w.nominal.q)
         m, d = w.mjmodel, w.data
         mujoco.mj_forward(m, d)  # row quantities and the acceleration of the same solve
         rows = d.contact.efc_address
@@ -279,3 +276,4 @@ def test_pad_rows_are_bullets_implicit_kelvin_voigt(robot_spec):
             law = -k * r - (c + h * k) * v - h * (c + h * k) * a
             assert d.efc_force[row] == pytest.approx(law, rel=1e-6, abs=1e-9)
             assert d.efc_force[row] > 1.0
+            assert abs(v) > 1e-4  # still sinking: the damping and inertia terms count
