@@ -1,0 +1,247 @@
+"""The MuJoCo engine: the same robot, floor, servos, pads and sensors as PyBullet's, in MuJoCo.
+
+The model comes from :mod:`hsrwalk.sim.mjcf` (the generated URDF through ``MjSpec``; its docstring
+states how the servo gains, the pads and the friction map onto MuJoCo). One :class:`MujocoEngine` owns
+one ``MjModel``/``MjData`` pair, so worlds in different processes or threads never share state, and
+a walk is bit-identical for a given spec on one machine (MuJoCo is deterministic and the engine keeps
+no state outside ``MjData`` but the targets).
+
+Step: once per control sample the targets are interpolated linearly over the ``sim.substeps``
+physics steps (one numpy expression per sample); each physics step writes its row into the servo
+equalities' ``eq_data``, computes the forward dynamics (``mj_forward``) and integrates
+(``mj_Euler``): ``mj_step`` split in two, without its NaN checks (a NaN is a blow-up outcome here,
+not a silent reset). Torque limits: if a servo's equality force exceeds the joint's torque limit,
+the forward dynamics are solved again with that joint's equality off and its limit torque applied
+(``qfrc_applied``), by an active-set search for the box-constrained solution Bullet's solver
+converges to (:meth:`MujocoEngine._limit_servos`), before the step is integrated. It costs nothing
+while no joint saturates (a walk stays mostly below half the limits).
+
+FSRs: each pad's FSR is a touch sensor on a site around the pad, the normal force of the pad's
+contact (``mj_contactForce`` along the contact frame's normal, which for an elliptic cone is the
+normal row's ``efc_force``; a test holds the two equal), at the point of the floor (z = 0) below the
+pad sphere's centre (PyBullet reports the point on the plane). The eight rows and the two foot link
+frames go through :meth:`~hsrwalk.sim.engine.Engine.sole_sensing`, the same bilinear four-FSR split,
+CoP, ZMP and FSR model as PyBullet's. The contacts and the foot frames are those at the start of the
+last physics step (the ones its forces were solved at); the torso and the joints are read after it.
+
+What differs from PyBullet: see :mod:`hsrwalk.sim.mjcf`; also ``sim.gui`` is not available (a
+``SpecError``), and the base speed in the blow-up test is that of the torso origin, not its COM.
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+from numba import njit
+from numpy.typing import NDArray
+
+from hsrwalk.errors import SpecError
+from hsrwalk.robot.model import RobotModel
+from hsrwalk.robot.sides import SIDES
+from hsrwalk.sim.engine import Engine, Sensing
+from hsrwalk.sim.mjcf import build_model
+from hsrwalk.sim.sensors import FootReading
+from hsrwalk.spec.robot import JOINT_ORDER, RobotSpec
+from hsrwalk.spec.sim import SimSpec
+
+Vec = NDArray[np.float64]
+#: Quaternion (w, x, y, z) to (x, y, z, w).
+_XYZW = [1, 2, 3, 0]
+
+
+@njit(cache=True)
+def _over_limit(force: Vec, limits: Vec) -> bool:
+    """Whether any of the first ``len(limits)`` constraint forces exceeds its limit in magnitude."""
+    i, n = 0, limits.shape[0]
+    while i < n and abs(force[i]) <= limits[i]:
+        i += 1
+    return i < n
+
+
+@njit(cache=True)
+def _torso_state(
+    quat: Vec, base: Vec, q: Vec, v: Vec, dof: NDArray[np.int64], free: bool
+) -> tuple[float, float, bool]:
+    """(tilt [rad], largest joint or torso speed [rad/s or m/s], all finite) of the sensed state.
+
+    The torso's linear and angular speeds count when it is free; a NaN speed is infinite (a blow-up).
+    """
+    x, y = quat[0], quat[1]
+    tilt = math.acos(max(-1.0, min(1.0, 1.0 - 2.0 * (x * x + y * y))))
+    top = 0.0
+    for i in dof:
+        top = max(top, abs(v[i]))
+    if free:
+        top = max(top, math.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2))
+        top = max(top, math.sqrt(v[3] ** 2 + v[4] ** 2 + v[5] ** 2))
+    if not np.all(np.isfinite(v)):
+        top = math.inf
+    finite = bool(np.all(np.isfinite(q)) and np.all(np.isfinite(base)))
+    return tilt, top, finite
+
+
+class MujocoEngine(Engine):
+    """A MuJoCo world holding one robot.
+
+    Args:
+        robot: Robot spec.
+        sim: Simulation spec.
+        model: Its pinocchio model (built from ``robot`` if not given).
+        free: Give the torso a free joint (False: bolted to the world where :meth:`reset` puts it
+            at construction, for tests).
+
+    Raises:
+        SpecError: ``sim.gui`` is set (MuJoCo runs headless here).
+    """
+
+    def __init__(
+        self, robot: RobotSpec, sim: SimSpec, model: RobotModel | None = None, free: bool = True
+    ) -> None:
+        if sim.gui:
+            raise SpecError(
+                "sim.gui: the mujoco engine has no GUI (use engine: pybullet), got true"
+            )
+        super().__init__(robot, sim, model)
+        self.mj = build_model(robot, sim, free)
+        m = self.mj.model
+        self.mjmodel = m
+        self.data = mujoco.MjData(m)
+        self.mass = float(np.sum(m.body_mass))
+        #: The forward dynamics of one physics step (model, data); a benchmark may wrap it to time it.
+        self.physics_step = mujoco.mj_forward
+        self._goal = m.eq_data[:, 0]  # the servo targets, a view into the model
+        self._limits = np.array([robot.joints.of(j).torque for _ in SIDES for j in JOINT_ORDER])
+        n = sim.substeps
+        self._fractions = (np.arange(1, n + 1) / n)[:, None]
+        self._rows = np.zeros((8, 4))  # (x, y, z = the floor's 0 [m], normal force [N]) per pad
+        self._frames = np.empty((2, 7))
+        self._feet = np.array(self.mj.feet)
+        self._limited: tuple[float, Vec] | None = None  # (time, servo torques) of a limited step
+        if not free:
+            # where reset() will hold it: the nominal torso pose
+            m.body_pos[self.mj.torso] = self.nominal.p_torso
+        self.reset()
+
+    def reset(
+        self, q: Vec | None = None, p_torso: Vec | None = None, fsr_seed: tuple[int, int] = (0, 0)
+    ) -> None:
+        """Put the robot in a posture at rest (default: the nominal one) and hold it there.
+
+        Args:
+            q: Joint angles [rad].
+            p_torso: Torso origin [m] (ignored when the torso is bolted to the world).
+            fsr_seed: Seed of the FSR noise (the walk's seed and replicate).
+        """
+        if self.fsr is not None:
+            self.fsr.reset(fsr_seed)
+        q = self.nominal.q if q is None else q
+        p = self.nominal.p_torso if p_torso is None else p_torso
+        m, d = self.mjmodel, self.data
+        mujoco.mj_resetData(m, d)
+        if self.mj.free:
+            d.qpos[0:3] = p
+            d.qpos[3:7] = (1.0, 0.0, 0.0, 0.0)
+        d.qpos[self.mj.qpos] = q
+        self._goal[:] = q
+        self._target = np.array(q, dtype=np.float64)
+        mujoco.mj_forward(m, d)
+        self._limited = None
+        self.time = 0.0
+
+    @property
+    def q_target(self) -> Vec:
+        """The joint targets reached at the end of the last sample [rad]."""
+        return self._target.copy()
+
+    def step(self, q_target: Vec) -> None:
+        """Advance one control sample, interpolating the joint targets on every physics step.
+
+        Args:
+            q_target: Joint targets at the end of this sample [rad].
+        """
+        end = np.array(q_target, dtype=np.float64)
+        if self.sim.interpolate_targets:
+            # physics step k gets start + (k / n) * (end - start)
+            rows = self._target + self._fractions * (end - self._target)
+        else:
+            rows = np.broadcast_to(end, self._fractions.shape[:1] + end.shape)  # held
+        m, d, goal, limits = self.mjmodel, self.data, self._goal, self._limits
+        forward, integrate = self.physics_step, mujoco.mj_Euler
+        for row in rows:  # the engine's hot path: one physics step per row
+            goal[:] = row
+            forward(m, d)
+            if _over_limit(d.efc_force, limits):
+                self._limit_servos()
+            integrate(m, d)
+        self._target = end
+        self.time += len(rows) * self.sim.time_step
+
+    def _limit_servos(self) -> None:
+        """Re-solve this step with the saturated servos torque-limited: Bullet's clamped impulses.
+
+        An active-set search for the box-constrained solution Bullet's solver converges to: the
+        servo most over its limit is switched to its limit torque, and a limited servo whose limit
+        torque overshoots the velocity its motor asks for is switched back, one change per solve.
+        """
+        m, d, lim, h = self.mjmodel, self.data, self._limits, self.sim.time_step
+        # the velocity each motor asks for: v+ = v - (Kp / h) r - Kd v, r = q - q_d
+        v, r = d.efc_vel[:12], d.efc_pos[:12]
+        wanted = v - self.sim.position_gain / h * r - self.sim.velocity_gain * v
+        now = d.qvel[self.mj.dof]
+        sign = np.zeros(12)  # 0: servo on; +-1: at +- its torque limit
+        for _ in range(4 * 12):
+            rows = np.flatnonzero(sign == 0)
+            ratio = np.abs(d.efc_force[: len(rows)]) / lim[rows]
+            back = np.flatnonzero(sign * (now + h * d.qacc[self.mj.dof] - wanted) > 0.0)
+            if len(back):
+                sign[back[0]] = 0.0
+            elif len(rows) and ratio.max() > 1.0:
+                k = int(np.argmax(ratio))
+                sign[rows[k]] = np.sign(d.efc_force[k])
+            else:
+                break
+            d.eq_active[:] = sign == 0
+            d.qfrc_applied[self.mj.dof] = sign * lim
+            self.physics_step(m, d)
+        torque = sign * lim
+        torque[sign == 0] = d.efc_force[: int(np.sum(sign == 0))]
+        self._limited = (d.time + h, torque)  # the time once integrated
+        # the Euler integration uses qacc alone (no joint damping): the servos can be restored now
+        d.eq_active[:] = True
+        d.qfrc_applied[:] = 0.0
+
+    @property
+    def servo_torque(self) -> Vec:
+        """Each servo's torque in the last physics step [N*m], limited or not (for tests)."""
+        if self._limited is not None and self._limited[0] == self.data.time:
+            return self._limited[1].copy()
+        return np.array(self.data.efc_force[:12])
+
+    def _soles(self) -> tuple[FootReading, FootReading, Vec]:
+        d = self.data
+        rows = self._rows
+        # each pad's contact point on the floor (below its sphere) and its FSR's normal force
+        rows[:, 0:2] = d.geom_xpos[self.mj.pads, 0:2]
+        rows[:, 3] = d.sensordata[0:8]
+        f = self._frames
+        f[:, 0:3] = d.xpos[self._feet]
+        f[:, 3:7] = d.xquat[self._feet][:, _XYZW]
+        return self.sole_sensing(rows[0:4], rows[4:8], f.ravel())
+
+    def sense(self) -> Sensing:
+        """Read the FSRs, the joint angles and the torso state."""
+        d = self.data
+        left, right, total_zmp = self._soles()
+        q = d.qpos[self.mj.qpos]
+        v = d.qvel
+        if self.mj.free:
+            base, quat = d.qpos[0:3].copy(), d.qpos[3:7][_XYZW]
+        else:
+            base, quat = d.xpos[self.mj.torso].copy(), d.xquat[self.mj.torso][_XYZW]
+        tilt, max_speed, finite = _torso_state(quat, base, q, v, self.mj.dof, self.mj.free)
+        return Sensing(left, right, total_zmp, q, base, quat, tilt, max_speed, finite)
+
+    def close(self) -> None:
+        """Nothing to release: the model and data go with the engine."""
