@@ -223,10 +223,10 @@ def test_recording_draws_the_measured_posture(recording, walk):
         q = row[[f"q_{j}" for j in names]].to_numpy(float)
         R_base = _matrix(row[["base_qx", "base_qy", "base_qz", "base_qw"]].to_numpy(float))
         p_base = row[["base_x", "base_y", "base_z"]].to_numpy(float)
-        for side in ("l", "r"):
+        for leg, side in (("left", "l"), ("right", "r")):
             R_foot, p_foot = _world_pose(frames, f"{side}_foot", t_ns)
             drawn = p_foot + R_foot @ soles[f"{side}_foot"]
-            measured = p_base + R_base @ model.sole_pose(q, side)[0]
+            measured = p_base + R_base @ model.sole_pose(q, leg)[0]
             assert np.allclose(drawn, measured, atol=1e-3), (k, side, drawn, measured)
             R_thigh, _ = _world_pose(frames, f"{side}_thigh", t_ns)
             R_shank, _ = _world_pose(frames, f"{side}_shank", t_ns)
