@@ -1,11 +1,11 @@
 # yaml-language-server: $schema=../../docs/schemas/cpg.json
-# CPG parameters optimised by TPEP (hsrwalk optimize), seed 0, 480 candidates x 2 replicates; mean f = 1987.337 N, max |c| = 0.0408
-c: 2.977
-tau: 0.313
-tau_prime: 0.204
-a: 0.522
-k_com: -0.001959
-k_foot: -0.000165
+# CPG parameters optimised by TPEP (hsrwalk optimize), seed 0, 480 candidates x 2 replicates; mean f = 1915.702 N, max |c| = 0.00284
+c: 2.999695583157964
+tau: 0.31718173092540725
+tau_prime: 0.20653682271757043
+a: 0.4968996642116032
+k_com: 0.0
+k_foot: 0.0
 beta: 2.5
 w_fe: 2.0
 cross:
