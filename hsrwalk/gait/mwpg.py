@@ -63,19 +63,13 @@ class Command:
     t_ss: float
     t_ds: float
 
+    def _fields(self) -> tuple[float, float, float, float, float]:
+        return (self.step_length, self.lateral_step, self.turn, self.t_ss, self.t_ds)
+
     def blend(self, other: Command, lam: float) -> Command:
         """The command a fraction ``lam`` of the way from this one to ``other``."""
-
-        def mix(a: float, b: float) -> float:
-            return a + lam * (b - a)
-
-        return Command(
-            mix(self.step_length, other.step_length),
-            mix(self.lateral_step, other.lateral_step),
-            mix(self.turn, other.turn),
-            mix(self.t_ss, other.t_ss),
-            mix(self.t_ds, other.t_ds),
-        )
+        pairs = zip(self._fields(), other._fields(), strict=True)
+        return Command(*(a + lam * (b - a) for a, b in pairs))
 
     def updated(self, change: CommandFields) -> Command:
         """This command with every field that ``change`` sets (not None) replaced.
@@ -84,17 +78,10 @@ class Command:
             change: A command change or command spec: ``step_length`` [m], ``lateral_step`` [m],
                 ``turn`` [rad], ``single_support`` [s], ``double_support`` [s], each None to keep.
         """
-
-        def pick(new: float | None, old: float) -> float:
-            return old if new is None else new
-
-        return Command(
-            pick(change.step_length, self.step_length),
-            pick(change.lateral_step, self.lateral_step),
-            pick(change.turn, self.turn),
-            pick(change.single_support, self.t_ss),
-            pick(change.double_support, self.t_ds),
-        )
+        new = (change.step_length, change.lateral_step, change.turn, change.single_support,
+               change.double_support)  # fmt: skip
+        pairs = zip(new, self._fields(), strict=True)
+        return Command(*(old if value is None else value for value, old in pairs))
 
 
 class CommandFields(Protocol):

@@ -124,13 +124,7 @@ class PybulletEngine(Engine):
     def reset(
         self, q: Vec | None = None, p_torso: Vec | None = None, fsr_seed: tuple[int, int] = (0, 0)
     ) -> None:
-        """Put the robot in a posture at rest (default: the nominal one) and hold it there.
-
-        Args:
-            q: Joint angles [rad].
-            p_torso: Torso origin [m].
-            fsr_seed: Seed of the FSR noise (the walk's seed and replicate).
-        """
+        """Put the robot at rest in a posture and hold it there (see :meth:`Engine.reset`)."""
         if self.fsr is not None:
             self.fsr.reset(fsr_seed)
         q = self.nominal.q if q is None else q
