@@ -1,4 +1,4 @@
-"""The simulation spec: PyBullet physics, joint servo, contact and outcome-detection settings."""
+"""The simulation spec: the physics engine, joint servo, contact and outcome-detection settings."""
 
 from __future__ import annotations
 
@@ -70,7 +70,8 @@ class ContactSpec(SpecModel):
     rolling_friction: float = field("Rolling friction", "m", default=0.0, ge=0)
     restitution: float = field("Restitution coefficient", "1", default=0.0, ge=0, le=1)
     friction_anchor: bool = field(
-        "PyBullet frictionAnchor: without it the robot slowly yaws and slips while standing",
+        "PyBullet frictionAnchor: without it the robot slowly yaws and slips while standing (MuJoCo:"
+        " no effect; its friction rows do not slip)",
         default=True,
     )
 
@@ -131,18 +132,31 @@ class SimSpec(SpecModel):
     control_period: float = field(
         "Controller sample time (the paper's 5 ms)", "s", default=0.005, gt=0, le=0.05
     )
-    solver_iterations: int = field("PyBullet constraint solver iterations", "1", default=50, ge=1)
+    solver_iterations: int = field(
+        "Constraint solver iterations (PyBullet's; in MuJoCo the bound on its Newton iterations)",
+        "1",
+        default=50,
+        ge=1,
+    )
     gravity: float = field("Gravitational acceleration g", "m/s^2", default=9.81, gt=0)
     position_gain: float = field(
-        "PyBullet position-control gain (Kp, per physics step)", "1", default=0.3, gt=0
+        "Position-servo gain Kp of Bullet's motor law, per physics step (MuJoCo: the same law)",
+        "1",
+        default=0.3,
+        gt=0,
     )
-    velocity_gain: float = field("PyBullet velocity-control gain (Kd)", "1", default=1.0, ge=0)
+    velocity_gain: float = field(
+        "Velocity-servo gain Kd of Bullet's motor law (MuJoCo: the same law)",
+        "1",
+        default=1.0,
+        ge=0,
+    )
     interpolate_targets: bool = field(
         "Ramp the joint targets linearly over the physics steps of each control sample (false: hold"
         " each sample's target, one motor command per sample; cheaper, and it changes the GRFs)",
         default=True,
     )
-    gui: bool = field("Open the PyBullet GUI instead of DIRECT mode", default=False)
+    gui: bool = field("Open the PyBullet GUI instead of DIRECT mode (PyBullet only)", default=False)
     contact: ContactSpec = field("Sole/ground contact", default_factory=ContactSpec)
     fsr: FsrSpec = field("The FSR readings' lag, noise and quantisation", default_factory=FsrSpec)
     fall: FallSpec = field("Fall and blow-up detection", default_factory=FallSpec)
