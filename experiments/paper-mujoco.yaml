@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/schemas/experiment.json
 # Sim-to-sim: experiments/paper.yaml with the MuJoCo engine (hsrwalk.sim.mujoco_engine); every other
 # setting is the same. Compare with a run of experiments/paper.yaml (PyBullet).
 # Hong & Lee 2016, section 3: the three walking experiments on the HanSaRam-IX-like robot.
