@@ -3,6 +3,7 @@
 python tools/readme_tables.py experiment RUN_DIR     # means and findings (summary/findings.csv)
 python tools/readme_tables.py fidelity SWEEP_DIR     # one row per case of a sweep with cases
 python tools/readme_tables.py feedback SWEEP_DIR     # paired cpg-feedback / cpg per case
+python tools/readme_tables.py engines [LABEL=]RUN ...  # the findings of several runs side by side
 """
 
 from __future__ import annotations
@@ -77,6 +78,27 @@ def feedback(sweep: Path) -> str:
     return _md(rows, head)
 
 
+def engines(*runs: str) -> str:
+    """One row per finding and protocol, a column per run (``LABEL=DIR`` or ``DIR``): ratio (95 %
+    interval), verdict."""
+    labelled = [r.split("=", 1) if "=" in r else [Path(r).name, r] for r in runs]
+    tables = [pd.read_csv(Path(d) / "findings.csv").set_index(["finding", "protocol"])
+              for _, d in labelled]  # fmt: skip
+    rows = []
+    for (finding, protocol), r0 in tables[0].iterrows():
+        cells = []
+        for t in tables:
+            r = t.loc[(finding, protocol)]
+            cells.append(f"{r.ratio:.3f} ({r.ci_low:.3f} to {r.ci_high:.3f}) **{r.verdict}**")
+        paper = "-" if pd.isna(r0.paper_ratio) else f"{r0.paper_ratio:.2f}"
+        rows.append([str(finding), str(protocol), paper, *cells])
+    return _md(rows, ["finding", "protocol", "paper", *(label for label, _ in labelled)])
+
+
 if __name__ == "__main__":
-    kind, where = sys.argv[1], Path(sys.argv[2])
-    print({"experiment": experiment, "fidelity": fidelity, "feedback": feedback}[kind](where))
+    kind = sys.argv[1]
+    if kind == "engines":
+        print(engines(*sys.argv[2:]))
+    else:
+        tables = {"experiment": experiment, "fidelity": fidelity, "feedback": feedback}
+        print(tables[kind](Path(sys.argv[2])))
