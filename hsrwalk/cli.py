@@ -364,6 +364,7 @@ def optimize(
             bar.update(task, completed=row["n_evals"], status=_tpep_status(row))
 
         result = run_optimize(spec, target, resume=resume is not None, callback=show, force=force)
+        bar.update(task, completed=result.n_evals)  # a resumed, finished search calls show never
     k = spec.replicates.n
     typer.echo(
         f"best mean f over {k} replicates = {result.fun:.3f} N, max |c| = "
