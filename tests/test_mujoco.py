@@ -11,6 +11,7 @@ import pytest
 from hsrwalk.errors import SpecError
 from hsrwalk.robot.urdf import joint_names
 from hsrwalk.sim.mjcf import build_model
+from hsrwalk.sim.mjnative import efc_force_offset
 from hsrwalk.sim.mujoco_engine import MujocoEngine
 from hsrwalk.sim.pybullet_engine import PybulletEngine
 from hsrwalk.sim.rollout import rollout
@@ -126,6 +127,32 @@ def test_servo_torque_never_exceeds_its_limit(robot_spec, monkeypatch):
     assert np.any(np.isclose(t[:, 3], limits[3]))
     pb = _step_response(_hung_pybullet(robot_spec, SimSpec()), 3, 1.0)
     assert np.abs(pb - mj).max() < 1e-2
+
+
+def _standing_and_jump(w: MujocoEngine) -> np.ndarray:
+    """Samples of the standing robot, then a knee jump that saturates: (qpos, qvel, sensors) rows."""
+    q = w.nominal.q.copy()
+    out = []
+    for i in range(60):
+        q[3] = w.nominal.q[3] + (0.8 if i >= 40 else 0.0)
+        w.step(q)
+        d = w.data
+        out.append(np.concatenate([[d.ncon], d.qpos, d.qvel, d.sensordata, w.servo_torque]))
+    return np.array(out)
+
+
+def test_native_steps_equal_the_bindings(robot_spec):
+    """The compiled sample loop (mjnative) gives bit for bit the states, FSRs and servo torques of
+    the same steps through the bindings, on the floor and through a torque-limited jump; the
+    ``mjData.efc_force`` field it reads still holds that array's address."""
+    native = MujocoEngine(robot_spec, SimSpec())
+    bindings = MujocoEngine(robot_spec, SimSpec())
+    bindings.physics_step = lambda m, d: mujoco.mj_forward(m, d)  # the Python path
+    a, b = _standing_and_jump(native), _standing_and_jump(bindings)
+    assert a[:, 0].max() > 0
+    assert np.array_equal(a, b)
+    assert np.any(np.isclose(np.abs(a[:, -12:]), native._limits))  # a servo was at its limit
+    assert native._native[2] == native.data._address + efc_force_offset(native.data)
 
 
 def test_servo_gains_are_bullets_motor_law(robot_spec):

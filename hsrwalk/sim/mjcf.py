@@ -74,6 +74,20 @@ RIGID_IMPEDANCE = 0.99
 #: Impedance bounds MuJoCo accepts (mjMINIMP, mjMAXIMP).
 MIN_IMPEDANCE, MAX_IMPEDANCE = 1e-4, 0.9999
 
+#: Features this model does not use, off (the same physics, bit for bit, in less time): constraint
+#: islands (one robot: a single island, solved alike), the midphase (a conservative filter of the
+#: collision pairs: the same contacts), actuators, springs, dampers and the Euler integrator's
+#: implicit damping (the model has none), and control clamping.
+UNUSED = [
+    mujoco.mjtDisableBit.mjDSBL_ISLAND,
+    mujoco.mjtDisableBit.mjDSBL_MIDPHASE,
+    mujoco.mjtDisableBit.mjDSBL_ACTUATION,
+    mujoco.mjtDisableBit.mjDSBL_SPRING,
+    mujoco.mjtDisableBit.mjDSBL_DAMPER,
+    mujoco.mjtDisableBit.mjDSBL_EULERDAMP,
+    mujoco.mjtDisableBit.mjDSBL_CLAMPCTRL,
+]
+
 IntArray = NDArray[np.int64]
 
 
@@ -156,6 +170,8 @@ def _options(spec: mujoco.MjSpec, sim: SimSpec) -> None:
     o.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     o.impratio = IMPRATIO
     o.iterations = sim.solver_iterations
+    for flag in UNUSED:
+        o.disableflags |= flag
 
 
 def _condim(sim: SimSpec) -> int:

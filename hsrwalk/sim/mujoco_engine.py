@@ -42,6 +42,7 @@ from hsrwalk.robot.model import RobotModel
 from hsrwalk.robot.sides import SIDES
 from hsrwalk.sim.engine import Engine, Sensing
 from hsrwalk.sim.mjcf import build_model
+from hsrwalk.sim.mjnative import native_functions, substeps
 from hsrwalk.sim.sensors import FootReading
 from hsrwalk.spec.robot import JOINT_ORDER, RobotSpec
 from hsrwalk.spec.sim import SimSpec
@@ -49,6 +50,8 @@ from hsrwalk.spec.sim import SimSpec
 Vec = NDArray[np.float64]
 #: Quaternion (w, x, y, z) to (x, y, z, w).
 _XYZW = [1, 2, 3, 0]
+#: The bindings' integrator (a test may replace ``mujoco.mj_Euler`` to watch every step).
+_EULER = mujoco.mj_Euler
 
 
 @njit(cache=True)
@@ -123,6 +126,8 @@ class MujocoEngine(Engine):
             # where reset() will hold it: the nominal torso pose
             m.body_pos[self.mj.torso] = self.nominal.p_torso
         self.reset()
+        self._native = native_functions(self.data)  # after a forward: the servo rows exist
+        self._addresses = (m._address, self.data._address)
 
     def reset(
         self, q: Vec | None = None, p_torso: Vec | None = None, fsr_seed: tuple[int, int] = (0, 0)
@@ -166,17 +171,42 @@ class MujocoEngine(Engine):
             # physics step k gets start + (k / n) * (end - start)
             rows = self._target + self._fractions * (end - self._target)
         else:
-            rows = np.broadcast_to(end, self._fractions.shape[:1] + end.shape)  # held
+            rows = np.repeat(end[None, :], len(self._fractions), axis=0)  # held
+        if self.physics_step is mujoco.mj_forward and mujoco.mj_Euler is _EULER:
+            self._native_steps(rows)
+        else:  # a benchmark or a test wraps a step function: the same steps, through Python
+            self._python_steps(rows)
+        self._target = end
+        self.time += len(rows) * self.sim.time_step
+
+    def _native_steps(self, rows: Vec) -> None:
+        """The physics steps of one sample in :func:`~hsrwalk.sim.mjnative.substeps`."""
+        k, n = 0, len(rows)
+        while k < n:
+            k = substeps(
+                self._native,
+                self._addresses[0],
+                self._addresses[1],
+                self._goal,
+                rows,
+                k,
+                self._limits,
+            )
+            if k < n:  # its forward dynamics are done, a servo over its limit
+                self._limit_servos()
+                _EULER(self.mjmodel, self.data)
+                k += 1
+
+    def _python_steps(self, rows: Vec) -> None:
+        """The physics steps of one sample through the bindings (and any wrapped step function)."""
         m, d, goal, limits = self.mjmodel, self.data, self._goal, self._limits
         forward, integrate = self.physics_step, mujoco.mj_Euler
-        for row in rows:  # the engine's hot path: one physics step per row
+        for row in rows:
             goal[:] = row
             forward(m, d)
             if _over_limit(d.efc_force, limits):
                 self._limit_servos()
             integrate(m, d)
-        self._target = end
-        self.time += len(rows) * self.sim.time_step
 
     def _limit_servos(self) -> None:
         """Re-solve this step with the saturated servos torque-limited: Bullet's clamped impulses.

@@ -1,0 +1,163 @@
+"""MuJoCo's C step functions called from numba: a control sample's physics steps in one compiled loop.
+
+The Python bindings cost about a microsecond per call and per array view; a sample makes five
+physics steps of three calls each. :func:`substeps` runs them in one numba loop that calls
+``mj_forwardSkip`` and ``mj_Euler`` of the very library the bindings load (``libmujoco.so``, found
+next to the ``mujoco`` package) through their addresses, on the raw ``mjModel``/``mjData`` pointers
+the bindings expose (``_address``). The calls are the same as the bindings' (``mj_forward`` is
+``mj_forwardSkip(m, d, mjSTAGE_NONE, 0)``), so the results are bit-identical; the sensors are
+skipped (``skipsensor``) on every step but a sample's last, whose sensor data are the only ones
+read, and sensors do not feed back into the dynamics.
+
+The servo forces are the first rows of ``efc_force``, whose array moves in MuJoCo's arena from step
+to step with the number of contacts: the loop reads the ``mjData.efc_force`` pointer itself, at the
+byte offset :func:`efc_force_offset` finds (and checks) once per engine.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import re
+from pathlib import Path
+
+import mujoco
+import numpy as np
+from llvmlite import ir
+from numba import njit, types
+from numba.extending import intrinsic
+from numpy.typing import NDArray
+
+Vec = NDArray[np.float64]
+_PTR = ir.IntType(8).as_pointer()
+
+
+@intrinsic
+def _call_forward(typingctx, fn, m, d, skipsensor):
+    """``fn(m, d, mjSTAGE_NONE, skipsensor)`` with fn the address of ``mj_forwardSkip``."""
+    sig = types.void(types.uintp, types.uintp, types.uintp, types.intc)
+
+    def codegen(context, builder, signature, args):
+        i32 = ir.IntType(32)
+        fnty = ir.FunctionType(ir.VoidType(), [_PTR, _PTR, i32, i32])
+        f = builder.inttoptr(args[0], fnty.as_pointer())
+        m_, d_ = (builder.inttoptr(a, _PTR) for a in args[1:3])
+        builder.call(f, [m_, d_, ir.Constant(i32, 0), args[3]])
+        return context.get_dummy_value()
+
+    return sig, codegen
+
+
+@intrinsic
+def _call_integrate(typingctx, fn, m, d):
+    """``fn(m, d)`` with fn the address of ``mj_Euler``."""
+    sig = types.void(types.uintp, types.uintp, types.uintp)
+
+    def codegen(context, builder, signature, args):
+        fnty = ir.FunctionType(ir.VoidType(), [_PTR, _PTR])
+        f = builder.inttoptr(args[0], fnty.as_pointer())
+        builder.call(f, [builder.inttoptr(a, _PTR) for a in args[1:]])
+        return context.get_dummy_value()
+
+    return sig, codegen
+
+
+@intrinsic
+def _load_row(typingctx, field, i):
+    """``(*(double **) field)[i]``: row i of the array whose pointer is stored at ``field``."""
+    sig = types.float64(types.uintp, types.intp)
+
+    def codegen(context, builder, signature, args):
+        f64p = ir.DoubleType().as_pointer()
+        slot = builder.inttoptr(args[0], f64p.as_pointer())
+        return builder.load(builder.gep(builder.load(slot), [args[1]]))
+
+    return sig, codegen
+
+
+@njit(cache=True)
+def substeps(
+    fns: NDArray[np.uintp], m: int, d: int, goal: Vec, rows: Vec, start: int, limits: Vec
+) -> int:
+    """Physics steps ``start`` to the last of one sample, until a servo force exceeds its limit.
+
+    Each step writes its row of targets into the servo equalities' ``goal`` (a view into the
+    model), runs the forward dynamics and, unless a servo force is over its torque limit,
+    integrates.
+
+    Args:
+        fns: Addresses of ``mj_forwardSkip`` and ``mj_Euler``, and the address of the
+            ``mjData.efc_force`` field (``d`` + :func:`efc_force_offset`).
+        m: The ``mjModel`` address.
+        d: The ``mjData`` address.
+        goal: The servo targets, ``eq_data[:, 0]`` [rad].
+        rows: The targets of each physics step of the sample, (substeps, 12) [rad].
+        start: The first step to run.
+        limits: Each servo's torque limit [N*m].
+
+    Returns:
+        The step whose forward dynamics are done but whose servo forces exceed a limit (not
+        integrated), or the number of rows when all are integrated.
+    """
+    n = rows.shape[0]
+    for k in range(start, n):
+        goal[:] = rows[k]
+        _call_forward(fns[0], m, d, np.intc(k < n - 1))  # type: ignore[call-arg]
+        for i in range(limits.shape[0]):
+            if abs(_load_row(fns[2], i)) > limits[i]:
+                return k
+        _call_integrate(fns[1], m, d)
+    return n
+
+
+def _library() -> ctypes.CDLL:
+    """The MuJoCo library the bindings load (the same file: dlopen returns the loaded one)."""
+    (path,) = sorted(Path(mujoco.__file__).parent.glob("libmujoco.so.*"))
+    return ctypes.CDLL(str(path))
+
+
+def _pointer_index(anchor: str, field: str) -> int:
+    """How many fields of ``mjData`` come between ``anchor`` and ``field``, all pointers (mjdata.h)."""
+    text = (Path(mujoco.__file__).parent / "include" / "mujoco" / "mjdata.h").read_text()
+    body = text[text.index("struct mjData_") : text.index("} mjData;")]
+    decls = [
+        line.split("//")[0].strip() for line in body.splitlines() if ";" in line.split("//")[0]
+    ]
+    names = [re.findall(r"(\w+)\s*(?:\[[^]]*\])?\s*;", d)[0] for d in decls]
+    block = decls[names.index(anchor) : names.index(field) + 1]
+    if not all("*" in d and "[" not in d for d in block):
+        raise RuntimeError(f"mjData: not all pointers from {anchor} to {field}")
+    return len(block) - 1
+
+
+def efc_force_offset(data: mujoco.MjData) -> int:
+    """The byte offset of the ``efc_force`` pointer in ``mjData``.
+
+    The ``qvel`` field is found by its value (the first word that holds the ``qvel`` array's
+    address: the struct's fixed-size statistics come before it, and nothing else points there),
+    and ``efc_force`` is the pointer field mjdata.h declares :func:`_pointer_index` fields after.
+
+    Raises:
+        RuntimeError: That field does not hold the ``efc_force`` array's address (a MuJoCo whose
+            ``mjData`` differs).
+    """
+    word = ctypes.c_uint64 * 1
+    qvel, start = data.qvel.ctypes.data, 0
+    while word.from_address(data._address + 8 * start)[0] != qvel:
+        start += 1
+    offset = 8 * (start + _pointer_index("qvel", "efc_force"))
+    if word.from_address(data._address + offset)[0] != data.efc_force.ctypes.data:
+        raise RuntimeError("mjData.efc_force: the field mjdata.h names does not hold its address")
+    return offset
+
+
+def native_functions(data: mujoco.MjData) -> NDArray[np.uintp]:
+    """The ``fns`` argument of :func:`substeps` for ``data`` (see there)."""
+    lib = _library()
+    return np.array(
+        [
+            ctypes.cast(lib.mj_forwardSkip, ctypes.c_void_p).value,
+            ctypes.cast(lib.mj_Euler, ctypes.c_void_p).value,
+            data._address + efc_force_offset(data),
+        ],
+        dtype=np.uintp,
+    )
