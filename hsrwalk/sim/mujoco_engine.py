@@ -43,13 +43,10 @@ from hsrwalk.robot.sides import SIDES
 from hsrwalk.sim.engine import Engine, Sensing
 from hsrwalk.sim.mjcf import build_model
 from hsrwalk.sim.mjnative import native_functions, substeps
-from hsrwalk.sim.sensors import FootReading
 from hsrwalk.spec.robot import JOINT_ORDER, RobotSpec
 from hsrwalk.spec.sim import SimSpec
 
 Vec = NDArray[np.float64]
-#: Quaternion (w, x, y, z) to (x, y, z, w).
-_XYZW = [1, 2, 3, 0]
 #: The bindings' integrator (a test may replace ``mujoco.mj_Euler`` to watch every step).
 _EULER = mujoco.mj_Euler
 
@@ -83,6 +80,59 @@ def _torso_state(
         top = math.inf
     finite = bool(np.all(np.isfinite(q)) and np.all(np.isfinite(base)))
     return tilt, top, finite
+
+
+@njit(cache=True)
+def _read_state(
+    d: tuple[Vec, Vec, Vec, Vec, Vec, Vec],
+    pads: NDArray[np.int64],
+    feet: NDArray[np.int64],
+    qadr: NDArray[np.int64],
+    dof: NDArray[np.int64],
+    torso: int,
+    free: bool,
+    rows: Vec,
+    frames: Vec,
+    q: Vec,
+    base: Vec,
+    quat: Vec,
+) -> tuple[float, float, bool]:
+    """Gather what :meth:`MujocoEngine.sense` reads from ``mjData`` in one compiled call.
+
+    Args:
+        d: Views of ``qpos``, ``qvel``, ``xpos``, ``xquat``, ``geom_xpos`` and ``sensordata``.
+        pads: The pads' geom ids (their FSRs are ``sensordata[0:8]``).
+        feet: The foot links' body ids.
+        qadr: Each joint's qpos address.
+        dof: Each joint's qvel address.
+        torso: The torso's body id.
+        free: Whether the torso has a free joint.
+        rows: Out: per pad (x, y [m] of its sphere's centre, z = 0, normal force [N]), (8, 4).
+        frames: Out: per foot link, position [m] and quaternion (x, y, z, w), (2, 7).
+        q: Out: joint angles [rad].
+        base: Out: torso origin [m].
+        quat: Out: torso quaternion (x, y, z, w).
+
+    Returns:
+        (tilt [rad], largest speed [rad/s or m/s], all finite), as :func:`_torso_state`.
+    """
+    qpos, qvel, xpos, xquat, geom_xpos, sensordata = d
+    for i in range(8):
+        rows[i, 0], rows[i, 1], rows[i, 3] = (
+            geom_xpos[pads[i], 0],
+            geom_xpos[pads[i], 1],
+            sensordata[i],
+        )
+    for s in range(2):
+        frames[s, 0:3] = xpos[feet[s]]
+        for j in range(4):
+            frames[s, 3 + j] = xquat[feet[s], (j + 1) % 4]
+    for i in range(qadr.shape[0]):
+        q[i] = qpos[qadr[i]]
+    for j in range(4):
+        quat[j] = qpos[3 + (j + 1) % 4] if free else xquat[torso, (j + 1) % 4]
+    base[:] = qpos[0:3] if free else xpos[torso]
+    return _torso_state(quat, base, q, qvel, dof, free)
 
 
 class MujocoEngine(Engine):
@@ -127,6 +177,8 @@ class MujocoEngine(Engine):
             m.body_pos[self.mj.torso] = self.nominal.p_torso
         self.reset()
         self._native = native_functions(self.data)  # after a forward: the servo rows exist
+        d = self.data  # views of arrays that stay put in MjData's main buffer
+        self._views = (d.qpos, d.qvel, d.xpos, d.xquat, d.geom_xpos, d.sensordata)
         self._addresses = (m._address, self.data._address)
 
     def reset(
@@ -249,28 +301,16 @@ class MujocoEngine(Engine):
             return self._limited[1].copy()
         return np.array(self.data.efc_force[:12])
 
-    def _soles(self) -> tuple[FootReading, FootReading, Vec]:
-        d = self.data
-        rows = self._rows
-        # each pad's contact point on the floor (below its sphere) and its FSR's normal force
-        rows[:, 0:2] = d.geom_xpos[self.mj.pads, 0:2]
-        rows[:, 3] = d.sensordata[0:8]
-        f = self._frames
-        f[:, 0:3] = d.xpos[self._feet]
-        f[:, 3:7] = d.xquat[self._feet][:, _XYZW]
-        return self.sole_sensing(rows[0:4], rows[4:8], f.ravel())
-
     def sense(self) -> Sensing:
         """Read the FSRs, the joint angles and the torso state."""
-        d = self.data
-        left, right, total_zmp = self._soles()
-        q = d.qpos[self.mj.qpos]
-        v = d.qvel
-        if self.mj.free:
-            base, quat = d.qpos[0:3].copy(), d.qpos[3:7][_XYZW]
-        else:
-            base, quat = d.xpos[self.mj.torso].copy(), d.xquat[self.mj.torso][_XYZW]
-        tilt, max_speed, finite = _torso_state(quat, base, q, v, self.mj.dof, self.mj.free)
+        d, mj = self._views, self.mj
+        q, base, quat = np.empty(len(mj.qpos)), np.empty(3), np.empty(4)
+        tilt, max_speed, finite = _read_state(
+            d, mj.pads, self._feet, mj.qpos, mj.dof, mj.torso, mj.free, self._rows, self._frames,
+            q, base, quat,
+        )  # fmt: skip
+        rows = self._rows
+        left, right, total_zmp = self.sole_sensing(rows[0:4], rows[4:8], self._frames.ravel())
         return Sensing(left, right, total_zmp, q, base, quat, tilt, max_speed, finite)
 
     def close(self) -> None:
