@@ -4,11 +4,12 @@
   robot: the cpg-feedback walk of experiments/walk.yaml, calibrated robot), PyBullet and MuJoCo
   walks alternating; the median of the pairs' ratios.
 - ``mujoco_rollout_overhead``: the MuJoCo walk over bare physics for the same simulated time (one
-  ``mj_step`` call advancing the standing robot all the steps in C), alternating with the walks;
-  ``mujoco_rollout_overhead_in_walk`` divides by the ``mj_step`` time inside the walk instead.
-- Where a MuJoCo walk's time goes, per 5 ms sample: ``mujoco_physics_us`` (mj_step),
-  ``mujoco_engine_us`` (target ramps, torque-limit checks, sensing: step and sense beyond mj_step)
-  and ``mujoco_controller_us`` (pattern, CPG, IK, scoring: the rest).
+  ``mj_step`` call advancing the standing robot all the steps in C), alternating with the walks.
+- Where a MuJoCo walk's time goes, per 5 ms sample: ``mujoco_physics_us`` (the compiled loop of a
+  sample's physics steps, :func:`hsrwalk.sim.mjnative.substeps`: mj_forwardSkip and mj_Euler, and
+  its target writes and torque-limit checks), ``mujoco_engine_us`` (target ramps, torque-limit
+  re-solves, sensing: step and sense beyond that loop) and ``mujoco_controller_us`` (pattern, CPG,
+  IK, scoring: the rest); ``mujoco_rollout_overhead_in_walk`` is the walk over that loop.
 - ``mujoco_candidate_s``: one optimisation candidate of experiments/optimize.yaml (two walks,
   worlds built) in MuJoCo, and ``mujoco_optimize_estimate_s``: its 480 candidates on 2 workers
   with a perfect pool (``pybullet_candidate_s`` and ``pybullet_optimize_estimate_s`` alike).
@@ -76,26 +77,34 @@ def _walk_pairs(runs: dict[str, list[float]]) -> None:
 
 
 def _split(runs: dict[str, list[float]]) -> None:
-    """Where the MuJoCo walk's time goes: mj_step, the engine's Python, the controller."""
-    from hsrwalk.sim.mujoco_engine import MujocoEngine
+    """Where the MuJoCo walk's time goes: physics, the engine's Python, the controller."""
+    from hsrwalk.sim import mujoco_engine
     from hsrwalk.sim.rollout import rollout
 
     spec = _spec(**{"sim.engine": "mujoco"})
     samples = round((spec.sim.settle_time + 10.5) / spec.sim.control_period)
-    with MujocoEngine(spec.robot, spec.sim) as w:
-        physics, step, sense = _Timer(w.physics_step), _Timer(w.step), _Timer(w.sense)
-        w.physics_step, w.step, w.sense = physics, step, sense  # type: ignore[method-assign]
-        rollout(spec, keep_trace=False, world=w)
-        for _ in range(max(REPEATS, 3)):
-            physics.total = step.total = sense.total = 0.0
-            t0 = time.perf_counter()
+    kernel = mujoco_engine.substeps
+    physics = _Timer(kernel)
+    with mujoco_engine.MujocoEngine(spec.robot, spec.sim) as w:
+        step, sense = _Timer(w.step), _Timer(w.sense)
+        w.step, w.sense = step, sense  # type: ignore[method-assign]
+        mujoco_engine.substeps = physics  # type: ignore[assignment]
+        try:
             rollout(spec, keep_trace=False, world=w)
-            t_walk = time.perf_counter() - t0
-            engine = step.total + sense.total - physics.total
-            runs["mujoco_rollout_overhead_in_walk"].append(t_walk / physics.total)
-            runs["mujoco_physics_us"].append(1e6 * physics.total / samples)
-            runs["mujoco_engine_us"].append(1e6 * engine / samples)
-            runs["mujoco_controller_us"].append(1e6 * (t_walk - step.total - sense.total) / samples)
+            for _ in range(max(REPEATS, 3)):
+                physics.total = step.total = sense.total = 0.0
+                t0 = time.perf_counter()
+                rollout(spec, keep_trace=False, world=w)
+                t_walk = time.perf_counter() - t0
+                engine = step.total + sense.total - physics.total
+                runs["mujoco_rollout_overhead_in_walk"].append(t_walk / physics.total)
+                runs["mujoco_physics_us"].append(1e6 * physics.total / samples)
+                runs["mujoco_engine_us"].append(1e6 * engine / samples)
+                runs["mujoco_controller_us"].append(
+                    1e6 * (t_walk - step.total - sense.total) / samples
+                )
+        finally:
+            mujoco_engine.substeps = kernel
 
 
 def _candidates(runs: dict[str, list[float]]) -> None:
