@@ -17,6 +17,7 @@ byte offset :func:`efc_force_offset` finds (and checks) once per engine.
 from __future__ import annotations
 
 import ctypes
+import functools
 import re
 from pathlib import Path
 
@@ -29,6 +30,9 @@ from numpy.typing import NDArray
 
 Vec = NDArray[np.float64]
 _PTR = ir.IntType(8).as_pointer()
+#: Words of ``mjData`` read at a time looking for the ``qvel`` field (fewer than the ~180 pointer
+#: fields that follow it, so a read never passes the struct's end).
+_CHUNK = 64
 
 
 @intrinsic
@@ -115,6 +119,7 @@ def _library() -> ctypes.CDLL:
     return ctypes.CDLL(str(path))
 
 
+@functools.cache
 def _pointer_index(anchor: str, field: str) -> int:
     """How many fields of ``mjData`` come between ``anchor`` and ``field``, all pointers (mjdata.h)."""
     text = (Path(mujoco.__file__).parent / "include" / "mujoco" / "mjdata.h").read_text()
@@ -140,12 +145,14 @@ def efc_force_offset(data: mujoco.MjData) -> int:
         RuntimeError: That field does not hold the ``efc_force`` array's address (a MuJoCo whose
             ``mjData`` differs).
     """
-    word = ctypes.c_uint64 * 1
-    qvel, start = data.qvel.ctypes.data, 0
-    while word.from_address(data._address + 8 * start)[0] != qvel:
-        start += 1
-    offset = 8 * (start + _pointer_index("qvel", "efc_force"))
-    if word.from_address(data._address + offset)[0] != data.efc_force.ctypes.data:
+    chunk = ctypes.c_uint64 * _CHUNK  # short: it never reads past the fields after qvel
+    qvel, word = data.qvel.ctypes.data, 0  # word: the chunk's first word
+    while not np.any(
+        hits := np.ctypeslib.as_array(chunk.from_address(data._address + 8 * word)) == qvel
+    ):
+        word += _CHUNK
+    offset = 8 * (word + int(np.argmax(hits)) + _pointer_index("qvel", "efc_force"))
+    if ctypes.c_uint64.from_address(data._address + offset).value != data.efc_force.ctypes.data:
         raise RuntimeError("mjData.efc_force: the field mjdata.h names does not hold its address")
     return offset
 
