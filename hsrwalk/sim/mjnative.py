@@ -80,13 +80,19 @@ def _load_row(typingctx, field, i):
 
 @njit(cache=True)
 def substeps(
-    fns: NDArray[np.uintp], m: int, d: int, goal: Vec, rows: Vec, start: int, limits: Vec
+    fns: NDArray[np.uintp],
+    m: int,
+    d: int,
+    goal: Vec,
+    ramp: tuple[Vec, Vec, Vec],
+    start: int,
+    limits: Vec,
 ) -> int:
     """Physics steps ``start`` to the last of one sample, until a servo force exceeds its limit.
 
-    Each step writes its row of targets into the servo equalities' ``goal`` (a view into the
-    model), runs the forward dynamics and, unless a servo force is over its torque limit,
-    integrates.
+    Each step k writes its targets ``q0 + fractions[k] * (q1 - q0)`` (numpy's order of operations)
+    into the servo equalities' ``goal`` (a view into the model), runs the forward dynamics and,
+    unless a servo force is over its torque limit, integrates.
 
     Args:
         fns: Addresses of ``mj_forwardSkip`` and ``mj_Euler``, and the address of the
@@ -94,17 +100,20 @@ def substeps(
         m: The ``mjModel`` address.
         d: The ``mjData`` address.
         goal: The servo targets, ``eq_data[:, 0]`` [rad].
-        rows: The targets of each physics step of the sample, (substeps, 12) [rad].
+        ramp: (q0, q1, fractions): the targets at the sample's start and end [rad] and each
+            physics step's fraction of the way (k / n for k = 1..n) [1].
         start: The first step to run.
         limits: Each servo's torque limit [N*m].
 
     Returns:
         The step whose forward dynamics are done but whose servo forces exceed a limit (not
-        integrated), or the number of rows when all are integrated.
+        integrated), or the number of steps when all are integrated.
     """
-    n = rows.shape[0]
+    q0, q1, fractions = ramp
+    n = fractions.shape[0]
     for k in range(start, n):
-        goal[:] = rows[k]
+        for j in range(goal.shape[0]):
+            goal[j] = q0[j] + fractions[k] * (q1[j] - q0[j])
         _call_forward(fns[0], m, d, np.intc(k < n - 1))  # type: ignore[call-arg]
         for i in range(limits.shape[0]):
             if abs(_load_row(fns[2], i)) > limits[i]:

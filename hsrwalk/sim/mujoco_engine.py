@@ -167,7 +167,7 @@ class MujocoEngine(Engine):
         self._goal = m.eq_data[:, 0]  # the servo targets, a view into the model
         self._limits = np.array([robot.joints.of(j).torque for _ in SIDES for j in JOINT_ORDER])
         n = sim.substeps
-        self._fractions = (np.arange(1, n + 1) / n)[:, None]
+        self._fractions = np.arange(1, n + 1) / n
         self._rows = np.zeros((8, 4))  # (x, y, z = the floor's 0 [m], normal force [N]) per pad
         self._frames = np.empty((2, 7))
         self._feet = np.array(self.mj.feet)
@@ -219,35 +219,24 @@ class MujocoEngine(Engine):
             q_target: Joint targets at the end of this sample [rad].
         """
         end = np.array(q_target, dtype=np.float64)
-        if self.sim.interpolate_targets:
-            # physics step k gets start + (k / n) * (end - start)
-            rows = self._target + self._fractions * (end - self._target)
-        else:
-            rows = np.repeat(end[None, :], len(self._fractions), axis=0)  # held
+        # physics step k gets start + (k / n) * (end - start); held targets: start = end
+        start = self._target if self.sim.interpolate_targets else end
         if self.physics_step is mujoco.mj_forward and mujoco.mj_Euler is _EULER:
-            self._native_steps(rows)
+            self._native_steps((start, end, self._fractions))
         else:  # a benchmark or a test wraps a step function: the same steps, through Python
-            self._python_steps(rows)
+            self._python_steps(start + self._fractions[:, None] * (end - start))
         self._target = end
-        self.time += len(rows) * self.sim.time_step
+        self.time += len(self._fractions) * self.sim.time_step
 
-    def _native_steps(self, rows: Vec) -> None:
+    def _native_steps(self, ramp: tuple[Vec, Vec, Vec]) -> None:
         """The physics steps of one sample in :func:`~hsrwalk.sim.mjnative.substeps`."""
-        k, n = 0, len(rows)
-        while k < n:
-            k = substeps(
-                self._native,
-                self._addresses[0],
-                self._addresses[1],
-                self._goal,
-                rows,
-                k,
-                self._limits,
-            )
-            if k < n:  # its forward dynamics are done, a servo over its limit
-                self._limit_servos()
-                _EULER(self.mjmodel, self.data)
-                k += 1
+        k, n = 0, len(self._fractions)
+        m, d = self._addresses
+        while (k := substeps(self._native, m, d, self._goal, ramp, k, self._limits)) < n:
+            # its forward dynamics are done, a servo over its limit
+            self._limit_servos()
+            _EULER(self.mjmodel, self.data)
+            k += 1
 
     def _python_steps(self, rows: Vec) -> None:
         """The physics steps of one sample through the bindings (and any wrapped step function)."""
