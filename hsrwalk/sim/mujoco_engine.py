@@ -43,6 +43,7 @@ from hsrwalk.robot.sides import SIDES
 from hsrwalk.sim.engine import Engine, Sensing
 from hsrwalk.sim.mjcf import build_model
 from hsrwalk.sim.mjnative import native_functions, substeps
+from hsrwalk.sim.sensors import soles_kernel, soles_of
 from hsrwalk.spec.robot import JOINT_ORDER, RobotSpec
 from hsrwalk.spec.sim import SimSpec
 
@@ -96,6 +97,7 @@ def _read_state(
     q: Vec,
     base: Vec,
     quat: Vec,
+    soles: tuple[Vec, Vec, Vec],
 ) -> tuple[float, float, bool]:
     """Gather what :meth:`MujocoEngine.sense` reads from ``mjData`` in one compiled call.
 
@@ -112,6 +114,9 @@ def _read_state(
         q: Out: joint angles [rad].
         base: Out: torso origin [m].
         quat: Out: torso quaternion (x, y, z, w).
+        soles: (foot, out, zmp): the sole's geometry (ankle x offset [m], sole z in the link frame
+            [m], length [m], width [m]), or empty for the FSR model's path; then, unless empty,
+            :func:`~hsrwalk.sim.sensors.soles_kernel`'s outputs (2, 8) and (3,) of the ideal FSRs.
 
     Returns:
         (tilt [rad], largest speed [rad/s or m/s], all finite), as :func:`_torso_state`.
@@ -132,6 +137,9 @@ def _read_state(
     for j in range(4):
         quat[j] = qpos[3 + (j + 1) % 4] if free else xquat[torso, (j + 1) % 4]
     base[:] = qpos[0:3] if free else xpos[torso]
+    foot, out, zmp = soles
+    if foot.shape[0]:
+        soles_kernel(rows[0:4], rows[4:8], frames, foot[0], foot[1], foot[2], foot[3], out, zmp)
     return _torso_state(quat, base, q, qvel, dof, free)
 
 
@@ -171,6 +179,12 @@ class MujocoEngine(Engine):
         self._rows = np.zeros((8, 4))  # (x, y, z = the floor's 0 [m], normal force [N]) per pad
         self._frames = np.empty((2, 7))
         self._feet = np.array(self.mj.feet)
+        foot = robot.legs.foot  # the sole geometry of sole_readings, when the kernel computes them
+        self._foot = (
+            np.array([foot.ankle_x_offset, -robot.legs.ankle_height, foot.length, foot.width])
+            if self.fsr is None
+            else np.empty(0)
+        )
         self._limited: tuple[float, Vec] | None = None  # (time, servo torques) of a limited step
         if not free:
             # where reset() will hold it: the nominal torso pose
@@ -294,12 +308,16 @@ class MujocoEngine(Engine):
         """Read the FSRs, the joint angles and the torso state."""
         d, mj = self._views, self.mj
         q, base, quat = np.empty(len(mj.qpos)), np.empty(3), np.empty(4)
+        soles = (self._foot, np.empty((2, 8)), np.empty(3))
         tilt, max_speed, finite = _read_state(
             d, mj.pads, self._feet, mj.qpos, mj.dof, mj.torso, mj.free, self._rows, self._frames,
-            q, base, quat,
+            q, base, quat, soles,
         )  # fmt: skip
-        rows = self._rows
-        left, right, total_zmp = self.sole_sensing(rows[0:4], rows[4:8], self._frames.ravel())
+        if self.fsr is None:  # the readings are computed: those of sole_sensing
+            left, right, total_zmp = soles_of(soles[1], soles[2])
+        else:
+            rows = self._rows
+            left, right, total_zmp = self.sole_sensing(rows[0:4], rows[4:8], self._frames.ravel())
         return Sensing(left, right, total_zmp, q, base, quat, tilt, max_speed, finite)
 
     def close(self) -> None:

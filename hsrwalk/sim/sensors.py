@@ -188,7 +188,7 @@ def _quat_matrix(q, R):
 
 
 @njit(cache=True)
-def _soles_kernel(left, right, frames, ox, oz, L, W, out, zmp_out):
+def soles_kernel(left, right, frames, ox, oz, L, W, out, zmp_out):
     """Both soles: out[side] = (force, 4 corner readings, CoP), and the total ZMP into zmp_out."""
     R = np.empty(9)
     for side in range(2):
@@ -219,7 +219,7 @@ def sole_readings(
     """
     out = np.empty((2, 8))
     z = np.empty(3)
-    _soles_kernel(
+    soles_kernel(
         np.array(left, dtype=np.float64).reshape(-1, 4),
         np.array(right, dtype=np.float64).reshape(-1, 4),
         np.array(frames, dtype=np.float64).reshape(2, 7),
@@ -230,6 +230,16 @@ def sole_readings(
         out,
         z,
     )
+    return soles_of(out, z)
+
+
+def soles_of(out: Vec, z: Vec) -> tuple[FootReading, FootReading, Vec]:
+    """The two readings and the ZMP of :func:`sole_readings` from its kernel's outputs.
+
+    Args:
+        out: Per sole (force [N], 4 corner readings [N], CoP [m]), (2, 8).
+        z: Total ZMP [m].
+    """
     fl, fr = out[0, 0], out[1, 0]
     return (
         FootReading(float(fl), out[0, 1:5], out[0, 5:8], True) if fl > 0.0 else NO_CONTACT,
