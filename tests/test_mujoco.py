@@ -10,7 +10,7 @@ import pytest
 
 from hsrwalk.errors import SpecError
 from hsrwalk.robot.urdf import joint_names
-from hsrwalk.sim.mjcf import build_model
+from hsrwalk.sim.mjcf import UNUSED, build_model
 from hsrwalk.sim.mjnative import efc_force_offset
 from hsrwalk.sim.mujoco_engine import MujocoEngine
 from hsrwalk.sim.pybullet_engine import PybulletEngine
@@ -304,3 +304,13 @@ def test_pad_rows_are_bullets_implicit_kelvin_voigt(robot_spec):
             assert d.efc_force[row] == pytest.approx(law, rel=1e-6, abs=1e-9)
             assert d.efc_force[row] > 1.0
             assert abs(v) > 1e-4  # still sinking: the damping and inertia terms count
+
+
+def test_unused_features_are_off(robot_spec):
+    """The compiled model has every feature of mjcf.UNUSED disabled, and no actuator, spring or
+    damper that one of them would have served."""
+    m = build_model(robot_spec, SimSpec()).model
+    for flag in UNUSED:
+        assert m.opt.disableflags & flag
+    assert m.nu == 0
+    assert not np.any(m.jnt_stiffness) and not np.any(m.dof_damping)

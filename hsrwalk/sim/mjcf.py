@@ -42,6 +42,11 @@ rows are made nearly hard: ``impratio`` :data:`IMPRATIO` (their regulariser is t
 it) and a damping-only ``solreffriction`` whose reference acceleration is ``-v / h``, the sliding
 velocity removed in one step (:func:`friction_solref`).
 
+Options: Euler integration, the Newton solver, elliptic cones; the features the model does not use
+(:data:`UNUSED`: constraint islands, the collision midphase, actuation, springs, dampers) are off,
+which saves about a tenth of each physics step and changes no result (the fingerprinted walks are
+bit-identical with them on or off).
+
 What differs from PyBullet: no friction anchors (MuJoCo friction has no position memory; the hard
 friction rows leave a creep of order ``h R_f f_t``, measured by the standing-drift test); no
 restitution (MuJoCo contacts are inelastic: a non-zero ``sim.contact.restitution`` is an error);

@@ -7,21 +7,25 @@ a walk is bit-identical for a given spec on one machine (MuJoCo is deterministic
 no state outside ``MjData`` but the targets).
 
 Step: once per control sample the targets are interpolated linearly over the ``sim.substeps``
-physics steps (one numpy expression per sample); each physics step writes its row into the servo
-equalities' ``eq_data``, computes the forward dynamics (``mj_forward``) and integrates
-(``mj_Euler``): ``mj_step`` split in two, without its NaN checks (a NaN is a blow-up outcome here,
-not a silent reset). Torque limits: if a servo's equality force exceeds the joint's torque limit,
-the forward dynamics are solved again with that joint's equality off and its limit torque applied
-(``qfrc_applied``), by an active-set search for the box-constrained solution Bullet's solver
-converges to (:meth:`MujocoEngine._limit_servos`), before the step is integrated. It costs nothing
-while no joint saturates (a walk stays mostly below half the limits).
+physics steps; each physics step writes its targets into the servo equalities' ``eq_data``, computes
+the forward dynamics (``mj_forwardSkip``, the sensors on the sample's last step only: they are read
+once per sample and do not feed back) and integrates (``mj_Euler``): ``mj_step`` split in two,
+without its NaN checks (a NaN is a blow-up outcome here, not a silent reset). The sample's steps run
+in one compiled loop over MuJoCo's C functions (:mod:`hsrwalk.sim.mjnative`; the same calls as the
+bindings', bit for bit, and through the bindings whenever a benchmark or a test wraps
+``physics_step`` or ``mujoco.mj_Euler``). Torque limits: if a servo's equality force exceeds the
+joint's torque limit, the forward dynamics are solved again with that joint's equality off and its
+limit torque applied (``qfrc_applied``), by an active-set search for the box-constrained solution
+Bullet's solver converges to (:meth:`MujocoEngine._limit_servos`), before the step is integrated.
+It costs nothing while no joint saturates (a walk stays mostly below half the limits).
 
 FSRs: each pad's FSR is a touch sensor on a site around the pad, the normal force of the pad's
 contact (``mj_contactForce`` along the contact frame's normal, which for an elliptic cone is the
 normal row's ``efc_force``; a test holds the two equal), at the point of the floor (z = 0) below the
 pad sphere's centre (PyBullet reports the point on the plane). The eight rows and the two foot link
 frames go through :meth:`~hsrwalk.sim.engine.Engine.sole_sensing`, the same bilinear four-FSR split,
-CoP, ZMP and FSR model as PyBullet's. The contacts and the foot frames are those at the start of the
+CoP, ZMP and FSR model as PyBullet's (with ideal FSRs its kernel runs inside the one compiled call
+that gathers what a sample senses from ``mjData``). The contacts and the foot frames are those at the start of the
 last physics step (the ones its forces were solved at); the torso and the joints are read after it.
 
 What differs from PyBullet: see :mod:`hsrwalk.sim.mjcf`; also ``sim.gui`` is not available (a
