@@ -64,3 +64,19 @@ def test_trajectories_eq5_eq6(table3):
     assert z_com(0.0, 0.2395, centred) == pytest.approx(0.2395)
     assert z_foot(-0.5, table3) == 0.0
     assert z_foot(0.5, table3) == pytest.approx(0.005)
+
+
+@pytest.mark.parametrize("a", [1.0, 0.5, 0.37])
+def test_compiled_run_equals_step_bit_for_bit(table3, a):
+    """MatsuokaCpg.run (the compiled open loop the presolve and the warm-up use) gives bit for bit
+    the states and outputs of as many step() calls, through both halves of the asymmetry."""
+    params = table3.model_copy(update={"a": a})
+    stepped, compiled = MatsuokaCpg(params), MatsuokaCpg(params)
+    rows = []
+    for _ in range(700):
+        o = stepped.step()
+        rows.append([*stepped.state, *o])
+    states, outs = compiled.run(700)
+    assert np.array_equal(np.hstack([states, outs]), np.array(rows))
+    assert np.array_equal(compiled.state, stepped.state)
+    assert compiled.run(0)[0].shape == (0, 8)

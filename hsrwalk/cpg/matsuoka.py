@@ -16,11 +16,54 @@ continuous system decays [reconstructed, checked]. ``dt`` is therefore part of t
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 
 from hsrwalk.spec.cpg import CpgParams
 
 Vec = NDArray[np.float64]
+
+
+@njit(cache=True)
+def _relu(x: float) -> float:
+    """Python's ``max(x, 0.0)``, NaN and -0.0 included (x unless 0.0 > x)."""
+    return 0.0 if x < 0.0 else x
+
+
+@njit(cache=True)
+def _open_loop(s: Vec, n: int, coef: Vec) -> tuple[Vec, Vec]:
+    """``n`` steps of :meth:`MatsuokaCpg.step` without feedback, the same operations in order.
+
+    Args:
+        s: Start state (u1e, u1f, v1e, v1f, u2e, u2f, v2e, v2f).
+        n: Steps.
+        coef: (dt [s], tau [s], tau' [s], a, c, beta, w_fe, w_ee', w_fe', w_ef', w_ff').
+
+    Returns:
+        The state after each step (n, 8) and the outputs (o1, o2) after it (n, 2).
+    """
+    dt, tau, tau_p, a, c, b, w, ee, fe, ef, ff = coef
+    u1e, u1f, v1e, v1f, u2e, u2f, v2e, v2f = s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7]
+    states, outs = np.empty((n, 8)), np.empty((n, 2))
+    feed1 = feed2 = 0.0
+    for k in range(n):
+        r1e, r1f, r2e, r2f = _relu(u1e), _relu(u1f), _relu(u2e), _relu(u2f)
+        k1 = dt / (tau * (a if r1e - r1f < 0 else 1.0))
+        k1p = dt / (tau_p * (a if r1e - r1f < 0 else 1.0))
+        k2 = dt / (tau * (a if r2e - r2f < 0 else 1.0))
+        k2p = dt / (tau_p * (a if r2e - r2f < 0 else 1.0))
+        du1e = c - u1e - b * v1e - w * r1f - (ee * r2e + fe * r2f) + feed1
+        du1f = c - u1f - b * v1f - w * r1e - (ef * r2e + ff * r2f) - feed1
+        du2e = c - u2e - b * v2e - w * r2f - (ee * r1e + fe * r1f) + feed2
+        du2f = c - u2f - b * v2f - w * r2e - (ef * r1e + ff * r1f) - feed2
+        u1e, u1f = u1e + k1 * du1e, u1f + k1 * du1f
+        v1e, v1f = v1e + k1p * (r1e - v1e), v1f + k1p * (r1f - v1f)
+        u2e, u2f = u2e + k2 * du2e, u2f + k2 * du2f
+        v2e, v2f = v2e + k2p * (r2e - v2e), v2f + k2p * (r2f - v2f)
+        states[k, 0], states[k, 1], states[k, 2], states[k, 3] = u1e, u1f, v1e, v1f
+        states[k, 4], states[k, 5], states[k, 6], states[k, 7] = u2e, u2f, v2e, v2f
+        outs[k, 0], outs[k, 1] = _relu(u1e) - _relu(u1f), _relu(u2e) - _relu(u2f)
+    return states, outs
 
 
 class MatsuokaCpg:
@@ -95,6 +138,19 @@ class MatsuokaCpg:
         ]
         return self.outputs
 
+    def run(self, n: int) -> tuple[Vec, Vec]:
+        """Advance ``n`` samples without feedback in one compiled loop (bit for bit :meth:`step`).
+
+        Returns:
+            The state after each sample (n, 8) and the outputs (o1, o2) after it (n, 2).
+        """
+        p, cw = self.p, self.p.cross
+        coef = [self.dt, p.tau, p.tau_prime, p.a, p.c, p.beta, p.w_fe, cw.ee, cw.fe, cw.ef, cw.ff]
+        states, outs = _open_loop(np.array(self._s), n, np.array(coef, dtype=np.float64))
+        if n:
+            self.state = states[-1]
+        return states, outs
+
 
 def run_open_loop(
     params: CpgParams, duration: float, dt: float = 0.005, state: Vec | None = None
@@ -102,10 +158,10 @@ def run_open_loop(
     """Outputs of the CPG without feedback: array (n, 3) of (t [s], o1, o2), t = dt, 2 dt, ..."""
     cpg = MatsuokaCpg(params, dt, state)
     n = round(duration / dt)
+    _, outs = cpg.run(n)
     out = np.empty((n, 3))
-    for k in range(n):
-        o1, o2 = cpg.step()
-        out[k] = ((k + 1) * dt, o1, o2)
+    out[:, 0] = np.arange(1, n + 1) * dt
+    out[:, 1:] = outs
     return out
 
 

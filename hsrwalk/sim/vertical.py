@@ -39,14 +39,12 @@ def cpg_start_state(params: CpgParams, warmup: float, dt: float) -> Vec:
     Falls back to Table 1's initial state when o1 never crosses zero upwards.
     """
     cpg = MatsuokaCpg(params, dt)
-    best = cpg.state.copy()
-    prev = cpg.outputs[0]
-    for _ in range(round(warmup / dt)):
-        o1, _ = cpg.step()
-        if prev <= 0 < o1:
-            best = cpg.state.copy()
-        prev = o1
-    return best
+    first, start = cpg.outputs[0], cpg.state
+    states, outs = cpg.run(round(warmup / dt))
+    o1 = outs[:, 0]
+    prev = np.concatenate([[first], o1[:-1]])
+    up = np.flatnonzero((prev <= 0) & (o1 > 0))
+    return states[up[-1]].copy() if len(up) else start
 
 
 def touchdown_ease(spec: WalkSpec, pattern: Mwpg) -> float:
