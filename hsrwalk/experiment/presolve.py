@@ -5,9 +5,8 @@ constraints c1..c12 of eq. (8) are measured on the CPG outputs o1, o2 only. With
 (k_com = k_foot = 0) the CPG inside a walk runs open loop, so its constraints are those of
 :func:`~hsrwalk.cpg.matsuoka.run_open_loop` from the walk's start state over the walk's CPG time:
 no physics is needed to evaluate them (0.4 ms, the CPG's compiled open loop, against 0.25 s for a
-MuJoCo walk). :func:`presolve` minimises
-max |c_i| over (c, tau, tau', a) within the spec's bounds with TPEP itself (unconstrained), from the
-base parameters; the walk optimisation then puts the result into its first population twice, with
+MuJoCo walk). :func:`presolve` minimises max |c_i| over (c, tau, tau', a) within the spec's bounds
+with TPEP itself (unconstrained), from the base parameters; the walk optimisation then puts the result into its first population twice, with
 the feedback gains at zero (feasible as found) and at the base parameters' gains. Measured on the
 shipped optimisation spec: Table 3's max |c| is 0.038 open loop; 2000 presolve evaluations (about
 1.2 s on one core) reach 0.0028, inside the 1 % tolerance that 480 walks of TPEP never reached.
