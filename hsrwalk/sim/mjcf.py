@@ -42,6 +42,11 @@ rows are made nearly hard: ``impratio`` :data:`IMPRATIO` (their regulariser is t
 it) and a damping-only ``solreffriction`` whose reference acceleration is ``-v / h``, the sliding
 velocity removed in one step (:func:`friction_solref`).
 
+Options: Euler integration, the Newton solver, elliptic cones; the features the model does not use
+(:data:`UNUSED`: constraint islands, the collision midphase, actuation, springs, dampers) are off,
+which saves about a tenth of each physics step and changes no result (the fingerprinted walks are
+bit-identical with them on or off).
+
 What differs from PyBullet: no friction anchors (MuJoCo friction has no position memory; the hard
 friction rows leave a creep of order ``h R_f f_t``, measured by the standing-drift test); no
 restitution (MuJoCo contacts are inelastic: a non-zero ``sim.contact.restitution`` is an error);
@@ -73,6 +78,20 @@ SERVO_IMPEDANCE = 0.9999
 RIGID_IMPEDANCE = 0.99
 #: Impedance bounds MuJoCo accepts (mjMINIMP, mjMAXIMP).
 MIN_IMPEDANCE, MAX_IMPEDANCE = 1e-4, 0.9999
+
+#: Features this model does not use, off (the same physics, bit for bit, in less time): constraint
+#: islands (one robot: a single island, solved alike), the midphase (a conservative filter of the
+#: collision pairs: the same contacts), actuators, springs, dampers and the Euler integrator's
+#: implicit damping (the model has none), and control clamping.
+UNUSED = [
+    mujoco.mjtDisableBit.mjDSBL_ISLAND,
+    mujoco.mjtDisableBit.mjDSBL_MIDPHASE,
+    mujoco.mjtDisableBit.mjDSBL_ACTUATION,
+    mujoco.mjtDisableBit.mjDSBL_SPRING,
+    mujoco.mjtDisableBit.mjDSBL_DAMPER,
+    mujoco.mjtDisableBit.mjDSBL_EULERDAMP,
+    mujoco.mjtDisableBit.mjDSBL_CLAMPCTRL,
+]
 
 IntArray = NDArray[np.int64]
 
@@ -156,6 +175,8 @@ def _options(spec: mujoco.MjSpec, sim: SimSpec) -> None:
     o.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     o.impratio = IMPRATIO
     o.iterations = sim.solver_iterations
+    for flag in UNUSED:
+        o.disableflags |= flag
 
 
 def _condim(sim: SimSpec) -> int:

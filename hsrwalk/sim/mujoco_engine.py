@@ -7,21 +7,25 @@ a walk is bit-identical for a given spec on one machine (MuJoCo is deterministic
 no state outside ``MjData`` but the targets).
 
 Step: once per control sample the targets are interpolated linearly over the ``sim.substeps``
-physics steps (one numpy expression per sample); each physics step writes its row into the servo
-equalities' ``eq_data``, computes the forward dynamics (``mj_forward``) and integrates
-(``mj_Euler``): ``mj_step`` split in two, without its NaN checks (a NaN is a blow-up outcome here,
-not a silent reset). Torque limits: if a servo's equality force exceeds the joint's torque limit,
-the forward dynamics are solved again with that joint's equality off and its limit torque applied
-(``qfrc_applied``), by an active-set search for the box-constrained solution Bullet's solver
-converges to (:meth:`MujocoEngine._limit_servos`), before the step is integrated. It costs nothing
-while no joint saturates (a walk stays mostly below half the limits).
+physics steps; each physics step writes its targets into the servo equalities' ``eq_data``, computes
+the forward dynamics (``mj_forwardSkip``, the sensors on the sample's last step only: they are read
+once per sample and do not feed back) and integrates (``mj_Euler``): ``mj_step`` split in two,
+without its NaN checks (a NaN is a blow-up outcome here, not a silent reset). The sample's steps run
+in one compiled loop over MuJoCo's C functions (:mod:`hsrwalk.sim.mjnative`; the same calls as the
+bindings', bit for bit, and through the bindings whenever a benchmark or a test wraps
+``physics_step`` or ``mujoco.mj_Euler``). Torque limits: if a servo's equality force exceeds the
+joint's torque limit, the forward dynamics are solved again with that joint's equality off and its
+limit torque applied (``qfrc_applied``), by an active-set search for the box-constrained solution
+Bullet's solver converges to (:meth:`MujocoEngine._limit_servos`), before the step is integrated.
+It costs nothing while no joint saturates (a walk stays mostly below half the limits).
 
 FSRs: each pad's FSR is a touch sensor on a site around the pad, the normal force of the pad's
 contact (``mj_contactForce`` along the contact frame's normal, which for an elliptic cone is the
 normal row's ``efc_force``; a test holds the two equal), at the point of the floor (z = 0) below the
 pad sphere's centre (PyBullet reports the point on the plane). The eight rows and the two foot link
 frames go through :meth:`~hsrwalk.sim.engine.Engine.sole_sensing`, the same bilinear four-FSR split,
-CoP, ZMP and FSR model as PyBullet's. The contacts and the foot frames are those at the start of the
+CoP, ZMP and FSR model as PyBullet's (with ideal FSRs its kernel runs inside the one compiled call
+that gathers what a sample senses from ``mjData``). The contacts and the foot frames are those at the start of the
 last physics step (the ones its forces were solved at); the torso and the joints are read after it.
 
 What differs from PyBullet: see :mod:`hsrwalk.sim.mjcf`; also ``sim.gui`` is not available (a
@@ -42,13 +46,14 @@ from hsrwalk.robot.model import RobotModel
 from hsrwalk.robot.sides import SIDES
 from hsrwalk.sim.engine import Engine, Sensing
 from hsrwalk.sim.mjcf import build_model
-from hsrwalk.sim.sensors import FootReading
+from hsrwalk.sim.mjnative import native_functions, substeps
+from hsrwalk.sim.sensors import soles_kernel, soles_of
 from hsrwalk.spec.robot import JOINT_ORDER, RobotSpec
 from hsrwalk.spec.sim import SimSpec
 
 Vec = NDArray[np.float64]
-#: Quaternion (w, x, y, z) to (x, y, z, w).
-_XYZW = [1, 2, 3, 0]
+#: The bindings' integrator (a test may replace ``mujoco.mj_Euler`` to watch every step).
+_EULER = mujoco.mj_Euler
 
 
 @njit(cache=True)
@@ -80,6 +85,66 @@ def _torso_state(
         top = math.inf
     finite = bool(np.all(np.isfinite(q)) and np.all(np.isfinite(base)))
     return tilt, top, finite
+
+
+@njit(cache=True)
+def _read_state(
+    d: tuple[Vec, Vec, Vec, Vec, Vec, Vec],
+    pads: NDArray[np.int64],
+    feet: NDArray[np.int64],
+    qadr: NDArray[np.int64],
+    dof: NDArray[np.int64],
+    torso: int,
+    free: bool,
+    rows: Vec,
+    frames: Vec,
+    q: Vec,
+    base: Vec,
+    quat: Vec,
+    soles: tuple[Vec, Vec, Vec],
+) -> tuple[float, float, bool]:
+    """Gather what :meth:`MujocoEngine.sense` reads from ``mjData`` in one compiled call.
+
+    Args:
+        d: Views of ``qpos``, ``qvel``, ``xpos``, ``xquat``, ``geom_xpos`` and ``sensordata``.
+        pads: The pads' geom ids (their FSRs are ``sensordata[0:8]``).
+        feet: The foot links' body ids.
+        qadr: Each joint's qpos address.
+        dof: Each joint's qvel address.
+        torso: The torso's body id.
+        free: Whether the torso has a free joint.
+        rows: Out: per pad (x, y [m] of its sphere's centre, z = 0, normal force [N]), (8, 4).
+        frames: Out: per foot link, position [m] and quaternion (x, y, z, w), (2, 7).
+        q: Out: joint angles [rad].
+        base: Out: torso origin [m].
+        quat: Out: torso quaternion (x, y, z, w).
+        soles: (foot, out, zmp): the sole's geometry (ankle x offset [m], sole z in the link frame
+            [m], length [m], width [m]), or empty for the FSR model's path; then, unless empty,
+            :func:`~hsrwalk.sim.sensors.soles_kernel`'s outputs (2, 8) and (3,) of the ideal FSRs.
+
+    Returns:
+        (tilt [rad], largest speed [rad/s or m/s], all finite), as :func:`_torso_state`.
+    """
+    qpos, qvel, xpos, xquat, geom_xpos, sensordata = d
+    for i in range(8):
+        rows[i, 0], rows[i, 1], rows[i, 3] = (
+            geom_xpos[pads[i], 0],
+            geom_xpos[pads[i], 1],
+            sensordata[i],
+        )
+    for s in range(2):
+        frames[s, 0:3] = xpos[feet[s]]
+        for j in range(4):
+            frames[s, 3 + j] = xquat[feet[s], (j + 1) % 4]
+    for i in range(qadr.shape[0]):
+        q[i] = qpos[qadr[i]]
+    for j in range(4):
+        quat[j] = qpos[3 + (j + 1) % 4] if free else xquat[torso, (j + 1) % 4]
+    base[:] = qpos[0:3] if free else xpos[torso]
+    foot, out, zmp = soles
+    if foot.shape[0]:
+        soles_kernel(rows[0:4], rows[4:8], frames, foot[0], foot[1], foot[2], foot[3], out, zmp)
+    return _torso_state(quat, base, q, qvel, dof, free)
 
 
 class MujocoEngine(Engine):
@@ -114,15 +179,25 @@ class MujocoEngine(Engine):
         self._goal = m.eq_data[:, 0]  # the servo targets, a view into the model
         self._limits = np.array([robot.joints.of(j).torque for _ in SIDES for j in JOINT_ORDER])
         n = sim.substeps
-        self._fractions = (np.arange(1, n + 1) / n)[:, None]
+        self._fractions = np.arange(1, n + 1) / n
         self._rows = np.zeros((8, 4))  # (x, y, z = the floor's 0 [m], normal force [N]) per pad
         self._frames = np.empty((2, 7))
         self._feet = np.array(self.mj.feet)
+        foot = robot.legs.foot  # the sole geometry of sole_readings, when the kernel computes them
+        self._foot = (
+            np.array([foot.ankle_x_offset, -robot.legs.ankle_height, foot.length, foot.width])
+            if self.fsr is None
+            else np.empty(0)
+        )
         self._limited: tuple[float, Vec] | None = None  # (time, servo torques) of a limited step
         if not free:
             # where reset() will hold it: the nominal torso pose
             m.body_pos[self.mj.torso] = self.nominal.p_torso
         self.reset()
+        self._native = native_functions(self.data)  # after a forward: the servo rows exist
+        d = self.data  # views of arrays that stay put in MjData's main buffer
+        self._views = (d.qpos, d.qvel, d.xpos, d.xquat, d.geom_xpos, d.sensordata)
+        self._addresses = (m._address, self.data._address)
 
     def reset(
         self, q: Vec | None = None, p_torso: Vec | None = None, fsr_seed: tuple[int, int] = (0, 0)
@@ -162,21 +237,35 @@ class MujocoEngine(Engine):
             q_target: Joint targets at the end of this sample [rad].
         """
         end = np.array(q_target, dtype=np.float64)
-        if self.sim.interpolate_targets:
-            # physics step k gets start + (k / n) * (end - start)
-            rows = self._target + self._fractions * (end - self._target)
-        else:
-            rows = np.broadcast_to(end, self._fractions.shape[:1] + end.shape)  # held
+        # physics step k gets start + (k / n) * (end - start); held targets: start = end
+        start = self._target if self.sim.interpolate_targets else end
+        if self.physics_step is mujoco.mj_forward and mujoco.mj_Euler is _EULER:
+            self._native_steps((start, end, self._fractions))
+        else:  # a benchmark or a test wraps a step function: the same steps, through Python
+            self._python_steps(start + self._fractions[:, None] * (end - start))
+        self._target = end
+        self.time += len(self._fractions) * self.sim.time_step
+
+    def _native_steps(self, ramp: tuple[Vec, Vec, Vec]) -> None:
+        """The physics steps of one sample in :func:`~hsrwalk.sim.mjnative.substeps`."""
+        k, n = 0, len(self._fractions)
+        m, d = self._addresses
+        while (k := substeps(self._native, m, d, self._goal, ramp, k, self._limits)) < n:
+            # its forward dynamics are done, a servo over its limit
+            self._limit_servos()
+            _EULER(self.mjmodel, self.data)
+            k += 1
+
+    def _python_steps(self, rows: Vec) -> None:
+        """The physics steps of one sample through the bindings (and any wrapped step function)."""
         m, d, goal, limits = self.mjmodel, self.data, self._goal, self._limits
         forward, integrate = self.physics_step, mujoco.mj_Euler
-        for row in rows:  # the engine's hot path: one physics step per row
+        for row in rows:
             goal[:] = row
             forward(m, d)
             if _over_limit(d.efc_force, limits):
                 self._limit_servos()
             integrate(m, d)
-        self._target = end
-        self.time += len(rows) * self.sim.time_step
 
     def _limit_servos(self) -> None:
         """Re-solve this step with the saturated servos torque-limited: Bullet's clamped impulses.
@@ -219,28 +308,20 @@ class MujocoEngine(Engine):
             return self._limited[1].copy()
         return np.array(self.data.efc_force[:12])
 
-    def _soles(self) -> tuple[FootReading, FootReading, Vec]:
-        d = self.data
-        rows = self._rows
-        # each pad's contact point on the floor (below its sphere) and its FSR's normal force
-        rows[:, 0:2] = d.geom_xpos[self.mj.pads, 0:2]
-        rows[:, 3] = d.sensordata[0:8]
-        f = self._frames
-        f[:, 0:3] = d.xpos[self._feet]
-        f[:, 3:7] = d.xquat[self._feet][:, _XYZW]
-        return self.sole_sensing(rows[0:4], rows[4:8], f.ravel())
-
     def sense(self) -> Sensing:
         """Read the FSRs, the joint angles and the torso state."""
-        d = self.data
-        left, right, total_zmp = self._soles()
-        q = d.qpos[self.mj.qpos]
-        v = d.qvel
-        if self.mj.free:
-            base, quat = d.qpos[0:3].copy(), d.qpos[3:7][_XYZW]
+        d, mj = self._views, self.mj
+        q, base, quat = np.empty(len(mj.qpos)), np.empty(3), np.empty(4)
+        soles = (self._foot, np.empty((2, 8)), np.empty(3))
+        tilt, max_speed, finite = _read_state(
+            d, mj.pads, self._feet, mj.qpos, mj.dof, mj.torso, mj.free, self._rows, self._frames,
+            q, base, quat, soles,
+        )  # fmt: skip
+        if self.fsr is None:  # the readings are computed: those of sole_sensing
+            left, right, total_zmp = soles_of(soles[1], soles[2])
         else:
-            base, quat = d.xpos[self.mj.torso].copy(), d.xquat[self.mj.torso][_XYZW]
-        tilt, max_speed, finite = _torso_state(quat, base, q, v, self.mj.dof, self.mj.free)
+            rows = self._rows
+            left, right, total_zmp = self.sole_sensing(rows[0:4], rows[4:8], self._frames.ravel())
         return Sensing(left, right, total_zmp, q, base, quat, tilt, max_speed, finite)
 
     def close(self) -> None:
