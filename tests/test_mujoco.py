@@ -152,7 +152,25 @@ def test_native_steps_equal_the_bindings(robot_spec):
     assert a[:, 0].max() > 0
     assert np.array_equal(a, b)
     assert np.any(np.isclose(np.abs(a[:, -12:]), native._limits))  # a servo was at its limit
+    assert native._native is not None
     assert native._native[2] == native.data._address + efc_force_offset(native.data)
+
+
+def test_an_unreadable_mjdata_layout_falls_back_to_the_bindings(robot_spec, monkeypatch):
+    """When mjnative cannot find its field (another MuJoCo's mjData), the engine builds anyway and
+    steps through the bindings, to the same bits."""
+    import hsrwalk.sim.mujoco_engine as engine
+
+    def unreadable(data):
+        raise RuntimeError("mjData.efc_force: the field mjdata.h names does not hold its address")
+
+    monkeypatch.setattr(engine, "native_functions", unreadable)
+    fallback = MujocoEngine(robot_spec, SimSpec())
+    monkeypatch.undo()
+    assert fallback._native is None
+    assert np.array_equal(
+        _standing_and_jump(fallback), _standing_and_jump(MujocoEngine(robot_spec, SimSpec()))
+    )
 
 
 def test_servo_gains_are_bullets_motor_law(robot_spec):

@@ -194,7 +194,10 @@ class MujocoEngine(Engine):
             # where reset() will hold it: the nominal torso pose
             m.body_pos[self.mj.torso] = self.nominal.p_torso
         self.reset()
-        self._native = native_functions(self.data)  # after a forward: the servo rows exist
+        try:  # after a forward: the servo rows exist
+            self._native: NDArray[np.uintp] | None = native_functions(self.data)
+        except (RuntimeError, OSError, ValueError):  # another MuJoCo's layout: the bindings' path
+            self._native = None
         d = self.data  # views of arrays that stay put in MjData's main buffer
         self._views = (d.qpos, d.qvel, d.xpos, d.xquat, d.geom_xpos, d.sensordata)
         self._addresses = (m._address, self.data._address)
@@ -239,18 +242,19 @@ class MujocoEngine(Engine):
         end = np.array(q_target, dtype=np.float64)
         # physics step k gets start + (k / n) * (end - start); held targets: start = end
         start = self._target if self.sim.interpolate_targets else end
-        if self.physics_step is mujoco.mj_forward and mujoco.mj_Euler is _EULER:
-            self._native_steps((start, end, self._fractions))
+        native = self.physics_step is mujoco.mj_forward and mujoco.mj_Euler is _EULER
+        if native and self._native is not None:
+            self._native_steps(self._native, (start, end, self._fractions))
         else:  # a benchmark or a test wraps a step function: the same steps, through Python
             self._python_steps(start + self._fractions[:, None] * (end - start))
         self._target = end
         self.time += len(self._fractions) * self.sim.time_step
 
-    def _native_steps(self, ramp: tuple[Vec, Vec, Vec]) -> None:
+    def _native_steps(self, fns: NDArray[np.uintp], ramp: tuple[Vec, Vec, Vec]) -> None:
         """The physics steps of one sample in :func:`~hsrwalk.sim.mjnative.substeps`."""
         k, n = 0, len(self._fractions)
         m, d = self._addresses
-        while (k := substeps(self._native, m, d, self._goal, ramp, k, self._limits)) < n:
+        while (k := substeps(fns, m, d, self._goal, ramp, k, self._limits)) < n:
             # its forward dynamics are done, a servo over its limit
             self._limit_servos()
             _EULER(self.mjmodel, self.data)
