@@ -34,6 +34,7 @@ What differs from PyBullet: see :mod:`hsrwalk.sim.mjcf`; also ``sim.gui`` is not
 
 from __future__ import annotations
 
+import logging
 import math
 
 import mujoco
@@ -54,6 +55,16 @@ from hsrwalk.spec.sim import SimSpec
 Vec = NDArray[np.float64]
 #: The bindings' integrator (a test may replace ``mujoco.mj_Euler`` to watch every step).
 _EULER = mujoco.mj_Euler
+_LOG = logging.getLogger(__name__)
+
+
+def _log_warning(message: str) -> None:
+    """MuJoCo's warnings (e.g. a NaN in qacc, which the rollout scores as a blow-up) go to the
+    ``hsrwalk.sim.mujoco_engine`` logger, not into a MUJOCO_LOG.TXT in the working directory."""
+    _LOG.warning("MuJoCo: %s", message)
+
+
+mujoco.set_mju_user_warning(_log_warning)
 
 
 @njit(cache=True)
