@@ -332,26 +332,3 @@ def test_unused_features_are_off(robot_spec):
         assert m.opt.disableflags & flag
     assert m.nu == 0
     assert not np.any(m.jnt_stiffness) and not np.any(m.dof_damping)
-
-
-def test_a_kept_engine_walks_as_a_new_one():
-    """rollout keeps one MuJoCo engine per robot and sim spec in a process; walks of two specs
-    (two robots, two conditions) interleaved on the kept engines give the traces of new ones."""
-    from hsrwalk.experiment.replicates import perturbed, replicates
-    from hsrwalk.sim import rollout as module
-    from hsrwalk.sim.engine import make_world
-    from hsrwalk.spec.replicate import ReplicateSpec
-    from hsrwalk.spec.walk import load_walk
-
-    base = load_walk(WALK, {"sim": {"engine": "mujoco"}, "gait": {"n_steps": 2}})
-    reps = replicates(ReplicateSpec(n=2))
-    a = perturbed(base.model_copy(update={"condition": "cpg-feedback"}), reps[1])
-    b = base
-    fresh = {}
-    for name, spec in (("a", a), ("b", b)):
-        with make_world(spec.robot, spec.sim) as w:
-            fresh[name] = module.rollout(spec, world=w).trace
-    module._worlds().clear()
-    kept = [module.rollout(s).trace for s in (a, b, a)]
-    assert len(module._worlds()) == 2
-    assert kept[0].equals(fresh["a"]) and kept[1].equals(fresh["b"]) and kept[2].equals(fresh["a"])

@@ -179,10 +179,3 @@ def make_world(robot: RobotSpec, sim: SimSpec, model: RobotModel | None = None) 
     from hsrwalk.sim.pybullet_engine import PybulletEngine
 
     return PybulletEngine(robot, sim, model)
-
-
-def reusable(sim: SimSpec) -> bool:
-    """Whether the engine ``sim`` names restores its whole state on reset, so that one kept
-    engine walks bit for bit as a new one: MuJoCo does (``mj_resetData``); a PyBullet world keeps
-    its contact and solver caches across a reset, so each walk gets a new one."""
-    return sim.engine == "mujoco"

@@ -14,8 +14,6 @@ disturbance that the feedback compensates, and it is not hidden.
 from __future__ import annotations
 
 import functools
-import threading
-from collections import OrderedDict
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -29,7 +27,7 @@ from hsrwalk.gait.swing import Cycloid
 from hsrwalk.robot.ik import BodySolution
 from hsrwalk.robot.rotations import Mat3, rot_z
 from hsrwalk.robot.sides import Side
-from hsrwalk.sim.engine import Engine, make_world, reusable
+from hsrwalk.sim.engine import Engine, make_world
 from hsrwalk.sim.scoring import WalkEnd, WalkMetrics, WalkScorer
 from hsrwalk.sim.tracing import TraceWriter
 from hsrwalk.sim.vertical import vertical_schedule
@@ -143,41 +141,13 @@ def rollout(spec: WalkSpec, keep_trace: bool = True, world: Engine | None = None
     Returns:
         The metrics, trace and command events.
     """
-    if world is not None:
-        return _walk(spec, world, keep_trace)
-    if reusable(spec.sim):
-        return _walk(spec, _cached_world(spec), keep_trace)
-    w = make_world(spec.robot, spec.sim)
+    own = world is None
+    w = world or make_world(spec.robot, spec.sim)
     try:
         return _walk(spec, w, keep_trace)
     finally:
-        w.close()
-
-
-#: Engines kept for reuse, per thread, by their robot and sim specs (see :func:`_cached_world`).
-_KEPT = threading.local()
-#: How many: the optimiser's replicates each have their own robot (a moved torso COM).
-CACHED_WORLDS = 8
-
-
-def _worlds() -> OrderedDict[str, Engine]:
-    """This thread's kept engines (an engine is never shared between threads)."""
-    kept: OrderedDict[str, Engine] = _KEPT.__dict__.setdefault("worlds", OrderedDict())
-    return kept
-
-
-def _cached_world(spec: WalkSpec) -> Engine:
-    """This process's engine for ``spec``'s robot and sim, built once: for an engine whose reset
-    restores its whole state (MuJoCo's ``mj_resetData``), a reused world walks bit for bit as a
-    new one does (tested), and saves the model build (about 30 ms a walk)."""
-    worlds, key = _worlds(), spec.robot.model_dump_json() + spec.sim.model_dump_json()
-    if key in worlds:
-        worlds.move_to_end(key)
-        return worlds[key]
-    worlds[key] = make_world(spec.robot, spec.sim)
-    while len(worlds) > CACHED_WORLDS:
-        worlds.popitem(last=False)[1].close()
-    return worlds[key]
+        if own:
+            w.close()
 
 
 def settle(spec: WalkSpec, world: Engine) -> None:
