@@ -31,38 +31,45 @@ def _relu(x: float) -> float:
 
 
 @njit(cache=True)
-def _open_loop(s: Vec, n: int, coef: Vec) -> tuple[Vec, Vec]:
-    """``n`` steps of :meth:`MatsuokaCpg.step` without feedback, the same operations in order.
+def cpg_step(s: Vec, coef: Vec, feed1: float, feed2: float) -> tuple[float, float]:
+    """One forward-Euler step of eqs. (3)-(4) on the state ``s`` in place; returns (o1, o2) after it.
 
     Args:
-        s: Start state (u1e, u1f, v1e, v1f, u2e, u2f, v2e, v2f).
-        n: Steps.
+        s: State (u1e, u1f, v1e, v1f, u2e, u2f, v2e, v2f), updated.
         coef: (dt [s], tau [s], tau' [s], a, c, beta, w_fe, w_ee', w_fe', w_ef', w_ff').
+        feed1: feed_1^e (the flexor gets the negative).
+        feed2: feed_2^e.
+    """
+    dt, tau, tau_p, a, c, b, w, ee, fe, ef, ff = coef
+    u1e, u1f, v1e, v1f, u2e, u2f, v2e, v2f = s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7]
+    r1e, r1f, r2e, r2f = _relu(u1e), _relu(u1f), _relu(u2e), _relu(u2f)
+    k1 = dt / (tau * (a if r1e - r1f < 0 else 1.0))
+    k1p = dt / (tau_p * (a if r1e - r1f < 0 else 1.0))
+    k2 = dt / (tau * (a if r2e - r2f < 0 else 1.0))
+    k2p = dt / (tau_p * (a if r2e - r2f < 0 else 1.0))
+    du1e = c - u1e - b * v1e - w * r1f - (ee * r2e + fe * r2f) + feed1
+    du1f = c - u1f - b * v1f - w * r1e - (ef * r2e + ff * r2f) - feed1
+    du2e = c - u2e - b * v2e - w * r2f - (ee * r1e + fe * r1f) + feed2
+    du2f = c - u2f - b * v2f - w * r2e - (ef * r1e + ff * r1f) - feed2
+    s[0], s[1] = u1e + k1 * du1e, u1f + k1 * du1f
+    s[2], s[3] = v1e + k1p * (r1e - v1e), v1f + k1p * (r1f - v1f)
+    s[4], s[5] = u2e + k2 * du2e, u2f + k2 * du2f
+    s[6], s[7] = v2e + k2p * (r2e - v2e), v2f + k2p * (r2f - v2f)
+    return _relu(s[0]) - _relu(s[1]), _relu(s[4]) - _relu(s[5])
+
+
+@njit(cache=True)
+def _open_loop(s: Vec, n: int, coef: Vec) -> tuple[Vec, Vec]:
+    """``n`` steps of :func:`cpg_step` without feedback from ``s`` (not changed).
 
     Returns:
         The state after each step (n, 8) and the outputs (o1, o2) after it (n, 2).
     """
-    dt, tau, tau_p, a, c, b, w, ee, fe, ef, ff = coef
-    u1e, u1f, v1e, v1f, u2e, u2f, v2e, v2f = s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7]
+    state = s.copy()
     states, outs = np.empty((n, 8)), np.empty((n, 2))
-    feed1 = feed2 = 0.0
     for k in range(n):
-        r1e, r1f, r2e, r2f = _relu(u1e), _relu(u1f), _relu(u2e), _relu(u2f)
-        k1 = dt / (tau * (a if r1e - r1f < 0 else 1.0))
-        k1p = dt / (tau_p * (a if r1e - r1f < 0 else 1.0))
-        k2 = dt / (tau * (a if r2e - r2f < 0 else 1.0))
-        k2p = dt / (tau_p * (a if r2e - r2f < 0 else 1.0))
-        du1e = c - u1e - b * v1e - w * r1f - (ee * r2e + fe * r2f) + feed1
-        du1f = c - u1f - b * v1f - w * r1e - (ef * r2e + ff * r2f) - feed1
-        du2e = c - u2e - b * v2e - w * r2f - (ee * r1e + fe * r1f) + feed2
-        du2f = c - u2f - b * v2f - w * r2e - (ef * r1e + ff * r1f) - feed2
-        u1e, u1f = u1e + k1 * du1e, u1f + k1 * du1f
-        v1e, v1f = v1e + k1p * (r1e - v1e), v1f + k1p * (r1f - v1f)
-        u2e, u2f = u2e + k2 * du2e, u2f + k2 * du2f
-        v2e, v2f = v2e + k2p * (r2e - v2e), v2f + k2p * (r2f - v2f)
-        states[k, 0], states[k, 1], states[k, 2], states[k, 3] = u1e, u1f, v1e, v1f
-        states[k, 4], states[k, 5], states[k, 6], states[k, 7] = u2e, u2f, v2e, v2f
-        outs[k, 0], outs[k, 1] = _relu(u1e) - _relu(u1f), _relu(u2e) - _relu(u2f)
+        outs[k, 0], outs[k, 1] = cpg_step(state, coef, 0.0, 0.0)
+        states[k] = state
     return states, outs
 
 
@@ -85,6 +92,13 @@ class MatsuokaCpg:
             i1, i2 = params.init1, params.init2
             state = np.array([i1.u_e, i1.u_f, i1.v_e, i1.v_f, i2.u_e, i2.u_f, i2.v_e, i2.v_f])
         self.state = np.array(state, dtype=float)
+        cw = params.cross
+        #: The coefficients of :func:`cpg_step`.
+        self.coef = np.array(
+            [dt, params.tau, params.tau_prime, params.a, params.c, params.beta, params.w_fe]
+            + [cw.ee, cw.fe, cw.ef, cw.ff],
+            dtype=np.float64,
+        )
 
     @property
     def state(self) -> Vec:
@@ -93,13 +107,12 @@ class MatsuokaCpg:
 
     @state.setter
     def state(self, value: Vec) -> None:
-        # plain floats: numpy scalars would make each step several times slower
-        self._s = [float(v) for v in np.asarray(value, dtype=float)]
+        self._s = np.array(value, dtype=np.float64)
 
     @property
     def outputs(self) -> tuple[float, float]:
         """(o1, o2) at the current state."""
-        s = self._s
+        s = self._s.tolist()
         return max(s[0], 0.0) - max(s[1], 0.0), max(s[4], 0.0) - max(s[5], 0.0)
 
     def step(self, feed1: float = 0.0, feed2: float = 0.0) -> tuple[float, float]:
@@ -112,31 +125,7 @@ class MatsuokaCpg:
         Returns:
             (o1, o2) after the step.
         """
-        p = self.p
-        u1e, u1f, v1e, v1f, u2e, u2f, v2e, v2f = self._s
-        r1e, r1f, r2e, r2f = max(u1e, 0.0), max(u1f, 0.0), max(u2e, 0.0), max(u2f, 0.0)
-        cw = p.cross
-        dt = self.dt
-        k1 = dt / (p.tau * (p.a if r1e - r1f < 0 else 1.0))
-        k1p = dt / (p.tau_prime * (p.a if r1e - r1f < 0 else 1.0))
-        k2 = dt / (p.tau * (p.a if r2e - r2f < 0 else 1.0))
-        k2p = dt / (p.tau_prime * (p.a if r2e - r2f < 0 else 1.0))
-        c, b, w = p.c, p.beta, p.w_fe
-        du1e = c - u1e - b * v1e - w * r1f - (cw.ee * r2e + cw.fe * r2f) + feed1
-        du1f = c - u1f - b * v1f - w * r1e - (cw.ef * r2e + cw.ff * r2f) - feed1
-        du2e = c - u2e - b * v2e - w * r2f - (cw.ee * r1e + cw.fe * r1f) + feed2
-        du2f = c - u2f - b * v2f - w * r2e - (cw.ef * r1e + cw.ff * r1f) - feed2
-        self._s = [
-            u1e + k1 * du1e,
-            u1f + k1 * du1f,
-            v1e + k1p * (r1e - v1e),
-            v1f + k1p * (r1f - v1f),
-            u2e + k2 * du2e,
-            u2f + k2 * du2f,
-            v2e + k2p * (r2e - v2e),
-            v2f + k2p * (r2f - v2f),
-        ]
-        return self.outputs
+        return cpg_step(self._s, self.coef, feed1, feed2)
 
     def run(self, n: int) -> tuple[Vec, Vec]:
         """Advance ``n`` samples without feedback in one compiled loop (bit for bit :meth:`step`).
@@ -144,9 +133,7 @@ class MatsuokaCpg:
         Returns:
             The state after each sample (n, 8) and the outputs (o1, o2) after it (n, 2).
         """
-        p, cw = self.p, self.p.cross
-        coef = [self.dt, p.tau, p.tau_prime, p.a, p.c, p.beta, p.w_fe, cw.ee, cw.fe, cw.ef, cw.ff]
-        states, outs = _open_loop(np.array(self._s), n, np.array(coef, dtype=np.float64))
+        states, outs = _open_loop(self._s, n, self.coef)
         if n:
             self.state = states[-1]
         return states, outs
