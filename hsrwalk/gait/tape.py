@@ -29,7 +29,7 @@ BEFORE = ("phase", "phase_time", "t", "time_left")
 #: Columns of :attr:`PatternTape.samples`: each sample (the swing sole's height left out).
 SAMPLE = (
     "t", "phase", "support", "step", "progress", "com_x", "com_y", "zmp_x", "zmp_y",
-    "left_x", "left_y", "left_yaw", "right_x", "right_y", "right_yaw", "swing",
+    "left_x", "left_y", "left_z", "left_yaw", "right_x", "right_y", "right_z", "right_yaw", "swing",
 )  # fmt: skip
 COL = {name: i for i, name in enumerate(SAMPLE)}
 
@@ -41,7 +41,7 @@ class PatternTape:
     Attributes:
         before: Per sample, the pattern before it: phase code, phase time [s], time [s], time
             left in the phase after the sample [s] (:data:`BEFORE`), (n, 4).
-        samples: Per sample, :data:`SAMPLE` [s, codes, m, rad], (n, 16); the row of a sample whose
+        samples: Per sample, :data:`SAMPLE` [s, codes, m, rad] (the swing sole's z is the zero lift's), (n, 18); the row of a sample whose
             planning failed is NaN.
         failed: The message of the command the MWPG could not plan at the last sample, else None.
         end: The pattern's (phase code, step) after the last sample, failed or not.
@@ -63,7 +63,8 @@ def _row(smp: Sample) -> list[float]:
     return [
         smp.t, PHASES.index(smp.phase), SIDE_CODES[smp.support], smp.step, smp.progress,
         smp.com[0], smp.com[1], smp.zmp[0], smp.zmp[1],
-        left.pos[0], left.pos[1], left.yaw, right.pos[0], right.pos[1], right.yaw,
+        left.pos[0], left.pos[1], left.pos[2], left.yaw,
+        right.pos[0], right.pos[1], right.pos[2], right.yaw,
         SIDE_CODES[smp.swing],
     ]  # fmt: skip
 

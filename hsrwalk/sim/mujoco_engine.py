@@ -261,9 +261,11 @@ class MujocoEngine(Engine):
         self._target = end
         self.time += len(self._fractions) * self.sim.time_step
 
-    def _native_steps(self, fns: NDArray[np.uintp], ramp: tuple[Vec, Vec, Vec]) -> None:
-        """The physics steps of one sample in :func:`~hsrwalk.sim.mjnative.substeps`."""
-        k, n = 0, len(self._fractions)
+    def _native_steps(
+        self, fns: NDArray[np.uintp], ramp: tuple[Vec, Vec, Vec], k: int = 0
+    ) -> None:
+        """The physics steps ``k`` on of one sample in :func:`~hsrwalk.sim.mjnative.substeps`."""
+        n = len(self._fractions)
         m, d = self._addresses
         while (k := substeps(fns, m, d, self._goal, ramp, k, self._limits)) < n:
             # its forward dynamics are done, a servo over its limit

@@ -141,9 +141,15 @@ def rollout(spec: WalkSpec, keep_trace: bool = True, world: Engine | None = None
     Returns:
         The metrics, trace and command events.
     """
+    from hsrwalk.sim import compiled
+
     own = world is None
     w = world or make_world(spec.robot, spec.sim)
     try:
+        if compiled.compiled_walk_possible(spec, w, keep_trace):
+            assert isinstance(w, compiled.MujocoEngine)
+            scorer, end, pattern, rows = compiled.walk_compiled(spec, w)
+            return Rollout(scorer.metrics(pattern, end), None, [], rows)
         return _walk(spec, w, keep_trace)
     finally:
         if own:

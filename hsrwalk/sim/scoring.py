@@ -8,12 +8,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass, field
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
 
-from hsrwalk.gait.mwpg import Mwpg, Sample
+from hsrwalk.gait.mwpg import Sample
 from hsrwalk.geometry import outside_support
 from hsrwalk.sim.engine import Sensing
 from hsrwalk.spec.walk import WalkSpec
@@ -98,7 +98,17 @@ class WalkMetrics:
         return asdict(self)
 
 
-def completed_steps(pattern: Mwpg, end: WalkEnd) -> int:
+class PatternState(Protocol):
+    """What the scoring reads of the pattern at the end: its phase and step (an :class:`~hsrwalk.gait.mwpg.Mwpg`)."""
+
+    @property
+    def phase(self) -> str: ...
+
+    @property
+    def step(self) -> int: ...
+
+
+def completed_steps(pattern: PatternState, end: WalkEnd) -> int:
     """Single supports completed when the walk stopped (a running one that ends cleanly counts)."""
     steps = pattern.step + (1 if pattern.phase not in ("init", "single") else 0)
     clean = end.outcome is None and end.singular is None and end.error is None
@@ -159,7 +169,7 @@ class WalkScorer:
         self.k += 1
         return float(self.grf[k])
 
-    def metrics(self, pattern: Mwpg, end: WalkEnd) -> WalkMetrics:
+    def metrics(self, pattern: PatternState, end: WalkEnd) -> WalkMetrics:
         """The walk's :class:`WalkMetrics` from the samples scored so far."""
         k, dt = self.k, self.spec.sim.control_period
         scored, dev = self.scored[:k], self.dev[:k]

@@ -1,0 +1,433 @@
+"""A MuJoCo walk in one compiled loop: the rollout's controller and MuJoCo's physics, bit for bit.
+
+:func:`~hsrwalk.sim.rollout.rollout` spends most of a MuJoCo walk outside the physics: a 5 ms sample's
+five physics steps take about 63 us, the Python controller around them (pattern, CPG, IK, sensing,
+scoring) about 40 us. When nothing needs Python per sample (no trace kept, ideal FSRs, no command
+changes, the engine's compiled physics available), :func:`walk_compiled` runs the walk in numba
+instead:
+
+- the pattern comes from a :class:`~hsrwalk.gait.tape.PatternTape` of the MWPG (it does not see the
+  robot), the swing sole's height is set per sample as the vertical schedule does;
+- per sample, as :func:`~hsrwalk.sim.rollout._walk` and its parts do, in the same order and the same
+  floating-point operations: the CPG step fed by the last sensed GRF (:class:`CpgHeight.advance
+  <hsrwalk.sim.vertical.CpgHeight>`, through the same :func:`~hsrwalk.cpg.matsuoka.cpg_step`), the COM
+  height, the COM-tracking IK (the same :func:`~hsrwalk.robot.kernels.track_com`), the physics steps
+  (the same :func:`~hsrwalk.sim.mjnative.substeps`), the sensing (the same
+  :func:`~hsrwalk.sim.mujoco_engine._read_state`), the scoring of :class:`~hsrwalk.sim.scoring.WalkScorer`
+  and the engine's fall test.
+
+The loop hands back to Python for what is rare or needs Python: a servo over its torque limit (the
+engine's active-set re-solve), the closing quintic of the COM height (once a walk), an IK failure or
+a pattern that cannot be planned (their exceptions), and the ZMP-outside distances that need the
+support hull (computed after the walk by :func:`~hsrwalk.geometry.outside_support`). A test holds
+the metrics, CPG rows and final engine state equal to the Python loop's, bit for bit, in every
+condition and for walks that fall, hit the singularity or meet an infeasible command.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import mujoco
+import numpy as np
+from numba import njit
+from numpy.typing import NDArray
+
+from hsrwalk.cpg.matsuoka import _relu, cpg_step
+from hsrwalk.errors import WorkspaceBoundaryError
+from hsrwalk.gait.tape import PHASES, PatternTape, record_pattern
+from hsrwalk.geometry import outside_support
+from hsrwalk.robot import kernels
+from hsrwalk.robot.sides import SIDES
+from hsrwalk.sim import mujoco_engine
+from hsrwalk.sim.engine import Engine
+from hsrwalk.sim.mjnative import substeps
+from hsrwalk.sim.mujoco_engine import MujocoEngine, _read_state
+from hsrwalk.sim.scoring import GROUND_TOL, WalkEnd, WalkScorer
+from hsrwalk.sim.vertical import CpgHeight
+from hsrwalk.spec.walk import WalkSpec
+
+Vec = NDArray[np.float64]
+
+# what the loop returns
+DONE, FELL, BLEW_UP, IK_FAILED, LIMITED, CLOSING, UNPLANNED = range(7)
+# where it resumes (ints[2])
+START, HEIGHT, SENSE = range(3)
+# cfg indices
+(DT, MG, ZC, START_TIME, STOP_TIME, TOUCHDOWN, EASED, K_COM, K_FOOT, A_COM, A_FOOT, CENTRED,
+ FOOT_HEIGHT, CPG, WINDOW_WALK, MAX_SPEED, MIN_HEIGHT, MAX_TILT, LENGTH, WIDTH, IK_TOL,
+ INTERPOLATE) = range(22)  # fmt: skip
+# state indices
+LIFT, O1, O2, Z_LAST, DZ_LAST, T_FINAL0, FORCE_L, FORCE_R, IK_DISTANCE = range(9)
+P_TORSO, COM_PREV = 9, 12
+
+
+class PatternEnd(NamedTuple):
+    """The pattern's phase and step after the walk's last sample (what completed_steps reads)."""
+
+    phase: str
+    step: int
+
+
+@njit(cache=True)
+def _pymin(a: float, b: float) -> float:
+    """Python's ``min(a, b)`` (a unless b < a)."""
+    return b if b < a else a
+
+
+@njit(cache=True)
+def _quintic_at(c: Vec, t: float) -> float:
+    """The position of :func:`~hsrwalk.gait.swing.eval_quintic`, the same operations."""
+    return c[0] + t * (c[1] + t * (c[2] + t * (c[3] + t * (c[4] + t * c[5]))))
+
+
+@njit(cache=True)
+def _rot_z(a: float, R: Vec) -> None:
+    """:func:`~hsrwalk.robot.rotations.rot_z` into ``R``."""
+    c, s = math.cos(a), math.sin(a)
+    R[0, 0], R[0, 1], R[0, 2] = c, -s, 0.0
+    R[1, 0], R[1, 1], R[1, 2] = s, c, 0.0
+    R[2, 0], R[2, 1], R[2, 2] = 0.0, 0.0, 1.0
+
+
+@njit(cache=True)
+def _in_sole(x: float, y: float, cx: float, cy: float, yaw: float, L: float, W: float) -> bool:
+    """Whether :func:`~hsrwalk.geometry._outside_sole` is 0: (x, y) within the sole rectangle."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    dx, dy = x - cx, y - cy
+    u, v = c * dx + s * dy, -s * dx + c * dy
+    return abs(u) - L / 2 <= 0.0 and abs(v) - W / 2 <= 0.0
+
+
+@njit(cache=True)
+def _advance(before: Vec, cfg: Vec, coef: Vec, cpg: Vec, st: Vec, rows: Vec, ints: Vec) -> None:
+    """:meth:`CpgHeight.advance <hsrwalk.sim.vertical.CpgHeight.advance>` before a sample."""
+    phase, phase_time, dt = before[0], before[1], cfg[DT]
+    in_walk = phase == 1 or phase == 2 or (
+        phase == 0 and phase_time + dt >= cfg[START_TIME] - 1e-9
+    )
+    if not in_walk:
+        return
+    err = abs(st[FORCE_L] + st[FORCE_R] - cfg[MG])
+    st[O1], st[O2] = cpg_step(cpg, coef, cfg[K_COM] * err, cfg[K_FOOT] * err)
+    ease = 1.0
+    if cfg[EASED] and phase == 1:
+        u = _pymin(before[3] / cfg[TOUCHDOWN], 1.0)
+        ease = u * u * (3.0 - 2.0 * u)
+    st[LIFT] = cfg[A_FOOT] * _relu(st[O2]) * ease
+    n = ints[1]
+    rows[n, 0], rows[n, 1], rows[n, 2] = before[2] + dt, st[O1], st[O2]
+    ints[1] = n + 1
+
+
+@njit(cache=True)
+def _height(smp: Vec, cfg: Vec, st: Vec, z_init: Vec, z_final: Vec) -> float:
+    """:meth:`CpgHeight.com_height <hsrwalk.sim.vertical.CpgHeight.com_height>`; NaN: the closing
+    quintic is due (Python makes it)."""
+    if not cfg[CPG]:
+        return cfg[ZC]
+    phase = smp[1]
+    if phase == 0:
+        return _quintic_at(z_init, smp[0])
+    if phase == 1 or phase == 2:
+        o1 = st[O1]
+        z = cfg[ZC] + cfg[A_COM] * o1 if cfg[CENTRED] else cfg[ZC] + cfg[A_COM] * (o1 - 1.0)
+        st[DZ_LAST] = (z - st[Z_LAST]) / cfg[DT]
+        st[Z_LAST] = z
+        return z
+    if math.isnan(st[T_FINAL0]):
+        return math.nan
+    return _quintic_at(z_final, _pymin(smp[0] - st[T_FINAL0], cfg[STOP_TIME]))
+
+
+@njit(cache=True)
+def _lift(smp: Vec, cfg: Vec, st: Vec) -> float:
+    """The swing sole's height: the CPG's z_foot, or the cycloid (:class:`~hsrwalk.gait.swing.Cycloid`)."""
+    if cfg[CPG]:
+        return st[LIFT]
+    s = _pymin(0.0 if 0.0 > smp[4] else smp[4], 1.0)
+    return cfg[FOOT_HEIGHT] * (1.0 - math.cos(2.0 * math.pi * s)) / 2.0
+
+
+@njit(cache=True)
+def _solve(smp, cfg, st, com, ik, bufs, q) -> int:
+    """:class:`~hsrwalk.sim.rollout.BodyTracker`'s IK for this sample's COM and feet."""
+    gain, max_iter, leg, parent, axis, place_R, place_p, mass, lever = ik
+    pl, pr, Rl, Rr, Rt, p0, p, c = bufs
+    lift = _lift(smp, cfg, st)
+    pl[0], pl[1], pl[2] = smp[9], smp[10], lift if smp[17] == 0 else smp[11]
+    pr[0], pr[1], pr[2] = smp[13], smp[14], lift if smp[17] == 1 else smp[15]
+    _rot_z(smp[12], Rl)
+    _rot_z(smp[16], Rr)
+    _rot_z((smp[12] + smp[16]) / 2, Rt)
+    for i in range(3):
+        p0[i] = st[P_TORSO + i] + (com[i] - st[COM_PREV + i])
+    status, _, side, distance, _ = kernels.track_com(
+        com, Rt, pl, Rl, pr, Rr, p0, gain, cfg[IK_TOL], max_iter, leg,
+        parent, axis, place_R, place_p, mass, lever, q, p, c,
+    )  # fmt: skip
+    if status != kernels.OK:
+        st[IK_DISTANCE] = distance
+        return status * 2 + side
+    for i in range(3):
+        st[P_TORSO + i], st[COM_PREV + i] = p[i], com[i]
+    return 0
+
+
+@njit(cache=True)
+def _score(k, smp, cfg, st, sense, feet_z, score) -> int:
+    """Sense after the physics, score as :meth:`WalkScorer.add <hsrwalk.sim.scoring.WalkScorer.add>`,
+    then the engine's fall test: DONE (go on), FELL or BLEW_UP."""
+    views, pads, feet, qadr, dof, torso, rows, frames, qm, base, quat, soles = sense
+    grf, dev, outside, scored, hull, zs = score
+    tilt, speed, finite = _read_state(
+        views, pads, feet, qadr, dof, torso, True, rows, frames, qm, base, quat, soles
+    )
+    out, zmp = soles[1], soles[2]
+    fl = out[0, 0] if out[0, 0] > 0.0 else 0.0
+    fr = out[1, 0] if out[1, 0] > 0.0 else 0.0
+    st[FORCE_L], st[FORCE_R] = fl, fr
+    grf[k] = fl + fr - cfg[MG]
+    phase = smp[1]
+    sc = (phase == 1 or phase == 2) or (cfg[WINDOW_WALK] and (phase == 0 or phase == 3))
+    scored[k] = sc
+    zx, zy = zmp[0], zmp[1]
+    if math.isfinite(zx) and math.isfinite(zy):
+        dev[k, 0], dev[k, 1] = zx - smp[7], zy - smp[8]
+        if sc:
+            gl, gr = feet_z[0] <= GROUND_TOL, feet_z[1] <= GROUND_TOL
+            L, W = cfg[LENGTH], cfg[WIDTH]
+            if (gl and _in_sole(zx, zy, smp[9], smp[10], smp[12], L, W)) or (
+                gr and _in_sole(zx, zy, smp[13], smp[14], smp[16], L, W)
+            ):
+                outside[k] = 0.0
+            else:  # the distance is Python's (the hull), after the walk
+                hull[k] = 1 + gl + 2 * gr
+                zs[k, 0], zs[k, 1] = zx, zy
+    if not finite or speed > cfg[MAX_SPEED]:
+        return BLEW_UP
+    if base[2] < cfg[MIN_HEIGHT] or tilt > cfg[MAX_TILT]:
+        return FELL
+    return DONE
+
+
+@njit(cache=True)
+def walk_loop(tape, cfg, cpg_in, st, ints, ik, bufs, physics, sense, score) -> int:
+    """Samples ``ints[0]`` on until the tape ends or Python is needed; returns why it stopped.
+
+    ``ints``: (next sample, CPG rows written, where to resume: START, HEIGHT or SENSE, the physics
+    step a torque limit stopped at). The arguments are grouped as :func:`walk_compiled` builds them.
+    """
+    before, samples, failed = tape
+    coef, cpg, rows, z_init, z_final = cpg_in
+    fns, m, d, goal, target, fractions, limits = physics
+    q, com, feet_z = bufs[8], bufs[9], bufs[10]
+    n = before.shape[0]
+    while True:
+        k = ints[0]
+        smp = samples[k] if k < n else samples[0]
+        if ints[2] == START:
+            if k >= n:
+                return DONE
+            if cfg[CPG]:
+                _advance(before[k], cfg, coef, cpg, st, rows, ints)
+            if failed and k == n - 1:
+                return UNPLANNED
+            ints[2] = HEIGHT
+        if ints[2] == HEIGHT:
+            z = _height(smp, cfg, st, z_init, z_final)
+            if math.isnan(z):
+                return CLOSING
+            com[0], com[1], com[2] = smp[5], smp[6], z
+            status = _solve(smp, cfg, st, com, ik, bufs[:8], q)
+            if status:
+                ints[3] = status
+                return IK_FAILED
+            feet_z[0], feet_z[1] = bufs[0][2], bufs[1][2]
+            q0 = target if cfg[INTERPOLATE] else q
+            j = substeps(fns, m, d, goal, (q0, q, fractions), 0, limits)
+            if j < fractions.shape[0]:
+                ints[3], ints[2] = j, SENSE
+                return LIMITED
+            target[:] = q
+            ints[2] = SENSE
+        why = _score(k, smp, cfg, st, sense, feet_z, score)
+        ints[0], ints[2] = k + 1, START
+        if why != DONE:
+            return why
+
+
+def compiled_walk_possible(spec: WalkSpec, world: Engine, keep_trace: bool) -> bool:
+    """Whether :func:`walk_compiled` can walk ``spec`` in ``world`` (else the Python loop does)."""
+    return (
+        not keep_trace
+        and isinstance(world, MujocoEngine)
+        and world._native is not None
+        and world.physics_step is mujoco.mj_forward
+        and mujoco.mj_Euler is mujoco_engine._EULER
+        and world.fsr is None
+        and world.mj.free
+        and not spec.gait.changes
+    )
+
+
+def _config(spec: WalkSpec, world: MujocoEngine, height: object) -> Vec:
+    g, fall, foot = spec.gait, spec.sim.fall, spec.robot.legs.foot
+    cpg = isinstance(height, CpgHeight)
+    p = spec.cpg
+    cfg = np.zeros(22)
+    cfg[[DT, MG, ZC, START_TIME, STOP_TIME, TOUCHDOWN, EASED]] = [
+        spec.sim.control_period, world.mass * spec.sim.gravity, spec.robot.nominal.com_height,
+        g.start_time, g.stop_time, g.touchdown_time, g.foot_touchdown == "eased",
+    ]  # fmt: skip
+    if cpg and p is not None:
+        assert isinstance(height, CpgHeight)
+        cfg[[K_COM, K_FOOT, A_COM, A_FOOT, CENTRED, CPG]] = [
+            height.k_com, height.k_foot, p.a_com, p.a_foot, p.com_reading == "centred", 1.0
+        ]
+    cfg[[FOOT_HEIGHT, WINDOW_WALK, MAX_SPEED, MIN_HEIGHT, MAX_TILT]] = [
+        g.foot_height, spec.metrics.window == "walk", fall.max_speed, fall.min_torso_height,
+        fall.max_tilt,
+    ]  # fmt: skip
+    cfg[[LENGTH, WIDTH, IK_TOL, INTERPOLATE]] = [
+        foot.length, foot.width, world.ik.tol, spec.sim.interpolate_targets
+    ]
+    return cfg
+
+
+class _Walk:
+    """The arrays :func:`walk_loop` works on, and the Python it hands back to."""
+
+    def __init__(self, spec: WalkSpec, world: MujocoEngine, tape: PatternTape) -> None:
+        from hsrwalk.sim.vertical import vertical_schedule
+
+        self.spec, self.world, self.tape = spec, world, tape
+        height = vertical_schedule(spec)
+        self.cfg = _config(spec, world, height)
+        n = tape.n
+        self.scorer = WalkScorer(spec, max(n, 1), world.mass * spec.sim.gravity)
+        cpg = height.cpg if isinstance(height, CpgHeight) else None
+        z_init = height.z_init if isinstance(height, CpgHeight) else np.zeros(6)
+        self.rows = np.zeros((n, 3))
+        self.cpg_in = (
+            cpg.coef if cpg else np.zeros(11), cpg.state if cpg else np.zeros(8),
+            self.rows, np.asarray(z_init, dtype=np.float64), np.zeros(6),
+        )  # fmt: skip
+        s = world.sense()
+        self.st = np.zeros(15)
+        self.st[[Z_LAST, T_FINAL0, FORCE_L, FORCE_R]] = [
+            self.cfg[ZC], math.nan, s.left.force, s.right.force
+        ]
+        self.st[P_TORSO : P_TORSO + 3] = world.nominal.p_torso
+        self.st[COM_PREV : COM_PREV + 3] = world.nominal.com
+        self.ints = np.zeros(4, dtype=np.int64)
+        ik = world.ik
+        self.ik = (ik._gain, ik.max_iter, ik.leg.params, *ik._chain)
+        self.bufs = (
+            *(np.zeros(3) for _ in range(2)), *(np.zeros((3, 3)) for _ in range(3)),
+            *(np.zeros(3) for _ in range(3)), np.zeros(12), np.zeros(3), np.zeros(2),
+        )  # fmt: skip
+        w, mj = world, world.mj
+        m, d = w._addresses
+        w._target = np.array(w._target, dtype=np.float64)
+        self.physics = (w._native, m, d, w._goal, w._target, w._fractions, w._limits)
+        self.sense = (
+            w._views, mj.pads, w._feet, mj.qpos, mj.dof, mj.torso, w._rows, w._frames,
+            np.empty(len(mj.qpos)), np.empty(3), np.empty(4), (w._foot, np.empty((2, 8)), np.empty(3)),
+        )  # fmt: skip
+        sc = self.scorer
+        self.hull = np.zeros(len(sc.grf), dtype=np.int64)
+        self.zs = np.zeros((len(sc.grf), 2))
+        self.score = (sc.grf, sc.dev, sc.outside, sc.scored, self.hull, self.zs)
+
+    def run(self) -> int:
+        """The loop to its end, handing the limited servos and the closing quintic to Python."""
+        while True:
+            why = walk_loop(
+                (self.tape.before, self.tape.samples, self.tape.failed is not None),
+                self.cfg, self.cpg_in, self.st, self.ints, self.ik, self.bufs, self.physics,
+                self.sense, self.score,
+            )  # fmt: skip
+            if why == LIMITED:
+                self._limited()
+            elif why == CLOSING:
+                self._closing()
+            else:
+                return why
+
+    def _limited(self) -> None:
+        """Finish a sample whose servo hit its torque limit as the engine does."""
+        w, q = self.world, self.bufs[8]
+        w._limit_servos()
+        mujoco_engine._EULER(w.mjmodel, w.data)
+        start = w._target if self.cfg[INTERPOLATE] else q
+        w._native_steps(w._native, (start, q, w._fractions), int(self.ints[3]) + 1)
+        w._target[:] = q
+
+    def _closing(self) -> None:
+        """The closing quintic of the COM height (:meth:`CpgHeight.com_height`)."""
+        from hsrwalk.gait.swing import quintic
+
+        st, g = self.st, self.spec.gait
+        z0, dz0, zc = float(st[Z_LAST]), float(st[DZ_LAST]), float(self.cfg[ZC])
+        z_final = quintic(z0, dz0, 0.0, zc, 0.0, 0.0, g.stop_time)
+        self.cpg_in[4][:] = z_final
+        st[T_FINAL0] = float(self.tape.samples[self.ints[0], 0]) - self.spec.sim.control_period
+
+    def end(self, why: int) -> tuple[WalkEnd, PatternEnd]:
+        """How the walk ended and the pattern's state then."""
+        end, tape, k = WalkEnd(), self.tape, int(self.ints[0])
+        row = k - 1  # the last sample walked
+        if why in (FELL, BLEW_UP):
+            end.outcome = "fall" if why == FELL else "blowup"
+        elif why == IK_FAILED:
+            status, side = divmod(int(self.ints[3]), 2)
+            exc = self.world.ik.leg.error(status, SIDES[side], float(self.st[IK_DISTANCE]))
+            smp, row = tape.samples[k], k
+            if isinstance(exc, WorkspaceBoundaryError):
+                end.singular = {
+                    "time_s": float(smp[0]), "step": int(smp[3]), "leg": exc.leg,
+                    "phase": PHASES[int(smp[1])],
+                }  # fmt: skip
+            else:
+                end.error = str(exc)
+        elif why == UNPLANNED:
+            end.error = tape.failed
+        if why in (DONE, UNPLANNED):
+            return end, PatternEnd(PHASES[tape.end[0]], tape.end[1])
+        smp = tape.samples[row]
+        return end, PatternEnd(PHASES[int(smp[1])], int(smp[3]))
+
+    def finish(self, why: int) -> tuple[WalkScorer, WalkEnd, PatternEnd, Vec]:
+        """The scorer with the hull distances filled in, the end, and the CPG rows."""
+        sc, k = self.scorer, int(self.ints[0])
+        sc.k = k
+        L, W = self.spec.robot.legs.foot.length, self.spec.robot.legs.foot.width
+        for i in np.flatnonzero(self.hull[:k]):
+            smp, mask = self.tape.samples[i], int(self.hull[i]) - 1
+            feet = [(smp[9], smp[10], smp[12])] if mask & 1 else []
+            feet += [(smp[13], smp[14], smp[16])] if mask & 2 else []
+            sc.outside[i] = outside_support(tuple(self.zs[i].tolist()), feet, L, W)
+        w = self.world
+        for _ in range(k):  # the engine's clock, added up as its step does
+            w.time += len(w._fractions) * w.sim.time_step
+        end, pattern = self.end(why)
+        rows = self.rows[: int(self.ints[1])].copy() if self.cfg[CPG] else np.zeros((0, 3))
+        return sc, end, pattern, rows
+
+
+def walk_compiled(spec: WalkSpec, world: MujocoEngine) -> tuple[WalkScorer, WalkEnd, PatternEnd, Vec]:
+    """Settle, then walk ``spec`` in the compiled loop (see :func:`compiled_walk_possible`).
+
+    Returns:
+        The scorer (its metrics are the walk's), how it ended, the pattern's state at the end, and
+        the CPG rows (t [s], o1, o2).
+    """
+    from hsrwalk.sim.rollout import make_pattern, settle
+
+    settle(spec, world)
+    pattern = make_pattern(spec, lambda s: 0.0)
+    n_max = round(pattern.duration / spec.sim.control_period) + 10
+    walk = _Walk(spec, world, record_pattern(pattern, n_max))
+    return walk.finish(walk.run())
