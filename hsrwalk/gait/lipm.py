@@ -12,6 +12,7 @@ the lateral plane with (y, w, q) (eq. 2). Units: m, s, m/s.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -20,28 +21,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hsrwalk.gait._infeasible import InfeasiblePlanError
+from hsrwalk.gait.kernels import MAX_PIECES, zmp_at, zmp_state
+from hsrwalk.gait.kernels import propagate as propagate
 
 
 def time_constant(com_height: float, gravity: float = 9.81) -> float:
     """Tc = sqrt(Zc / g) [s]. For Zc = 0.2395 m, Tc = 0.1562 s (method notes, section 1)."""
     return math.sqrt(com_height / gravity)
-
-
-def propagate(x0: float, v0: float, t: float, p: float, tc: float) -> tuple[float, float]:
-    """State after ``t`` seconds under a constant ZMP ``p``.
-
-    Args:
-        x0: Initial position [m].
-        v0: Initial velocity [m/s].
-        t: Elapsed time [s].
-        p: ZMP position, constant [m].
-        tc: Time constant Tc [s].
-
-    Returns:
-        (position [m], velocity [m/s]).
-    """
-    c, s = math.cosh(t / tc), math.sinh(t / tc)
-    return p + (x0 - p) * c + tc * v0 * s, (x0 - p) * s / tc + v0 * c
 
 
 @dataclass(frozen=True)
@@ -56,24 +42,25 @@ class PiecewiseZmp:
     breaks: tuple[float, ...]
     levels: tuple[float, ...]
 
+    @functools.cached_property
+    def packed(self) -> NDArray[np.float64]:
+        """(pieces, breaks, levels) for the compiled kernels, each padded to
+        :data:`~hsrwalk.gait.kernels.MAX_PIECES`."""
+        n = len(self.levels)
+        assert len(self.breaks) == n <= MAX_PIECES
+        out = np.zeros(1 + 2 * MAX_PIECES)
+        out[0] = n
+        out[1 : 1 + n] = self.breaks
+        out[1 + MAX_PIECES : 1 + MAX_PIECES + n] = self.levels
+        return out
+
     def __call__(self, t: float) -> float:
-        """ZMP at time ``t`` [m]."""
-        k = 0
-        for i, b in enumerate(self.breaks):
-            if t >= b:
-                k = i
-        return self.levels[k]
+        """ZMP at time ``t`` [m]: the level of the last break at or before it."""
+        return zmp_at(self.packed, t)
 
     def state(self, x0: float, v0: float, t: float, tc: float) -> tuple[float, float]:
-        """Closed-form state at time ``t`` from (x0, v0) at time 0."""
-        x, v = x0, v0
-        edges = (*self.breaks[1:], math.inf)
-        for start, end, p in zip(self.breaks, edges, self.levels, strict=True):
-            if t <= start:
-                break
-            dt = min(t, end) - start
-            x, v = propagate(x, v, dt, p, tc)
-        return x, v
+        """Closed-form state at time ``t`` from (x0, v0) at time 0 (:func:`propagate` piece by piece)."""
+        return zmp_state(self.packed, x0, v0, t, tc)
 
 
 def periodic_sagittal(step: float, t_ss: float, t_ds: float, tc: float) -> tuple[float, float]:

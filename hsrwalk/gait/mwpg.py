@@ -20,6 +20,7 @@ Frames: world x forward, y left, z up; each single support is solved in its supp
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -29,6 +30,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hsrwalk.errors import InfeasibleCommandError
+from hsrwalk.gait import kernels as gk
 from hsrwalk.gait._infeasible import InfeasiblePlanError
 from hsrwalk.gait.lipm import (
     PiecewiseZmp,
@@ -38,7 +40,8 @@ from hsrwalk.gait.lipm import (
     solve_two_level,
     time_constant,
 )
-from hsrwalk.gait.swing import Cycloid, eval_quintic, hermite, quintic
+from hsrwalk.gait.swing import Cycloid, eval_quintic, quintic
+from hsrwalk.libm import POW
 from hsrwalk.scalar import mat_t_vec, mat_vec
 
 Vec = NDArray[np.float64]
@@ -179,6 +182,40 @@ class _SinglePlan:
     swing_to: Vec
     swing_yaw_to: float
 
+    @functools.cached_property
+    def packed(self) -> Vec:
+        """The plan as :func:`~hsrwalk.gait.kernels.single_into` reads it."""
+        out = np.zeros(gk.PLAN_SIZE)
+        out[[gk.START, gk.DURATION, gk.SUP_X, gk.SUP_Y, gk.SUP_YAW]] = [
+            self.start, self.duration, self.sup_pos[0], self.sup_pos[1], self.sup_yaw
+        ]
+        out[[gk.X0, gk.V0, gk.Y0, gk.W0]] = [*self.x0, *self.y0]
+        out[gk.ZMP_X : gk.ZMP_Y] = self.zmp_x.packed
+        out[gk.ZMP_Y : gk.FROM] = self.zmp_y.packed
+        out[gk.FROM : gk.TO] = [*self.swing_from, *self.swing_vel]
+        out[gk.TO : gk.YAW_FROM] = self.swing_to
+        out[[gk.YAW_FROM, gk.YAW_TO]] = [self.swing_yaw_from, self.swing_yaw_to]
+        return out
+
+    def at(self, tau: float, tc: float) -> Vec:
+        """:func:`~hsrwalk.gait.kernels.single_into` at ``tau`` into the phase (a new array)."""
+        out = np.empty(12)
+        gk.single_into(self.packed, tau, tc, POW, out)
+        return out
+
+
+#: The columns of :meth:`Mwpg.next_into`'s row: a sample in numbers (phase codes as in
+#: :data:`PHASES`, support and swing 0 left, 1 right, 2 both or none) [s, m, m/s, rad].
+ROW = (
+    "t", "phase", "support", "step", "progress", "com_x", "com_y", "vel_x", "vel_y",
+    "zmp_x", "zmp_y", "left_x", "left_y", "left_z", "left_yaw",
+    "right_x", "right_y", "right_z", "right_yaw", "swing",
+)  # fmt: skip
+#: Phase codes, in this order.
+PHASES: tuple[Phase, ...] = ("init", "single", "double", "final", "rest")
+_SIDE = {"left": 0, "right": 1}
+_SIDE_NAMES = ("left", "right")
+
 
 class Mwpg:
     """The online walking pattern generator.
@@ -247,6 +284,9 @@ class Mwpg:
         self.phase_time = 0.0
         self.com = np.array([0.0, 0.0])
         self.com_vel = np.array([0.0, 0.0])
+        self._row = np.zeros(len(ROW))
+        self._com_buf = np.zeros(6)
+        self._feet_now = (self.feet["left"], self.feet["right"])
         self._plan_init()
 
     # ----- public -----------------------------------------------------------------------------------
@@ -275,6 +315,15 @@ class Mwpg:
 
     def next(self) -> Sample:
         """Advance one sample and return the pattern at the new time."""
+        self._tick()
+        return self._sample()
+
+    def next_into(self, row: Vec) -> None:
+        """Advance one sample and write it into ``row`` (the columns of :data:`ROW`)."""
+        self._tick()
+        self._fill(row)
+
+    def _tick(self) -> None:
         if self._pending is not None:
             self._take_command(self._pending)
         self.k += 1
@@ -283,7 +332,6 @@ class Mwpg:
         while self.phase != "rest" and self.phase_time >= self._phase_duration() - 1e-9:
             self.phase_time -= self._phase_duration()
             self._advance_phase()
-        return self._sample()
 
     @property
     def time_left(self) -> float:
@@ -540,76 +588,60 @@ class Mwpg:
         self, tau: float
     ) -> tuple[tuple[float, float], tuple[float, float], tuple[float, float]]:
         """COM position, COM velocity and ZMP in the world (x, y) at ``tau`` into the single support."""
-        ss = self._ss
-        t = tau - ss.start
-        x, v = ss.zmp_x.state(*ss.x0, t, self.tc)
-        y, w = ss.zmp_y.state(*ss.y0, t, self.tc)
-        zx, zy = ss.zmp_x(t), ss.zmp_y(t)
-        # plain floats: this runs every sample of every single support
-        c, s = math.cos(ss.sup_yaw), math.sin(ss.sup_yaw)
-        px, py = float(ss.sup_pos[0]), float(ss.sup_pos[1])
-        return (
-            (px + (c * x - s * y), py + (s * x + c * y)),
-            (c * v - s * w, s * v + c * w),
-            (px + (c * zx - s * zy), py + (s * zx + c * zy)),
-        )
+        v = self._ss.at(tau, self.tc).tolist()
+        return (v[0], v[1]), (v[2], v[3]), (v[4], v[5])
 
     def _swing_state(self, tau: float) -> tuple[tuple[float, ...], tuple[float, ...], float]:
-        ss = self._ss
-        T = ss.duration - ss.start
-        t = tau - ss.start
-        pos, vel = hermite(
-            ss.swing_from.tolist(), ss.swing_vel.tolist(), ss.swing_to.tolist(), (0.0, 0.0), T, t
-        )
-        s = min(max(t / T, 0.0), 1.0)
-        yaw = ss.swing_yaw_from + (3 * s**2 - 2 * s**3) * (ss.swing_yaw_to - ss.swing_yaw_from)
-        return pos, vel, yaw
+        v = self._ss.at(tau, self.tc).tolist()
+        return (v[6], v[7]), (v[8], v[9]), v[10]
+
+    def _fill(self, row: Vec) -> None:
+        """The sample at the current time into ``row`` (:data:`ROW`)."""
+        tau, phase = self.phase_time, self.phase
+        support, swing = 2, 2
+        left, right = self.feet["left"], self.feet["right"]
+        if phase == "init" or phase == "final":
+            cx, cy = (self._init_x, self._init_y) if phase == "init" else self._final
+            gk.quintics_into(cx, cy, tau, self.tc**2, self._com_buf)
+            com = self._com_buf.tolist()
+            progress = tau / (self.start_time if phase == "init" else self.stop_time)
+        elif phase == "single":
+            v = self._ss.at(tau, self.tc).tolist()
+            com, progress = v[0:6], v[11]
+            support = _SIDE[self._ss.support]
+            swing = 1 - support
+            pose = FootPose(np.array([v[6], v[7], self.vertical(progress)]), v[10])
+            left, right = (pose, right) if swing == 0 else (left, pose)
+        elif phase == "double":
+            c = (self.com + self.com_vel * tau).tolist()
+            com = [c[0], c[1], *self.com_vel.tolist(), c[0], c[1]]
+            progress = tau / self.command.t_ds
+        else:
+            c = self.com.tolist()
+            com = [c[0], c[1], 0.0, 0.0, c[0], c[1]]
+            progress = min(tau / self.rest_time, 1.0) if self.rest_time > 0 else 1.0
+        row[:] = [
+            self.t, PHASES.index(phase), support, self.step, progress, *com,
+            *left.pos.tolist(), left.yaw, *right.pos.tolist(), right.yaw, swing,
+        ]  # fmt: skip
+        self._feet_now = (left, right)
 
     def _sample(self) -> Sample:
-        tau = self.phase_time
-        com: Vec | tuple[float, float]
-        vel: Vec | tuple[float, float]
-        zmp: Vec | tuple[float, float]
-        swing: str | None = None
-        support = "both"
-        feet = dict(self.feet)
-        if self.phase == "init":
-            px, vx, ax = eval_quintic(self._init_x, tau)
-            py, vy, ay = eval_quintic(self._init_y, tau)
-            com, vel = np.array([px, py]), np.array([vx, vy])
-            zmp = com - self.tc**2 * np.array([ax, ay])
-            progress = tau / self.start_time
-        elif self.phase == "single":
-            com, vel, zmp = self._single_state(tau)
-            support = self._ss.support
-            swing = "right" if support == "left" else "left"
-            pos, _, yaw = self._swing_state(tau)
-            progress = tau / self._ss.duration
-            feet[swing] = FootPose(np.array([pos[0], pos[1], self.vertical(progress)]), yaw)
-        elif self.phase == "double":
-            com = self.com + self.com_vel * tau
-            vel = self.com_vel.copy()
-            zmp = com.copy()
-            progress = tau / self.command.t_ds
-        elif self.phase == "final":
-            st = [eval_quintic(c, tau) for c in self._final]
-            com = np.array([s[0] for s in st])
-            vel = np.array([s[1] for s in st])
-            zmp = com - self.tc**2 * np.array([s[2] for s in st])
-            progress = tau / self.stop_time
-        else:
-            com, vel, zmp = self.com.copy(), np.zeros(2), self.com.copy()
-            progress = min(tau / self.rest_time, 1.0) if self.rest_time > 0 else 1.0
+        row = self._row
+        self._fill(row)
+        v = row.tolist()
+        swing = int(v[19])
+        left, right = self._feet_now
         return Sample(
             self.t,
             self.phase,
-            support,
+            _SIDE_NAMES[int(v[2])] if v[2] < 2 else "both",
             self.step,
-            progress,
-            np.array([com[0], com[1], self.zc]),
-            np.array([vel[0], vel[1], 0.0]),
-            np.array([zmp[0], zmp[1], 0.0]),
-            feet["left"],
-            feet["right"],
-            swing,
+            v[4],
+            np.array([v[5], v[6], self.zc]),
+            np.array([v[7], v[8], 0.0]),
+            np.array([v[9], v[10], 0.0]),
+            left,
+            right,
+            _SIDE_NAMES[swing] if swing < 2 else None,
         )

@@ -7,13 +7,15 @@ z_foot = A_foot [o2]^+ in the CPG conditions (eq. 6), which plugs in through :cl
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
 from numpy.typing import NDArray
+
+from hsrwalk.gait.kernels import cycloid, hermite_into, quintic_at
+from hsrwalk.libm import POW
 
 Vec = NDArray[np.float64]
 
@@ -28,27 +30,12 @@ def hermite(
 ) -> tuple[tuple[float, ...], tuple[float, ...]]:
     """Cubic Hermite spline from (p0, v0) to (p1, v1) over ``duration``: (position, velocity) at t.
 
-    Per component on plain floats (it runs every sample of every swing); ``t`` is clamped to
-    [0, duration].
+    Per component; ``t`` is clamped to [0, duration] (:func:`~hsrwalk.gait.kernels.hermite_into`).
     """
-    s = min(max(t / duration, 0.0), 1.0)
-    h00, h10, h01, h11 = (
-        2 * s**3 - 3 * s**2 + 1,
-        s**3 - 2 * s**2 + s,
-        -2 * s**3 + 3 * s**2,
-        s**3 - s**2,
-    )
-    d00, d10, d01, d11 = 6 * s**2 - 6 * s, 3 * s**2 - 4 * s + 1, -6 * s**2 + 6 * s, 3 * s**2 - 2 * s
-    T = duration
-    pos = tuple(
-        h00 * a + h10 * T * va + h01 * b + h11 * T * vb
-        for a, va, b, vb in zip(p0, v0, p1, v1, strict=True)
-    )
-    vel = tuple(
-        (d00 * a + d10 * T * va + d01 * b + d11 * T * vb) / T
-        for a, va, b, vb in zip(p0, v0, p1, v1, strict=True)
-    )
-    return pos, vel
+    arrays = [np.asarray(a, dtype=np.float64) for a in (p0, v0, p1, v1)]
+    pos, vel = np.empty(len(arrays[0])), np.empty(len(arrays[0]))
+    hermite_into(*arrays, float(duration), float(t), POW, pos, vel)
+    return tuple(pos.tolist()), tuple(vel.tolist())
 
 
 class VerticalProfile(Protocol):
@@ -70,7 +57,7 @@ class Cycloid:
     height: float
 
     def __call__(self, s: float) -> float:
-        return self.height * (1.0 - math.cos(2.0 * math.pi * min(max(s, 0.0), 1.0))) / 2.0
+        return cycloid(self.height, s)
 
 
 def quintic(
@@ -88,7 +75,4 @@ def quintic(
 
 def eval_quintic(c: np.ndarray, t: float) -> tuple[float, float, float]:
     """(position, velocity, acceleration) of the quintic ``c`` at time t."""
-    pos = c[0] + t * (c[1] + t * (c[2] + t * (c[3] + t * (c[4] + t * c[5]))))
-    vel = c[1] + t * (2 * c[2] + t * (3 * c[3] + t * (4 * c[4] + t * 5 * c[5])))
-    acc = 2 * c[2] + t * (6 * c[3] + t * (12 * c[4] + t * 20 * c[5]))
-    return float(pos), float(vel), float(acc)
+    return quintic_at(np.asarray(c, dtype=np.float64), float(t))

@@ -36,7 +36,9 @@ from numpy.typing import NDArray
 
 from hsrwalk.cpg.matsuoka import _relu, cpg_step
 from hsrwalk.errors import WorkspaceBoundaryError
-from hsrwalk.gait.tape import PHASES, PatternTape, record_pattern
+from hsrwalk.gait.kernels import cycloid, pymin, quintic_at
+from hsrwalk.gait.mwpg import PHASES
+from hsrwalk.gait.tape import PatternRecorder
 from hsrwalk.geometry import outside_support
 from hsrwalk.robot import kernels
 from hsrwalk.robot.sides import SIDES
@@ -51,13 +53,18 @@ from hsrwalk.spec.walk import WalkSpec
 Vec = NDArray[np.float64]
 
 # what the loop returns
-DONE, FELL, BLEW_UP, IK_FAILED, LIMITED, CLOSING, UNPLANNED = range(7)
+DONE, FELL, BLEW_UP, IK_FAILED, LIMITED, CLOSING, UNPLANNED, MORE = range(8)
+#: Pattern samples recorded at a time.
+CHUNK = 128
 # where it resumes (ints[2])
 START, HEIGHT, SENSE = range(3)
 # cfg indices
 (DT, MG, ZC, START_TIME, STOP_TIME, TOUCHDOWN, EASED, K_COM, K_FOOT, A_COM, A_FOOT, CENTRED,
  FOOT_HEIGHT, CPG, WINDOW_WALK, MAX_SPEED, MIN_HEIGHT, MAX_TILT, LENGTH, WIDTH, IK_TOL,
  INTERPOLATE) = range(22)  # fmt: skip
+# sample columns (:data:`~hsrwalk.gait.mwpg.ROW`)
+(S_T, S_PHASE, S_SUPPORT, S_STEP, S_PROGRESS, S_COM_X, S_COM_Y, S_VEL_X, S_VEL_Y, S_ZMP_X, S_ZMP_Y,
+ S_LX, S_LY, S_LZ, S_LYAW, S_RX, S_RY, S_RZ, S_RYAW, S_SWING) = range(20)  # fmt: skip
 # state indices
 LIFT, O1, O2, Z_LAST, DZ_LAST, T_FINAL0, FORCE_L, FORCE_R, IK_DISTANCE = range(9)
 P_TORSO, COM_PREV = 9, 12
@@ -68,18 +75,6 @@ class PatternEnd(NamedTuple):
 
     phase: str
     step: int
-
-
-@njit(cache=True)
-def _pymin(a: float, b: float) -> float:
-    """Python's ``min(a, b)`` (a unless b < a)."""
-    return b if b < a else a
-
-
-@njit(cache=True)
-def _quintic_at(c: Vec, t: float) -> float:
-    """The position of :func:`~hsrwalk.gait.swing.eval_quintic`, the same operations."""
-    return c[0] + t * (c[1] + t * (c[2] + t * (c[3] + t * (c[4] + t * c[5]))))
 
 
 @njit(cache=True)
@@ -113,7 +108,7 @@ def _advance(before: Vec, cfg: Vec, coef: Vec, cpg: Vec, st: Vec, rows: Vec, int
     st[O1], st[O2] = cpg_step(cpg, coef, cfg[K_COM] * err, cfg[K_FOOT] * err)
     ease = 1.0
     if cfg[EASED] and phase == 1:
-        u = _pymin(before[3] / cfg[TOUCHDOWN], 1.0)
+        u = pymin(before[3] / cfg[TOUCHDOWN], 1.0)
         ease = u * u * (3.0 - 2.0 * u)
     st[LIFT] = cfg[A_FOOT] * _relu(st[O2]) * ease
     n = ints[1]
@@ -127,9 +122,9 @@ def _height(smp: Vec, cfg: Vec, st: Vec, z_init: Vec, z_final: Vec) -> float:
     quintic is due (Python makes it)."""
     if not cfg[CPG]:
         return cfg[ZC]
-    phase = smp[1]
+    phase = smp[S_PHASE]
     if phase == 0:
-        return _quintic_at(z_init, smp[0])
+        return quintic_at(z_init, smp[S_T])[0]
     if phase == 1 or phase == 2:
         o1 = st[O1]
         z = cfg[ZC] + cfg[A_COM] * o1 if cfg[CENTRED] else cfg[ZC] + cfg[A_COM] * (o1 - 1.0)
@@ -138,7 +133,7 @@ def _height(smp: Vec, cfg: Vec, st: Vec, z_init: Vec, z_final: Vec) -> float:
         return z
     if math.isnan(st[T_FINAL0]):
         return math.nan
-    return _quintic_at(z_final, _pymin(smp[0] - st[T_FINAL0], cfg[STOP_TIME]))
+    return quintic_at(z_final, pymin(smp[S_T] - st[T_FINAL0], cfg[STOP_TIME]))[0]
 
 
 @njit(cache=True)
@@ -146,8 +141,7 @@ def _lift(smp: Vec, cfg: Vec, st: Vec) -> float:
     """The swing sole's height: the CPG's z_foot, or the cycloid (:class:`~hsrwalk.gait.swing.Cycloid`)."""
     if cfg[CPG]:
         return st[LIFT]
-    s = _pymin(0.0 if 0.0 > smp[4] else smp[4], 1.0)
-    return cfg[FOOT_HEIGHT] * (1.0 - math.cos(2.0 * math.pi * s)) / 2.0
+    return cycloid(cfg[FOOT_HEIGHT], smp[S_PROGRESS])
 
 
 @njit(cache=True)
@@ -156,11 +150,11 @@ def _solve(smp, cfg, st, com, ik, bufs, q) -> int:
     gain, max_iter, leg, parent, axis, place_R, place_p, mass, lever = ik
     pl, pr, Rl, Rr, Rt, p0, p, c = bufs
     lift = _lift(smp, cfg, st)
-    pl[0], pl[1], pl[2] = smp[9], smp[10], lift if smp[17] == 0 else smp[11]
-    pr[0], pr[1], pr[2] = smp[13], smp[14], lift if smp[17] == 1 else smp[15]
-    _rot_z(smp[12], Rl)
-    _rot_z(smp[16], Rr)
-    _rot_z((smp[12] + smp[16]) / 2, Rt)
+    pl[0], pl[1], pl[2] = smp[S_LX], smp[S_LY], lift if smp[S_SWING] == 0 else smp[S_LZ]
+    pr[0], pr[1], pr[2] = smp[S_RX], smp[S_RY], lift if smp[S_SWING] == 1 else smp[S_RZ]
+    _rot_z(smp[S_LYAW], Rl)
+    _rot_z(smp[S_RYAW], Rr)
+    _rot_z((smp[S_LYAW] + smp[S_RYAW]) / 2, Rt)
     for i in range(3):
         p0[i] = st[P_TORSO + i] + (com[i] - st[COM_PREV + i])
     status, _, side, distance, _ = kernels.track_com(
@@ -189,17 +183,17 @@ def _score(k, smp, cfg, st, sense, feet_z, score) -> int:
     fr = out[1, 0] if out[1, 0] > 0.0 else 0.0
     st[FORCE_L], st[FORCE_R] = fl, fr
     grf[k] = fl + fr - cfg[MG]
-    phase = smp[1]
+    phase = smp[S_PHASE]
     sc = (phase == 1 or phase == 2) or (cfg[WINDOW_WALK] and (phase == 0 or phase == 3))
     scored[k] = sc
     zx, zy = zmp[0], zmp[1]
     if math.isfinite(zx) and math.isfinite(zy):
-        dev[k, 0], dev[k, 1] = zx - smp[7], zy - smp[8]
+        dev[k, 0], dev[k, 1] = zx - smp[S_ZMP_X], zy - smp[S_ZMP_Y]
         if sc:
             gl, gr = feet_z[0] <= GROUND_TOL, feet_z[1] <= GROUND_TOL
             L, W = cfg[LENGTH], cfg[WIDTH]
-            if (gl and _in_sole(zx, zy, smp[9], smp[10], smp[12], L, W)) or (
-                gr and _in_sole(zx, zy, smp[13], smp[14], smp[16], L, W)
+            if (gl and _in_sole(zx, zy, smp[S_LX], smp[S_LY], smp[S_LYAW], L, W)) or (
+                gr and _in_sole(zx, zy, smp[S_RX], smp[S_RY], smp[S_RYAW], L, W)
             ):
                 outside[k] = 0.0
             else:  # the distance is Python's (the hull), after the walk
@@ -217,29 +211,29 @@ def walk_loop(tape, cfg, cpg_in, st, ints, ik, bufs, physics, sense, score) -> i
     """Samples ``ints[0]`` on until the tape ends or Python is needed; returns why it stopped.
 
     ``ints``: (next sample, CPG rows written, where to resume: START, HEIGHT or SENSE, the physics
-    step a torque limit stopped at). The arguments are grouped as :func:`walk_compiled` builds them.
+    step a torque limit stopped at, pattern samples recorded, whether the pattern has ended, whether
+    its last sample failed). The arguments are grouped as :class:`_Walk` builds them.
     """
-    before, samples, failed = tape
+    before, samples = tape
     coef, cpg, rows, z_init, z_final = cpg_in
     fns, m, d, goal, target, fractions, limits = physics
     q, com, feet_z = bufs[8], bufs[9], bufs[10]
-    n = before.shape[0]
     while True:
-        k = ints[0]
-        smp = samples[k] if k < n else samples[0]
+        k, n = ints[0], ints[4]
+        if k >= n:
+            return DONE if ints[5] else MORE
+        smp = samples[k]
         if ints[2] == START:
-            if k >= n:
-                return DONE
             if cfg[CPG]:
                 _advance(before[k], cfg, coef, cpg, st, rows, ints)
-            if failed and k == n - 1:
+            if ints[6] and k == n - 1:
                 return UNPLANNED
             ints[2] = HEIGHT
         if ints[2] == HEIGHT:
             z = _height(smp, cfg, st, z_init, z_final)
             if math.isnan(z):
                 return CLOSING
-            com[0], com[1], com[2] = smp[5], smp[6], z
+            com[0], com[1], com[2] = smp[S_COM_X], smp[S_COM_Y], z
             status = _solve(smp, cfg, st, com, ik, bufs[:8], q)
             if status:
                 ints[3] = status
@@ -299,14 +293,14 @@ def _config(spec: WalkSpec, world: MujocoEngine, height: object) -> Vec:
 class _Walk:
     """The arrays :func:`walk_loop` works on, and the Python it hands back to."""
 
-    def __init__(self, spec: WalkSpec, world: MujocoEngine, tape: PatternTape) -> None:
+    def __init__(self, spec: WalkSpec, world: MujocoEngine, tape: PatternRecorder) -> None:
         from hsrwalk.sim.vertical import vertical_schedule
 
         self.spec, self.world, self.tape = spec, world, tape
         height = vertical_schedule(spec)
         self.cfg = _config(spec, world, height)
-        n = tape.n
-        self.scorer = WalkScorer(spec, max(n, 1), world.mass * spec.sim.gravity)
+        n = tape.n_max
+        self.scorer = WalkScorer(spec, n, world.mass * spec.sim.gravity)
         cpg = height.cpg if isinstance(height, CpgHeight) else None
         z_init = height.z_init if isinstance(height, CpgHeight) else np.zeros(6)
         self.rows = np.zeros((n, 3))
@@ -321,7 +315,7 @@ class _Walk:
         ]
         self.st[P_TORSO : P_TORSO + 3] = world.nominal.p_torso
         self.st[COM_PREV : COM_PREV + 3] = world.nominal.com
-        self.ints = np.zeros(4, dtype=np.int64)
+        self.ints = np.zeros(7, dtype=np.int64)
         ik = world.ik
         self.ik = (ik._gain, ik.max_iter, ik.leg.params, *ik._chain)
         self.bufs = (
@@ -345,7 +339,7 @@ class _Walk:
         """The loop to its end, handing the limited servos and the closing quintic to Python."""
         while True:
             why = walk_loop(
-                (self.tape.before, self.tape.samples, self.tape.failed is not None),
+                (self.tape.before, self.tape.samples),
                 self.cfg, self.cpg_in, self.st, self.ints, self.ik, self.bufs, self.physics,
                 self.sense, self.score,
             )  # fmt: skip
@@ -353,6 +347,8 @@ class _Walk:
                 self._limited()
             elif why == CLOSING:
                 self._closing()
+            elif why == MORE:
+                self._more()
             else:
                 return why
 
@@ -365,6 +361,12 @@ class _Walk:
         w._native_steps(w._native, (start, q, w._fractions), int(self.ints[3]) + 1)
         w._target[:] = q
 
+    def _more(self) -> None:
+        """Record the next chunk of the pattern."""
+        tape, ints = self.tape, self.ints
+        tape.extend(tape.n + CHUNK)
+        ints[4:7] = (tape.n, tape.complete, tape.failed is not None)
+
     def _closing(self) -> None:
         """The closing quintic of the COM height (:meth:`CpgHeight.com_height`)."""
         from hsrwalk.gait.swing import quintic
@@ -373,7 +375,7 @@ class _Walk:
         z0, dz0, zc = float(st[Z_LAST]), float(st[DZ_LAST]), float(self.cfg[ZC])
         z_final = quintic(z0, dz0, 0.0, zc, 0.0, 0.0, g.stop_time)
         self.cpg_in[4][:] = z_final
-        st[T_FINAL0] = float(self.tape.samples[self.ints[0], 0]) - self.spec.sim.control_period
+        st[T_FINAL0] = float(self.tape.samples[self.ints[0], S_T]) - self.spec.sim.control_period
 
     def end(self, why: int) -> tuple[WalkEnd, PatternEnd]:
         """How the walk ended and the pattern's state then."""
@@ -387,8 +389,8 @@ class _Walk:
             smp, row = tape.samples[k], k
             if isinstance(exc, WorkspaceBoundaryError):
                 end.singular = {
-                    "time_s": float(smp[0]), "step": int(smp[3]), "leg": exc.leg,
-                    "phase": PHASES[int(smp[1])],
+                    "time_s": float(smp[S_T]), "step": int(smp[S_STEP]), "leg": exc.leg,
+                    "phase": PHASES[int(smp[S_PHASE])],
                 }  # fmt: skip
             else:
                 end.error = str(exc)
@@ -397,7 +399,7 @@ class _Walk:
         if why in (DONE, UNPLANNED):
             return end, PatternEnd(PHASES[tape.end[0]], tape.end[1])
         smp = tape.samples[row]
-        return end, PatternEnd(PHASES[int(smp[1])], int(smp[3]))
+        return end, PatternEnd(PHASES[int(smp[S_PHASE])], int(smp[S_STEP]))
 
     def finish(self, why: int) -> tuple[WalkScorer, WalkEnd, PatternEnd, Vec]:
         """The scorer with the hull distances filled in, the end, and the CPG rows."""
@@ -406,8 +408,8 @@ class _Walk:
         L, W = self.spec.robot.legs.foot.length, self.spec.robot.legs.foot.width
         for i in np.flatnonzero(self.hull[:k]):
             smp, mask = self.tape.samples[i], int(self.hull[i]) - 1
-            feet = [(smp[9], smp[10], smp[12])] if mask & 1 else []
-            feet += [(smp[13], smp[14], smp[16])] if mask & 2 else []
+            feet = [(smp[S_LX], smp[S_LY], smp[S_LYAW])] if mask & 1 else []
+            feet += [(smp[S_RX], smp[S_RY], smp[S_RYAW])] if mask & 2 else []
             sc.outside[i] = outside_support(tuple(self.zs[i].tolist()), feet, L, W)
         w = self.world
         for _ in range(k):  # the engine's clock, added up as its step does
@@ -429,5 +431,5 @@ def walk_compiled(spec: WalkSpec, world: MujocoEngine) -> tuple[WalkScorer, Walk
     settle(spec, world)
     pattern = make_pattern(spec, lambda s: 0.0)
     n_max = round(pattern.duration / spec.sim.control_period) + 10
-    walk = _Walk(spec, world, record_pattern(pattern, n_max))
+    walk = _Walk(spec, world, PatternRecorder(pattern, n_max))
     return walk.finish(walk.run())
