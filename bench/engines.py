@@ -5,11 +5,14 @@
   walks alternating; the median of the pairs' ratios.
 - ``mujoco_rollout_overhead``: the MuJoCo walk over bare physics for the same simulated time (one
   ``mj_step`` call advancing the standing robot all the steps in C), alternating with the walks.
-- Where a MuJoCo walk's time goes, per 5 ms sample: ``mujoco_physics_us`` (the compiled loop of a
-  sample's physics steps, :func:`hsrwalk.sim.mjnative.substeps`: mj_forwardSkip and mj_Euler, and
-  its target writes and torque-limit checks), ``mujoco_engine_us`` (target ramps, torque-limit
-  re-solves, sensing: step and sense beyond that loop) and ``mujoco_controller_us`` (pattern, CPG,
-  IK, scoring: the rest); ``mujoco_rollout_overhead_in_walk`` is the walk over that loop.
+- Where a MuJoCo walk's time goes, per 5 ms sample (the walk runs in the compiled loop of
+  :mod:`hsrwalk.sim.compiled`): ``mujoco_physics_us`` (the walk's own joint targets replayed through
+  :func:`hsrwalk.sim.mjnative.substeps`, mj_forwardSkip and mj_Euler with the target ramps and
+  torque-limit checks, one call a sample) and ``mujoco_controller_us`` (the rest of the walk:
+  settling, the pattern's recording, CPG, IK, sensing, scoring); ``mujoco_rollout_overhead_in_walk``
+  is the walk over that physics. ``mujoco_python_loop_s`` is the same walk in the Python loop
+  (:func:`hsrwalk.sim.rollout._walk`, what PyBullet and traced walks run) and
+  ``mujoco_compiled_speedup`` its time over the compiled walk's.
 - ``mujoco_candidate_s``: one optimisation candidate of experiments/optimize.yaml (two walks,
   worlds built) in MuJoCo, and ``mujoco_optimize_estimate_s``: its 480 candidates on 2 workers
   with a perfect pool (``pybullet_candidate_s`` and ``pybullet_optimize_estimate_s`` alike).
@@ -77,34 +80,45 @@ def _walk_pairs(runs: dict[str, list[float]]) -> None:
 
 
 def _split(runs: dict[str, list[float]]) -> None:
-    """Where the MuJoCo walk's time goes: physics, the engine's Python, the controller."""
+    """Where the MuJoCo walk's time goes: its physics replayed, the rest; the Python loop's time."""
     from hsrwalk.sim import mujoco_engine
-    from hsrwalk.sim.rollout import rollout
+    from hsrwalk.sim.mjnative import substeps
+    from hsrwalk.sim.rollout import _walk, rollout
 
     spec = _spec(**{"sim.engine": "mujoco"})
-    samples = round((spec.sim.settle_time + 10.5) / spec.sim.control_period)
-    kernel = mujoco_engine.substeps
-    physics = _Timer(kernel)
     with mujoco_engine.MujocoEngine(spec.robot, spec.sim) as w:
-        step, sense = _Timer(w.step), _Timer(w.sense)
-        w.step, w.sense = step, sense  # type: ignore[method-assign]
-        mujoco_engine.substeps = physics  # type: ignore[assignment]
-        try:
+        targets: list[np.ndarray] = []
+        step = w.step
+        w.step = lambda q: targets.append(np.array(q)) or step(q)  # type: ignore[method-assign]
+        _walk(spec, w, keep_trace=False)  # the walk's targets, settling included
+        del w.step
+        rollout(spec, keep_trace=False, world=w)  # warm up
+        m, d = w._addresses
+        for _ in range(max(REPEATS, 3)):
+            t0 = time.perf_counter()
             rollout(spec, keep_trace=False, world=w)
-            for _ in range(max(REPEATS, 3)):
-                physics.total = step.total = sense.total = 0.0
+            t_walk = time.perf_counter() - t0
+            t0 = time.perf_counter()
+            _walk(spec, w, keep_trace=False)
+            t_python = time.perf_counter() - t0
+            w.reset()
+            start = np.array(w.nominal.q)
+            physics = 0.0
+            for q in targets:
                 t0 = time.perf_counter()
-                rollout(spec, keep_trace=False, world=w)
-                t_walk = time.perf_counter() - t0
-                engine = step.total + sense.total - physics.total
-                runs["mujoco_rollout_overhead_in_walk"].append(t_walk / physics.total)
-                runs["mujoco_physics_us"].append(1e6 * physics.total / samples)
-                runs["mujoco_engine_us"].append(1e6 * engine / samples)
-                runs["mujoco_controller_us"].append(
-                    1e6 * (t_walk - step.total - sense.total) / samples
-                )
-        finally:
-            mujoco_engine.substeps = kernel
+                k = substeps(w._native, m, d, w._goal, (start, q, w._fractions), 0, w._limits)
+                physics += time.perf_counter() - t0
+                if k < len(w._fractions):  # a servo at its limit: finish as the engine does
+                    w._limit_servos()
+                    mujoco_engine._EULER(w.mjmodel, w.data)
+                    w._native_steps(w._native, (start, q, w._fractions), k + 1)
+                start = q
+            n = len(targets)
+            runs["mujoco_rollout_overhead_in_walk"].append(t_walk / physics)
+            runs["mujoco_physics_us"].append(1e6 * physics / n)
+            runs["mujoco_controller_us"].append(1e6 * (t_walk - physics) / n)
+            runs["mujoco_python_loop_s"].append(t_python)
+            runs["mujoco_compiled_speedup"].append(t_python / t_walk)
 
 
 def _candidates(runs: dict[str, list[float]]) -> None:

@@ -21,11 +21,11 @@ POW: int = ctypes.cast(_LIBM.pow, ctypes.c_void_p).value or 0
 
 
 @intrinsic
-def call_pow(typingctx, fn, x, y):  # type: ignore[no-untyped-def]
+def call_pow(typingctx, fn, x, y):
     """``fn(x, y)`` with ``fn`` the address of ``pow`` (double, double) -> double."""
     sig = types.float64(types.uintp, types.float64, types.float64)
 
-    def codegen(context, builder, signature, args):  # type: ignore[no-untyped-def]
+    def codegen(context, builder, signature, args):
         d = ir.DoubleType()
         f = builder.inttoptr(args[0], ir.FunctionType(d, [d, d]).as_pointer())
         return builder.call(f, [args[1], args[2]])

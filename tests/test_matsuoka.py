@@ -80,3 +80,36 @@ def test_compiled_run_equals_step_bit_for_bit(table3, a):
     assert np.array_equal(np.hstack([states, outs]), np.array(rows))
     assert np.array_equal(compiled.state, stepped.state)
     assert compiled.run(0)[0].shape == (0, 8)
+
+
+def _reference_step(p: CpgParams, s: list[float], dt: float, f1: float, f2: float) -> list[float]:
+    """Eqs. (3)-(4) forward Euler in plain Python floats (the CPG step as first written)."""
+    u1e, u1f, v1e, v1f, u2e, u2f, v2e, v2f = s
+    r1e, r1f, r2e, r2f = max(u1e, 0.0), max(u1f, 0.0), max(u2e, 0.0), max(u2f, 0.0)
+    cw = p.cross
+    k1 = dt / (p.tau * (p.a if r1e - r1f < 0 else 1.0))
+    k1p = dt / (p.tau_prime * (p.a if r1e - r1f < 0 else 1.0))
+    k2 = dt / (p.tau * (p.a if r2e - r2f < 0 else 1.0))
+    k2p = dt / (p.tau_prime * (p.a if r2e - r2f < 0 else 1.0))
+    c, b, w = p.c, p.beta, p.w_fe
+    du1e = c - u1e - b * v1e - w * r1f - (cw.ee * r2e + cw.fe * r2f) + f1
+    du1f = c - u1f - b * v1f - w * r1e - (cw.ef * r2e + cw.ff * r2f) - f1
+    du2e = c - u2e - b * v2e - w * r2f - (cw.ee * r1e + cw.fe * r1f) + f2
+    du2f = c - u2f - b * v2f - w * r2e - (cw.ef * r1e + cw.ff * r1f) - f2
+    return [
+        u1e + k1 * du1e, u1f + k1 * du1f, v1e + k1p * (r1e - v1e), v1f + k1p * (r1f - v1f),
+        u2e + k2 * du2e, u2f + k2 * du2f, v2e + k2p * (r2e - v2e), v2f + k2p * (r2f - v2f),
+    ]  # fmt: skip
+
+
+def test_compiled_step_with_feedback_is_plain_python_arithmetic(table3):
+    """MatsuokaCpg.step (the compiled cpg_step the walk loops share) gives bit for bit the states
+    of eqs. (3)-(4) in plain Python floats, with feedback of either sign on both oscillators."""
+    rng = np.random.default_rng(3)
+    cpg = MatsuokaCpg(table3)
+    ref = cpg.state.tolist()
+    for f1, f2 in rng.normal(0.0, 0.3, (600, 2)).tolist():
+        o = cpg.step(f1, f2)
+        ref = _reference_step(table3, ref, 0.005, f1, f2)
+        assert cpg.state.tolist() == ref
+        assert o == (max(ref[0], 0.0) - max(ref[1], 0.0), max(ref[4], 0.0) - max(ref[5], 0.0))

@@ -11,10 +11,11 @@ from hypothesis import strategies as st
 
 from hsrwalk.gait.swing import Cycloid, eval_quintic, hermite, quintic
 
-#: Positions [m], velocities [m/s], accelerations [m/s^2] of the size a walk uses.
-pos = st.floats(-0.5, 0.5)
-vel = st.floats(-2.0, 2.0)
-acc = st.floats(-20.0, 20.0)
+#: Positions [m], velocities [m/s], accelerations [m/s^2] of the size a walk uses (no subnormals:
+#: the quintic stores a0 / 2, which rounds a0 = 5e-324 to 0).
+pos = st.floats(-0.5, 0.5, allow_subnormal=False)
+vel = st.floats(-2.0, 2.0, allow_subnormal=False)
+acc = st.floats(-20.0, 20.0, allow_subnormal=False)
 duration = st.floats(0.05, 2.0)
 
 

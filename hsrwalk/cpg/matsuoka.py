@@ -94,9 +94,9 @@ class MatsuokaCpg:
         self.state = np.array(state, dtype=float)
         cw = params.cross
         #: The coefficients of :func:`cpg_step`.
+        p = params
         self.coef = np.array(
-            [dt, params.tau, params.tau_prime, params.a, params.c, params.beta, params.w_fe]
-            + [cw.ee, cw.fe, cw.ef, cw.ff],
+            [dt, p.tau, p.tau_prime, p.a, p.c, p.beta, p.w_fe, cw.ee, cw.fe, cw.ef, cw.ff],
             dtype=np.float64,
         )
 

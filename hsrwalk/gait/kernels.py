@@ -71,11 +71,12 @@ def zmp_at(zmp: Vec, t: float) -> float:
 
 
 @njit(cache=True)
-def hermite_into(p0, v0, p1, v1, duration, t, pw, pos, vel) -> None:  # type: ignore[no-untyped-def]
+def hermite_into(p0, v0, p1, v1, duration, t, pw, pos, vel) -> None:
     """Cubic Hermite spline per component at ``t`` (clamped): position into ``pos``, velocity into
     ``vel`` (see :func:`hsrwalk.gait.swing.hermite`); ``pw`` is :data:`hsrwalk.libm.POW`."""
     s = pymin(pymax(t / duration, 0.0), 1.0)
-    s2, s3 = call_pow(pw, s, 2.0), call_pow(pw, s, 3.0)
+    s2: float = call_pow(pw, s, 2.0)  # type: ignore[call-arg]
+    s3: float = call_pow(pw, s, 3.0)
     h00, h10, h01, h11 = 2 * s3 - 3 * s2 + 1, s3 - 2 * s2 + s, -2 * s3 + 3 * s2, s3 - s2
     d00, d10, d01, d11 = 6 * s2 - 6 * s, 3 * s2 - 4 * s + 1, -6 * s2 + 6 * s, 3 * s2 - 2 * s
     T = duration
@@ -118,7 +119,7 @@ def single_into(plan: Vec, tau: float, tc: float, pw: int, out: Vec) -> None:
     [m/s], swing yaw [rad] and the phase's progress [1], (12,).
     """
     t = tau - plan[START]
-    x, v = zmp_state(plan[ZMP_X : ZMP_Y], plan[X0], plan[V0], t, tc)
+    x, v = zmp_state(plan[ZMP_X:ZMP_Y], plan[X0], plan[V0], t, tc)
     y, w = zmp_state(plan[ZMP_Y:FROM], plan[Y0], plan[W0], t, tc)
     zx, zy = zmp_at(plan[ZMP_X:ZMP_Y], t), zmp_at(plan[ZMP_Y:FROM], t)
     c, s = math.cos(plan[SUP_YAW]), math.sin(plan[SUP_YAW])
@@ -131,6 +132,6 @@ def single_into(plan: Vec, tau: float, tc: float, pw: int, out: Vec) -> None:
         plan[FROM:VEL], plan[VEL:TO], plan[TO:YAW_FROM], np.zeros(2), T, t, pw, out[6:8], out[8:10]
     )
     u = pymin(pymax(t / T, 0.0), 1.0)
-    ease = 3 * call_pow(pw, u, 2.0) - 2 * call_pow(pw, u, 3.0)
+    ease = 3 * call_pow(pw, u, 2.0) - 2 * call_pow(pw, u, 3.0)  # type: ignore[call-arg]
     out[10] = plan[YAW_FROM] + ease * (plan[YAW_TO] - plan[YAW_FROM])
     out[11] = tau / plan[DURATION]

@@ -187,7 +187,11 @@ class _SinglePlan:
         """The plan as :func:`~hsrwalk.gait.kernels.single_into` reads it."""
         out = np.zeros(gk.PLAN_SIZE)
         out[[gk.START, gk.DURATION, gk.SUP_X, gk.SUP_Y, gk.SUP_YAW]] = [
-            self.start, self.duration, self.sup_pos[0], self.sup_pos[1], self.sup_yaw
+            self.start,
+            self.duration,
+            self.sup_pos[0],
+            self.sup_pos[1],
+            self.sup_yaw,
         ]
         out[[gk.X0, gk.V0, gk.Y0, gk.W0]] = [*self.x0, *self.y0]
         out[gk.ZMP_X : gk.ZMP_Y] = self.zmp_x.packed

@@ -34,7 +34,7 @@ def hermite(
     """
     arrays = [np.asarray(a, dtype=np.float64) for a in (p0, v0, p1, v1)]
     pos, vel = np.empty(len(arrays[0])), np.empty(len(arrays[0]))
-    hermite_into(*arrays, float(duration), float(t), POW, pos, vel)
+    hermite_into(*arrays, float(duration), float(t), POW, pos, vel)  # type: ignore[call-arg]
     return tuple(pos.tolist()), tuple(vel.tolist())
 
 

@@ -99,9 +99,7 @@ def _in_sole(x: float, y: float, cx: float, cy: float, yaw: float, L: float, W: 
 def _advance(before: Vec, cfg: Vec, coef: Vec, cpg: Vec, st: Vec, rows: Vec, ints: Vec) -> None:
     """:meth:`CpgHeight.advance <hsrwalk.sim.vertical.CpgHeight.advance>` before a sample."""
     phase, phase_time, dt = before[0], before[1], cfg[DT]
-    in_walk = phase == 1 or phase == 2 or (
-        phase == 0 and phase_time + dt >= cfg[START_TIME] - 1e-9
-    )
+    in_walk = phase == 1 or phase == 2 or (phase == 0 and phase_time + dt >= cfg[START_TIME] - 1e-9)
     if not in_walk:
         return
     err = abs(st[FORCE_L] + st[FORCE_R] - cfg[MG])
@@ -278,14 +276,22 @@ def _config(spec: WalkSpec, world: MujocoEngine, height: object) -> Vec:
     if cpg and p is not None:
         assert isinstance(height, CpgHeight)
         cfg[[K_COM, K_FOOT, A_COM, A_FOOT, CENTRED, CPG]] = [
-            height.k_com, height.k_foot, p.a_com, p.a_foot, p.com_reading == "centred", 1.0
+            height.k_com,
+            height.k_foot,
+            p.a_com,
+            p.a_foot,
+            p.com_reading == "centred",
+            1.0,
         ]
     cfg[[FOOT_HEIGHT, WINDOW_WALK, MAX_SPEED, MIN_HEIGHT, MAX_TILT]] = [
         g.foot_height, spec.metrics.window == "walk", fall.max_speed, fall.min_torso_height,
         fall.max_tilt,
     ]  # fmt: skip
     cfg[[LENGTH, WIDTH, IK_TOL, INTERPOLATE]] = [
-        foot.length, foot.width, world.ik.tol, spec.sim.interpolate_targets
+        foot.length,
+        foot.width,
+        world.ik.tol,
+        spec.sim.interpolate_targets,
     ]
     return cfg
 
@@ -311,7 +317,10 @@ class _Walk:
         s = world.sense()
         self.st = np.zeros(15)
         self.st[[Z_LAST, T_FINAL0, FORCE_L, FORCE_R]] = [
-            self.cfg[ZC], math.nan, s.left.force, s.right.force
+            self.cfg[ZC],
+            math.nan,
+            s.left.force,
+            s.right.force,
         ]
         self.st[P_TORSO : P_TORSO + 3] = world.nominal.p_torso
         self.st[COM_PREV : COM_PREV + 3] = world.nominal.com
@@ -355,6 +364,7 @@ class _Walk:
     def _limited(self) -> None:
         """Finish a sample whose servo hit its torque limit as the engine does."""
         w, q = self.world, self.bufs[8]
+        assert w._native is not None
         w._limit_servos()
         mujoco_engine._EULER(w.mjmodel, w.data)
         start = w._target if self.cfg[INTERPOLATE] else q
@@ -419,7 +429,9 @@ class _Walk:
         return sc, end, pattern, rows
 
 
-def walk_compiled(spec: WalkSpec, world: MujocoEngine) -> tuple[WalkScorer, WalkEnd, PatternEnd, Vec]:
+def walk_compiled(
+    spec: WalkSpec, world: MujocoEngine
+) -> tuple[WalkScorer, WalkEnd, PatternEnd, Vec]:
     """Settle, then walk ``spec`` in the compiled loop (see :func:`compiled_walk_possible`).
 
     Returns:

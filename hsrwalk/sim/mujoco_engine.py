@@ -261,9 +261,7 @@ class MujocoEngine(Engine):
         self._target = end
         self.time += len(self._fractions) * self.sim.time_step
 
-    def _native_steps(
-        self, fns: NDArray[np.uintp], ramp: tuple[Vec, Vec, Vec], k: int = 0
-    ) -> None:
+    def _native_steps(self, fns: NDArray[np.uintp], ramp: tuple[Vec, Vec, Vec], k: int = 0) -> None:
         """The physics steps ``k`` on of one sample in :func:`~hsrwalk.sim.mjnative.substeps`."""
         n = len(self._fractions)
         m, d = self._addresses

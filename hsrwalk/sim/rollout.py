@@ -6,6 +6,10 @@ same code drives every engine (:mod:`hsrwalk.sim.engine`). A fall, a numerical b
 knee-stretch singularity ends the walk and is reported in the metrics, never raised. Joint targets
 come only from the pattern and the IK: there is no stabiliser that the paper does not have.
 
+A MuJoCo walk that keeps no trace (an optimisation's, a replicate's, a search's) runs the same loop
+compiled with its physics (:mod:`hsrwalk.sim.compiled`, bit for bit this one, tested); everything
+else runs :func:`_walk`.
+
 The sagittal and lateral COM come from the MWPG at the constant Zc; the COM height and the swing
 foot's lift come from the condition's schedule (:mod:`hsrwalk.sim.vertical`). The mismatch is the
 disturbance that the feedback compensates, and it is not hidden.
