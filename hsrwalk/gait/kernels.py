@@ -135,3 +135,81 @@ def single_into(plan: Vec, tau: float, tc: float, pw: int, out: Vec) -> None:
     ease = 3 * call_pow(pw, u, 2.0) - 2 * call_pow(pw, u, 3.0)  # type: ignore[call-arg]
     out[10] = plan[YAW_FROM] + ease * (plan[YAW_TO] - plan[YAW_FROM])
     out[11] = tau / plan[DURATION]
+
+
+# the phase parameters of :func:`phase_row` (``P[0]`` the phase code, init 0 ... rest 4):
+#   init, final: quintic x (6), quintic y (6), Tc^2 [s^2], phase duration [s]
+#   single: the packed plan (PLAN_SIZE), Tc [s], support (0 left, 1 right)
+#   double: COM (x, y) at its start [m], COM velocity [m/s], duration [s]
+#   rest: COM (x, y) [m], rest time [s]
+INIT, SINGLE, DOUBLE, FINAL, REST = range(5)
+
+
+@njit(cache=True)
+def phase_row(P: Vec, F: Vec, tau: float, t: float, step: float, pw: int, row: Vec) -> None:
+    """One sample of the pattern into ``row`` (the columns of :data:`hsrwalk.gait.mwpg.ROW`).
+
+    Args:
+        P: The phase's parameters (above).
+        F: The soles at the phase's start: left (x, y, z [m], yaw [rad]), then right.
+        tau: Time into the phase [s].
+        t: Time since the walk began [s].
+        step: The current or last single support's index.
+        pw: :data:`hsrwalk.libm.POW`.
+        row: Out; a swing sole's z is 0 (the caller sets its lift).
+    """
+    code = P[0]
+    row[0], row[1], row[2], row[3], row[19] = t, code, 2.0, step, 2.0
+    for i in range(8):
+        row[11 + i] = F[i]
+    if code in (INIT, FINAL):
+        quintics_into(P[1:7], P[7:13], tau, P[13], row[5:11])
+        row[4] = tau / P[14]
+    elif code == SINGLE:
+        out = np.empty(12)
+        single_into(P[1 : 1 + PLAN_SIZE], tau, P[1 + PLAN_SIZE], pw, out)
+        row[5:11] = out[0:6]
+        support = P[2 + PLAN_SIZE]
+        swing = 1 - int(support)
+        row[2], row[19] = support, swing
+        foot = 11 + 4 * swing
+        row[foot], row[foot + 1], row[foot + 2], row[foot + 3] = out[6], out[7], 0.0, out[10]
+        row[4] = out[11]
+    elif code == DOUBLE:
+        cx, cy = P[1] + P[3] * tau, P[2] + P[4] * tau
+        row[5], row[6], row[7], row[8], row[9], row[10] = cx, cy, P[3], P[4], cx, cy
+        row[4] = tau / P[5]
+    else:
+        row[5], row[6], row[7], row[8], row[9], row[10] = P[1], P[2], 0.0, 0.0, P[1], P[2]
+        row[4] = pymin(tau / P[3], 1.0) if P[3] > 0 else 1.0
+
+
+@njit(cache=True)
+def phase_rows(P, F, clock, dt, duration, rest_time, step, upto, pw, before, rows, n) -> int:  # type: ignore[no-untyped-def]
+    """Samples of the current phase into ``rows`` from row ``n`` up to ``upto``, stopping before
+    the one that ends the phase (and at the walk's end): the MWPG's clock, bit for bit.
+
+    Args:
+        clock: (sample index, time [s], phase time [s]), advanced.
+        duration: The phase's duration [s] (infinite for the rest).
+        rest_time: Standing still at the end [s].
+        before: Out: per sample the state before it (phase code, phase time, time, time left).
+
+    Returns:
+        The rows written so far.
+    """
+    rest = P[0] == REST
+    while n < upto:
+        pt = clock[2]
+        if rest and pt >= rest_time - 1e-9:
+            break
+        nxt = pt + dt
+        if not rest and nxt >= duration - 1e-9:
+            break
+        before[n, 0], before[n, 1], before[n, 2] = P[0], pt, clock[1]
+        before[n, 3] = pymax(duration - pt - dt, 0.0)
+        clock[0] += 1.0
+        clock[1], clock[2] = clock[0] * dt, nxt
+        phase_row(P, F, nxt, clock[1], step, pw, rows[n])
+        n += 1
+    return n

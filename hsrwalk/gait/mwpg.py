@@ -289,8 +289,7 @@ class Mwpg:
         self.com = np.array([0.0, 0.0])
         self.com_vel = np.array([0.0, 0.0])
         self._row = np.zeros(len(ROW))
-        self._com_buf = np.zeros(6)
-        self._feet_now = (self.feet["left"], self.feet["right"])
+        self._phase_params: tuple[Vec, Vec] | None = None
         self._plan_init()
 
     # ----- public -----------------------------------------------------------------------------------
@@ -329,12 +328,14 @@ class Mwpg:
 
     def _tick(self) -> None:
         if self._pending is not None:
+            self._phase_params = None
             self._take_command(self._pending)
         self.k += 1
         self.t = self.k * self.dt
         self.phase_time += self.dt
         while self.phase != "rest" and self.phase_time >= self._phase_duration() - 1e-9:
             self.phase_time -= self._phase_duration()
+            self._phase_params = None
             self._advance_phase()
 
     @property
@@ -599,43 +600,68 @@ class Mwpg:
         v = self._ss.at(tau, self.tc).tolist()
         return (v[6], v[7]), (v[8], v[9]), v[10]
 
+    def _params(self) -> tuple[Vec, Vec]:
+        """The current phase's parameters and soles for :func:`~hsrwalk.gait.kernels.phase_row`
+        (made once per phase or plan: :meth:`_tick` drops them when either changes)."""
+        if self._phase_params is None:
+            phase = self.phase
+            if phase == "init" or phase == "final":
+                cx, cy = (self._init_x, self._init_y) if phase == "init" else self._final
+                end = self.start_time if phase == "init" else self.stop_time
+                tail = [*cx, *cy, self.tc**2, end]
+            elif phase == "single":
+                tail = [*self._ss.packed, self.tc, _SIDE[self._ss.support]]
+            elif phase == "double":
+                tail = [*self.com, *self.com_vel, self.command.t_ds]
+            else:
+                tail = [*self.com, self.rest_time]
+            left, right = self.feet["left"], self.feet["right"]
+            self._phase_params = (
+                np.array([PHASES.index(phase), *tail], dtype=np.float64),
+                np.array([*left.pos, left.yaw, *right.pos, right.yaw], dtype=np.float64),
+            )
+        return self._phase_params
+
     def _fill(self, row: Vec) -> None:
-        """The sample at the current time into ``row`` (:data:`ROW`)."""
-        tau, phase = self.phase_time, self.phase
-        support, swing = 2, 2
-        left, right = self.feet["left"], self.feet["right"]
-        if phase == "init" or phase == "final":
-            cx, cy = (self._init_x, self._init_y) if phase == "init" else self._final
-            gk.quintics_into(cx, cy, tau, self.tc**2, self._com_buf)
-            com = self._com_buf.tolist()
-            progress = tau / (self.start_time if phase == "init" else self.stop_time)
-        elif phase == "single":
-            v = self._ss.at(tau, self.tc).tolist()
-            com, progress = v[0:6], v[11]
-            support = _SIDE[self._ss.support]
-            swing = 1 - support
-            pose = FootPose(np.array([v[6], v[7], self.vertical(progress)]), v[10])
-            left, right = (pose, right) if swing == 0 else (left, pose)
-        elif phase == "double":
-            c = (self.com + self.com_vel * tau).tolist()
-            com = [c[0], c[1], *self.com_vel.tolist(), c[0], c[1]]
-            progress = tau / self.command.t_ds
-        else:
-            c = self.com.tolist()
-            com = [c[0], c[1], 0.0, 0.0, c[0], c[1]]
-            progress = min(tau / self.rest_time, 1.0) if self.rest_time > 0 else 1.0
-        row[:] = [
-            self.t, PHASES.index(phase), support, self.step, progress, *com,
-            *left.pos.tolist(), left.yaw, *right.pos.tolist(), right.yaw, swing,
-        ]  # fmt: skip
-        self._feet_now = (left, right)
+        """The sample at the current time into ``row`` (:data:`ROW`), the swing sole lifted."""
+        P, F = self._params()
+        gk.phase_row(P, F, self.phase_time, self.t, self.step, POW, row)
+        swing = int(row[19])
+        if swing < 2:
+            row[13 + 4 * swing] = self.vertical(float(row[4]))
+
+    def record(self, before: Vec, rows: Vec, n: int, upto: int) -> int:
+        """Samples of the current phase into ``rows[n:upto]`` in one compiled call, up to the one
+        that ends the phase, the same as :meth:`next_into` for a pattern with a zero lift.
+
+        Args:
+            before: Out: per sample the pattern's (phase code, phase time, time, time left) before it.
+            rows: Out: the samples (:data:`ROW`), the swing sole at z = 0.
+            n: The first row to write.
+            upto: One past the last row to write.
+
+        Returns:
+            The rows written so far (``n`` when the next sample ends the phase or the walk is done).
+        """
+        assert self._pending is None, "record() walks the plan in force"
+        P, F = self._params()
+        clock = np.array([self.k, self.t, self.phase_time], dtype=np.float64)
+        n = gk.phase_rows(
+            P, F, clock, self.dt, self._phase_duration(), self.rest_time, self.step, upto, POW,
+            before, rows, n,
+        )  # fmt: skip
+        self.k, self.t, self.phase_time = int(clock[0]), float(clock[1]), float(clock[2])
+        return n
 
     def _sample(self) -> Sample:
         row = self._row
         self._fill(row)
         v = row.tolist()
         swing = int(v[19])
-        left, right = self._feet_now
+        left, right = self.feet["left"], self.feet["right"]
+        if swing < 2:
+            pose = FootPose(np.array(v[11 + 4 * swing : 14 + 4 * swing]), v[14 + 4 * swing])
+            left, right = (pose, right) if swing == 0 else (left, pose)
         return Sample(
             self.t,
             self.phase,

@@ -21,11 +21,16 @@ Vec = NDArray[np.float64]
 BEFORE = ("phase", "phase_time", "t", "time_left")
 
 
+def _no_lift(s: float) -> float:
+    """The recorded pattern's swing lift: none (the walk sets the sole's height)."""
+    return 0.0
+
+
 class PatternRecorder:
     """An MWPG run recorded sample by sample into arrays, as far as a walk has asked for.
 
     Args:
-        pattern: The MWPG, built with a zero lift and with no command changes due.
+        pattern: The MWPG, with no command changes due (its lift is set to zero).
         n_max: The most samples the walk can have.
 
     Attributes:
@@ -39,18 +44,24 @@ class PatternRecorder:
     """
 
     def __init__(self, pattern: Mwpg, n_max: int) -> None:
+        pattern.vertical = _no_lift  # what Mwpg.record assumes
         self.pattern, self.n_max = pattern, n_max
         self.before, self.samples = np.empty((n_max, len(BEFORE))), np.empty((n_max, len(ROW)))
         self.n, self.complete = 0, False
         self.failed: str | None = None
 
     def extend(self, upto: int) -> None:
-        """Record samples until there are ``upto`` (or the run ends).
+        """Record samples until there are ``upto`` (or the run ends): each phase's samples in one
+        compiled call (:meth:`~hsrwalk.gait.mwpg.Mwpg.record`), the sample that changes phase
+        through :meth:`~hsrwalk.gait.mwpg.Mwpg.next_into`.
 
         An infeasible command ends the run (:attr:`failed`); any other error propagates.
         """
-        p = self.pattern
-        while self.n < min(upto, self.n_max) and not p.done and self.failed is None:
+        p, upto = self.pattern, min(upto, self.n_max)
+        while self.n < upto and not p.done and self.failed is None:
+            self.n = p.record(self.before, self.samples, self.n, upto)
+            if self.n == upto or p.done:
+                break
             k = self.n
             self.before[k] = (PHASES.index(p.phase), p.phase_time, p.t, p.time_left)
             self.n = k + 1
