@@ -1,13 +1,14 @@
 """A MuJoCo walk in one compiled loop: the rollout's controller and MuJoCo's physics, bit for bit.
 
-:func:`~hsrwalk.sim.rollout.rollout` spends most of a MuJoCo walk outside the physics: a 5 ms sample's
-five physics steps take about 63 us, the Python controller around them (pattern, CPG, IK, sensing,
-scoring) about 40 us. When nothing needs Python per sample (no trace kept, ideal FSRs, no command
-changes, the engine's compiled physics available), :func:`walk_compiled` runs the walk in numba
-instead:
+:func:`~hsrwalk.sim.rollout._walk`, the Python loop, spends a third of a MuJoCo walk outside the
+physics: a 5 ms sample's five physics steps take about 63 us, the controller around them (pattern,
+CPG, IK, sensing, scoring) about 30 us. When nothing needs Python per sample (no trace kept, ideal
+FSRs, no command changes, the engine's compiled physics available: :func:`compiled_walk_possible`),
+:func:`walk_compiled` runs the walk in numba instead:
 
-- the pattern comes from a :class:`~hsrwalk.gait.tape.PatternTape` of the MWPG (it does not see the
-  robot), the swing sole's height is set per sample as the vertical schedule does;
+- the pattern comes from a :class:`~hsrwalk.gait.tape.PatternRecorder` of the MWPG (it does not see
+  the robot), recorded a chunk ahead; the swing sole's height is set per sample as the vertical
+  schedule does;
 - per sample, as :func:`~hsrwalk.sim.rollout._walk` and its parts do, in the same order and the same
   floating-point operations: the CPG step fed by the last sensed GRF (:class:`CpgHeight.advance
   <hsrwalk.sim.vertical.CpgHeight>`, through the same :func:`~hsrwalk.cpg.matsuoka.cpg_step`), the COM
@@ -19,9 +20,11 @@ instead:
 The loop hands back to Python for what is rare or needs Python: a servo over its torque limit (the
 engine's active-set re-solve), the closing quintic of the COM height (once a walk), an IK failure or
 a pattern that cannot be planned (their exceptions), and the ZMP-outside distances that need the
-support hull (computed after the walk by :func:`~hsrwalk.geometry.outside_support`). A test holds
-the metrics, CPG rows and final engine state equal to the Python loop's, bit for bit, in every
-condition and for walks that fall, hit the singularity or meet an infeasible command.
+support hull (computed after the walk by :func:`~hsrwalk.geometry.outside_support`). Tests hold
+the metrics, CPG rows, events and final engine state equal to the Python loop's, bit for bit, in
+every condition, with the options the loop reads, with saturating servos, and for walks that fall,
+blow up, hit the singularity or meet a command the pattern cannot plan. The result: a MuJoCo walk
+about 1.3x faster than the Python loop's, 10.9x PyBullet's (``python -m bench --only mujoco``).
 """
 
 from __future__ import annotations
@@ -47,7 +50,7 @@ from hsrwalk.sim.engine import Engine
 from hsrwalk.sim.mjnative import substeps
 from hsrwalk.sim.mujoco_engine import MujocoEngine, _read_state
 from hsrwalk.sim.scoring import GROUND_TOL, WalkEnd, WalkScorer
-from hsrwalk.sim.vertical import CpgHeight
+from hsrwalk.sim.vertical import CpgHeight, VerticalSchedule
 from hsrwalk.spec.walk import WalkSpec
 
 Vec = NDArray[np.float64]
@@ -264,11 +267,12 @@ def compiled_walk_possible(spec: WalkSpec, world: Engine, keep_trace: bool) -> b
     )
 
 
-def _config(spec: WalkSpec, world: MujocoEngine, height: object) -> Vec:
+def _config(spec: WalkSpec, world: MujocoEngine, height: VerticalSchedule) -> Vec:
+    """The walk's constants as :func:`walk_loop` reads them (the ``cfg`` indices above)."""
     g, fall, foot = spec.gait, spec.sim.fall, spec.robot.legs.foot
     cpg = isinstance(height, CpgHeight)
     p = spec.cpg
-    cfg = np.zeros(22)
+    cfg = np.zeros(INTERPOLATE + 1)
     cfg[[DT, MG, ZC, START_TIME, STOP_TIME, TOUCHDOWN, EASED]] = [
         spec.sim.control_period, world.mass * spec.sim.gravity, spec.robot.nominal.com_height,
         g.start_time, g.stop_time, g.touchdown_time, g.foot_touchdown == "eased",
