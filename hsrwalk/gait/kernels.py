@@ -185,7 +185,7 @@ def phase_row(P: Vec, F: Vec, tau: float, t: float, step: float, pw: int, row: V
 
 
 @njit(cache=True)
-def phase_rows(P, F, clock, dt, duration, rest_time, step, upto, pw, before, rows, n) -> int:  # type: ignore[no-untyped-def]
+def phase_rows(P, F, clock, dt, duration, rest_time, step, upto, pw, before, rows, n) -> int:
     """Samples of the current phase into ``rows`` from row ``n`` up to ``upto``, stopping before
     the one that ends the phase (and at the walk's end): the MWPG's clock, bit for bit.
 
