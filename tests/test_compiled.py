@@ -3,10 +3,14 @@
 from __future__ import annotations
 
 import json
+import math
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
+from hsrwalk.geometry import outside_support
 from hsrwalk.sim import compiled
 from hsrwalk.sim.mujoco_engine import MujocoEngine
 from hsrwalk.sim.rollout import _walk, rollout
@@ -88,10 +92,12 @@ def test_the_cases_end_as_named():
         assert m.outcome == outcome, case
 
 
-def test_torque_limited_servos_take_the_engines_path(monkeypatch):
-    """With every torque limit at most 2 N m, servos saturate on hundreds of samples of a walk that
-    still completes; the compiled walk hands each to the engine's re-solve and still equals the
-    Python loop bit for bit."""
+def test_torque_limited_servos_are_the_engines(monkeypatch):
+    """With every torque limit at most 2 N m, servos saturate in hundreds of samples of a walk that
+    still completes; the compiled walk's re-solve (inside its loop) gives the Python loop's walk
+    (the engine's) bit for bit."""
+    from hsrwalk.sim import mujoco_engine
+
     spec = _spec(condition="cpg-feedback")
     joints = spec.robot.joints
     weak = {
@@ -99,12 +105,19 @@ def test_torque_limited_servos_take_the_engines_path(monkeypatch):
         for n in type(joints).model_fields
     }
     robot = spec.robot.model_copy(update={"joints": joints.model_copy(update=weak)})
-    calls = []
-    limited = compiled._Walk._limited
-    monkeypatch.setattr(compiled._Walk, "_limited", lambda self: calls.append(1) or limited(self))
+    limited = []
+    steps = mujoco_engine.sample_steps
+
+    def counting(*args):  # the Python loop's samples whose physics hit a limit
+        last = steps(*args)
+        limited.append(last >= 0)
+        return last
+
+    monkeypatch.setattr(mujoco_engine, "sample_steps", counting)
     a, b = _both(spec.model_copy(update={"robot": robot}))
     assert a == b
-    assert len(calls) > 500  # of the walk's 2100 samples (1136 today)
+    assert sum(limited) > 300  # of the walk's 2200 samples
+    assert json.loads(a["metrics"])["outcome"] == "completed"
 
 
 @pytest.mark.parametrize(
@@ -127,3 +140,22 @@ def test_what_needs_python_walks_in_python(change):
         w.physics_step = lambda m, d: None
     assert not compiled.compiled_walk_possible(spec, w, bool(change.get("keep_trace")))
     assert compiled.compiled_walk_possible(_spec(), MujocoEngine(spec.robot, _spec().sim), False)
+
+
+@given(
+    st.floats(-0.02, 0.02), st.floats(-0.3, 0.3), st.floats(0.0, 0.12), st.floats(-0.3, 0.3),
+    st.floats(-0.1, 0.16), st.floats(-0.12, 0.12),
+)  # fmt: skip
+def test_inside_hull_means_no_distance(dx, yaw_l, gap, yaw_r, x, y):
+    """Where the loop finds the ZMP inside the two soles' hull (by its margin), Python's
+    outside_support gives exactly 0; and a ZMP 1 cm beyond both soles is never called inside."""
+    L, W = 0.10, 0.06
+    row = np.zeros(20)
+    row[[compiled.S_LX, compiled.S_LY, compiled.S_LYAW]] = 0.0, gap / 2 + W / 2, yaw_l
+    row[[compiled.S_RX, compiled.S_RY, compiled.S_RYAW]] = dx, -gap / 2 - W / 2, yaw_r
+    feet = [(0.0, gap / 2 + W / 2, yaw_l), (dx, -gap / 2 - W / 2, yaw_r)]
+    if compiled._inside_hull(x, y, row, L, W):
+        assert outside_support((x, y), feet, L, W) == 0.0
+    far = max(abs(dx), 0.0) + L / 2 + 0.01 + W
+    assert not compiled._inside_hull(far, y, row, L, W)
+    assert not math.isnan(outside_support((x, y), feet, L, W))

@@ -3,6 +3,8 @@ springs say, the FSRs read the contact forces, and the robot walks seven steps d
 
 from __future__ import annotations
 
+import ctypes
+
 import mujoco
 import numpy as np
 import pybullet
@@ -11,7 +13,7 @@ import pytest
 from hsrwalk.errors import SpecError
 from hsrwalk.robot.urdf import joint_names
 from hsrwalk.sim.mjcf import UNUSED, build_model
-from hsrwalk.sim.mjnative import efc_force_offset
+from hsrwalk.sim.mjnative import efc_force_offset, field_offset
 from hsrwalk.sim.mujoco_engine import MujocoEngine
 from hsrwalk.sim.pybullet_engine import PybulletEngine
 from hsrwalk.sim.rollout import rollout
@@ -142,9 +144,10 @@ def _standing_and_jump(w: MujocoEngine) -> np.ndarray:
 
 
 def test_native_steps_equal_the_bindings(robot_spec):
-    """The compiled sample loop (mjnative) gives bit for bit the states, FSRs and servo torques of
-    the same steps through the bindings, on the floor and through a torque-limited jump; the
-    ``mjData.efc_force`` field it reads still holds that array's address."""
+    """The compiled sample loop (mjnative, its torque-limit re-solve included) gives bit for bit the
+    states, FSRs and servo torques of the same steps through the bindings, on the floor and through
+    a torque-limited jump; the ``mjData`` fields it reads (efc_force, efc_pos, efc_vel) still hold
+    those arrays' addresses."""
     native = MujocoEngine(robot_spec, SimSpec())
     bindings = MujocoEngine(robot_spec, SimSpec())
     bindings.physics_step = lambda m, d: mujoco.mj_forward(m, d)  # the Python path
@@ -153,7 +156,13 @@ def test_native_steps_equal_the_bindings(robot_spec):
     assert np.array_equal(a, b)
     assert np.any(np.isclose(np.abs(a[:, -12:]), native._limits))  # a servo was at its limit
     assert native._native is not None
-    assert native._native[2] == native.data._address + efc_force_offset(native.data)
+    d = native.data
+    assert native._native[2] == d._address + efc_force_offset(d)
+    for slot, field in ((3, "efc_pos"), (4, "efc_vel")):
+        assert native._native[slot] == d._address + field_offset(d, field)
+        assert ctypes.c_uint64.from_address(int(native._native[slot])).value == (
+            getattr(d, field).ctypes.data
+        )
 
 
 def test_an_unreadable_mjdata_layout_falls_back_to_the_bindings(robot_spec, monkeypatch):

@@ -17,8 +17,9 @@ FSRs, no command changes, the engine's compiled physics available: :func:`compil
   :func:`~hsrwalk.sim.mujoco_engine._read_state`), the scoring of :class:`~hsrwalk.sim.scoring.WalkScorer`
   and the engine's fall test.
 
-The loop hands back to Python for what is rare or needs Python: a servo over its torque limit (the
-engine's active-set re-solve), the closing quintic of the COM height (once a walk), an IK failure or
+A servo over its torque limit is re-solved inside the loop (:func:`~hsrwalk.sim.mjnative.limit_servos`,
+the engine's active-set search compiled). The loop hands back to Python for what is rare or needs
+Python: the next chunk of the pattern, the closing quintic of the COM height (once a walk), an IK failure or
 a pattern that cannot be planned (their exceptions), and the ZMP-outside distances that need the
 support hull (computed after the walk by :func:`~hsrwalk.geometry.outside_support`). Tests hold
 the metrics, CPG rows, events and final engine state equal to the Python loop's, bit for bit, in
@@ -47,7 +48,7 @@ from hsrwalk.robot import kernels
 from hsrwalk.robot.sides import SIDES
 from hsrwalk.sim import mujoco_engine
 from hsrwalk.sim.engine import Engine
-from hsrwalk.sim.mjnative import substeps
+from hsrwalk.sim.mjnative import sample_steps
 from hsrwalk.sim.mujoco_engine import MujocoEngine, _read_state
 from hsrwalk.sim.scoring import GROUND_TOL, WalkEnd, WalkScorer
 from hsrwalk.sim.vertical import CpgHeight, VerticalSchedule
@@ -56,7 +57,7 @@ from hsrwalk.spec.walk import WalkSpec
 Vec = NDArray[np.float64]
 
 # what the loop returns
-DONE, FELL, BLEW_UP, IK_FAILED, LIMITED, CLOSING, UNPLANNED, MORE = range(8)
+DONE, FELL, BLEW_UP, IK_FAILED, CLOSING, UNPLANNED, MORE = range(7)
 #: Pattern samples recorded at a time.
 CHUNK = 128
 # where it resumes (ints[2])
@@ -96,6 +97,56 @@ def _in_sole(x: float, y: float, cx: float, cy: float, yaw: float, L: float, W: 
     dx, dy = x - cx, y - cy
     u, v = c * dx + s * dy, -s * dx + c * dy
     return abs(u) - L / 2 <= 0.0 and abs(v) - W / 2 <= 0.0
+
+
+#: How far inside the two soles' hull a ZMP must lie for the loop to call its distance 0 [m]
+#: (the hull Python computes rounds its corners to 1e-12 m: far less than this).
+HULL_MARGIN = 1e-9
+
+
+@njit(cache=True)
+def _inside_hull(x: float, y: float, smp: Vec, L: float, W: float) -> bool:
+    """Whether (x, y) lies more than :data:`HULL_MARGIN` inside the convex hull of both soles
+    (Andrew's monotone chain on their eight corners), where
+    :func:`~hsrwalk.geometry.outside_support` is 0."""
+    pts = np.empty((8, 2))
+    for f, (cx, cy, yaw) in enumerate(
+        ((smp[S_LX], smp[S_LY], smp[S_LYAW]), (smp[S_RX], smp[S_RY], smp[S_RYAW]))
+    ):
+        c, s = math.cos(yaw), math.sin(yaw)
+        for j, (lx, ly) in enumerate(
+            ((L / 2, W / 2), (-L / 2, W / 2), (-L / 2, -W / 2), (L / 2, -W / 2))
+        ):
+            pts[4 * f + j, 0], pts[4 * f + j, 1] = lx * c - ly * s + cx, lx * s + ly * c + cy
+    for i in range(1, 8):  # insertion sort by (x, y)
+        j = i
+        while j > 0 and (pts[j - 1, 0], pts[j - 1, 1]) > (pts[j, 0], pts[j, 1]):
+            a0, a1 = pts[j - 1, 0], pts[j - 1, 1]
+            pts[j - 1, 0], pts[j - 1, 1], pts[j, 0], pts[j, 1] = pts[j, 0], pts[j, 1], a0, a1
+            j -= 1
+    hull = np.empty((16, 2))
+    n = 0
+    for sweep in range(2):
+        start = n
+        for i in range(8):
+            px, py = pts[i] if sweep == 0 else pts[7 - i]
+            while (
+                n - start >= 2
+                and (hull[n - 1, 0] - hull[n - 2, 0]) * (py - hull[n - 2, 1])
+                - (hull[n - 1, 1] - hull[n - 2, 1]) * (px - hull[n - 2, 0])
+                <= 0
+            ):
+                n -= 1
+            hull[n, 0], hull[n, 1] = px, py
+            n += 1
+        n -= 1  # each chain's last point starts the other
+    for i in range(n):
+        ax, ay = hull[i]
+        bx, by = hull[(i + 1) % n]
+        ex, ey = bx - ax, by - ay
+        if ((x - ax) * ey - (y - ay) * ex) / math.hypot(ex, ey) >= -HULL_MARGIN:
+            return False
+    return n >= 3
 
 
 @njit(cache=True)
@@ -193,8 +244,10 @@ def _score(k, smp, cfg, st, sense, feet_z, score) -> int:
         if sc:
             gl, gr = feet_z[0] <= GROUND_TOL, feet_z[1] <= GROUND_TOL
             L, W = cfg[LENGTH], cfg[WIDTH]
-            if (gl and _in_sole(zx, zy, smp[S_LX], smp[S_LY], smp[S_LYAW], L, W)) or (
-                gr and _in_sole(zx, zy, smp[S_RX], smp[S_RY], smp[S_RYAW], L, W)
+            if (
+                (gl and _in_sole(zx, zy, smp[S_LX], smp[S_LY], smp[S_LYAW], L, W))
+                or (gr and _in_sole(zx, zy, smp[S_RX], smp[S_RY], smp[S_RYAW], L, W))
+                or (gl and gr and _inside_hull(zx, zy, smp, L, W))
             ):
                 outside[k] = 0.0
             else:  # the distance is Python's (the hull), after the walk
@@ -211,13 +264,13 @@ def _score(k, smp, cfg, st, sense, feet_z, score) -> int:
 def walk_loop(tape, cfg, cpg_in, st, ints, ik, bufs, physics, sense, score) -> int:
     """Samples ``ints[0]`` on until the tape ends or Python is needed; returns why it stopped.
 
-    ``ints``: (next sample, CPG rows written, where to resume: START, HEIGHT or SENSE, the physics
-    step a torque limit stopped at, pattern samples recorded, whether the pattern has ended, whether
+    ``ints``: (next sample, CPG rows written, where to resume: START, HEIGHT or SENSE, the last
+    torque-limited physics step of the last sample (or -1), pattern samples recorded, whether the pattern has ended, whether
     its last sample failed). The arguments are grouped as :class:`_Walk` builds them.
     """
     before, samples = tape
     coef, cpg, rows, z_init, z_final = cpg_in
-    fns, m, d, goal, target, fractions, limits = physics
+    fns, m, d, goal, target, fractions, limits, servo, torque = physics
     q, com, feet_z = bufs[8], bufs[9], bufs[10]
     while True:
         k, n = ints[0], ints[4]
@@ -241,10 +294,7 @@ def walk_loop(tape, cfg, cpg_in, st, ints, ik, bufs, physics, sense, score) -> i
                 return IK_FAILED
             feet_z[0], feet_z[1] = bufs[0][2], bufs[1][2]
             q0 = target if cfg[INTERPOLATE] else q
-            j = substeps(fns, m, d, goal, (q0, q, fractions), 0, limits)
-            if j < fractions.shape[0]:
-                ints[3], ints[2] = j, SENSE
-                return LIMITED
+            ints[3] = sample_steps(fns, m, d, goal, (q0, q, fractions), limits, servo, torque)
             target[:] = q
             ints[2] = SENSE
         why = _score(k, smp, cfg, st, sense, feet_z, score)
@@ -338,7 +388,17 @@ class _Walk:
         w, mj = world, world.mj
         m, d = w._addresses
         w._target = np.array(w._target, dtype=np.float64)
-        self.physics = (w._native, m, d, w._goal, w._target, w._fractions, w._limits)
+        self.physics = (
+            w._native,
+            m,
+            d,
+            w._goal,
+            w._target,
+            w._fractions,
+            w._limits,
+            w._servo,
+            w._torque,
+        )
         self.sense = (
             w._views, mj.pads, w._feet, mj.qpos, mj.dof, mj.torso, w._rows, w._frames,
             np.empty(len(mj.qpos)), np.empty(3), np.empty(4), (w._foot, np.empty((2, 8)), np.empty(3)),
@@ -356,24 +416,12 @@ class _Walk:
                 self.cfg, self.cpg_in, self.st, self.ints, self.ik, self.bufs, self.physics,
                 self.sense, self.score,
             )  # fmt: skip
-            if why == LIMITED:
-                self._limited()
-            elif why == CLOSING:
+            if why == CLOSING:
                 self._closing()
             elif why == MORE:
                 self._more()
             else:
                 return why
-
-    def _limited(self) -> None:
-        """Finish a sample whose servo hit its torque limit as the engine does."""
-        w, q = self.world, self.bufs[8]
-        assert w._native is not None
-        w._limit_servos()
-        mujoco_engine._EULER(w.mjmodel, w.data)
-        start = w._target if self.cfg[INTERPOLATE] else q
-        w._native_steps(w._native, (start, q, w._fractions), int(self.ints[3]) + 1)
-        w._target[:] = q
 
     def _more(self) -> None:
         """Record the next chunk of the pattern."""
@@ -428,6 +476,8 @@ class _Walk:
         w = self.world
         for _ in range(k):  # the engine's clock, added up as its step does
             w.time += len(w._fractions) * w.sim.time_step
+        if k:
+            w._limited_at(int(self.ints[3]))
         end, pattern = self.end(why)
         rows = self.rows[: int(self.ints[1])].copy() if self.cfg[CPG] else np.zeros((0, 3))
         return sc, end, pattern, rows

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import ctypes
 import functools
+import math
 import re
 from pathlib import Path
 
@@ -30,6 +31,8 @@ from numpy.typing import NDArray
 
 Vec = NDArray[np.float64]
 _PTR = ir.IntType(8).as_pointer()
+#: Byte offsets of ``mjData`` fields found so far (:func:`field_offset`).
+_OFFSETS: dict[str, int] = {}
 #: Words of ``mjData`` read at a time looking for the ``qvel`` field (fewer than the ~180 pointer
 #: fields that follow it, so a read never passes the struct's end).
 _CHUNK = 64
@@ -122,6 +125,96 @@ def substeps(
     return n
 
 
+@njit(cache=True)
+def _efc(slot: int, i: int) -> float:
+    """Row ``i`` of the ``efc_*`` array whose pointer is stored at address ``slot``."""
+    value: float = _load_row(slot, i)  # type: ignore[call-arg]
+    return value
+
+
+@njit(cache=True)
+def limit_servos(fns, m, d, state, dof, limits, gains, torque) -> None:
+    """Re-solve a step's forward dynamics with the saturated servos torque-limited (Bullet's
+    clamped impulses): :meth:`MujocoEngine._limit_servos
+    <hsrwalk.sim.mujoco_engine.MujocoEngine._limit_servos>`, the same search and arithmetic.
+
+    Args:
+        fns: :func:`native_functions`.
+        m: The ``mjModel`` address.
+        d: The ``mjData`` address.
+        state: Views of ``qvel``, ``qacc``, ``qfrc_applied`` and ``eq_active``.
+        dof: Each servo's qvel address.
+        limits: Each servo's torque limit [N*m].
+        gains: (Kp / h [1/s], Kd [1], h [s]).
+        torque: Out: each servo's torque in this step [N*m].
+    """
+    qvel, qacc, applied, active = state
+    kp_h, kd, h = gains
+    n = limits.shape[0]
+    wanted, now, sign = np.empty(n), np.empty(n), np.zeros(n)
+    for i in range(n):  # the velocity each motor asks for: v+ = v - (Kp / h) r - Kd v
+        v = _efc(fns[4], i)
+        wanted[i] = v - kp_h * _efc(fns[3], i) - kd * v
+        now[i] = qvel[dof[i]]
+    for _ in range(4 * n):
+        back = -1
+        for i in range(n):
+            if sign[i] * (now[i] + h * qacc[dof[i]] - wanted[i]) > 0.0:
+                back = i
+                break
+        if back >= 0:
+            sign[back] = 0.0
+        else:
+            row, best, at, best_row, nan = 0, 0.0, -1, 0, False
+            for i in range(n):
+                if sign[i] == 0.0:
+                    ratio = abs(_efc(fns[2], row)) / limits[i]
+                    nan |= math.isnan(ratio)
+                    if at < 0 or ratio > best:
+                        best, at, best_row = ratio, i, row
+                    row += 1
+            if at < 0 or nan or not best > 1.0:
+                break
+            f = _efc(fns[2], best_row)
+            sign[at] = 1.0 if f > 0.0 else -1.0 if f < 0.0 else 0.0
+        for i in range(n):
+            active[i] = sign[i] == 0.0
+            applied[dof[i]] = sign[i] * limits[i]
+        _call_forward(fns[0], m, d, np.intc(0))  # type: ignore[call-arg]
+    row = 0
+    for i in range(n):
+        if sign[i] == 0.0:
+            torque[i] = _efc(fns[2], row)
+            row += 1
+        else:
+            torque[i] = sign[i] * limits[i]
+    active[:] = True
+    applied[:] = 0.0
+
+
+@njit(cache=True)
+def sample_steps(fns, m, d, goal, ramp, limits, servo, torque) -> int:
+    """All the physics steps of one sample, a servo over its limit re-solved by :func:`limit_servos`.
+
+    Args:
+        fns, m, d, goal, ramp, limits: As :func:`substeps`.
+        servo: (state, dof, gains) of :func:`limit_servos`.
+        torque: Out: the servo torques of the last limited step [N*m].
+
+    Returns:
+        The last step that was limited, or -1.
+    """
+    state, dof, gains = servo
+    n, last = ramp[2].shape[0], -1
+    k = substeps(fns, m, d, goal, ramp, 0, limits)
+    while k < n:
+        limit_servos(fns, m, d, state, dof, limits, gains, torque)
+        _call_integrate(fns[1], m, d)  # type: ignore[call-arg]
+        last = k
+        k = substeps(fns, m, d, goal, ramp, k + 1, limits)
+    return last
+
+
 def _library() -> ctypes.CDLL:
     """The MuJoCo library the bindings load (the same file: dlopen returns the loaded one)."""
     (path,) = sorted(Path(mujoco.__file__).parent.glob("libmujoco.so.*"))
@@ -144,36 +237,49 @@ def _pointer_index(anchor: str, field: str) -> int:
 
 
 def efc_force_offset(data: mujoco.MjData) -> int:
-    """The byte offset of the ``efc_force`` pointer in ``mjData``.
+    """The byte offset of the ``efc_force`` pointer in ``mjData`` (:func:`field_offset`)."""
+    return field_offset(data, "efc_force")
+
+
+def field_offset(data: mujoco.MjData, field: str) -> int:
+    """The byte offset of the pointer field ``field`` (an ``efc_*`` array) in ``mjData``.
 
     The ``qvel`` field is found by its value (the first word that holds the ``qvel`` array's
     address: the struct's fixed-size statistics come before it, and nothing else points there),
-    and ``efc_force`` is the pointer field mjdata.h declares :func:`_pointer_index` fields after.
+    and ``field`` is the pointer field mjdata.h declares :func:`_pointer_index` fields after.
 
     Raises:
-        RuntimeError: That field does not hold the ``efc_force`` array's address (a MuJoCo whose
-            ``mjData`` differs).
+        RuntimeError: That field does not hold its array's address (a MuJoCo whose ``mjData``
+            differs).
     """
+    address = getattr(data, field).ctypes.data
+    known = _OFFSETS.get(field)  # the layout is the library's: found once, checked every time
+    if known is not None and ctypes.c_uint64.from_address(data._address + known).value == address:
+        return known
     chunk = ctypes.c_uint64 * _CHUNK  # short: it never reads past the fields after qvel
     qvel, word = data.qvel.ctypes.data, 0  # word: the chunk's first word
     while not np.any(
         hits := np.ctypeslib.as_array(chunk.from_address(data._address + 8 * word)) == qvel
     ):
         word += _CHUNK
-    offset = 8 * (word + int(np.argmax(hits)) + _pointer_index("qvel", "efc_force"))
-    if ctypes.c_uint64.from_address(data._address + offset).value != data.efc_force.ctypes.data:
-        raise RuntimeError("mjData.efc_force: the field mjdata.h names does not hold its address")
+    offset = 8 * (word + int(np.argmax(hits)) + _pointer_index("qvel", field))
+    if ctypes.c_uint64.from_address(data._address + offset).value != address:
+        raise RuntimeError(f"mjData.{field}: the field mjdata.h names does not hold its address")
+    _OFFSETS[field] = offset
     return offset
 
 
 def native_functions(data: mujoco.MjData) -> NDArray[np.uintp]:
-    """The ``fns`` argument of :func:`substeps` for ``data`` (see there)."""
+    """The ``fns`` argument of :func:`substeps` and :func:`sample_steps` for ``data``: the
+    addresses of ``mj_forwardSkip`` and ``mj_Euler``, then of the ``efc_force``, ``efc_pos`` and
+    ``efc_vel`` fields of ``data``."""
     lib = _library()
+    fields = [data._address + field_offset(data, f) for f in ("efc_force", "efc_pos", "efc_vel")]
     return np.array(
         [
             ctypes.cast(lib.mj_forwardSkip, ctypes.c_void_p).value,
             ctypes.cast(lib.mj_Euler, ctypes.c_void_p).value,
-            data._address + efc_force_offset(data),
+            *fields,
         ],
         dtype=np.uintp,
     )

@@ -47,7 +47,7 @@ from hsrwalk.robot.model import RobotModel
 from hsrwalk.robot.sides import SIDES
 from hsrwalk.sim.engine import Engine, Sensing
 from hsrwalk.sim.mjcf import build_model
-from hsrwalk.sim.mjnative import native_functions, substeps
+from hsrwalk.sim.mjnative import native_functions, sample_steps
 from hsrwalk.sim.sensors import soles_kernel, soles_of
 from hsrwalk.spec.robot import JOINT_ORDER, RobotSpec
 from hsrwalk.spec.sim import SimSpec
@@ -211,6 +211,10 @@ class MujocoEngine(Engine):
             self._native = None
         d = self.data  # views of arrays that stay put in MjData's main buffer
         self._views = (d.qpos, d.qvel, d.xpos, d.xquat, d.geom_xpos, d.sensordata)
+        gains = (sim.position_gain / sim.time_step, sim.velocity_gain, sim.time_step)
+        #: What :func:`~hsrwalk.sim.mjnative.limit_servos` reads and writes.
+        self._servo = ((d.qvel, d.qacc, d.qfrc_applied, d.eq_active), self.mj.dof, np.array(gains))
+        self._torque = np.zeros(12)
         self._addresses = (m._address, self.data._address)
 
     def reset(
@@ -261,15 +265,16 @@ class MujocoEngine(Engine):
         self._target = end
         self.time += len(self._fractions) * self.sim.time_step
 
-    def _native_steps(self, fns: NDArray[np.uintp], ramp: tuple[Vec, Vec, Vec], k: int = 0) -> None:
-        """The physics steps ``k`` on of one sample in :func:`~hsrwalk.sim.mjnative.substeps`."""
-        n = len(self._fractions)
+    def _native_steps(self, fns: NDArray[np.uintp], ramp: tuple[Vec, Vec, Vec]) -> None:
+        """The physics steps of one sample in :func:`~hsrwalk.sim.mjnative.sample_steps`."""
         m, d = self._addresses
-        while (k := substeps(fns, m, d, self._goal, ramp, k, self._limits)) < n:
-            # its forward dynamics are done, a servo over its limit
-            self._limit_servos()
-            _EULER(self.mjmodel, self.data)
-            k += 1
+        last = sample_steps(fns, m, d, self._goal, ramp, self._limits, self._servo, self._torque)
+        self._limited_at(last)
+
+    def _limited_at(self, last: int) -> None:
+        """Keep the limited torques for :attr:`servo_torque` when the sample's last step was limited."""
+        if last == len(self._fractions) - 1:
+            self._limited = (self.data.time, self._torque.copy())
 
     def _python_steps(self, rows: Vec) -> None:
         """The physics steps of one sample through the bindings (and any wrapped step function)."""
