@@ -7,8 +7,8 @@
   ``mj_step`` call advancing the standing robot all the steps in C), alternating with the walks.
 - Where a MuJoCo walk's time goes, per 5 ms sample (the walk runs in the compiled loop of
   :mod:`hsrwalk.sim.compiled`): ``mujoco_physics_us`` (the walk's own joint targets replayed through
-  :func:`hsrwalk.sim.mjnative.substeps`, mj_forwardSkip and mj_Euler with the target ramps and
-  torque-limit checks, one call a sample) and ``mujoco_controller_us`` (the rest of the walk:
+  :func:`hsrwalk.sim.mjnative.sample_steps`, one call a sample: mj_forwardSkip and mj_Euler with the
+  target ramps and torque-limit re-solves) and ``mujoco_controller_us`` (the rest of the walk:
   settling, the pattern's recording, CPG, IK, sensing, scoring); ``mujoco_rollout_overhead_in_walk``
   is the walk over that physics. ``mujoco_python_loop_s`` is the same walk in the Python loop
   (:func:`hsrwalk.sim.rollout._walk`, what PyBullet and traced walks run) and
@@ -22,8 +22,6 @@ from __future__ import annotations
 
 import time
 from collections import defaultdict
-from collections.abc import Callable
-from typing import Any
 
 import numpy as np
 
@@ -31,20 +29,6 @@ from .performance import REPEATS, ROOT, _medians, _spec
 
 #: Candidates of a default optimisation and the cores they share.
 CANDIDATES, CORES = 480, 2
-
-
-class _Timer:
-    """Wraps a callable and adds up the wall time spent inside it."""
-
-    def __init__(self, fn: Callable[..., Any]) -> None:
-        self.fn = fn
-        self.total = 0.0
-
-    def __call__(self, *args: Any) -> Any:
-        t0 = time.perf_counter()
-        out = self.fn(*args)
-        self.total += time.perf_counter() - t0
-        return out
 
 
 def _walk_pairs(runs: dict[str, list[float]]) -> None:
@@ -82,7 +66,7 @@ def _walk_pairs(runs: dict[str, list[float]]) -> None:
 def _split(runs: dict[str, list[float]]) -> None:
     """Where the MuJoCo walk's time goes: its physics replayed, the rest; the Python loop's time."""
     from hsrwalk.sim import mujoco_engine
-    from hsrwalk.sim.mjnative import substeps
+    from hsrwalk.sim.mjnative import sample_steps
     from hsrwalk.sim.rollout import _walk, rollout
 
     spec = _spec(**{"sim.engine": "mujoco"})
@@ -106,12 +90,11 @@ def _split(runs: dict[str, list[float]]) -> None:
             physics = 0.0
             for q in targets:
                 t0 = time.perf_counter()
-                k = substeps(w._native, m, d, w._goal, (start, q, w._fractions), 0, w._limits)
+                sample_steps(
+                    w._native, m, d, w._goal, (start, q, w._fractions), w._limits, w._servo,
+                    w._torque,
+                )  # fmt: skip
                 physics += time.perf_counter() - t0
-                if k < len(w._fractions):  # a servo at its limit: finish as the engine does
-                    w._limit_servos()
-                    mujoco_engine._EULER(w.mjmodel, w.data)
-                    w._native_steps(w._native, (start, q, w._fractions), k + 1)
                 start = q
             n = len(targets)
             runs["mujoco_rollout_overhead_in_walk"].append(t_walk / physics)
