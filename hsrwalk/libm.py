@@ -12,7 +12,7 @@ import ctypes
 import ctypes.util
 
 from llvmlite import ir
-from numba import types
+from numba import config, types
 from numba.extending import intrinsic
 
 _LIBM = ctypes.CDLL(ctypes.util.find_library("m") or "libm.so.6")
@@ -31,3 +31,16 @@ def call_pow(typingctx, fn, x, y):
         return builder.call(f, [args[1], args[2]])
 
     return sig, codegen
+
+
+#: Whether numba runs the kernels as Python (``NUMBA_DISABLE_JIT=1``).
+JIT_DISABLED = bool(getattr(config, "DISABLE_JIT", False))
+
+
+def _python_pow(fn: int, x: float, y: float) -> float:
+    """``x ** y``: CPython's float power calls that same ``pow``."""
+    return float(x) ** float(y)
+
+
+if JIT_DISABLED:  # the kernels run as Python, where an intrinsic cannot
+    call_pow = _python_pow  # type: ignore[assignment]

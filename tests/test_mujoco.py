@@ -341,3 +341,34 @@ def test_unused_features_are_off(robot_spec):
         assert m.opt.disableflags & flag
     assert m.nu == 0
     assert not np.any(m.jnt_stiffness) and not np.any(m.dof_damping)
+
+
+def test_without_the_jit_mujoco_steps_through_its_bindings(tmp_path):
+    """With NUMBA_DISABLE_JIT=1 (the kernels as Python) the engine takes the bindings' path (its
+    compiled calls into MuJoCo cannot run as Python) and steps; the swing spline's powers are still
+    libm's, so hermite gives the compiled values bit for bit."""
+    import json
+    import os
+    import subprocess
+    import sys
+
+    from hsrwalk.gait.swing import hermite
+
+    code = (
+        "import json, numpy as np\n"
+        "from hsrwalk.spec import SimSpec, load_robot\n"
+        "from hsrwalk.sim.mujoco_engine import MujocoEngine\n"
+        "from hsrwalk.gait.swing import hermite\n"
+        f"w = MujocoEngine(load_robot({str(CALIBRATED)!r}), SimSpec())\n"
+        "for _ in range(3): w.step(w.nominal.q)\n"
+        "print(json.dumps([w._native is None, bool(np.isfinite(w.data.qpos).all()),"
+        " hermite((0.1, 0.2), (0.3, -0.1), (0.5, 0.0), (0.0, 0.0), 0.8, 0.3137)]))\n"
+    )
+    env = {**os.environ, "NUMBA_DISABLE_JIT": "1"}
+    out = subprocess.run(
+        [sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True
+    )
+    native_off, finite, spline = json.loads(out.stdout.strip().splitlines()[-1])
+    assert native_off and finite
+    want = hermite((0.1, 0.2), (0.3, -0.1), (0.5, 0.0), (0.0, 0.0), 0.8, 0.3137)
+    assert [tuple(v) for v in spline] == list(want)

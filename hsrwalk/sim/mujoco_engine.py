@@ -43,6 +43,7 @@ from numba import njit
 from numpy.typing import NDArray
 
 from hsrwalk.errors import SpecError
+from hsrwalk.libm import JIT_DISABLED
 from hsrwalk.robot.model import RobotModel
 from hsrwalk.robot.sides import SIDES
 from hsrwalk.sim.engine import Engine, Sensing
@@ -208,6 +209,8 @@ class MujocoEngine(Engine):
         try:  # after a forward: the servo rows exist
             self._native: NDArray[np.uintp] | None = native_functions(self.data)
         except (RuntimeError, OSError, ValueError):  # another MuJoCo's layout: the bindings' path
+            self._native = None
+        if JIT_DISABLED:  # no compiled calls into MuJoCo: the bindings' path
             self._native = None
         d = self.data  # views of arrays that stay put in MjData's main buffer
         self._views = (d.qpos, d.qvel, d.xpos, d.xquat, d.geom_xpos, d.sensordata)
