@@ -35,7 +35,7 @@ def _walk_pairs(runs: dict[str, list[float]]) -> None:
     """PyBullet and MuJoCo walks alternating; MuJoCo's against bare mj_step of the same steps."""
     import mujoco
 
-    from hsrwalk.sim.engine import make_world
+    from hsrwalk.sim.world import make_world
     from hsrwalk.sim.rollout import rollout
 
     specs = {e: _spec(**{"sim.engine": e}) for e in ("pybullet", "mujoco")}

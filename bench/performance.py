@@ -48,7 +48,7 @@ def tick() -> dict[str, float]:
     from hsrwalk.robot.ik import ComTrackingIK
     from hsrwalk.robot.model import RobotModel
     from hsrwalk.robot.rotations import rot_z
-    from hsrwalk.sim.rollout import make_pattern
+    from hsrwalk.sim.setup import make_pattern
     from hsrwalk.sim.sensors import foot_reading, zmp
     from hsrwalk.sim.vertical import cpg_start_state
 

@@ -7,7 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from hsrwalk.sim.engine import Engine, Sensing, make_world
+from hsrwalk.sim.engine import Engine, Sensing
+from hsrwalk.sim.world import make_world
 from hsrwalk.sim.pybullet_engine import PybulletEngine
 from hsrwalk.sim.sensors import NO_CONTACT
 from hsrwalk.spec.sim import SimSpec

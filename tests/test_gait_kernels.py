@@ -82,11 +82,11 @@ def test_propagate_is_the_closed_form(x0, v0, t, p):
 def test_single_support_yaw_is_the_smoothstep(yaw0, yaw1, tau):
     """A single support's swing yaw is yaw0 + (3 u^2 - 2 u^3)(yaw1 - yaw0), u = tau / T clamped,
     and its progress tau / duration."""
-    plan = np.zeros(gk.PLAN_SIZE)
-    plan[[gk.DURATION, gk.YAW_FROM, gk.YAW_TO]] = 0.8, yaw0, yaw1
-    plan[gk.ZMP_X] = plan[gk.ZMP_Y] = 1
-    out = np.empty(12)
+    plan = np.zeros(1, gk.SINGLE)[0]
+    plan["duration"], plan["yaw_from"], plan["yaw_to"] = 0.8, yaw0, yaw1
+    plan["zmp_x"]["pieces"] = plan["zmp_y"]["pieces"] = 1
+    out = np.zeros(1, gk.SINGLE_STATE)[0]
     gk.single_into(plan, tau, TC, POW, out)
     u = min(max(tau / 0.8, 0.0), 1.0)
-    assert out[10] == yaw0 + (3 * u**2 - 2 * u**3) * (yaw1 - yaw0)
-    assert out[11] == tau / 0.8
+    assert out["swing_yaw"] == yaw0 + (3 * u**2 - 2 * u**3) * (yaw1 - yaw0)
+    assert out["progress"] == tau / 0.8

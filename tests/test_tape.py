@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from hsrwalk.errors import InfeasibleCommandError
+from hsrwalk.gait.kernels import SAMPLE
 from hsrwalk.gait.mwpg import PHASES, Command, Mwpg
 from hsrwalk.gait.tape import PatternRecorder
 
@@ -29,13 +30,14 @@ def test_rows_are_the_mwpgs_samples():
     for k in range(rec.n):
         before = [PHASES.index(ref.phase), ref.phase_time, ref.t, ref.time_left]
         smp = ref.next()
-        want = [
+        want = (
             smp.t, PHASES.index(smp.phase), side[smp.support], smp.step, smp.progress,
-            *smp.com[:2], *smp.com_vel[:2], *smp.zmp[:2], *smp.left.pos, smp.left.yaw,
-            *smp.right.pos, smp.right.yaw, side[smp.swing],
-        ]  # fmt: skip
-        assert rec.before[k].tolist() == before
-        assert rec.samples[k].tolist() == want
+            [*smp.com[:2]], [*smp.com_vel[:2]], [*smp.zmp[:2]],
+            [([*smp.left.pos], smp.left.yaw), ([*smp.right.pos], smp.right.yaw)],
+            side[smp.swing],
+        )  # fmt: skip
+        assert rec.before[k].tolist() == tuple(before)
+        assert rec.samples[k].tobytes() == np.array(want, dtype=SAMPLE).tobytes()
     assert ref.done
     assert rec.end == (PHASES.index("rest"), ref.step)
 
@@ -53,7 +55,7 @@ def test_chunks_record_the_same_run():
 
 def test_a_command_it_cannot_plan_ends_the_run():
     """A margin that leaves no allowable ZMP area: the recorder stops at the sample whose planning
-    raises, keeps the exception's message, a NaN row, and the pattern's state after the failure."""
+    raises, keeps the exception's message, a NaN time in its row, and the pattern's state after the failure."""
     rec = PatternRecorder(_pattern(margin=0.034), 5000)
     rec.extend(5000)
     ref = _pattern(margin=0.034)
@@ -61,7 +63,7 @@ def test_a_command_it_cannot_plan_ends_the_run():
         for _ in range(rec.n):
             ref.next()
     assert rec.complete and rec.failed == str(exc.value)
-    assert np.isnan(rec.samples[rec.n - 1]).all()
+    assert np.isnan(rec.samples[rec.n - 1]["t"])
     assert rec.end == (PHASES.index(ref.phase), ref.step)
 
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from hsrwalk.cpg.matsuoka import z_com
-from hsrwalk.sim.rollout import make_pattern
+from hsrwalk.sim.setup import make_pattern
 from hsrwalk.sim.vertical import ConstantHeight, CpgHeight, vertical_schedule
 from hsrwalk.spec.walk import load_walk
 

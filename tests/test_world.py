@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from hsrwalk.errors import SpecError
-from hsrwalk.sim.engine import make_world
+from hsrwalk.sim.world import make_world
 from hsrwalk.sim.stand import stand
 from hsrwalk.spec import RobotSpec, SimSpec, validate
 

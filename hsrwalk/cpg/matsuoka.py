@@ -25,7 +25,7 @@ Vec = NDArray[np.float64]
 
 
 @njit(cache=True)
-def _relu(x: float) -> float:
+def relu(x: float) -> float:
     """Python's ``max(x, 0.0)``, NaN and -0.0 included (x unless 0.0 > x)."""
     return 0.0 if x < 0.0 else x
 
@@ -42,7 +42,7 @@ def cpg_step(s: Vec, coef: Vec, feed1: float, feed2: float) -> tuple[float, floa
     """
     dt, tau, tau_p, a, c, b, w, ee, fe, ef, ff = coef
     u1e, u1f, v1e, v1f, u2e, u2f, v2e, v2f = s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7]
-    r1e, r1f, r2e, r2f = _relu(u1e), _relu(u1f), _relu(u2e), _relu(u2f)
+    r1e, r1f, r2e, r2f = relu(u1e), relu(u1f), relu(u2e), relu(u2f)
     k1 = dt / (tau * (a if r1e - r1f < 0 else 1.0))
     k1p = dt / (tau_p * (a if r1e - r1f < 0 else 1.0))
     k2 = dt / (tau * (a if r2e - r2f < 0 else 1.0))
@@ -55,7 +55,7 @@ def cpg_step(s: Vec, coef: Vec, feed1: float, feed2: float) -> tuple[float, floa
     s[2], s[3] = v1e + k1p * (r1e - v1e), v1f + k1p * (r1f - v1f)
     s[4], s[5] = u2e + k2 * du2e, u2f + k2 * du2f
     s[6], s[7] = v2e + k2p * (r2e - v2e), v2f + k2p * (r2f - v2f)
-    return _relu(s[0]) - _relu(s[1]), _relu(s[4]) - _relu(s[5])
+    return relu(s[0]) - relu(s[1]), relu(s[4]) - relu(s[5])
 
 
 @njit(cache=True)
@@ -152,13 +152,25 @@ def run_open_loop(
     return out
 
 
+@njit(cache=True)
+def com_of(o1: float, com_height: float, a_com: float, centred: bool) -> float:
+    """Vertical COM, eq. (5) [m]: Zc + A_com o1 (``centred``) or Zc + A_com (o1 - 1)."""
+    if centred:
+        return com_height + a_com * o1
+    return com_height + a_com * (o1 - 1.0)
+
+
+@njit(cache=True)
+def foot_of(o2: float, a_foot: float) -> float:
+    """Swing-foot height, eq. (6): A_foot [o2]+ [m]."""
+    return a_foot * relu(o2)
+
+
 def z_com(o1: float, com_height: float, params: CpgParams) -> float:
-    """Vertical COM, eq. (5) in the chosen reading [m]."""
-    if params.com_reading == "centred":
-        return com_height + params.a_com * o1
-    return com_height + params.a_com * (o1 - 1.0)
+    """Vertical COM, eq. (5) in the chosen reading (:func:`com_of`) [m]."""
+    return com_of(float(o1), float(com_height), params.a_com, params.com_reading == "centred")
 
 
 def z_foot(o2: float, params: CpgParams) -> float:
-    """Swing-foot height, eq. (6): A_foot [o2]+ [m]."""
-    return params.a_foot * max(o2, 0.0)
+    """Swing-foot height, eq. (6): A_foot [o2]+ (:func:`foot_of`) [m]."""
+    return foot_of(float(o2), params.a_foot)

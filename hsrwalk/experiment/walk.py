@@ -13,7 +13,8 @@ from hsrwalk.record.trace import write_trace
 from hsrwalk.robot.ik import ComTrackingIK
 from hsrwalk.robot.model import RobotModel
 from hsrwalk.robot.sides import Side
-from hsrwalk.sim.rollout import Rollout, command_of, rollout
+from hsrwalk.sim.rollout import Rollout, rollout
+from hsrwalk.sim.setup import command_of
 from hsrwalk.spec.walk import WalkSpec
 
 from .runs import init_run_dir

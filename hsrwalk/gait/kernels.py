@@ -18,13 +18,55 @@ from hsrwalk.libm import call_pow
 
 Vec = NDArray[np.float64]
 
-# the packed single-support plan (see :func:`single_into`)
-START, DURATION, SUP_X, SUP_Y, SUP_YAW, X0, V0, Y0, W0 = range(9)
-ZMP_X, ZMP_Y = 9, 18  # each: pieces n, then 4 breaks [s], then 4 levels [m]
-FROM, VEL, TO, YAW_FROM, YAW_TO = 27, 29, 31, 33, 34
-PLAN_SIZE = 35
-#: The most pieces a packed ZMP function holds.
+#: The most pieces a piecewise ZMP holds.
 MAX_PIECES = 4
+F8, I8 = np.float64, np.int64
+#: A piecewise-constant ZMP (:class:`~hsrwalk.gait.lipm.PiecewiseZmp`): its number of pieces,
+#: their start times [s] and levels [m], padded to :data:`MAX_PIECES`.
+ZMP = np.dtype([("pieces", I8), ("breaks", F8, MAX_PIECES), ("levels", F8, MAX_PIECES)])
+#: A single support's plan (:func:`single_into`): the plan's start and the phase's duration,
+#: both from the phase's start [s]; the support sole (x, y [m], yaw [rad]); the local LIPM state
+#: at the plan's start, sagittal (x0 [m], v0 [m/s]) and lateral (y0 [m], w0 [m/s]); the two ZMP
+#: functions; the swing sole's (x, y) [m] and velocity [m/s] at the plan's start, its target
+#: (x, y) [m]; its yaw at the plan's start and at touchdown [rad].
+SINGLE = np.dtype(
+    [
+        ("start", F8), ("duration", F8), ("support_x", F8), ("support_y", F8),
+        ("support_yaw", F8), ("x0", F8), ("v0", F8), ("y0", F8), ("w0", F8), ("zmp_x", ZMP),
+        ("zmp_y", ZMP), ("swing_from", F8, 2), ("swing_vel", F8, 2), ("swing_to", F8, 2),
+        ("yaw_from", F8), ("yaw_to", F8),
+    ]
+)  # fmt: skip
+#: A sole: position (x, y, z) [m] and yaw [rad].
+FOOT = np.dtype([("pos", F8, 3), ("yaw", F8)])
+#: One sample of the pattern (:func:`phase_row`): time [s]; phase code (:data:`INIT` ...
+#: :data:`REST`); support and swing side (0 left, 1 right, 2 both or none); the current or last
+#: single support's index; the phase's progress [1]; the COM (x, y) [m] and its velocity [m/s];
+#: the planned ZMP (x, y) [m]; the soles, left then right.
+SAMPLE = np.dtype(
+    [
+        ("t", F8), ("phase", I8), ("support", I8), ("step", I8), ("progress", F8),
+        ("com", F8, 2), ("com_vel", F8, 2), ("zmp", F8, 2), ("feet", FOOT, 2), ("swing", I8),
+    ]
+)  # fmt: skip
+#: The pattern before a sample: phase code, time into the phase [s], time [s], time left in the
+#: phase after the sample [s].
+BEFORE = np.dtype([("phase", I8), ("phase_time", F8), ("t", F8), ("time_left", F8)])
+#: The MWPG's clock: the sample index, the time [s] and the time into the phase [s].
+CLOCK = np.dtype([("sample", I8), ("t", F8), ("phase_time", F8)])
+# phase codes, in the order of :data:`hsrwalk.gait.mwpg.PHASES`
+INIT, SINGLE_SUPPORT, DOUBLE_SUPPORT, FINAL, REST = range(5)
+#: A phase's parameters (:func:`phase_row`): its code and duration [s] (the rest: its rest time);
+#: the soles at its start; init and final: the COM's quintics in x and y and Tc^2 [s^2]; single:
+#: the plan, Tc [s] and the support side; double and rest: the COM (x, y) at its start [m] and
+#: its velocity [m/s].
+PHASE = np.dtype(
+    [
+        ("code", I8), ("duration", F8), ("feet", FOOT, 2), ("quintic_x", F8, 6),
+        ("quintic_y", F8, 6), ("tc2", F8), ("plan", SINGLE), ("tc", F8), ("support", I8),
+        ("com", F8, 2), ("com_vel", F8, 2),
+    ]
+)  # fmt: skip
 
 
 @njit(cache=True)
@@ -47,27 +89,28 @@ def propagate(x0: float, v0: float, t: float, p: float, tc: float) -> tuple[floa
 
 
 @njit(cache=True)
-def zmp_state(zmp: Vec, x0: float, v0: float, t: float, tc: float) -> tuple[float, float]:
-    """The state at ``t`` under a packed piecewise ZMP ``(n, breaks[4], levels[4])`` from (x0, v0)."""
+def zmp_state(zmp, x0: float, v0: float, t: float, tc: float) -> tuple[float, float]:
+    """The state at ``t`` under a piecewise ZMP (a :data:`ZMP` record) from (x0, v0)."""
     x, v = x0, v0
-    n = int(zmp[0])
+    n = zmp.pieces
     for i in range(n):
-        start = zmp[1 + i]
-        end = zmp[2 + i] if i + 1 < n else math.inf
+        start = zmp.breaks[i]
+        end = zmp.breaks[i + 1] if i + 1 < n else math.inf
         if t <= start:
             break
-        x, v = propagate(x, v, pymin(t, end) - start, zmp[1 + MAX_PIECES + i], tc)
+        x, v = propagate(x, v, pymin(t, end) - start, zmp.levels[i], tc)
     return x, v
 
 
 @njit(cache=True)
-def zmp_at(zmp: Vec, t: float) -> float:
-    """The packed piecewise ZMP's value at ``t``: the level of the last break at or before it."""
+def zmp_at(zmp, t: float) -> float:
+    """The piecewise ZMP's value at ``t`` (a :data:`ZMP` record): the level of the last break at
+    or before it."""
     k = 0
-    for i in range(int(zmp[0])):
-        if t >= zmp[1 + i]:
+    for i in range(zmp.pieces):
+        if t >= zmp.breaks[i]:
             k = i
-    return zmp[1 + MAX_PIECES + k]
+    return zmp.levels[k]
 
 
 @njit(cache=True)
@@ -102,114 +145,117 @@ def quintic_at(c: Vec, t: float) -> tuple[float, float, float]:
 
 
 @njit(cache=True)
-def quintics_into(cx: Vec, cy: Vec, tau: float, tc2: float, out: Vec) -> None:
-    """COM (x, y) on two quintics at ``tau``: position, velocity, and the ZMP ``com - Tc^2 acc``
-    into ``out[0:6]``."""
+def quintics_into(cx: Vec, cy: Vec, tau: float, tc2: float, row) -> None:
+    """COM (x, y) on two quintics at ``tau`` into a :data:`SAMPLE` ``row``: position, velocity,
+    and the ZMP ``com - Tc^2 acc``."""
     px, vx, ax = quintic_at(cx, tau)
     py, vy, ay = quintic_at(cy, tau)
-    out[0], out[1], out[2], out[3] = px, py, vx, vy
-    out[4], out[5] = px - tc2 * ax, py - tc2 * ay
+    row.com[0], row.com[1], row.com_vel[0], row.com_vel[1] = px, py, vx, vy
+    row.zmp[0], row.zmp[1] = px - tc2 * ax, py - tc2 * ay
+
+
+#: A single support's sample (:func:`single_into`): COM (x, y) [m], its velocity [m/s], the ZMP
+#: [m], the swing sole (x, y) [m], its velocity [m/s] and yaw [rad], the phase's progress [1].
+SINGLE_STATE = np.dtype(
+    [
+        ("com", F8, 2), ("com_vel", F8, 2), ("zmp", F8, 2), ("swing", F8, 2),
+        ("swing_vel", F8, 2), ("swing_yaw", F8), ("progress", F8),
+    ]
+)  # fmt: skip
 
 
 @njit(cache=True)
-def single_into(plan: Vec, tau: float, tc: float, pw: int, out: Vec) -> None:
-    """A single support's sample at ``tau`` [s] into the phase, from its packed plan.
-
-    ``out``: COM (x, y) [m], COM velocity [m/s], ZMP [m], swing sole (x, y) [m] and velocity
-    [m/s], swing yaw [rad] and the phase's progress [1], (12,).
-    """
-    t = tau - plan[START]
-    x, v = zmp_state(plan[ZMP_X:ZMP_Y], plan[X0], plan[V0], t, tc)
-    y, w = zmp_state(plan[ZMP_Y:FROM], plan[Y0], plan[W0], t, tc)
-    zx, zy = zmp_at(plan[ZMP_X:ZMP_Y], t), zmp_at(plan[ZMP_Y:FROM], t)
-    c, s = math.cos(plan[SUP_YAW]), math.sin(plan[SUP_YAW])
-    px, py = plan[SUP_X], plan[SUP_Y]
-    out[0], out[1] = px + (c * x - s * y), py + (s * x + c * y)
-    out[2], out[3] = c * v - s * w, s * v + c * w
-    out[4], out[5] = px + (c * zx - s * zy), py + (s * zx + c * zy)
-    T = plan[DURATION] - plan[START]
+def single_into(plan, tau: float, tc: float, pw: int, out) -> None:
+    """A single support's sample at ``tau`` [s] into the phase, from its :data:`SINGLE` plan, into
+    the :data:`SINGLE_STATE` record ``out``."""
+    t = tau - plan.start
+    x, v = zmp_state(plan.zmp_x, plan.x0, plan.v0, t, tc)
+    y, w = zmp_state(plan.zmp_y, plan.y0, plan.w0, t, tc)
+    zx, zy = zmp_at(plan.zmp_x, t), zmp_at(plan.zmp_y, t)
+    c, s = math.cos(plan.support_yaw), math.sin(plan.support_yaw)
+    px, py = plan.support_x, plan.support_y
+    out.com[0], out.com[1] = px + (c * x - s * y), py + (s * x + c * y)
+    out.com_vel[0], out.com_vel[1] = c * v - s * w, s * v + c * w
+    out.zmp[0], out.zmp[1] = px + (c * zx - s * zy), py + (s * zx + c * zy)
+    T = plan.duration - plan.start
     hermite_into(
-        plan[FROM:VEL], plan[VEL:TO], plan[TO:YAW_FROM], np.zeros(2), T, t, pw, out[6:8], out[8:10]
-    )
+        plan.swing_from, plan.swing_vel, plan.swing_to, np.zeros(2), T, t, pw, out.swing,
+        out.swing_vel,
+    )  # fmt: skip
     u = pymin(pymax(t / T, 0.0), 1.0)
     ease = 3 * call_pow(pw, u, 2.0) - 2 * call_pow(pw, u, 3.0)  # type: ignore[call-arg]
-    out[10] = plan[YAW_FROM] + ease * (plan[YAW_TO] - plan[YAW_FROM])
-    out[11] = tau / plan[DURATION]
-
-
-# the phase parameters of :func:`phase_row` (``P[0]`` the phase code, init 0 ... rest 4):
-#   init, final: quintic x (6), quintic y (6), Tc^2 [s^2], phase duration [s]
-#   single: the packed plan (PLAN_SIZE), Tc [s], support (0 left, 1 right)
-#   double: COM (x, y) at its start [m], COM velocity [m/s], duration [s]
-#   rest: COM (x, y) [m], rest time [s]
-INIT, SINGLE, DOUBLE, FINAL, REST = range(5)
+    out.swing_yaw = plan.yaw_from + ease * (plan.yaw_to - plan.yaw_from)
+    out.progress = tau / plan.duration
 
 
 @njit(cache=True)
-def phase_row(P: Vec, F: Vec, tau: float, t: float, step: float, pw: int, row: Vec) -> None:
-    """One sample of the pattern into ``row`` (the columns of :data:`hsrwalk.gait.mwpg.ROW`).
+def phase_row(P, tau: float, t: float, step: int, pw: int, row) -> None:
+    """One sample of the pattern into the :data:`SAMPLE` record ``row``.
 
     Args:
-        P: The phase's parameters (above).
-        F: The soles at the phase's start: left (x, y, z [m], yaw [rad]), then right.
+        P: The phase's parameters, a :data:`PHASE` record.
         tau: Time into the phase [s].
         t: Time since the walk began [s].
         step: The current or last single support's index.
         pw: :data:`hsrwalk.libm.POW`.
         row: Out; a swing sole's z is 0 (the caller sets its lift).
     """
-    code = P[0]
-    row[0], row[1], row[2], row[3], row[19] = t, code, 2.0, step, 2.0
-    for i in range(8):
-        row[11 + i] = F[i]
-    if code in (INIT, FINAL):
-        quintics_into(P[1:7], P[7:13], tau, P[13], row[5:11])
-        row[4] = tau / P[14]
-    elif code == SINGLE:
-        out = np.empty(12)
-        single_into(P[1 : 1 + PLAN_SIZE], tau, P[1 + PLAN_SIZE], pw, out)
-        row[5:11] = out[0:6]
-        support = P[2 + PLAN_SIZE]
-        swing = 1 - int(support)
-        row[2], row[19] = support, swing
-        foot = 11 + 4 * swing
-        row[foot], row[foot + 1], row[foot + 2], row[foot + 3] = out[6], out[7], 0.0, out[10]
-        row[4] = out[11]
-    elif code == DOUBLE:
-        cx, cy = P[1] + P[3] * tau, P[2] + P[4] * tau
-        row[5], row[6], row[7], row[8], row[9], row[10] = cx, cy, P[3], P[4], cx, cy
-        row[4] = tau / P[5]
+    code = P.code
+    row.t, row.phase, row.support, row.step, row.swing = t, code, 2, step, 2
+    for s in range(2):
+        row.feet[s].pos[:] = P.feet[s].pos
+        row.feet[s].yaw = P.feet[s].yaw
+    if code == INIT or code == FINAL:
+        quintics_into(P.quintic_x, P.quintic_y, tau, P.tc2, row)
+        row.progress = tau / P.duration
+    elif code == SINGLE_SUPPORT:
+        out = np.empty(1, SINGLE_STATE)[0]
+        single_into(P.plan, tau, P.tc, pw, out)
+        row.com[:], row.com_vel[:], row.zmp[:] = out.com, out.com_vel, out.zmp
+        swing = 1 - P.support
+        row.support, row.swing = P.support, swing
+        foot = row.feet[swing]
+        foot.pos[0], foot.pos[1], foot.pos[2], foot.yaw = out.swing[0], out.swing[1], 0.0, out.swing_yaw
+        row.progress = out.progress
+    elif code == DOUBLE_SUPPORT:
+        cx, cy = P.com[0] + P.com_vel[0] * tau, P.com[1] + P.com_vel[1] * tau
+        row.com[0], row.com[1], row.com_vel[0], row.com_vel[1] = cx, cy, P.com_vel[0], P.com_vel[1]
+        row.zmp[0], row.zmp[1] = cx, cy
+        row.progress = tau / P.duration
     else:
-        row[5], row[6], row[7], row[8], row[9], row[10] = P[1], P[2], 0.0, 0.0, P[1], P[2]
-        row[4] = pymin(tau / P[3], 1.0) if P[3] > 0 else 1.0
+        row.com[:], row.zmp[:] = P.com, P.com
+        row.com_vel[:] = 0.0
+        row.progress = pymin(tau / P.duration, 1.0) if P.duration > 0 else 1.0
 
 
 @njit(cache=True)
-def phase_rows(P, F, clock, dt, duration, rest_time, step, upto, pw, before, rows, n) -> int:
+def phase_rows(P, clock, dt, duration, step, upto, pw, before, rows, n) -> int:
     """Samples of the current phase into ``rows`` from row ``n`` up to ``upto``, stopping before
     the one that ends the phase (and at the walk's end): the MWPG's clock, bit for bit.
 
     Args:
-        clock: (sample index, time [s], phase time [s]), advanced.
-        duration: The phase's duration [s] (infinite for the rest).
-        rest_time: Standing still at the end [s].
-        before: Out: per sample the state before it (phase code, phase time, time, time left).
+        P: The phase's :data:`PHASE` record (the rest's duration is its rest time).
+        clock: The MWPG's :data:`CLOCK` record, advanced.
+        duration: The phase's duration on the MWPG's clock [s] (infinite for the rest).
+        before: Out: per sample the :data:`BEFORE` state.
+        rows: Out: the :data:`SAMPLE` rows.
 
     Returns:
         The rows written so far.
     """
-    rest = P[0] == REST
+    rest = P.code == REST
     while n < upto:
-        pt = clock[2]
-        if rest and pt >= rest_time - 1e-9:
+        pt = clock.phase_time
+        if rest and pt >= P.duration - 1e-9:
             break
         nxt = pt + dt
         if not rest and nxt >= duration - 1e-9:
             break
-        before[n, 0], before[n, 1], before[n, 2] = P[0], pt, clock[1]
-        before[n, 3] = pymax(duration - pt - dt, 0.0)
-        clock[0] += 1.0
-        clock[1], clock[2] = clock[0] * dt, nxt
-        phase_row(P, F, nxt, clock[1], step, pw, rows[n])
+        b = before[n]
+        b.phase, b.phase_time, b.t = P.code, pt, clock.t
+        b.time_left = pymax(duration - pt - dt, 0.0)
+        clock.sample += 1
+        clock.t, clock.phase_time = clock.sample * dt, nxt
+        phase_row(P, nxt, clock.t, step, pw, rows[n])
         n += 1
     return n

@@ -21,7 +21,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hsrwalk.gait._infeasible import InfeasiblePlanError
-from hsrwalk.gait.kernels import MAX_PIECES, zmp_at, zmp_state
+from hsrwalk.gait.kernels import MAX_PIECES, ZMP, zmp_at, zmp_state
 from hsrwalk.gait.kernels import propagate as propagate
 
 
@@ -43,15 +43,14 @@ class PiecewiseZmp:
     levels: tuple[float, ...]
 
     @functools.cached_property
-    def packed(self) -> NDArray[np.float64]:
-        """(pieces, breaks, levels) for the compiled kernels, each padded to
-        :data:`~hsrwalk.gait.kernels.MAX_PIECES`."""
+    def packed(self) -> np.void:
+        """The function as a :data:`~hsrwalk.gait.kernels.ZMP` record for the compiled kernels."""
         n = len(self.levels)
         assert len(self.breaks) == n <= MAX_PIECES
-        out = np.zeros(1 + 2 * MAX_PIECES)
-        out[0] = n
-        out[1 : 1 + n] = self.breaks
-        out[1 + MAX_PIECES : 1 + MAX_PIECES + n] = self.levels
+        out = np.zeros(1, ZMP)[0]
+        out["pieces"] = n
+        out["breaks"][:n] = self.breaks
+        out["levels"][:n] = self.levels
         return out
 
     def __call__(self, t: float) -> float:

@@ -183,38 +183,28 @@ class _SinglePlan:
     swing_yaw_to: float
 
     @functools.cached_property
-    def packed(self) -> Vec:
-        """The plan as :func:`~hsrwalk.gait.kernels.single_into` reads it."""
-        out = np.zeros(gk.PLAN_SIZE)
-        out[[gk.START, gk.DURATION, gk.SUP_X, gk.SUP_Y, gk.SUP_YAW]] = [
-            self.start,
-            self.duration,
-            self.sup_pos[0],
-            self.sup_pos[1],
-            self.sup_yaw,
-        ]
-        out[[gk.X0, gk.V0, gk.Y0, gk.W0]] = [*self.x0, *self.y0]
-        out[gk.ZMP_X : gk.ZMP_Y] = self.zmp_x.packed
-        out[gk.ZMP_Y : gk.FROM] = self.zmp_y.packed
-        out[gk.FROM : gk.TO] = [*self.swing_from, *self.swing_vel]
-        out[gk.TO : gk.YAW_FROM] = self.swing_to
-        out[[gk.YAW_FROM, gk.YAW_TO]] = [self.swing_yaw_from, self.swing_yaw_to]
+    def packed(self) -> np.void:
+        """The plan as a :data:`~hsrwalk.gait.kernels.SINGLE` record (what
+        :func:`~hsrwalk.gait.kernels.single_into` reads)."""
+        out = np.zeros(1, gk.SINGLE)[0]
+        out["start"], out["duration"] = self.start, self.duration
+        out["support_x"], out["support_y"] = self.sup_pos[0], self.sup_pos[1]
+        out["support_yaw"] = self.sup_yaw
+        (out["x0"], out["v0"]), (out["y0"], out["w0"]) = self.x0, self.y0
+        out["zmp_x"], out["zmp_y"] = self.zmp_x.packed, self.zmp_y.packed
+        out["swing_from"], out["swing_vel"] = self.swing_from, self.swing_vel
+        out["swing_to"] = self.swing_to
+        out["yaw_from"], out["yaw_to"] = self.swing_yaw_from, self.swing_yaw_to
         return out
 
-    def at(self, tau: float, tc: float) -> Vec:
-        """:func:`~hsrwalk.gait.kernels.single_into` at ``tau`` into the phase (a new array)."""
-        out = np.empty(12)
+    def at(self, tau: float, tc: float) -> np.void:
+        """:func:`~hsrwalk.gait.kernels.single_into` at ``tau`` into the phase (a new
+        :data:`~hsrwalk.gait.kernels.SINGLE_STATE` record)."""
+        out = np.zeros(1, gk.SINGLE_STATE)[0]
         gk.single_into(self.packed, tau, tc, POW, out)
         return out
 
 
-#: The columns of :meth:`Mwpg.next_into`'s row: a sample in numbers (phase codes as in
-#: :data:`PHASES`, support and swing 0 left, 1 right, 2 both or none) [s, m, m/s, rad].
-ROW = (
-    "t", "phase", "support", "step", "progress", "com_x", "com_y", "vel_x", "vel_y",
-    "zmp_x", "zmp_y", "left_x", "left_y", "left_z", "left_yaw",
-    "right_x", "right_y", "right_z", "right_yaw", "swing",
-)  # fmt: skip
 #: Phase codes, in this order.
 PHASES: tuple[Phase, ...] = ("init", "single", "double", "final", "rest")
 _SIDE = {"left": 0, "right": 1}
@@ -288,8 +278,8 @@ class Mwpg:
         self.phase_time = 0.0
         self.com = np.array([0.0, 0.0])
         self.com_vel = np.array([0.0, 0.0])
-        self._row = np.zeros(len(ROW))
-        self._phase_params: tuple[Vec, Vec] | None = None
+        self._row = np.zeros(1, gk.SAMPLE)[0]
+        self._phase_params: np.void | None = None
         self._plan_init()
 
     # ----- public -----------------------------------------------------------------------------------
@@ -316,13 +306,20 @@ class Mwpg:
         self._pending = command
         self._pending_time = self.t
 
+    @property
+    def row(self) -> np.void:
+        """The last sample :meth:`next` returned, as a :data:`~hsrwalk.gait.kernels.SAMPLE`
+        record (what the compiled kernels read; overwritten by the next call)."""
+        return self._row
+
     def next(self) -> Sample:
         """Advance one sample and return the pattern at the new time."""
         self._tick()
         return self._sample()
 
-    def next_into(self, row: Vec) -> None:
-        """Advance one sample and write it into ``row`` (the columns of :data:`ROW`)."""
+    def next_into(self, row: np.void) -> None:
+        """Advance one sample and write it into ``row``, a :data:`~hsrwalk.gait.kernels.SAMPLE`
+        record."""
         self._tick()
         self._fill(row)
 
@@ -593,50 +590,52 @@ class Mwpg:
         self, tau: float
     ) -> tuple[tuple[float, float], tuple[float, float], tuple[float, float]]:
         """COM position, COM velocity and ZMP in the world (x, y) at ``tau`` into the single support."""
-        v = self._ss.at(tau, self.tc).tolist()
-        return (v[0], v[1]), (v[2], v[3]), (v[4], v[5])
+        v = self._ss.at(tau, self.tc)
+        com, vel, zmp = (tuple(v[f].tolist()) for f in ("com", "com_vel", "zmp"))
+        return com, vel, zmp
 
     def _swing_state(self, tau: float) -> tuple[tuple[float, ...], tuple[float, ...], float]:
-        v = self._ss.at(tau, self.tc).tolist()
-        return (v[6], v[7]), (v[8], v[9]), v[10]
+        v = self._ss.at(tau, self.tc)
+        return tuple(v["swing"].tolist()), tuple(v["swing_vel"].tolist()), float(v["swing_yaw"])
 
-    def _params(self) -> tuple[Vec, Vec]:
-        """The current phase's parameters and soles for :func:`~hsrwalk.gait.kernels.phase_row`
-        (made once per phase or plan: :meth:`_tick` drops them when either changes)."""
+    def _params(self) -> np.void:
+        """The current phase's :data:`~hsrwalk.gait.kernels.PHASE` record for
+        :func:`~hsrwalk.gait.kernels.phase_row` (made once per phase or plan: :meth:`_tick` drops
+        it when either changes)."""
         if self._phase_params is None:
-            phase = self.phase
+            phase, P = self.phase, np.zeros(1, gk.PHASE)[0]
+            P["code"] = PHASES.index(phase)
             if phase == "init" or phase == "final":
                 cx, cy = (self._init_x, self._init_y) if phase == "init" else self._final
-                end = self.start_time if phase == "init" else self.stop_time
-                tail = [*cx, *cy, self.tc**2, end]
+                P["quintic_x"], P["quintic_y"], P["tc2"] = cx, cy, self.tc**2
+                P["duration"] = self.start_time if phase == "init" else self.stop_time
             elif phase == "single":
-                tail = [*self._ss.packed, self.tc, _SIDE[self._ss.support]]
-            elif phase == "double":
-                tail = [*self.com, *self.com_vel, self.command.t_ds]
+                P["plan"], P["tc"], P["support"] = self._ss.packed, self.tc, _SIDE[self._ss.support]
+                P["duration"] = self._ss.duration
             else:
-                tail = [*self.com, self.rest_time]
-            left, right = self.feet["left"], self.feet["right"]
-            self._phase_params = (
-                np.array([PHASES.index(phase), *tail], dtype=np.float64),
-                np.array([*left.pos, left.yaw, *right.pos, right.yaw], dtype=np.float64),
-            )
+                P["com"] = self.com
+                P["com_vel"] = self.com_vel if phase == "double" else 0.0
+                P["duration"] = self.command.t_ds if phase == "double" else self.rest_time
+            for i, side in enumerate(_SIDE_NAMES):
+                P["feet"][i]["pos"], P["feet"][i]["yaw"] = self.feet[side].pos, self.feet[side].yaw
+            self._phase_params = P
         return self._phase_params
 
-    def _fill(self, row: Vec) -> None:
-        """The sample at the current time into ``row`` (:data:`ROW`), the swing sole lifted."""
-        P, F = self._params()
-        gk.phase_row(P, F, self.phase_time, self.t, self.step, POW, row)
-        swing = int(row[19])
+    def _fill(self, row: np.void) -> None:
+        """The sample at the current time into ``row`` (a :data:`~hsrwalk.gait.kernels.SAMPLE`
+        record), the swing sole lifted."""
+        gk.phase_row(self._params(), self.phase_time, self.t, self.step, POW, row)
+        swing = int(row["swing"])
         if swing < 2:
-            row[13 + 4 * swing] = self.vertical(float(row[4]))
+            row["feet"][swing]["pos"][2] = self.vertical(float(row["progress"]))
 
-    def record(self, before: Vec, rows: Vec, n: int, upto: int) -> int:
+    def record(self, before: np.ndarray, rows: np.ndarray, n: int, upto: int) -> int:
         """Samples of the current phase into ``rows[n:upto]`` in one compiled call, up to the one
         that ends the phase, the same as :meth:`next_into` for a pattern with a zero lift.
 
         Args:
-            before: Out: per sample the pattern's (phase code, phase time, time, time left) before it.
-            rows: Out: the samples (:data:`ROW`), the swing sole at z = 0.
+            before: Out: per sample the pattern before it (:data:`~hsrwalk.gait.kernels.BEFORE`).
+            rows: Out: the samples (:data:`~hsrwalk.gait.kernels.SAMPLE`), the swing sole at z = 0.
             n: The first row to write.
             upto: One past the last row to write.
 
@@ -644,33 +643,33 @@ class Mwpg:
             The rows written so far (``n`` when the next sample ends the phase or the walk is done).
         """
         assert self._pending is None, "record() walks the plan in force"
-        P, F = self._params()
-        clock = np.array([self.k, self.t, self.phase_time], dtype=np.float64)
+        clock = np.zeros(1, gk.CLOCK)[0]
+        clock["sample"], clock["t"], clock["phase_time"] = self.k, self.t, self.phase_time
         n = gk.phase_rows(
-            P, F, clock, self.dt, self._phase_duration(), self.rest_time, self.step, upto, POW,
-            before, rows, n,
+            self._params(), clock, self.dt, self._phase_duration(), self.step, upto, POW, before,
+            rows, n,
         )  # fmt: skip
-        self.k, self.t, self.phase_time = int(clock[0]), float(clock[1]), float(clock[2])
+        self.k, self.t, self.phase_time = (clock[f].item() for f in ("sample", "t", "phase_time"))
         return n
 
     def _sample(self) -> Sample:
         row = self._row
         self._fill(row)
-        v = row.tolist()
-        swing = int(v[19])
+        t, _, support, _, progress, com, vel, zmp, feet, swing = row.tolist()
         left, right = self.feet["left"], self.feet["right"]
         if swing < 2:
-            pose = FootPose(np.array(v[11 + 4 * swing : 14 + 4 * swing]), v[14 + 4 * swing])
+            pos, yaw = feet[swing]
+            pose = FootPose(np.array(pos), yaw)
             left, right = (pose, right) if swing == 0 else (left, pose)
         return Sample(
             self.t,
             self.phase,
-            _SIDE_NAMES[int(v[2])] if v[2] < 2 else "both",
+            _SIDE_NAMES[support] if support < 2 else "both",
             self.step,
-            v[4],
-            np.array([v[5], v[6], self.zc]),
-            np.array([v[7], v[8], 0.0]),
-            np.array([v[9], v[10], 0.0]),
+            progress,
+            np.array([com[0], com[1], self.zc]),
+            np.array([vel[0], vel[1], 0.0]),
+            np.array([zmp[0], zmp[1], 0.0]),
             left,
             right,
             _SIDE_NAMES[swing] if swing < 2 else None,

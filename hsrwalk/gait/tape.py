@@ -10,15 +10,10 @@ walk that ends early does not pay for the rest); the walk sets the swing sole's 
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import NDArray
 
 from hsrwalk.errors import InfeasibleCommandError
-from hsrwalk.gait.mwpg import PHASES, ROW, Mwpg
-
-Vec = NDArray[np.float64]
-
-#: Columns of :attr:`PatternTape.before`: the pattern's state before each sample.
-BEFORE = ("phase", "phase_time", "t", "time_left")
+from hsrwalk.gait.kernels import BEFORE, SAMPLE
+from hsrwalk.gait.mwpg import PHASES, Mwpg
 
 
 def _no_lift(s: float) -> float:
@@ -34,10 +29,10 @@ class PatternRecorder:
         n_max: The most samples the walk can have.
 
     Attributes:
-        before: Per sample, the pattern before it: phase code, phase time [s], time [s], time
-            left in the phase after the sample [s] (:data:`BEFORE`), (n_max, 4).
-        samples: Per sample, :data:`~hsrwalk.gait.mwpg.ROW` (the swing sole's z that of the zero
-            lift), (n_max, 20); the row of a sample whose planning failed is NaN.
+        before: Per sample, the pattern before it (:data:`~hsrwalk.gait.kernels.BEFORE` records:
+            phase code, phase time [s], time [s], time left in the phase after the sample [s]).
+        samples: Per sample, a :data:`~hsrwalk.gait.kernels.SAMPLE` record (the swing sole's z
+            that of the zero lift); the time of a sample whose planning failed is NaN.
         n: Samples recorded, a failed one included.
         complete: Whether the run has ended (done, failed or ``n_max`` samples).
         failed: The message of the command the MWPG could not plan at sample ``n - 1``, else None.
@@ -46,7 +41,7 @@ class PatternRecorder:
     def __init__(self, pattern: Mwpg, n_max: int) -> None:
         pattern.vertical = _no_lift  # what Mwpg.record assumes
         self.pattern, self.n_max = pattern, n_max
-        self.before, self.samples = np.empty((n_max, len(BEFORE))), np.empty((n_max, len(ROW)))
+        self.before, self.samples = np.zeros(n_max, BEFORE), np.zeros(n_max, SAMPLE)
         self.n, self.complete = 0, False
         self.failed: str | None = None
 
@@ -69,7 +64,7 @@ class PatternRecorder:
                 p.next_into(self.samples[k])
             except InfeasibleCommandError as exc:
                 self.failed = str(exc)
-                self.samples[k] = np.nan
+                self.samples[k]["t"] = np.nan
         self.complete = p.done or self.failed is not None or self.n >= self.n_max
 
     @property

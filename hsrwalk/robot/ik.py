@@ -132,6 +132,30 @@ class BodySolution(NamedTuple):
     iterations: int
 
 
+class IkArgs(NamedTuple):
+    """What :func:`~hsrwalk.robot.kernels.track_com` reads of a :class:`ComTrackingIK`.
+
+    Attributes:
+        gain: Torso move per COM error, per axis [1].
+        tol: COM error at which the passes stop [m].
+        max_iter: Most passes.
+        leg: The legs' closed-form parameters (:attr:`LegIK.params`).
+        parent, axis, place_R, place_p, mass, lever: The kinematic tree
+            (:meth:`~hsrwalk.robot.model.RobotModel.chain`).
+    """
+
+    gain: Vec
+    tol: float
+    max_iter: int
+    leg: Vec
+    parent: NDArray[np.int64]
+    axis: NDArray[np.int64]
+    place_R: Vec
+    place_p: Vec
+    mass: Vec
+    lever: Vec
+
+
 class ComTrackingIK:
     """Puts the whole-body COM on a target by correcting the torso position.
 
@@ -162,6 +186,11 @@ class ComTrackingIK:
         self._chain = model.chain()
         self._gain = np.ones(3)
         self._gain = self._sensitivity()
+
+    @property
+    def args(self) -> IkArgs:
+        """What the compiled COM tracking reads (:class:`IkArgs`)."""
+        return IkArgs(self._gain, self.tol, self.max_iter, self.leg.params, *self._chain)
 
     def _legs(
         self, p_torso: Vec, R_torso: Mat3, feet: dict[Side, tuple[Vec, Mat3]]
@@ -217,22 +246,9 @@ class ComTrackingIK:
         q, p, c = np.empty(12), np.empty(3), np.empty(3)
         (pl, Rl), (pr, Rr) = feet["left"], feet["right"]
         status, it, side, distance, stretch = kernels.track_com(
-            _f64(com),
-            _f64(R_torso),
-            _f64(pl),
-            _f64(Rl),
-            _f64(pr),
-            _f64(Rr),
-            p0,
-            self._gain,
-            self.tol,
-            self.max_iter,
-            self.leg.params,
-            *self._chain,
-            q,
-            p,
-            c,
-        )
+            _f64(com), _f64(R_torso), _f64(pl), _f64(Rl), _f64(pr), _f64(Rr), p0, *self.args,
+            q, p, c,
+        )  # fmt: skip
         if status != kernels.OK:
             raise self.leg.error(status, SIDES[side], distance)
         return BodySolution(q, p, c, stretch, it)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 
 Mat3 = NDArray[np.float64]
@@ -22,10 +23,20 @@ def rot_y(a: float) -> Mat3:
     return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
 
-def rot_z(a: float) -> Mat3:
-    """Rotation by ``a`` [rad] about z."""
+@njit(cache=True)
+def rot_z_into(a: float, R: Mat3) -> None:
+    """Rotation by ``a`` [rad] about z into ``R`` (3, 3)."""
     c, s = math.cos(a), math.sin(a)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    R[0, 0], R[0, 1], R[0, 2] = c, -s, 0.0
+    R[1, 0], R[1, 1], R[1, 2] = s, c, 0.0
+    R[2, 0], R[2, 1], R[2, 2] = 0.0, 0.0, 1.0
+
+
+def rot_z(a: float) -> Mat3:
+    """Rotation by ``a`` [rad] about z (:func:`rot_z_into`)."""
+    R = np.empty((3, 3))
+    rot_z_into(float(a), R)
+    return R
 
 
 def quat_matrix(q: NDArray[np.float64] | list[float]) -> Mat3:

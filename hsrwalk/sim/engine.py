@@ -4,7 +4,8 @@ An :class:`Engine` holds one robot on a flat floor. Once per control sample the 
 joint targets (:meth:`Engine.step`, which interpolates them over the physics steps) and reads back
 a :class:`Sensing` (:meth:`Engine.sense`): the same FSR readings, ZMP, joint angles and torso state
 in every engine. What is common to all engines lives here: the nominal posture, the FSR model and
-the fall and blow-up tests. :func:`make_world` builds the engine that ``sim.engine`` names.
+the fall and blow-up tests (:func:`fall_test`, which the compiled walk loop calls too).
+:func:`hsrwalk.sim.world.make_world` builds the engine that ``sim.engine`` names.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ import abc
 from typing import NamedTuple
 
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 
 from hsrwalk.errors import HsrwalkError, SpecError
@@ -67,6 +69,37 @@ def nominal_posture(spec: RobotSpec, ik: ComTrackingIK) -> BodySolution:
         ) from None
 
 
+class FallConstants(NamedTuple):
+    """The fall and blow-up thresholds (``sim.fall``) as :func:`fall_test` reads them.
+
+    Attributes:
+        max_speed: A joint or torso speed above this is a blow-up [rad/s or m/s].
+        min_torso_height: A torso origin below this is a fall [m].
+        max_tilt: A torso tilt above this is a fall [rad].
+    """
+
+    max_speed: float
+    min_torso_height: float
+    max_tilt: float
+
+
+#: :func:`fall_test`'s outcomes.
+STANDING, FALL, BLOWUP = range(3)
+#: Their names in the metrics (None: the walk goes on).
+OUTCOMES = (None, "fall", "blowup")
+
+
+@njit(cache=True)
+def fall_test(finite: bool, max_speed: float, torso_z: float, tilt: float, c) -> int:
+    """:data:`BLOWUP` for a non-finite state or a speed over the limit, :data:`FALL` for a torso
+    too low or too tilted, else :data:`STANDING` (``c``: :class:`FallConstants`)."""
+    if not finite or max_speed > c.max_speed:
+        return BLOWUP
+    if torso_z < c.min_torso_height or tilt > c.max_tilt:
+        return FALL
+    return STANDING
+
+
 class Engine(abc.ABC):
     """One robot in one physics engine, stepped at the control sample.
 
@@ -100,6 +133,9 @@ class Engine(abc.ABC):
         )
         self.mass = 0.0
         self.time = 0.0
+        f = sim.fall
+        #: The fall thresholds as :func:`fall_test` reads them.
+        self.fall = FallConstants(f.max_speed, f.min_torso_height, f.max_tilt)
 
     @abc.abstractmethod
     def reset(
@@ -156,26 +192,11 @@ class Engine(abc.ABC):
 
     def outcome(self, s: Sensing) -> str | None:
         """``None`` while all is well, else why the run ends: ``"fall"`` or ``"blowup"``."""
-        fall = self.sim.fall
-        if not s.finite or s.max_speed > fall.max_speed:
-            return "blowup"
-        if s.base_pos[2] < fall.min_torso_height or s.tilt > fall.max_tilt:
-            return "fall"
-        return None
+        code = fall_test(bool(s.finite), float(s.max_speed), float(s.base_pos[2]), s.tilt, self.fall)
+        return OUTCOMES[code]
 
     def __enter__(self) -> Engine:
         return self
 
     def __exit__(self, *exc: object) -> None:
         self.close()
-
-
-def make_world(robot: RobotSpec, sim: SimSpec, model: RobotModel | None = None) -> Engine:
-    """The engine that ``sim.engine`` names, holding ``robot``."""
-    if sim.engine == "mujoco":
-        from hsrwalk.sim.mujoco_engine import MujocoEngine
-
-        return MujocoEngine(robot, sim, model)
-    from hsrwalk.sim.pybullet_engine import PybulletEngine
-
-    return PybulletEngine(robot, sim, model)

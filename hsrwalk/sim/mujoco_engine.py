@@ -16,8 +16,13 @@ bindings', bit for bit, and through the bindings whenever a benchmark or a test 
 ``physics_step`` or ``mujoco.mj_Euler``). Torque limits: if a servo's equality force exceeds the
 joint's torque limit, the forward dynamics are solved again with that joint's equality off and its
 limit torque applied (``qfrc_applied``), by an active-set search for the box-constrained solution
-Bullet's solver converges to (:meth:`MujocoEngine._limit_servos`), before the step is integrated.
-It costs nothing while no joint saturates (a walk stays mostly below half the limits).
+Bullet's solver converges to (:func:`~hsrwalk.sim.mjnative.limit_servos`; the bindings' path runs
+the same kernels), before the step is integrated. It costs nothing while no joint saturates (a
+walk stays mostly below half the limits).
+
+:meth:`MujocoEngine.native_handle` is the public handle of a compiled walk loop: the engine's
+physics (:class:`~hsrwalk.sim.mjnative.NativeStep`) and sensing (:class:`SenseArgs`) as arrays
+and addresses, and :meth:`MujocoEngine.advance_clock` to account for the samples it stepped.
 
 FSRs: each pad's FSR is a touch sensor on a site around the pad, the normal force of the pad's
 contact (``mj_contactForce`` along the contact frame's normal, which for an elliptic cone is the
@@ -36,6 +41,7 @@ from __future__ import annotations
 
 import logging
 import math
+from typing import NamedTuple
 
 import mujoco
 import numpy as np
@@ -48,7 +54,15 @@ from hsrwalk.robot.model import RobotModel
 from hsrwalk.robot.sides import SIDES
 from hsrwalk.sim.engine import Engine, Sensing
 from hsrwalk.sim.mjcf import build_model
-from hsrwalk.sim.mjnative import native_functions, sample_steps
+from hsrwalk.sim.mjnative import (
+    NativeLayerError,
+    NativeStep,
+    ServoArgs,
+    active_set_change,
+    limited_torques,
+    native_functions,
+    native_step,
+)
 from hsrwalk.sim.sensors import soles_kernel, soles_of
 from hsrwalk.spec.robot import JOINT_ORDER, RobotSpec
 from hsrwalk.spec.sim import SimSpec
@@ -66,6 +80,77 @@ def _log_warning(message: str) -> None:
 
 
 mujoco.set_mju_user_warning(_log_warning)
+#: The reasons the compiled physics was found unavailable, each logged once per process.
+_FALLBACKS: set[str] = set()
+
+
+def _fall_back(reason: str) -> None:
+    """Log (once per reason) that walks run through the bindings, slower, and why."""
+    if reason not in _FALLBACKS:
+        _FALLBACKS.add(reason)
+        _LOG.warning(
+            "MuJoCo %s: compiled physics unavailable (%s); walks step through the Python "
+            "bindings (bit for bit the same, about 1.4x slower)",
+            mujoco.__version__,
+            reason,
+        )
+
+
+class SenseArgs(NamedTuple):
+    """What :func:`read_state` reads and writes.
+
+    Attributes:
+        qpos, qvel, xpos, xquat, geom_xpos, sensordata: Views of those ``mjData`` arrays.
+        pads: The pads' geom ids (their FSRs are ``sensordata[0:8]``).
+        feet: The foot links' body ids.
+        qadr: Each joint's qpos address.
+        dof: Each joint's qvel address.
+        torso: The torso's body id.
+        free: Whether the torso has a free joint.
+        rows: Out: per pad (x, y [m] of its sphere's centre, z = 0, normal force [N]), (8, 4).
+        frames: Out: per foot link, position [m] and quaternion (x, y, z, w), (2, 7).
+        q: Out: joint angles [rad].
+        base: Out: torso origin [m].
+        quat: Out: torso quaternion (x, y, z, w).
+        foot: The sole's geometry (ankle x offset [m], sole z in the link frame [m], length [m],
+            width [m]), or empty for the FSR model's path.
+        soles: Out, unless ``foot`` is empty: :func:`~hsrwalk.sim.sensors.soles_kernel`'s
+            outputs (2, 8) of the ideal FSRs.
+        zmp: Out, the same: the total ZMP (3,) [m].
+    """
+
+    qpos: Vec
+    qvel: Vec
+    xpos: Vec
+    xquat: Vec
+    geom_xpos: Vec
+    sensordata: Vec
+    pads: NDArray[np.int64]
+    feet: NDArray[np.int64]
+    qadr: NDArray[np.int64]
+    dof: NDArray[np.int64]
+    torso: int
+    free: bool
+    rows: Vec
+    frames: Vec
+    q: Vec
+    base: Vec
+    quat: Vec
+    foot: Vec
+    soles: Vec
+    zmp: Vec
+
+
+class NativeHandle(NamedTuple):
+    """A compiled walk loop's handle on a :class:`MujocoEngine`.
+
+    Attributes:
+        step: Its physics (:func:`~hsrwalk.sim.mjnative.native_step`).
+        sense: Its sensing (:func:`read_state`), into arrays of the handle's own.
+    """
+
+    step: NativeStep
+    sense: SenseArgs
 
 
 @njit(cache=True)
@@ -100,63 +185,30 @@ def _torso_state(
 
 
 @njit(cache=True)
-def _read_state(
-    d: tuple[Vec, Vec, Vec, Vec, Vec, Vec],
-    pads: NDArray[np.int64],
-    feet: NDArray[np.int64],
-    qadr: NDArray[np.int64],
-    dof: NDArray[np.int64],
-    torso: int,
-    free: bool,
-    rows: Vec,
-    frames: Vec,
-    q: Vec,
-    base: Vec,
-    quat: Vec,
-    soles: tuple[Vec, Vec, Vec],
-) -> tuple[float, float, bool]:
-    """Gather what :meth:`MujocoEngine.sense` reads from ``mjData`` in one compiled call.
-
-    Args:
-        d: Views of ``qpos``, ``qvel``, ``xpos``, ``xquat``, ``geom_xpos`` and ``sensordata``.
-        pads: The pads' geom ids (their FSRs are ``sensordata[0:8]``).
-        feet: The foot links' body ids.
-        qadr: Each joint's qpos address.
-        dof: Each joint's qvel address.
-        torso: The torso's body id.
-        free: Whether the torso has a free joint.
-        rows: Out: per pad (x, y [m] of its sphere's centre, z = 0, normal force [N]), (8, 4).
-        frames: Out: per foot link, position [m] and quaternion (x, y, z, w), (2, 7).
-        q: Out: joint angles [rad].
-        base: Out: torso origin [m].
-        quat: Out: torso quaternion (x, y, z, w).
-        soles: (foot, out, zmp): the sole's geometry (ankle x offset [m], sole z in the link frame
-            [m], length [m], width [m]), or empty for the FSR model's path; then, unless empty,
-            :func:`~hsrwalk.sim.sensors.soles_kernel`'s outputs (2, 8) and (3,) of the ideal FSRs.
+def read_state(s) -> tuple[float, float, bool]:
+    """Gather what :meth:`MujocoEngine.sense` reads from ``mjData`` in one compiled call into the
+    outputs of ``s`` (a :class:`SenseArgs`); with ideal FSRs, their readings too.
 
     Returns:
         (tilt [rad], largest speed [rad/s or m/s], all finite), as :func:`_torso_state`.
     """
-    qpos, qvel, xpos, xquat, geom_xpos, sensordata = d
+    pads, rows, frames, free = s.pads, s.rows, s.frames, s.free
     for i in range(8):
-        rows[i, 0], rows[i, 1], rows[i, 3] = (
-            geom_xpos[pads[i], 0],
-            geom_xpos[pads[i], 1],
-            sensordata[i],
-        )
-    for s in range(2):
-        frames[s, 0:3] = xpos[feet[s]]
+        rows[i, 0], rows[i, 1] = s.geom_xpos[pads[i], 0], s.geom_xpos[pads[i], 1]
+        rows[i, 3] = s.sensordata[i]
+    for k in range(2):
+        frames[k, 0:3] = s.xpos[s.feet[k]]
         for j in range(4):
-            frames[s, 3 + j] = xquat[feet[s], (j + 1) % 4]
-    for i in range(qadr.shape[0]):
-        q[i] = qpos[qadr[i]]
+            frames[k, 3 + j] = s.xquat[s.feet[k], (j + 1) % 4]
+    for i in range(s.qadr.shape[0]):
+        s.q[i] = s.qpos[s.qadr[i]]
     for j in range(4):
-        quat[j] = qpos[3 + (j + 1) % 4] if free else xquat[torso, (j + 1) % 4]
-    base[:] = qpos[0:3] if free else xpos[torso]
-    foot, out, zmp = soles
+        s.quat[j] = s.qpos[3 + (j + 1) % 4] if free else s.xquat[s.torso, (j + 1) % 4]
+    s.base[:] = s.qpos[0:3] if free else s.xpos[s.torso]
+    foot = s.foot
     if foot.shape[0]:
-        soles_kernel(rows[0:4], rows[4:8], frames, foot[0], foot[1], foot[2], foot[3], out, zmp)
-    return _torso_state(quat, base, q, qvel, dof, free)
+        soles_kernel(rows[0:4], rows[4:8], frames, foot[0], foot[1], foot[2], foot[3], s.soles, s.zmp)
+    return _torso_state(s.quat, s.base, s.q, s.qvel, s.dof, free)
 
 
 class MujocoEngine(Engine):
@@ -192,6 +244,7 @@ class MujocoEngine(Engine):
         self._limits = np.array([robot.joints.of(j).torque for _ in SIDES for j in JOINT_ORDER])
         n = sim.substeps
         self._fractions = np.arange(1, n + 1) / n
+        self._target = np.zeros(len(self.mj.qpos))  # the targets reached, updated in place
         self._rows = np.zeros((8, 4))  # (x, y, z = the floor's 0 [m], normal force [N]) per pad
         self._frames = np.empty((2, 7))
         self._feet = np.array(self.mj.feet)
@@ -206,19 +259,29 @@ class MujocoEngine(Engine):
             # where reset() will hold it: the nominal torso pose
             m.body_pos[self.mj.torso] = self.nominal.p_torso
         self.reset()
-        try:  # after a forward: the servo rows exist
-            self._native: NDArray[np.uintp] | None = native_functions(self.data)
-        except (RuntimeError, OSError, ValueError):  # another MuJoCo's layout: the bindings' path
-            self._native = None
-        if JIT_DISABLED:  # no compiled calls into MuJoCo: the bindings' path
-            self._native = None
-        d = self.data  # views of arrays that stay put in MjData's main buffer
-        self._views = (d.qpos, d.qvel, d.xpos, d.xquat, d.geom_xpos, d.sensordata)
-        gains = (sim.position_gain / sim.time_step, sim.velocity_gain, sim.time_step)
-        #: What :func:`~hsrwalk.sim.mjnative.limit_servos` reads and writes.
-        self._servo = ((d.qvel, d.qacc, d.qfrc_applied, d.eq_active), self.mj.dof, np.array(gains))
+        d = self.data
+        self._servo = ServoArgs(
+            d.qvel, d.qacc, d.qfrc_applied, d.eq_active, self.mj.dof,
+            sim.position_gain / sim.time_step, sim.velocity_gain, sim.time_step,
+        )  # fmt: skip
         self._torque = np.zeros(12)
-        self._addresses = (m._address, self.data._address)
+        self._native = self._native_step()
+
+    def _native_step(self) -> NativeStep | None:
+        """The compiled physics of this engine, or None (logged) when MuJoCo's library or
+        ``mjData`` are not what it is written for, or numba's JIT is off."""
+        if JIT_DISABLED:
+            _fall_back("NUMBA_DISABLE_JIT is set")
+            return None
+        try:  # after a forward: the servo rows exist
+            fns = native_functions(self.data)
+        except NativeLayerError as exc:
+            _fall_back(str(exc))
+            return None
+        return NativeStep(
+            fns, self.mjmodel._address, self.data._address, self._goal, self._target,
+            self._fractions, self._limits, self._servo, self._torque, self.sim.interpolate_targets,
+        )  # fmt: skip
 
     def reset(
         self, q: Vec | None = None, p_torso: Vec | None = None, fsr_seed: tuple[int, int] = (0, 0)
@@ -241,7 +304,7 @@ class MujocoEngine(Engine):
             d.qpos[3:7] = (1.0, 0.0, 0.0, 0.0)
         d.qpos[self.mj.qpos] = q
         self._goal[:] = q
-        self._target = np.array(q, dtype=np.float64)
+        self._target[:] = q
         mujoco.mj_forward(m, d)
         self._limited = None
         self.time = 0.0
@@ -251,6 +314,32 @@ class MujocoEngine(Engine):
         """The joint targets reached at the end of the last sample [rad]."""
         return self._target.copy()
 
+    def native_handle(self) -> NativeHandle | None:
+        """The handle of a compiled walk loop on this engine, or None when it cannot have one:
+        no compiled physics (:func:`~hsrwalk.sim.mjnative.native_functions` failed, logged), a
+        wrapped step function (a benchmark's or a test's), an FSR model, or a bolted torso.
+
+        The handle's step writes this engine's targets; its sensing has arrays of its own. After
+        the loop, :meth:`advance_clock` accounts for the samples it stepped.
+        """
+        wrapped = self.physics_step is not mujoco.mj_forward or mujoco.mj_Euler is not _EULER
+        if self._native is None or wrapped or self.fsr is not None or not self.mj.free:
+            return None
+        return NativeHandle(self._native, self._sense_args(np.empty((2, 8)), np.empty(3)))
+
+    def advance_clock(self, samples: int, last_limited: int) -> None:
+        """Account for ``samples`` control samples a compiled loop stepped through the handle:
+        the clock, and the torques of the last sample's limited step (``last_limited``, -1 for
+        none) for :attr:`servo_torque`."""
+        for _ in range(samples):
+            self._tick()
+        if samples:
+            self._limited_at(last_limited)
+
+    def _tick(self) -> None:
+        """The clock after one control sample (the physics steps' time added up)."""
+        self.time += len(self._fractions) * self.sim.time_step
+
     def step(self, q_target: Vec) -> None:
         """Advance one control sample, interpolating the joint targets on every physics step.
 
@@ -258,21 +347,15 @@ class MujocoEngine(Engine):
             q_target: Joint targets at the end of this sample [rad].
         """
         end = np.array(q_target, dtype=np.float64)
-        # physics step k gets start + (k / n) * (end - start); held targets: start = end
-        start = self._target if self.sim.interpolate_targets else end
         native = self.physics_step is mujoco.mj_forward and mujoco.mj_Euler is _EULER
         if native and self._native is not None:
-            self._native_steps(self._native, (start, end, self._fractions))
+            self._limited_at(native_step(self._native, end))
         else:  # a benchmark or a test wraps a step function: the same steps, through Python
+            # physics step k gets start + (k / n) * (end - start); held targets: start = end
+            start = self._target if self.sim.interpolate_targets else end
             self._python_steps(start + self._fractions[:, None] * (end - start))
-        self._target = end
-        self.time += len(self._fractions) * self.sim.time_step
-
-    def _native_steps(self, fns: NDArray[np.uintp], ramp: tuple[Vec, Vec, Vec]) -> None:
-        """The physics steps of one sample in :func:`~hsrwalk.sim.mjnative.sample_steps`."""
-        m, d = self._addresses
-        last = sample_steps(fns, m, d, self._goal, ramp, self._limits, self._servo, self._torque)
-        self._limited_at(last)
+            self._target[:] = end
+        self._tick()
 
     def _limited_at(self, last: int) -> None:
         """Keep the limited torques for :attr:`servo_torque` when the sample's last step was limited."""
@@ -291,35 +374,22 @@ class MujocoEngine(Engine):
             integrate(m, d)
 
     def _limit_servos(self) -> None:
-        """Re-solve this step with the saturated servos torque-limited: Bullet's clamped impulses.
-
-        An active-set search for the box-constrained solution Bullet's solver converges to: the
-        servo most over its limit is switched to its limit torque, and a limited servo whose limit
-        torque overshoots the velocity its motor asks for is switched back, one change per solve.
-        """
-        m, d, lim, h = self.mjmodel, self.data, self._limits, self.sim.time_step
-        # the velocity each motor asks for: v+ = v - (Kp / h) r - Kd v, r = q - q_d
-        v, r = d.efc_vel[:12], d.efc_pos[:12]
-        wanted = v - self.sim.position_gain / h * r - self.sim.velocity_gain * v
-        now = d.qvel[self.mj.dof]
+        """Re-solve this step with the saturated servos torque-limited, through the bindings: the
+        search of :func:`~hsrwalk.sim.mjnative.limit_servos`, its kernels driven from Python."""
+        m, d, lim, sv = self.mjmodel, self.data, self._limits, self._servo
+        v, r = np.array(d.efc_vel[:12]), np.array(d.efc_pos[:12])
+        wanted = v - sv.kp_h * r - sv.kd * v  # the velocity each motor asks for
+        now = d.qvel[sv.dof].copy()
         sign = np.zeros(12)  # 0: servo on; +-1: at +- its torque limit
         for _ in range(4 * 12):
-            rows = np.flatnonzero(sign == 0)
-            ratio = np.abs(d.efc_force[: len(rows)]) / lim[rows]
-            back = np.flatnonzero(sign * (now + h * d.qacc[self.mj.dof] - wanted) > 0.0)
-            if len(back):
-                sign[back[0]] = 0.0
-            elif len(rows) and ratio.max() > 1.0:
-                k = int(np.argmax(ratio))
-                sign[rows[k]] = np.sign(d.efc_force[k])
-            else:
+            force = np.array(d.efc_force[: int(np.sum(sign == 0))])
+            if not active_set_change(sign, force, wanted, now, d.qacc, sv.dof, lim, sv.h):
                 break
-            d.eq_active[:] = sign == 0
-            d.qfrc_applied[self.mj.dof] = sign * lim
+            d.eq_active[:12] = sign == 0
+            d.qfrc_applied[sv.dof] = sign * lim
             self.physics_step(m, d)
-        torque = sign * lim
-        torque[sign == 0] = d.efc_force[: int(np.sum(sign == 0))]
-        self._limited = (d.time + h, torque)  # the time once integrated
+        limited_torques(sign, np.array(d.efc_force[: int(np.sum(sign == 0))]), lim, self._torque)
+        self._limited = (d.time + sv.h, self._torque.copy())  # the time once integrated
         # the Euler integration uses qacc alone (no joint damping): the servos can be restored now
         d.eq_active[:] = True
         d.qfrc_applied[:] = 0.0
@@ -331,21 +401,25 @@ class MujocoEngine(Engine):
             return self._limited[1].copy()
         return np.array(self.data.efc_force[:12])
 
+    def _sense_args(self, soles: Vec, zmp: Vec) -> SenseArgs:
+        """:func:`read_state`'s arguments, into new joint, torso and ``soles``/``zmp`` arrays."""
+        d, mj = self.data, self.mj
+        return SenseArgs(
+            d.qpos, d.qvel, d.xpos, d.xquat, d.geom_xpos, d.sensordata, mj.pads, self._feet,
+            mj.qpos, mj.dof, mj.torso, mj.free, self._rows, self._frames, np.empty(len(mj.qpos)),
+            np.empty(3), np.empty(4), self._foot, soles, zmp,
+        )  # fmt: skip
+
     def sense(self) -> Sensing:
         """Read the FSRs, the joint angles and the torso state."""
-        d, mj = self._views, self.mj
-        q, base, quat = np.empty(len(mj.qpos)), np.empty(3), np.empty(4)
-        soles = (self._foot, np.empty((2, 8)), np.empty(3))
-        tilt, max_speed, finite = _read_state(
-            d, mj.pads, self._feet, mj.qpos, mj.dof, mj.torso, mj.free, self._rows, self._frames,
-            q, base, quat, soles,
-        )  # fmt: skip
+        args = self._sense_args(np.empty((2, 8)), np.empty(3))
+        tilt, max_speed, finite = read_state(args)
         if self.fsr is None:  # the readings are computed: those of sole_sensing
-            left, right, total_zmp = soles_of(soles[1], soles[2])
+            left, right, total_zmp = soles_of(args.soles, args.zmp)
         else:
             rows = self._rows
             left, right, total_zmp = self.sole_sensing(rows[0:4], rows[4:8], self._frames.ravel())
-        return Sensing(left, right, total_zmp, q, base, quat, tilt, max_speed, finite)
+        return Sensing(left, right, total_zmp, args.q, args.base, args.quat, tilt, max_speed, finite)
 
     def close(self) -> None:
         """Nothing to release: the model and data go with the engine."""

@@ -17,8 +17,6 @@ disturbance that the feedback compensates, and it is not hidden.
 
 from __future__ import annotations
 
-import functools
-from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -26,20 +24,19 @@ import pandas as pd
 from numpy.typing import NDArray
 
 from hsrwalk.errors import HsrwalkError, InfeasibleCommandError, WorkspaceBoundaryError
-from hsrwalk.gait.mwpg import Command, CommandEvent, Mwpg, Sample
-from hsrwalk.gait.swing import Cycloid
-from hsrwalk.robot.ik import BodySolution
-from hsrwalk.robot.rotations import Mat3, rot_z
-from hsrwalk.robot.sides import Side
-from hsrwalk.sim.engine import Engine, make_world
+from hsrwalk.gait.mwpg import CommandEvent, Mwpg
+from hsrwalk.sim import compiled
+from hsrwalk.sim.body import BodyTracker
+from hsrwalk.sim.engine import Engine
 from hsrwalk.sim.scoring import WalkEnd, WalkMetrics, WalkScorer
+from hsrwalk.sim.setup import make_pattern, max_samples, settle
 from hsrwalk.sim.tracing import TraceWriter
 from hsrwalk.sim.vertical import vertical_schedule
+from hsrwalk.sim.world import make_world
 from hsrwalk.spec.gait import CommandChange
 from hsrwalk.spec.walk import WalkSpec
 
 Vec = NDArray[np.float64]
-
 
 @dataclass
 class Rollout:
@@ -60,43 +57,6 @@ class Rollout:
     cpg_trace: Vec = field(default_factory=lambda: np.zeros((0, 3)))
 
 
-def command_of(spec: WalkSpec) -> Command:
-    """The initial MWPG command from the gait spec (L defaults to the robot's foot spacing)."""
-    c = spec.gait.command
-    return Command(c.step_length, spec.robot.foot_spacing, c.turn, 0.0, 0.0).updated(c)
-
-
-def make_pattern(spec: WalkSpec, vertical: Callable[[float], float] | None = None) -> Mwpg:
-    """The MWPG for a walk spec (``vertical``: the swing lift, default the cycloid)."""
-    g = spec.gait
-    foot = spec.robot.legs.foot
-    return Mwpg(
-        command_of(spec),
-        spec.robot.nominal.com_height,
-        foot.length,
-        foot.width,
-        n_steps=g.n_steps,
-        dt=spec.sim.control_period,
-        gravity=spec.sim.gravity,
-        start_time=g.start_time,
-        stop_time=g.stop_time,
-        rest_time=g.rest_time,
-        first_swing=g.first_swing,
-        zmp_margin=g.zmp_margin,
-        zmp_family=g.zmp_family,
-        min_replan_time=g.min_replan_time,
-        vertical=vertical or Cycloid(g.foot_height),
-    )
-
-
-@functools.lru_cache(maxsize=256)
-def _yaw_matrix(yaw: float) -> NDArray[np.float64]:
-    """rot_z, cached and read-only: the feet keep their yaw for a whole step."""
-    R = rot_z(yaw)
-    R.flags.writeable = False
-    return R
-
-
 class CommandSchedule:
     """The spec's command changes, handed to the pattern when their time comes."""
 
@@ -107,30 +67,6 @@ class CommandSchedule:
         """Give the pattern every change due at its current time."""
         while self.pending and self.pending[0].time <= pattern.t + 1e-12:
             pattern.set_command(pattern.command.updated(self.pending.pop(0)))
-
-
-class BodyTracker:
-    """The COM-tracking IK along the walk, warm-started from the last sample's torso.
-
-    The torso moves about as the COM target does: predicting it so saves IK passes.
-    """
-
-    def __init__(self, world: Engine) -> None:
-        self.ik = world.ik
-        self.p_torso_world = world.nominal.p_torso
-        self.com_prev = world.nominal.com
-
-    def solve(self, smp: Sample, com: Vec) -> BodySolution:
-        """Joint angles that put the COM at ``com`` [m] with the feet where ``smp`` plans them."""
-        feet: dict[Side, tuple[Vec, Mat3]] = {
-            "left": (smp.left.pos, _yaw_matrix(smp.left.yaw)),
-            "right": (smp.right.pos, _yaw_matrix(smp.right.yaw)),
-        }
-        R_torso = _yaw_matrix((smp.left.yaw + smp.right.yaw) / 2)
-        guess = self.p_torso_world + (com - self.com_prev)
-        sol = self.ik.solve(com, R_torso, feet, guess)
-        self.p_torso_world, self.com_prev = sol.p_torso, com
-        return sol
 
 
 def rollout(spec: WalkSpec, keep_trace: bool = True, world: Engine | None = None) -> Rollout:
@@ -145,27 +81,17 @@ def rollout(spec: WalkSpec, keep_trace: bool = True, world: Engine | None = None
     Returns:
         The metrics, trace and command events.
     """
-    from hsrwalk.sim import compiled
-
     own = world is None
     w = world or make_world(spec.robot, spec.sim)
     try:
-        if compiled.compiled_walk_possible(spec, w, keep_trace):
-            assert isinstance(w, compiled.MujocoEngine)
-            scorer, end, pattern, rows = compiled.walk_compiled(spec, w)
+        handle = compiled.compiled_handle(spec, w, keep_trace)
+        if handle is not None:
+            scorer, end, pattern, rows = compiled.walk_compiled(spec, w, handle)
             return Rollout(scorer.metrics(pattern, end), None, [], rows)
         return _walk(spec, w, keep_trace)
     finally:
         if own:
             w.close()
-
-
-def settle(spec: WalkSpec, world: Engine) -> None:
-    """Reset to the nominal posture (plus the spec's offsets) and stand for ``sim.settle_time``."""
-    q0 = world.nominal.q + np.asarray(spec.posture_offsets) if spec.posture_offsets else None
-    world.reset(q0, fsr_seed=(spec.seed, spec.replicate))
-    for _ in range(round(spec.sim.settle_time / spec.sim.control_period)):
-        world.step(world.nominal.q)
 
 
 def _walk(spec: WalkSpec, world: Engine, keep_trace: bool) -> Rollout:
@@ -174,7 +100,7 @@ def _walk(spec: WalkSpec, world: Engine, keep_trace: bool) -> Rollout:
     height = vertical_schedule(spec)
     pattern = make_pattern(spec, height.lift)
     commands = CommandSchedule(list(spec.gait.changes))
-    n_max = round(pattern.duration / spec.sim.control_period) + 10
+    n_max = max_samples(spec, pattern)
     scorer = WalkScorer(spec, n_max, mg)
     trace = TraceWriter(n_max) if keep_trace else None
     body = BodyTracker(world)
@@ -186,7 +112,7 @@ def _walk(spec: WalkSpec, world: Engine, keep_trace: bool) -> Rollout:
         try:
             smp = pattern.next()
             com = np.array([smp.com[0], smp.com[1], height.com_height(smp)])
-            sol = body.solve(smp, com)
+            sol = body.solve(pattern.row, com)
         except InfeasibleCommandError as exc:
             end.error = str(exc)
             break
@@ -198,7 +124,7 @@ def _walk(spec: WalkSpec, world: Engine, keep_trace: bool) -> Rollout:
             break
         world.step(sol.q)
         sensed = world.sense()
-        grf_error = scorer.add(smp, sensed)
+        grf_error = scorer.add(pattern.row, sensed)
         if trace is not None:
             lift = (float(com[2]), height.foot_lift(smp))
             trace.add(smp, com, sensed, sol, height.outputs, lift, grf_error)

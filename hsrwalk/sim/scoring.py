@@ -8,13 +8,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass, field
-from typing import Any, Protocol
+from typing import Any, NamedTuple, Protocol
 
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 
-from hsrwalk.gait.mwpg import Sample
-from hsrwalk.geometry import outside_support
+from hsrwalk.gait.kernels import DOUBLE_SUPPORT, FINAL, INIT, SINGLE_SUPPORT
+from hsrwalk.geometry import support_distance
 from hsrwalk.sim.engine import Sensing
 from hsrwalk.spec.walk import WalkSpec
 
@@ -117,6 +118,60 @@ def completed_steps(pattern: PatternState, end: WalkEnd) -> int:
     return max(steps, 0)
 
 
+class ScoreConstants(NamedTuple):
+    """What :func:`score_sample` reads of the walk.
+
+    Attributes:
+        mg: The robot's weight in the engine [N].
+        window_walk: ``metrics.window: walk`` (every phase but the rest is scored; else the single
+            and double supports).
+        length: Sole length [m].
+        width: Sole width [m].
+    """
+
+    mg: float
+    window_walk: bool
+    length: float
+    width: float
+
+
+@njit(cache=True)
+def score_sample(k, row, force, zmp_x, zmp_y, c, grf, dev, outside, scored) -> float:
+    """Score sample ``k``: its GRF error, ZMP deviation and ZMP excursion.
+
+    Args:
+        k: The sample's index.
+        row: Its pattern sample, a :data:`~hsrwalk.gait.kernels.SAMPLE` record (swing sole lifted).
+        force: F_l + F_r sensed after it [N].
+        zmp_x: The measured ZMP's x (NaN when neither foot touches) [m].
+        zmp_y: Its y [m].
+        c: :class:`ScoreConstants`.
+        grf: Out: F_l + F_r - m g per sample [N].
+        dev: Out: measured minus planned ZMP per sample (NaN without a ZMP) [m].
+        outside: Out: the ZMP's distance outside the planned soles on the ground (within
+            :data:`GROUND_TOL` of it) per scored sample [m].
+        scored: Out: whether each sample is in the metrics window.
+
+    Returns:
+        The GRF error F_l + F_r - m g [N].
+    """
+    grf[k] = force - c.mg
+    phase = row.phase
+    sc = phase == SINGLE_SUPPORT or phase == DOUBLE_SUPPORT
+    sc = sc or (c.window_walk and (phase == INIT or phase == FINAL))
+    scored[k] = sc
+    if math.isfinite(zmp_x) and math.isfinite(zmp_y):
+        dev[k, 0], dev[k, 1] = zmp_x - row.zmp[0], zmp_y - row.zmp[1]
+        if sc:
+            feet, on = np.empty((2, 3)), np.empty(2)
+            for i in range(2):
+                f = row.feet[i]
+                feet[i, 0], feet[i, 1], feet[i, 2] = f.pos[0], f.pos[1], f.yaw
+                on[i] = f.pos[2] <= GROUND_TOL
+            outside[k] = support_distance(zmp_x, zmp_y, feet, on, c.length, c.width)
+    return grf[k]
+
+
 @dataclass
 class WalkScorer:
     """Per-sample GRF error, ZMP deviation and ZMP excursion, for :class:`WalkMetrics`.
@@ -141,33 +196,24 @@ class WalkScorer:
         self.dev = np.full((self.n_max, 2), np.nan)
         self.outside = np.zeros(self.n_max)
         self.scored = np.zeros(self.n_max, dtype=bool)
-        # metrics.window "walk": every sample but the rest; "steps": single and double supports
-        self.phases = {"walk": ("init", "single", "double", "final")}.get(
-            self.spec.metrics.window, ("single", "double")
+        foot = self.spec.robot.legs.foot
+        self.constants = ScoreConstants(
+            self.mg, self.spec.metrics.window == "walk", foot.length, foot.width
         )
-        self.foot = self.spec.robot.legs.foot
 
-    def add(self, smp: Sample, s: Sensing) -> float:
-        """Score one sample; returns its GRF error F_l + F_r - m g [N]."""
-        k = self.k
-        self.grf[k] = s.left.force + s.right.force - self.mg
-        scored = smp.phase in self.phases
-        self.scored[k] = scored
+    @property
+    def arrays(self) -> tuple[Vec, Vec, Vec, NDArray[np.bool_]]:
+        """(grf, dev, outside, scored): what :func:`score_sample` writes."""
+        return self.grf, self.dev, self.outside, self.scored
+
+    def add(self, row: np.void, s: Sensing) -> float:
+        """Score one sample (:func:`score_sample`) from its pattern row (a
+        :data:`~hsrwalk.gait.kernels.SAMPLE` record); returns its GRF error F_l + F_r - m g [N]."""
         zx, zy, _ = s.zmp.tolist()
-        if math.isfinite(zx) and math.isfinite(zy):
-            px, py, _ = smp.zmp.tolist()
-            self.dev[k, 0], self.dev[k, 1] = zx - px, zy - py
-            if scored:
-                ground = [
-                    (f.pos[0], f.pos[1], f.yaw)
-                    for f in (smp.left, smp.right)
-                    if f.pos[2] <= GROUND_TOL
-                ]
-                self.outside[k] = outside_support(
-                    (zx, zy), ground, self.foot.length, self.foot.width
-                )
+        force = s.left.force + s.right.force
+        err = score_sample(self.k, row, force, zx, zy, self.constants, *self.arrays)
         self.k += 1
-        return float(self.grf[k])
+        return float(err)
 
     def metrics(self, pattern: PatternState, end: WalkEnd) -> WalkMetrics:
         """The walk's :class:`WalkMetrics` from the samples scored so far."""

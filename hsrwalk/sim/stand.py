@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hsrwalk.sim.engine import make_world
+from hsrwalk.sim.world import make_world
 from hsrwalk.spec.robot import RobotSpec
 from hsrwalk.spec.sim import SimSpec
 
