@@ -35,8 +35,8 @@ def _walk_pairs(runs: dict[str, list[float]]) -> None:
     """PyBullet and MuJoCo walks alternating; MuJoCo's against bare mj_step of the same steps."""
     import mujoco
 
-    from hsrwalk.sim.world import make_world
     from hsrwalk.sim.rollout import rollout
+    from hsrwalk.sim.world import make_world
 
     specs = {e: _spec(**{"sim.engine": e}) for e in ("pybullet", "mujoco")}
     worlds = {e: make_world(s.robot, s.sim) for e, s in specs.items()}
@@ -66,7 +66,7 @@ def _walk_pairs(runs: dict[str, list[float]]) -> None:
 def _split(runs: dict[str, list[float]]) -> None:
     """Where the MuJoCo walk's time goes: its physics replayed, the rest; the Python loop's time."""
     from hsrwalk.sim import mujoco_engine
-    from hsrwalk.sim.mjnative import sample_steps
+    from hsrwalk.sim.mjnative import native_step
     from hsrwalk.sim.rollout import _walk, rollout
 
     spec = _spec(**{"sim.engine": "mujoco"})
@@ -77,7 +77,8 @@ def _split(runs: dict[str, list[float]]) -> None:
         _walk(spec, w, keep_trace=False)  # the walk's targets, settling included
         del w.step
         rollout(spec, keep_trace=False, world=w)  # warm up
-        m, d = w._addresses
+        handle = w.native_handle()
+        assert handle is not None
         for _ in range(max(REPEATS, 3)):
             t0 = time.perf_counter()
             rollout(spec, keep_trace=False, world=w)
@@ -85,17 +86,12 @@ def _split(runs: dict[str, list[float]]) -> None:
             t0 = time.perf_counter()
             _walk(spec, w, keep_trace=False)
             t_python = time.perf_counter() - t0
-            w.reset()
-            start = np.array(w.nominal.q)
+            w.reset()  # the targets ramp from the nominal posture's, as the walk's did
             physics = 0.0
             for q in targets:
                 t0 = time.perf_counter()
-                sample_steps(
-                    w._native, m, d, w._goal, (start, q, w._fractions), w._limits, w._servo,
-                    w._torque,
-                )  # fmt: skip
+                native_step(handle.step, q)
                 physics += time.perf_counter() - t0
-                start = q
             n = len(targets)
             runs["mujoco_rollout_overhead_in_walk"].append(t_walk / physics)
             runs["mujoco_physics_us"].append(1e6 * physics / n)

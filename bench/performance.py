@@ -48,8 +48,8 @@ def tick() -> dict[str, float]:
     from hsrwalk.robot.ik import ComTrackingIK
     from hsrwalk.robot.model import RobotModel
     from hsrwalk.robot.rotations import rot_z
-    from hsrwalk.sim.setup import make_pattern
     from hsrwalk.sim.sensors import foot_reading, zmp
+    from hsrwalk.sim.setup import make_pattern
     from hsrwalk.sim.vertical import cpg_start_state
 
     spec = _spec()

@@ -580,7 +580,8 @@ def sweep(
       hsrwalk sweep experiments/sweep-feedback.yaml --workers 2
     """
     from hsrwalk.experiment.runs import default_run_dir
-    from hsrwalk.experiment.sweep import check, run_sweep
+    from hsrwalk.experiment.sweep import check, run_sweep, swept
+    from hsrwalk.report.figures import sweep_figures
     from hsrwalk.report.tables import print_sweep
     from hsrwalk.spec.sweep import load_sweep
 
@@ -598,6 +599,7 @@ def sweep(
 
         with _resumable(f"hsrwalk sweep {spec_file} --out {target}"):
             _, summary = run_sweep(spec, target, show)
+    sweep_figures(target, summary, swept(spec))
     print_sweep(summary)
     typer.echo(f"run directory: {target}")
 

@@ -3,14 +3,10 @@
 from __future__ import annotations
 
 import json
-import math
 
 import numpy as np
 import pytest
-from hypothesis import given
-from hypothesis import strategies as st
 
-from hsrwalk.geometry import outside_support
 from hsrwalk.sim import compiled
 from hsrwalk.sim.mujoco_engine import MujocoEngine
 from hsrwalk.sim.rollout import _walk, rollout
@@ -36,7 +32,7 @@ def _state(w: MujocoEngine) -> list[np.ndarray]:
 def _both(spec: WalkSpec) -> tuple[dict, dict]:
     """The compiled walk and the Python loop's on one engine: metrics, CPG rows, end state."""
     w = MujocoEngine(spec.robot, spec.sim)
-    assert compiled.compiled_walk_possible(spec, w, keep_trace=False)
+    assert compiled.compiled_handle(spec, w, keep_trace=False) is not None
     out = []
     for run in (lambda: rollout(spec, keep_trace=False, world=w), lambda: _walk(spec, w, False)):
         r = run()
@@ -106,14 +102,14 @@ def test_torque_limited_servos_are_the_engines(monkeypatch):
     }
     robot = spec.robot.model_copy(update={"joints": joints.model_copy(update=weak)})
     limited = []
-    steps = mujoco_engine.sample_steps
+    steps = mujoco_engine.native_step
 
     def counting(*args):  # the Python loop's samples whose physics hit a limit
         last = steps(*args)
         limited.append(last >= 0)
         return last
 
-    monkeypatch.setattr(mujoco_engine, "sample_steps", counting)
+    monkeypatch.setattr(mujoco_engine, "native_step", counting)
     a, b = _both(spec.model_copy(update={"robot": robot}))
     assert a == b
     assert sum(limited) > 300  # of the walk's 2200 samples
@@ -138,24 +134,6 @@ def test_what_needs_python_walks_in_python(change):
     w = MujocoEngine(spec.robot, spec.sim)
     if change.get("wrapped"):
         w.physics_step = lambda m, d: None
-    assert not compiled.compiled_walk_possible(spec, w, bool(change.get("keep_trace")))
-    assert compiled.compiled_walk_possible(_spec(), MujocoEngine(spec.robot, _spec().sim), False)
-
-
-@given(
-    st.floats(-0.02, 0.02), st.floats(-0.3, 0.3), st.floats(0.0, 0.12), st.floats(-0.3, 0.3),
-    st.floats(-0.1, 0.16), st.floats(-0.12, 0.12),
-)  # fmt: skip
-def test_inside_hull_means_no_distance(dx, yaw_l, gap, yaw_r, x, y):
-    """Where the loop finds the ZMP inside the two soles' hull (by its margin), Python's
-    outside_support gives exactly 0; and a ZMP 1 cm beyond both soles is never called inside."""
-    L, W = 0.10, 0.06
-    row = np.zeros(20)
-    row[[compiled.S_LX, compiled.S_LY, compiled.S_LYAW]] = 0.0, gap / 2 + W / 2, yaw_l
-    row[[compiled.S_RX, compiled.S_RY, compiled.S_RYAW]] = dx, -gap / 2 - W / 2, yaw_r
-    feet = [(0.0, gap / 2 + W / 2, yaw_l), (dx, -gap / 2 - W / 2, yaw_r)]
-    if compiled._inside_hull(x, y, row, L, W):
-        assert outside_support((x, y), feet, L, W) == 0.0
-    far = max(abs(dx), 0.0) + L / 2 + 0.01 + W
-    assert not compiled._inside_hull(far, y, row, L, W)
-    assert not math.isnan(outside_support((x, y), feet, L, W))
+    assert compiled.compiled_handle(spec, w, bool(change.get("keep_trace"))) is None
+    plain = MujocoEngine(spec.robot, _spec().sim)
+    assert compiled.compiled_handle(_spec(), plain, False) is not None

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from hsrwalk.sim.engine import Engine, Sensing
-from hsrwalk.sim.world import make_world
 from hsrwalk.sim.pybullet_engine import PybulletEngine
 from hsrwalk.sim.sensors import NO_CONTACT
+from hsrwalk.sim.world import make_world
 from hsrwalk.spec.sim import SimSpec
 
 

@@ -23,8 +23,8 @@ def test_hull_contains_its_points(pts):
         return
     for p in P:
         assert distance_outside(p, hull) < 1e-9
-    rounded = {(round(x, 12), round(y, 12)) for x, y in pts}
-    assert all((x, y) in rounded for x, y in hull)
+    # each vertex is an input point on the hull's 1e-12 m grid
+    assert all(min(abs(x - px) + abs(y - py) for px, py in pts) <= 2e-12 for x, y in hull)
 
 
 @given(st.floats(-0.5, 0.5), st.floats(-0.5, 0.5), st.floats(-math.pi, math.pi))

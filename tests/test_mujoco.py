@@ -4,6 +4,7 @@ springs say, the FSRs read the contact forces, and the robot walks seven steps d
 from __future__ import annotations
 
 import ctypes
+import logging
 
 import mujoco
 import numpy as np
@@ -13,7 +14,7 @@ import pytest
 from hsrwalk.errors import SpecError
 from hsrwalk.robot.urdf import joint_names
 from hsrwalk.sim.mjcf import UNUSED, build_model
-from hsrwalk.sim.mjnative import efc_force_offset, field_offset
+from hsrwalk.sim.mjnative import NativeLayerError, efc_force_offset, field_offset
 from hsrwalk.sim.mujoco_engine import MujocoEngine
 from hsrwalk.sim.pybullet_engine import PybulletEngine
 from hsrwalk.sim.rollout import rollout
@@ -154,32 +155,69 @@ def test_native_steps_equal_the_bindings(robot_spec):
     a, b = _standing_and_jump(native), _standing_and_jump(bindings)
     assert a[:, 0].max() > 0
     assert np.array_equal(a, b)
-    assert np.any(np.isclose(np.abs(a[:, -12:]), native._limits))  # a servo was at its limit
-    assert native._native is not None
-    d = native.data
-    assert native._native[2] == d._address + efc_force_offset(d)
+    handle = native.native_handle()
+    assert handle is not None and bindings.native_handle() is None
+    fns, d = handle.step.fns, native.data
+    assert np.any(np.isclose(np.abs(a[:, -12:]), handle.step.limits))  # a servo was at its limit
+    assert fns[2] == d._address + efc_force_offset(d)
     for slot, field in ((3, "efc_pos"), (4, "efc_vel")):
-        assert native._native[slot] == d._address + field_offset(d, field)
-        assert ctypes.c_uint64.from_address(int(native._native[slot])).value == (
-            getattr(d, field).ctypes.data
-        )
+        assert fns[slot] == d._address + field_offset(d, field)
+        assert ctypes.c_uint64.from_address(int(fns[slot])).value == getattr(d, field).ctypes.data
 
 
-def test_an_unreadable_mjdata_layout_falls_back_to_the_bindings(robot_spec, monkeypatch):
-    """When mjnative cannot find its field (another MuJoCo's mjData), the engine builds anyway and
-    steps through the bindings, to the same bits."""
+def test_an_unreadable_mjdata_layout_falls_back_to_the_bindings(robot_spec, monkeypatch, caplog):
+    """When mjnative cannot find its field (another MuJoCo's mjData), the engine builds anyway,
+    logs one warning saying why, and steps through the bindings, to the same bits."""
     import hsrwalk.sim.mujoco_engine as engine
 
     def unreadable(data):
-        raise RuntimeError("mjData.efc_force: the field mjdata.h names does not hold its address")
+        raise NativeLayerError(
+            "mjData.efc_force: the field introspect names does not hold its address"
+        )
 
     monkeypatch.setattr(engine, "native_functions", unreadable)
-    fallback = MujocoEngine(robot_spec, SimSpec())
+    monkeypatch.setattr(engine, "_FALLBACKS", set())
+    with caplog.at_level(logging.WARNING, logger="hsrwalk.sim.mujoco_engine"):
+        fallback = MujocoEngine(robot_spec, SimSpec())
+        MujocoEngine(robot_spec, SimSpec())  # the same reason: not logged again
     monkeypatch.undo()
-    assert fallback._native is None
+    assert fallback.native_handle() is None
+    (record,) = caplog.records
+    assert record.getMessage() == (
+        f"MuJoCo {mujoco.__version__}: compiled physics unavailable (mjData.efc_force: the field "
+        "introspect names does not hold its address); walks step through the Python bindings "
+        "(bit for bit the same, about 1.4x slower)"
+    )
     assert np.array_equal(
         _standing_and_jump(fallback), _standing_and_jump(MujocoEngine(robot_spec, SimSpec()))
     )
+
+
+def test_the_native_layer_checks_what_it_assumes(monkeypatch):
+    """The C signatures are checked against mujoco.introspect (a different one is refused, naming
+    both); the scan for qvel stops at the bound introspect gives (a bound below qvel's word is
+    refused, not read past)."""
+    from hsrwalk.sim import mjnative
+
+    mjnative.check_signatures()  # this MuJoCo's signatures are the ones the calls are written for
+    bad = dict(mjnative.SIGNATURES, mj_Euler="void mj_Euler(mjModel * m)")
+    monkeypatch.setattr(mjnative, "SIGNATURES", bad)
+    with pytest.raises(NativeLayerError) as exc:
+        mjnative.check_signatures()
+    assert str(exc.value) == (
+        f"MuJoCo {mujoco.__version__}: mj_Euler is 'void mj_Euler(const mjModel * m, mjData * d)',"
+        " want 'void mj_Euler(mjModel * m)'"
+    )
+    monkeypatch.undo()
+    body = "<body><joint/><geom size='0.1'/></body>"
+    m = mujoco.MjModel.from_xml_string(f"<mujoco><worldbody>{body}</worldbody></mujoco>")
+    d = mujoco.MjData(m)
+    word = mjnative._find_qvel(d)
+    assert ctypes.c_uint64.from_address(d._address + 8 * word).value == d.qvel.ctypes.data
+    _, chunk, index = mjnative._layout()
+    monkeypatch.setattr(mjnative, "_layout", lambda: (word - 1, chunk, index))
+    with pytest.raises(NativeLayerError, match=f"no qvel pointer within its first {word} words"):
+        mjnative._find_qvel(d)
 
 
 def test_servo_gains_are_bullets_motor_law(robot_spec):
@@ -361,7 +399,7 @@ def test_without_the_jit_mujoco_steps_through_its_bindings(tmp_path):
         "from hsrwalk.gait.swing import hermite\n"
         f"w = MujocoEngine(load_robot({str(CALIBRATED)!r}), SimSpec())\n"
         "for _ in range(3): w.step(w.nominal.q)\n"
-        "print(json.dumps([w._native is None, bool(np.isfinite(w.data.qpos).all()),"
+        "print(json.dumps([w.native_handle() is None, bool(np.isfinite(w.data.qpos).all()),"
         " hermite((0.1, 0.2), (0.3, -0.1), (0.5, 0.0), (0.0, 0.0), 0.8, 0.3137)]))\n"
     )
     env = {**os.environ, "NUMBA_DISABLE_JIT": "1"}

@@ -155,9 +155,6 @@ def test_eased_touchdown_lands_at_zero_speed():
     """With ``gait.foot_touchdown: eased`` the CPG's swing foot reaches z = 0 at the end of every
     single support with a vanishing last height change; eq. (6) as it is keeps the CPG's own
     descent (the smoothstep's last sample is 3 (dt / T)^2 of the height T before)."""
-    from hsrwalk.sim.vertical import touchdown_ease
-
-    assert touchdown_ease.__doc__ is not None
     spec = load_walk(WALK, {"condition": "cpg", "gait.n_steps": 2, "gait.foot_touchdown": "eased"})
     tr = rollout(spec).trace
     single = (tr["phase"] == 1).to_numpy()

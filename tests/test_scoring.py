@@ -9,7 +9,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from hsrwalk.gait.mwpg import FootPose, Sample
+from hsrwalk.gait.kernels import SAMPLE
+from hsrwalk.gait.mwpg import PHASES
 from hsrwalk.sim.scoring import WalkEnd, WalkScorer
 from hsrwalk.sim.sensors import NO_CONTACT
 from hsrwalk.spec.walk import load_walk
@@ -19,10 +20,11 @@ from .conftest import ROOT
 SPEC = load_walk(ROOT / "experiments" / "walk.yaml")
 
 
-def _sample(phase: str, zmp: tuple[float, float]) -> Sample:
-    foot = FootPose(np.zeros(3), 0.0)
-    return Sample(0.0, phase, "both", 0, 0.0, np.zeros(3), np.zeros(3),  # type: ignore[arg-type]
-                  np.array([*zmp, 0.0]), foot, foot, None)  # fmt: skip
+def _sample(phase: str, zmp: tuple[float, float]) -> np.void:
+    """A pattern record in ``phase`` with its planned ZMP, both soles at the origin on the floor."""
+    row = np.zeros(1, SAMPLE)[0]
+    row["phase"], row["zmp"], row["support"], row["swing"] = PHASES.index(phase), zmp, 2, 2
+    return row
 
 
 def _sensing(force: float, zmp: tuple[float, float]):

@@ -9,7 +9,8 @@ import pytest
 import yaml
 
 from hsrwalk.errors import SpecError
-from hsrwalk.experiment.sweep import check, expand, points, run_sweep
+from hsrwalk.experiment.sweep import check, expand, points, run_sweep, swept
+from hsrwalk.report.figures import sweep_figures
 from hsrwalk.spec.sweep import load_sweep
 
 from .conftest import ROOT
@@ -98,7 +99,8 @@ def test_sweep_runs_and_resumes(tmp_path, monkeypatch):
     assert list(table["gait.foot_touchdown"]) == ["eq6", "eq6", "eased", "eased"]
     assert (table["outcome"] == "completed").all()
     assert set(summary["metric"]) == {"f_N", "zmp_var_x_cm2", "zmp_var_y_cm2"}
-    assert (out / "figures" / "sweep-gait_foot_touchdown.png").exists()
+    (figure,) = sweep_figures(out, summary, swept(spec))
+    assert figure == out / "figures" / "sweep-gait_foot_touchdown.png" and figure.exists()
     assert pd.read_csv(out / "sweep.csv").shape[0] == 4
 
     import hsrwalk.experiment.run as run_mod

@@ -7,7 +7,7 @@ import pytest
 
 from hsrwalk.cpg.matsuoka import z_com
 from hsrwalk.sim.setup import make_pattern
-from hsrwalk.sim.vertical import ConstantHeight, CpgHeight, vertical_schedule
+from hsrwalk.sim.vertical import VerticalSchedule, vertical_schedule
 from hsrwalk.spec.walk import load_walk
 
 from .conftest import ROOT
@@ -23,10 +23,10 @@ class _Quiet:
         self.left = self.right = half
 
 
-def _heights(condition: str, n_steps: int = 2) -> tuple[np.ndarray, list[str], CpgHeight]:
+def _heights(condition: str, n_steps: int = 2) -> tuple[np.ndarray, list[str], VerticalSchedule]:
     spec = load_walk(WALK, {"condition": condition, "gait.n_steps": n_steps})
     height = vertical_schedule(spec)
-    assert isinstance(height, CpgHeight)
+    assert height.constants.cpg
     pattern = make_pattern(spec, height.lift)
     zs, phases = [], []
     while not pattern.done:
@@ -40,10 +40,10 @@ def _heights(condition: str, n_steps: int = 2) -> tuple[np.ndarray, list[str], C
 def test_schedule_per_condition():
     """Constant height for 'constant'; the CPG with feedback gains only for 'cpg-feedback'."""
     spec = load_walk(WALK)
-    assert isinstance(vertical_schedule(spec), ConstantHeight)
-    cpg = vertical_schedule(spec.model_copy(update={"condition": "cpg"}))
-    fb = vertical_schedule(spec.model_copy(update={"condition": "cpg-feedback"}))
-    assert isinstance(cpg, CpgHeight) and isinstance(fb, CpgHeight)
+    assert not vertical_schedule(spec).constants.cpg
+    cpg = vertical_schedule(spec.model_copy(update={"condition": "cpg"})).constants
+    fb = vertical_schedule(spec.model_copy(update={"condition": "cpg-feedback"})).constants
+    assert cpg.cpg and fb.cpg
     assert (cpg.k_com, cpg.k_foot) == (0.0, 0.0)
     assert (fb.k_com, fb.k_foot) == (spec.cpg.k_com, spec.cpg.k_foot)
 
@@ -51,7 +51,7 @@ def test_schedule_per_condition():
 def test_constant_height_is_zc():
     """The constant schedule gives Zc at every sample and the swing sole's planned height."""
     spec = load_walk(WALK, {"gait.n_steps": 2})
-    height = ConstantHeight(spec)
+    height = vertical_schedule(spec)
     pattern = make_pattern(spec, height.lift)
     while not pattern.done:
         smp = pattern.next()
@@ -65,7 +65,7 @@ def test_cpg_height_starts_and_ends_at_zc():
     """The walk starts and ends at Zc, and the height never jumps by more than the CPG's own
     largest change per sample (the quintics join it without a step)."""
     zs, phases, height = _heights("cpg")
-    zc = height.zc
+    zc = height.constants.zc
     assert zs[0] == pytest.approx(zc, abs=1e-6)
     assert zs[-1] == pytest.approx(zc, abs=1e-12)
     walking = np.array([p in ("single", "double") for p in phases])
@@ -78,7 +78,7 @@ def test_cpg_height_is_eq_z_com_while_walking():
     sample, and the CPG's rows are one per step, in time order."""
     spec = load_walk(WALK, {"condition": "cpg", "gait.n_steps": 2})
     height = vertical_schedule(spec)
-    assert isinstance(height, CpgHeight)
+    assert height.constants.cpg
     pattern = make_pattern(spec, height.lift)
     checked = 0
     while not pattern.done:
@@ -88,7 +88,7 @@ def test_cpg_height_is_eq_z_com_while_walking():
         z = height.com_height(smp)
         if smp.phase in ("single", "double"):
             assert len(height.rows) == before + 1
-            assert z == z_com(height.rows[-1][1], height.zc, height.params)
+            assert z == z_com(height.rows[-1][1], height.constants.zc, spec.cpg)
             checked += 1
     assert checked == 2 * 160 + 1 * 80
     assert np.all(np.diff(height.trace()[:, 0]) > 0)

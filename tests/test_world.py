@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from hsrwalk.errors import SpecError
-from hsrwalk.sim.world import make_world
 from hsrwalk.sim.stand import stand
+from hsrwalk.sim.world import make_world
 from hsrwalk.spec import RobotSpec, SimSpec, validate
 
 ENGINES = ["pybullet", "mujoco"]

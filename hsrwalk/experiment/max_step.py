@@ -58,6 +58,11 @@ class GridSearch:
             self._fail = min(self._fail, k)
 
     @property
+    def best_index(self) -> int:
+        """The largest grid index known to work (-1 for none)."""
+        return self._ok
+
+    @property
     def result(self) -> float:
         """The largest working step [m]; NaN when even ``low`` fails."""
         return self.point(self._ok) if self._ok >= 0 else math.nan
@@ -112,7 +117,7 @@ class ReplicatedSearch:
     def _next_index(self) -> int | None:
         """The grid index the window needs next, or None when it is complete."""
         if self._lo is None:
-            return max(self.nominal._ok, 0)
+            return max(self.nominal.best_index, 0)
         if self._frac(self._lo) < 1.0 and self._lo > 0:
             return self._lo - 1
         if self._frac(self._hi) > 0.0 and self._hi < self.nominal.n:

@@ -177,7 +177,7 @@ def _run_sweep(
             100 * max_steps.get((int(p), str(c)), math.nan)
             for p, c in zip(summary["point"], summary["condition"], strict=True)
         ]
-    write_sweep(out, table, summary, swept(sweep))
+    write_sweep(out, table, summary)
     return table, summary
 
 
@@ -248,14 +248,11 @@ def summarise(
     return pd.DataFrame(rows)
 
 
-def write_sweep(out: Path, table: pd.DataFrame, summary: pd.DataFrame, fields: list[str]) -> None:
-    """Write sweep.csv/.parquet, sweep-summary.csv and one figure per swept field."""
+def write_sweep(out: Path, table: pd.DataFrame, summary: pd.DataFrame) -> None:
+    """Write sweep.csv/.parquet and sweep-summary.csv (the figures are the report layer's:
+    :func:`hsrwalk.report.figures.sweep_figures`)."""
     from hsrwalk.io import atomic_write
-    from hsrwalk.report.figures import sweep_figure
 
     atomic_write(out / "sweep.csv", lambda tmp: table.to_csv(tmp, index=False))
     atomic_write(out / "sweep.parquet", lambda tmp: table.to_parquet(tmp, index=False))
     atomic_write(out / "sweep-summary.csv", lambda tmp: summary.to_csv(tmp, index=False))
-    for f in fields:
-        if f != "condition":
-            sweep_figure(summary, f, out / "figures" / f"sweep-{f.replace('.', '_')}.png")

@@ -205,7 +205,7 @@ def phase_row(P, tau: float, t: float, step: int, pw: int, row) -> None:
     for s in range(2):
         row.feet[s].pos[:] = P.feet[s].pos
         row.feet[s].yaw = P.feet[s].yaw
-    if code == INIT or code == FINAL:
+    if code in (INIT, FINAL):
         quintics_into(P.quintic_x, P.quintic_y, tau, P.tc2, row)
         row.progress = tau / P.duration
     elif code == SINGLE_SUPPORT:
@@ -215,7 +215,12 @@ def phase_row(P, tau: float, t: float, step: int, pw: int, row) -> None:
         swing = 1 - P.support
         row.support, row.swing = P.support, swing
         foot = row.feet[swing]
-        foot.pos[0], foot.pos[1], foot.pos[2], foot.yaw = out.swing[0], out.swing[1], 0.0, out.swing_yaw
+        foot.pos[0], foot.pos[1], foot.pos[2], foot.yaw = (
+            out.swing[0],
+            out.swing[1],
+            0.0,
+            out.swing_yaw,
+        )
         row.progress = out.progress
     elif code == DOUBLE_SUPPORT:
         cx, cy = P.com[0] + P.com_vel[0] * tau, P.com[1] + P.com_vel[1] * tau

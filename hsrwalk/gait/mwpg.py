@@ -655,7 +655,7 @@ class Mwpg:
     def _sample(self) -> Sample:
         row = self._row
         self._fill(row)
-        t, _, support, _, progress, com, vel, zmp, feet, swing = row.tolist()
+        _, _, support, _, progress, com, vel, zmp, feet, swing = row.tolist()
         left, right = self.feet["left"], self.feet["right"]
         if swing < 2:
             pos, yaw = feet[swing]

@@ -161,6 +161,16 @@ def _axis_values(summary: pd.DataFrame, field: str) -> tuple[str, list[Any], boo
     return col, values, numeric
 
 
+def sweep_figures(out: Path, summary: pd.DataFrame, fields: list[str]) -> list[Path]:
+    """One :func:`sweep_figure` per swept field (the condition aside) into ``out/figures``, named
+    ``sweep-<field>.png`` (dots as underscores)."""
+    return [
+        sweep_figure(summary, f, out / "figures" / f"sweep-{f.replace('.', '_')}.png")
+        for f in fields
+        if f != "condition"
+    ]
+
+
 def sweep_figure(summary: pd.DataFrame, field: str, path: Path) -> Path:
     """Mean and 95 % interval of f and of the ZMP variances against one swept field, one line per
     combination of the other swept fields and the condition; the CV of f below."""

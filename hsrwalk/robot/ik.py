@@ -150,7 +150,7 @@ class IkArgs(NamedTuple):
     leg: Vec
     parent: NDArray[np.int64]
     axis: NDArray[np.int64]
-    place_R: Vec
+    place_R: Vec  # noqa: N815 (the kernel's name)
     place_p: Vec
     mass: Vec
     lever: Vec

@@ -192,7 +192,9 @@ class Engine(abc.ABC):
 
     def outcome(self, s: Sensing) -> str | None:
         """``None`` while all is well, else why the run ends: ``"fall"`` or ``"blowup"``."""
-        code = fall_test(bool(s.finite), float(s.max_speed), float(s.base_pos[2]), s.tilt, self.fall)
+        code = fall_test(
+            bool(s.finite), float(s.max_speed), float(s.base_pos[2]), s.tilt, self.fall
+        )
         return OUTCOMES[code]
 
     def __enter__(self) -> Engine:

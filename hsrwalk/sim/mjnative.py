@@ -204,7 +204,9 @@ def _efc(slot: int, i: int) -> float:
 
 
 @njit(cache=True)
-def active_set_change(sign: Vec, force: Vec, wanted: Vec, now: Vec, qacc: Vec, dof, limits: Vec, h: float) -> bool:
+def active_set_change(
+    sign: Vec, force: Vec, wanted: Vec, now: Vec, qacc: Vec, dof, limits: Vec, h: float
+) -> bool:
     """One change of the active set of the torque-limit re-solve; False when it is final.
 
     A limited servo whose limit torque overshoots the velocity its motor asks for is switched back
@@ -424,7 +426,9 @@ def field_offset(data: mujoco.MjData, field: str) -> int:
         return known
     offset = 8 * (_find_qvel(data) + _layout()[2][field])
     if ctypes.c_uint64.from_address(data._address + offset).value != address:
-        raise NativeLayerError(f"mjData.{field}: the field introspect names does not hold its address")
+        raise NativeLayerError(
+            f"mjData.{field}: the field introspect names does not hold its address"
+        )
     _OFFSETS[field] = offset
     return offset
 

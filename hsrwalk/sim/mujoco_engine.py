@@ -207,7 +207,9 @@ def read_state(s) -> tuple[float, float, bool]:
     s.base[:] = s.qpos[0:3] if free else s.xpos[s.torso]
     foot = s.foot
     if foot.shape[0]:
-        soles_kernel(rows[0:4], rows[4:8], frames, foot[0], foot[1], foot[2], foot[3], s.soles, s.zmp)
+        soles_kernel(
+            rows[0:4], rows[4:8], frames, foot[0], foot[1], foot[2], foot[3], s.soles, s.zmp
+        )
     return _torso_state(s.quat, s.base, s.q, s.qvel, s.dof, free)
 
 
@@ -419,7 +421,9 @@ class MujocoEngine(Engine):
         else:
             rows = self._rows
             left, right, total_zmp = self.sole_sensing(rows[0:4], rows[4:8], self._frames.ravel())
-        return Sensing(left, right, total_zmp, args.q, args.base, args.quat, tilt, max_speed, finite)
+        return Sensing(
+            left, right, total_zmp, args.q, args.base, args.quat, tilt, max_speed, finite
+        )
 
     def close(self) -> None:
         """Nothing to release: the model and data go with the engine."""

@@ -38,6 +38,7 @@ from hsrwalk.spec.walk import WalkSpec
 
 Vec = NDArray[np.float64]
 
+
 @dataclass
 class Rollout:
     """The result of one walk.
@@ -86,6 +87,7 @@ def rollout(spec: WalkSpec, keep_trace: bool = True, world: Engine | None = None
     try:
         handle = compiled.compiled_handle(spec, w, keep_trace)
         if handle is not None:
+            assert isinstance(w, compiled.MujocoEngine)
             scorer, end, pattern, rows = compiled.walk_compiled(spec, w, handle)
             return Rollout(scorer.metrics(pattern, end), None, [], rows)
         return _walk(spec, w, keep_trace)

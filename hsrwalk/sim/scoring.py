@@ -157,8 +157,8 @@ def score_sample(k, row, force, zmp_x, zmp_y, c, grf, dev, outside, scored) -> f
     """
     grf[k] = force - c.mg
     phase = row.phase
-    sc = phase == SINGLE_SUPPORT or phase == DOUBLE_SUPPORT
-    sc = sc or (c.window_walk and (phase == INIT or phase == FINAL))
+    sc = phase in (SINGLE_SUPPORT, DOUBLE_SUPPORT)
+    sc = sc or (c.window_walk and phase in (INIT, FINAL))
     scored[k] = sc
     if math.isfinite(zmp_x) and math.isfinite(zmp_y):
         dev[k, 0], dev[k, 1] = zmp_x - row.zmp[0], zmp_y - row.zmp[1]

@@ -12,6 +12,7 @@ from hsrwalk.gait.swing import Cycloid
 from hsrwalk.sim.engine import Engine
 from hsrwalk.spec.walk import WalkSpec
 
+
 def command_of(spec: WalkSpec) -> Command:
     """The initial MWPG command from the gait spec (L defaults to the robot's foot spacing)."""
     c = spec.gait.command

@@ -126,10 +126,8 @@ def cpg_advance(c, before, force: float, mg: float, coef: Vec, cpg: Vec, h) -> b
         Whether the CPG stepped.
     """
     phase = before.phase
-    in_walk = (
-        phase == SINGLE_SUPPORT
-        or phase == DOUBLE_SUPPORT
-        or (phase == INIT and before.phase_time + c.dt >= c.start_time - 1e-9)
+    in_walk = phase in (SINGLE_SUPPORT, DOUBLE_SUPPORT) or (
+        phase == INIT and before.phase_time + c.dt >= c.start_time - 1e-9
     )
     if not in_walk:
         return False
@@ -153,7 +151,7 @@ def height_at(c, phase: int, t: float, h, z_init: Vec, z_final: Vec) -> float:
         return c.zc
     if phase == INIT:
         return quintic_at(z_init, t)[0]
-    if phase == SINGLE_SUPPORT or phase == DOUBLE_SUPPORT:
+    if phase in (SINGLE_SUPPORT, DOUBLE_SUPPORT):
         z = com_of(h.o1, c.zc, c.a_com, c.centred)
         h.dz_last = (z - h.z_last) / c.dt
         h.z_last = z
@@ -280,7 +278,9 @@ class VerticalSchedule:
         if not self.constants.cpg:
             return
         force = sensed.left.force + sensed.right.force
-        if cpg_advance(self.constants, _before(pattern), force, mg, self.coef, self.cpg, self.state):
+        if cpg_advance(
+            self.constants, _before(pattern), force, mg, self.coef, self.cpg, self.state
+        ):
             self.rows.append((pattern.t + self.constants.dt, *self.outputs_pair()))
 
     def outputs_pair(self) -> tuple[float, float]:
