@@ -24,6 +24,19 @@ def lint(session: nox.Session) -> None:
     session.run("mypy", "hsrwalk")
 
 
+#: The lowest MuJoCo that pyproject.toml admits (the highest is what a plain install takes).
+MUJOCO_LOWEST = "4.0.0"
+#: The tests that touch MuJoCo's library and mjData (the compiled physics and its fallback).
+ENGINE_TESTS = ["tests/test_mujoco.py", "tests/test_compiled.py", "tests/test_world.py"]
+
+
+@nox.session
+def mujoco_lowest(session: nox.Session) -> None:
+    """The engine tests on the lowest admitted MuJoCo (.ci/run runs the same commands)."""
+    session.install("-e", ".[dev]", f"mujoco=={MUJOCO_LOWEST}")
+    session.run("pytest", "-n", "2", *ENGINE_TESTS, *session.posargs)
+
+
 @nox.session
 def bench(session: nox.Session) -> None:
     """Benchmarks: ratios measured side by side in one run, written to bench/results.json."""
