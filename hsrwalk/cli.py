@@ -469,11 +469,11 @@ def run_experiment_cmd(
     ):
         table = run_experiment(spec, target, progress=lambda w, r, t: status.update(w), force=force)
     from hsrwalk.experiment.findings import findings
-    from hsrwalk.report.report import means
+    from hsrwalk.report.report import means, phase_means
     from hsrwalk.report.tables import print_report
 
     seed = spec.replicates.seed
-    print_report(means(table, seed), findings(table, seed))
+    print_report(means(table, seed), findings(table, seed), phase_means(table))
     typer.echo(f"run directory: {target}   (next: hsrwalk report {target})")
 
 
@@ -598,8 +598,8 @@ def sweep(
             bar.update(task, completed=done, total=total, status=f"point {done}/{total}")
 
         with _resumable(f"hsrwalk sweep {spec_file} --out {target}"):
-            _, summary = run_sweep(spec, target, show)
-    sweep_figures(target, summary, swept(spec))
+            table, summary = run_sweep(spec, target, show)
+    sweep_figures(target, summary, swept(spec), table)
     print_sweep(summary)
     typer.echo(f"run directory: {target}")
 
@@ -761,11 +761,11 @@ def report(
                       compare_findings_table(c["findings"], labels)])  # type: ignore[arg-type]  # fmt: skip
         typer.echo(f"wrote {c['path']}")
         return
-    from hsrwalk.report.report import make_report
+    from hsrwalk.report.report import make_report, phase_means
     from hsrwalk.report.tables import print_report
 
     out = make_report(run_dir, history)
-    print_report(out["means"], out["findings"])
+    print_report(out["means"], out["findings"], phase_means(out["table"]))
     for f in out["figures"]:  # type: ignore[attr-defined]
         typer.echo(f"wrote {f}")
     typer.echo(f"wrote {run_dir / 'report.md'}")

@@ -12,7 +12,6 @@ from hypothesis import strategies as st
 from hsrwalk.gait import kernels as gk
 from hsrwalk.gait.lipm import PiecewiseZmp, propagate
 from hsrwalk.gait.swing import eval_quintic, hermite
-from hsrwalk.libm import POW
 
 x = st.floats(-0.2, 0.2)
 v = st.floats(-1.0, 1.0)
@@ -21,15 +20,12 @@ TC = 0.1562
 
 
 def _hermite_reference(p0, v0, p1, v1, duration, t):
-    """The Hermite spline in plain Python floats, as first written (``**`` is libm's pow)."""
+    """The Hermite spline in plain Python floats (powers as products, as the kernel has them)."""
     s = min(max(t / duration, 0.0), 1.0)
-    h00, h10, h01, h11 = (
-        2 * s**3 - 3 * s**2 + 1,
-        s**3 - 2 * s**2 + s,
-        -2 * s**3 + 3 * s**2,
-        s**3 - s**2,
-    )
-    d00, d10, d01, d11 = 6 * s**2 - 6 * s, 3 * s**2 - 4 * s + 1, -6 * s**2 + 6 * s, 3 * s**2 - 2 * s
+    s2 = s * s
+    s3 = s2 * s
+    h00, h10, h01, h11 = 2 * s3 - 3 * s2 + 1, s3 - 2 * s2 + s, -2 * s3 + 3 * s2, s3 - s2
+    d00, d10, d01, d11 = 6 * s2 - 6 * s, 3 * s2 - 4 * s + 1, -6 * s2 + 6 * s, 3 * s2 - 2 * s
     pos = tuple(h00 * a + h10 * duration * va + h01 * b + h11 * duration * vb
                 for a, va, b, vb in zip(p0, v0, p1, v1, strict=True))  # fmt: skip
     vel = tuple((d00 * a + d10 * duration * va + d01 * b + d11 * duration * vb) / duration
@@ -86,7 +82,7 @@ def test_single_support_yaw_is_the_smoothstep(yaw0, yaw1, tau):
     plan["duration"], plan["yaw_from"], plan["yaw_to"] = 0.8, yaw0, yaw1
     plan["zmp_x"]["pieces"] = plan["zmp_y"]["pieces"] = 1
     out = np.zeros(1, gk.SINGLE_STATE)[0]
-    gk.single_into(plan, tau, TC, POW, out)
+    gk.single_into(plan, tau, TC, out)
     u = min(max(tau / 0.8, 0.0), 1.0)
-    assert out["swing_yaw"] == yaw0 + (3 * u**2 - 2 * u**3) * (yaw1 - yaw0)
+    assert out["swing_yaw"] == yaw0 + (3 * (u * u) - 2 * (u * u * u)) * (yaw1 - yaw0)
     assert out["progress"] == tau / 0.8

@@ -383,8 +383,8 @@ def test_unused_features_are_off(robot_spec):
 
 def test_without_the_jit_mujoco_steps_through_its_bindings(tmp_path):
     """With NUMBA_DISABLE_JIT=1 (the kernels as Python) the engine takes the bindings' path (its
-    compiled calls into MuJoCo cannot run as Python) and steps; the swing spline's powers are still
-    libm's, so hermite gives the compiled values bit for bit."""
+    compiled calls into MuJoCo cannot run as Python) and steps; the swing spline's powers are
+    products, so hermite gives the compiled values bit for bit."""
     import json
     import os
     import subprocess

@@ -36,10 +36,15 @@ from hsrwalk.optim.evaluators import Evaluator, make_evaluator
 from hsrwalk.spec.experiment import ExperimentSpec, MaxStepSpec, Perturbation
 from hsrwalk.spec.walk import WalkSpec
 
+#: f by gait phase (:mod:`hsrwalk.sim.phases`) and the CPG's lag behind the gait, per walk.
+PHASE_COLUMNS = (
+    "f_touchdown_N", "f_liftoff_N", "f_single_N", "f_double_N", "f_other_N", "cpg_lag_mean_ms",
+    "cpg_lag_max_ms", "cpg_lag_drift_ms",
+)  # fmt: skip
 RESULT_COLUMNS = (
     "perturbation", "replicate", "seed", "condition", "protocol", "step_length_cm", "f_N",
-    "zmp_var_x_cm2", "zmp_var_y_cm2", "max_step_cm", "replicate_max_step_cm", "max_step_capped",
-    "fell", "outcome", "n_steps", "walk_dir",
+    "zmp_var_x_cm2", "zmp_var_y_cm2", *PHASE_COLUMNS, "max_step_cm", "replicate_max_step_cm",
+    "max_step_capped", "fell", "outcome", "n_steps", "walk_dir",
 )  # fmt: skip
 
 Progress = Callable[[str, int, int], None]
@@ -339,6 +344,7 @@ def result_table(
                     "protocol": protocol, "step_length_cm": 100 * step,
                     "f_N": m.get("f_N", math.nan), "zmp_var_x_cm2": m.get("zmp_var_x_cm2", math.nan),
                     "zmp_var_y_cm2": m.get("zmp_var_y_cm2", math.nan),
+                    **{col: m.get(col, math.nan) for col in PHASE_COLUMNS},
                     "max_step_cm": 100 * s.result, "replicate_max_step_cm": 100 * own[r],
                     "max_step_capped": s.capped, "fell": bool(m.get("fell", False)),
                     "outcome": m.get("outcome"), "n_steps": m.get("n_steps", 0),

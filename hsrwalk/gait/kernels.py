@@ -2,8 +2,8 @@
 
 These are the arithmetic of :mod:`hsrwalk.gait.lipm`, :mod:`hsrwalk.gait.swing` and the MWPG's
 per-sample evaluation, written once, here, and called from Python and from the compiled walk loop
-alike; each keeps the operations and their order of the plain-Python code it replaced (powers go
-through :func:`hsrwalk.libm.call_pow`, as CPython's ``**`` does), so the values are unchanged.
+alike. Powers are products (``s * s``, ``s * s * s``): the same bits compiled and as Python
+(``NUMBA_DISABLE_JIT=1``), with nothing to keep equal to a second implementation.
 """
 
 from __future__ import annotations
@@ -13,8 +13,6 @@ import math
 import numpy as np
 from numba import njit
 from numpy.typing import NDArray
-
-from hsrwalk.libm import call_pow
 
 Vec = NDArray[np.float64]
 
@@ -114,12 +112,12 @@ def zmp_at(zmp, t: float) -> float:
 
 
 @njit(cache=True)
-def hermite_into(p0, v0, p1, v1, duration, t, pw, pos, vel) -> None:
+def hermite_into(p0, v0, p1, v1, duration, t, pos, vel) -> None:
     """Cubic Hermite spline per component at ``t`` (clamped): position into ``pos``, velocity into
-    ``vel`` (see :func:`hsrwalk.gait.swing.hermite`); ``pw`` is :data:`hsrwalk.libm.POW`."""
+    ``vel`` (see :func:`hsrwalk.gait.swing.hermite`)."""
     s = pymin(pymax(t / duration, 0.0), 1.0)
-    s2: float = call_pow(pw, s, 2.0)  # type: ignore[call-arg]
-    s3: float = call_pow(pw, s, 3.0)
+    s2 = s * s
+    s3 = s2 * s
     h00, h10, h01, h11 = 2 * s3 - 3 * s2 + 1, s3 - 2 * s2 + s, -2 * s3 + 3 * s2, s3 - s2
     d00, d10, d01, d11 = 6 * s2 - 6 * s, 3 * s2 - 4 * s + 1, -6 * s2 + 6 * s, 3 * s2 - 2 * s
     T = duration
@@ -165,7 +163,7 @@ SINGLE_STATE = np.dtype(
 
 
 @njit(cache=True)
-def single_into(plan, tau: float, tc: float, pw: int, out) -> None:
+def single_into(plan, tau: float, tc: float, out) -> None:
     """A single support's sample at ``tau`` [s] into the phase, from its :data:`SINGLE` plan, into
     the :data:`SINGLE_STATE` record ``out``."""
     t = tau - plan.start
@@ -179,17 +177,17 @@ def single_into(plan, tau: float, tc: float, pw: int, out) -> None:
     out.zmp[0], out.zmp[1] = px + (c * zx - s * zy), py + (s * zx + c * zy)
     T = plan.duration - plan.start
     hermite_into(
-        plan.swing_from, plan.swing_vel, plan.swing_to, np.zeros(2), T, t, pw, out.swing,
+        plan.swing_from, plan.swing_vel, plan.swing_to, np.zeros(2), T, t, out.swing,
         out.swing_vel,
     )  # fmt: skip
     u = pymin(pymax(t / T, 0.0), 1.0)
-    ease = 3 * call_pow(pw, u, 2.0) - 2 * call_pow(pw, u, 3.0)  # type: ignore[call-arg]
+    ease = 3 * (u * u) - 2 * (u * u * u)
     out.swing_yaw = plan.yaw_from + ease * (plan.yaw_to - plan.yaw_from)
     out.progress = tau / plan.duration
 
 
 @njit(cache=True)
-def phase_row(P, tau: float, t: float, step: int, pw: int, row) -> None:
+def phase_row(P, tau: float, t: float, step: int, row) -> None:
     """One sample of the pattern into the :data:`SAMPLE` record ``row``.
 
     Args:
@@ -197,7 +195,6 @@ def phase_row(P, tau: float, t: float, step: int, pw: int, row) -> None:
         tau: Time into the phase [s].
         t: Time since the walk began [s].
         step: The current or last single support's index.
-        pw: :data:`hsrwalk.libm.POW`.
         row: Out; a swing sole's z is 0 (the caller sets its lift).
     """
     code = P.code
@@ -210,7 +207,7 @@ def phase_row(P, tau: float, t: float, step: int, pw: int, row) -> None:
         row.progress = tau / P.duration
     elif code == SINGLE_SUPPORT:
         out = np.empty(1, SINGLE_STATE)[0]
-        single_into(P.plan, tau, P.tc, pw, out)
+        single_into(P.plan, tau, P.tc, out)
         row.com[:], row.com_vel[:], row.zmp[:] = out.com, out.com_vel, out.zmp
         swing = 1 - P.support
         row.support, row.swing = P.support, swing
@@ -234,7 +231,7 @@ def phase_row(P, tau: float, t: float, step: int, pw: int, row) -> None:
 
 
 @njit(cache=True)
-def phase_rows(P, clock, dt, duration, step, upto, pw, before, rows, n) -> int:
+def phase_rows(P, clock, dt, duration, step, upto, before, rows, n) -> int:
     """Samples of the current phase into ``rows`` from row ``n`` up to ``upto``, stopping before
     the one that ends the phase (and at the walk's end): the MWPG's clock, bit for bit.
 
@@ -261,6 +258,6 @@ def phase_rows(P, clock, dt, duration, step, upto, pw, before, rows, n) -> int:
         b.time_left = pymax(duration - pt - dt, 0.0)
         clock.sample += 1
         clock.t, clock.phase_time = clock.sample * dt, nxt
-        phase_row(P, nxt, clock.t, step, pw, rows[n])
+        phase_row(P, nxt, clock.t, step, rows[n])
         n += 1
     return n

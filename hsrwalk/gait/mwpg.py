@@ -41,7 +41,6 @@ from hsrwalk.gait.lipm import (
     time_constant,
 )
 from hsrwalk.gait.swing import Cycloid, eval_quintic, quintic
-from hsrwalk.libm import POW
 from hsrwalk.scalar import mat_t_vec, mat_vec
 
 Vec = NDArray[np.float64]
@@ -201,7 +200,7 @@ class _SinglePlan:
         """:func:`~hsrwalk.gait.kernels.single_into` at ``tau`` into the phase (a new
         :data:`~hsrwalk.gait.kernels.SINGLE_STATE` record)."""
         out = np.zeros(1, gk.SINGLE_STATE)[0]
-        gk.single_into(self.packed, tau, tc, POW, out)
+        gk.single_into(self.packed, tau, tc, out)
         return out
 
 
@@ -624,7 +623,7 @@ class Mwpg:
     def _fill(self, row: np.void) -> None:
         """The sample at the current time into ``row`` (a :data:`~hsrwalk.gait.kernels.SAMPLE`
         record), the swing sole lifted."""
-        gk.phase_row(self._params(), self.phase_time, self.t, self.step, POW, row)
+        gk.phase_row(self._params(), self.phase_time, self.t, self.step, row)
         swing = int(row["swing"])
         if swing < 2:
             row["feet"][swing]["pos"][2] = self.vertical(float(row["progress"]))
@@ -646,8 +645,8 @@ class Mwpg:
         clock = np.zeros(1, gk.CLOCK)[0]
         clock["sample"], clock["t"], clock["phase_time"] = self.k, self.t, self.phase_time
         n = gk.phase_rows(
-            self._params(), clock, self.dt, self._phase_duration(), self.step, upto, POW, before,
-            rows, n,
+            self._params(), clock, self.dt, self._phase_duration(), self.step, upto, before, rows,
+            n,
         )  # fmt: skip
         self.k, self.t, self.phase_time = (clock[f].item() for f in ("sample", "t", "phase_time"))
         return n

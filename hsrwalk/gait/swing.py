@@ -15,7 +15,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hsrwalk.gait.kernels import cycloid, hermite_into, quintic_at
-from hsrwalk.libm import POW
 
 Vec = NDArray[np.float64]
 
@@ -34,7 +33,7 @@ def hermite(
     """
     arrays = [np.asarray(a, dtype=np.float64) for a in (p0, v0, p1, v1)]
     pos, vel = np.empty(len(arrays[0])), np.empty(len(arrays[0]))
-    hermite_into(*arrays, float(duration), float(t), POW, pos, vel)  # type: ignore[call-arg]
+    hermite_into(*arrays, float(duration), float(t), pos, vel)  # type: ignore[call-arg]
     return tuple(pos.tolist()), tuple(vel.tolist())
 
 

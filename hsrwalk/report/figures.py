@@ -10,7 +10,7 @@ import pandas as pd
 
 from hsrwalk.geometry import sole_corners
 from hsrwalk.io import atomic_write
-from hsrwalk.report.tables import LABELS
+from hsrwalk.report.tables import LABELS, SHORT
 
 CONDITIONS = ("constant", "cpg", "cpg-feedback")
 
@@ -161,14 +161,77 @@ def _axis_values(summary: pd.DataFrame, field: str) -> tuple[str, list[Any], boo
     return col, values, numeric
 
 
-def sweep_figures(out: Path, summary: pd.DataFrame, fields: list[str]) -> list[Path]:
+def sweep_figures(
+    out: Path, summary: pd.DataFrame, fields: list[str], table: pd.DataFrame | None = None
+) -> list[Path]:
     """One :func:`sweep_figure` per swept field (the condition aside) into ``out/figures``, named
-    ``sweep-<field>.png`` (dots as underscores)."""
-    return [
+    ``sweep-<field>.png`` (dots as underscores); for a gain map (both feedback gains swept, and
+    the sweep's walks ``table`` given), :func:`gain_map_figure` instead of the gains' figures, and
+    ``gain-map.csv``."""
+    from hsrwalk.experiment.gain_map import GAINS, gain_map, is_gain_map
+
+    made: list[Path] = []
+    if table is not None and is_gain_map(fields):
+        gmap = gain_map(table, fields)
+        atomic_write(out / "gain-map.csv", lambda tmp: gmap.to_csv(tmp, index=False))
+        made.append(gain_map_figure(gmap, fields, out / "figures" / "gain-map.png"))
+        fields = [f for f in fields if f not in GAINS]
+    made += [
         sweep_figure(summary, f, out / "figures" / f"sweep-{f.replace('.', '_')}.png")
         for f in fields
         if f != "condition"
     ]
+    return made
+
+
+def _map_panel(ax: Any, g: pd.DataFrame, axes: tuple[list[float], list[float]], norm: Any) -> Any:
+    """One map's heatmap of ratios on ``ax``, with its marks (see :func:`gain_map_figure`)."""
+    from hsrwalk.experiment.gain_map import GAINS
+
+    kc, kf = axes
+    grid = np.full((len(kf), len(kc)), np.nan)
+    for _, r in g.iterrows():
+        i, j = kf.index(r[GAINS[1]]), kc.index(r[GAINS[0]])
+        grid[i, j] = r["ratio"]
+        if r["excludes_1"]:
+            ax.plot(j, i, "o", ms=3, color="k")
+        if r["completed"] < r["walks"]:
+            ax.plot(j, i, "x", ms=7, color="k")
+    im = ax.imshow(grid, origin="lower", cmap="RdBu_r", norm=norm, aspect="auto")
+    ax.set_xticks(range(len(kc)), [f"{v:g}" for v in kc], rotation=60, fontsize=7)
+    ax.set_yticks(range(len(kf)), [f"{v:g}" for v in kf], fontsize=7)
+    ax.set_xlabel("k_com [1/N]")
+    ax.set_ylabel("k_foot [1/N]")
+    return im
+
+
+def gain_map_figure(gmap: pd.DataFrame, fields: list[str], path: Path, title: str = "") -> Path:
+    """Heatmaps of f with feedback relative to f without, over (k_com, k_foot), a panel per
+    combination of the other swept fields (e.g. the law); a dot where the 95 % interval excludes
+    1, a cross where not every walk completed, a ring at the best point."""
+    from matplotlib.colors import TwoSlopeNorm
+
+    from hsrwalk.experiment.gain_map import GAINS, best_points, map_groups, maps
+
+    plt = _plt()
+    groups = map_groups(gmap, fields)
+    panels = maps(gmap, groups)
+    axes_values = (sorted(set(gmap[GAINS[0]])), sorted(set(gmap[GAINS[1]])))
+    ratios = gmap["ratio"][gmap["ratio"].map(np.isfinite)]
+    lo, hi = min(float(ratios.min()), 0.99), max(float(ratios.max()), 1.01)
+    norm = TwoSlopeNorm(vcenter=1.0, vmin=lo, vmax=hi)
+    fig, axs = plt.subplots(1, len(panels), figsize=(4.6 * len(panels) + 1.2, 4.2), squeeze=False)
+    best = dict(maps(best_points(gmap, fields), groups))
+    for ax, (key, g) in zip(axs[0], panels, strict=True):
+        im = _map_panel(ax, g, axes_values, norm)
+        for _, r in best.get(key, g.iloc[:0]).iterrows():
+            x, y = axes_values[0].index(r[GAINS[0]]), axes_values[1].index(r[GAINS[1]])
+            ax.plot(x, y, "o", ms=12, mfc="none", color="k")
+        ax.set_title(", ".join(str(v) for v in key) or "map", fontsize=9)
+    fig.colorbar(im, ax=axs[0].tolist(), label="f with feedback / f without")
+    fig.suptitle(title or "f relative to no feedback (dot: 95 % interval excludes 1; x: a walk "
+                 "did not complete; ring: best)", fontsize=9)  # fmt: skip
+    return _save(fig, path)
 
 
 def sweep_figure(summary: pd.DataFrame, field: str, path: Path) -> Path:
@@ -254,5 +317,37 @@ def f_box_figure(table: pd.DataFrame, path: Path) -> Path:
         ax.set_title(LABELS.get(cond, cond), fontsize=8)
         ax.set_ylabel("f [N]")
     fig.suptitle("f over the replicates, per condition and protocol", fontsize=10)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+#: f's parts (:data:`hsrwalk.sim.phases.F_PARTS`) as results.csv names them, and their labels.
+F_PART_COLUMNS = {
+    "f_touchdown_N": "touchdown", "f_liftoff_N": "lift-off", "f_single_N": "single support",
+    "f_double_N": "double support", "f_other_N": "weight shift, closing",
+}  # fmt: skip
+
+
+def f_phases_figure(table: pd.DataFrame, path: Path) -> Path:
+    """Stacked bars of f's mean parts by gait phase (:mod:`hsrwalk.sim.phases`), one bar per
+    condition and protocol, over the completed walks."""
+    plt = _plt()
+    done = table[table["outcome"] == "completed"]
+    groups = [
+        (p, c) for p in dict.fromkeys(done["protocol"]) for c in CONDITIONS
+        if len(done[(done["protocol"] == p) & (done["condition"] == c)])
+    ]  # fmt: skip
+    fig, ax = plt.subplots(figsize=(1.3 * len(groups) + 2.5, 3.6))
+    bottom = np.zeros(len(groups))
+    for col, label in F_PART_COLUMNS.items():
+        rows = [done[(done["protocol"] == p) & (done["condition"] == c)] for p, c in groups]
+        v = np.array([r[col].mean() for r in rows])
+        ax.bar(range(len(groups)), v, bottom=bottom, label=label)
+        bottom += v
+    names = [f"{SHORT.get(c, c)}\n{p}" for p, c in groups]
+    ax.set_xticks(range(len(groups)), names, fontsize=8)
+    ax.set_ylabel("f [N]")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0))
+    ax.set_title("f by gait phase (means over the replicates)", fontsize=10)
     fig.tight_layout()
     return _save(fig, path)

@@ -10,6 +10,7 @@ import pandas as pd
 
 from hsrwalk.errors import RunDirError
 from hsrwalk.experiment.findings import findings, summary
+from hsrwalk.experiment.run import PHASE_COLUMNS
 from hsrwalk.io import atomic_write, atomic_write_text
 from hsrwalk.paper import PAPER
 from hsrwalk.record.trace import read_trace
@@ -65,6 +66,15 @@ def means(table: pd.DataFrame, seed: int = 0) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def phase_means(table: pd.DataFrame) -> pd.DataFrame:
+    """Per protocol and condition, over the completed walks: the mean f, its mean parts by gait
+    phase (:mod:`hsrwalk.sim.phases`) [N] and the CPG's mean lag behind the gait [ms]."""
+    cols = ["f_N", *(c for c in PHASE_COLUMNS if c in table.columns)]
+    done = table[table["outcome"] == "completed"]
+    out = done.groupby(["protocol", "condition"], sort=False)[cols].mean().reset_index()
+    return out
+
+
 def markdown_table(df: pd.DataFrame, floatfmt: str = ".3f") -> str:
     """A Markdown table of ``df`` (floats with ``floatfmt``, NaN as "-")."""
     cols = list(df.columns)
@@ -94,7 +104,8 @@ def run_spec(run_dir: Path) -> ExperimentSpec | None:
 
 
 def make_report(run_dir: Path, history: Path | None = None) -> dict[str, object]:
-    """Write ``report.md``, ``report.csv`` (means), ``findings.csv`` and ``figures/*.png``."""
+    """Write ``report.md``, ``report.csv`` (means), ``findings.csv`` and ``figures/*.png``;
+    returns the means, findings, figures and the results table."""
     table = load_results(run_dir)
     seed = run_seed(run_dir)
     m, f = means(table, seed), findings(table, seed)
@@ -102,7 +113,7 @@ def make_report(run_dir: Path, history: Path | None = None) -> dict[str, object]
     atomic_write(run_dir / "findings.csv", lambda tmp: f.to_csv(tmp, index=False))
     figs = _figures(run_dir, table, history)
     atomic_write_text(run_dir / "report.md", _markdown(run_dir, table, m, f, figs))
-    return {"means": m, "findings": f, "figures": figs}
+    return {"means": m, "findings": f, "figures": figs, "table": table}
 
 
 def _markdown(
@@ -129,6 +140,15 @@ def _markdown(
             "lies on the paper's side of 1, `contradicted` on the other, `inconclusive` across it.",
             "",
             markdown_table(f),
+            "",
+            "## f by gait phase",
+            "",
+            "Means over the completed walks: f's parts in the touchdown and lift-off windows, the "
+            "rest of the single and double supports and the rest of the walk [N], which add up to "
+            "f; the lag of o1's downward zero crossing behind each touchdown (mean, largest, drift "
+            "per step) [ms].",
+            "",
+            markdown_table(phase_means(table), ".1f"),
             "",
             "## Figures",
             "",
@@ -164,6 +184,8 @@ def _figures(run_dir: Path, table: pd.DataFrame, history: Path | None) -> list[P
         made.append(figures.grf_figure(nominal, mg, out / "fig08_11_13_grf.png"))
         made.append(figures.grf_band_figure(every, out / "grf_band.png"))
     made.append(figures.f_box_figure(table, out / "f_box.png"))
+    if set(PHASE_COLUMNS) <= set(table.columns):
+        made.append(figures.f_phases_figure(table, out / "f_phases.png"))
     if "cpg" in nominal:
         made.append(figures.cpg_figure(nominal["cpg"], out / "fig09_cpg.png"))
     if "cpg-feedback" in nominal:
@@ -174,4 +196,6 @@ def _figures(run_dir: Path, table: pd.DataFrame, history: Path | None) -> list[P
     return made
 
 
-__all__ = ["load_results", "make_report", "markdown_table", "means", "run_seed", "run_spec"]
+__all__ = [
+    "load_results", "make_report", "markdown_table", "means", "phase_means", "run_seed", "run_spec",
+]  # fmt: skip

@@ -108,9 +108,23 @@ def print_tables(tables: list[Any], width: int | None = None) -> str:
     return console.export_text()
 
 
-def print_report(m: pd.DataFrame, f: pd.DataFrame) -> str:
-    """Print the means and the findings of a replicated experiment; returns the text."""
-    return print_tables([*means_tables(m), findings_table(f)])
+def phase_table(pm: pd.DataFrame) -> Any:
+    """f by gait phase and the CPG's lag behind the gait (:func:`hsrwalk.report.report.phase_means`)."""
+    t = _table("f by gait phase, N (means); CPG lag behind touchdown, ms",
+               ["protocol", "cond", "f", "touch", "lift", "single", "double", "other", "lag"], 2)  # fmt: skip
+    parts = ("f_touchdown_N", "f_liftoff_N", "f_single_N", "f_double_N", "f_other_N")
+    for _, r in pm.iterrows():
+        cond = SHORT.get(str(r["condition"]), str(r["condition"]))
+        t.add_row(str(r["protocol"]), cond, _fmt(r["f_N"], 0),
+                  *(_fmt(r.get(c, math.nan), 0) for c in parts), _fmt(r.get("cpg_lag_mean_ms", math.nan), 1))  # fmt: skip
+    return t
+
+
+def print_report(m: pd.DataFrame, f: pd.DataFrame, pm: pd.DataFrame | None = None) -> str:
+    """Print the means, the findings and (``pm``) f by gait phase of a replicated experiment;
+    returns the text."""
+    phases = [phase_table(pm)] if pm is not None and len(pm) else []
+    return print_tables([*means_tables(m), findings_table(f), *phases])
 
 
 def robot_table(name: str, model: RobotModel, com_height: float, report: StandReport) -> Any:

@@ -105,6 +105,7 @@ class ScoreArrays(NamedTuple):
     dev: Vec
     outside: Vec
     scored: NDArray[np.bool_]
+    phase: NDArray[np.int64]
 
 
 class PatternEnd(NamedTuple):
@@ -147,7 +148,9 @@ def _sense(k, row, c, native, score, loop) -> int:
     fr = s.soles[1, 0] if s.soles[1, 0] > 0.0 else 0.0
     loop.force = fl + fr
     g = score
-    score_sample(k, row, loop.force, s.zmp[0], s.zmp[1], c.score, g.grf, g.dev, g.outside, g.scored)
+    score_sample(
+        k, row, loop.force, s.zmp[0], s.zmp[1], c.score, g.grf, g.dev, g.outside, g.scored, g.phase
+    )
     return fall_test(finite, speed, s.base[2], tilt, c.fall)
 
 

@@ -45,11 +45,10 @@ from typing import NamedTuple
 
 import mujoco
 import numpy as np
-from numba import njit
+from numba import config, njit
 from numpy.typing import NDArray
 
 from hsrwalk.errors import SpecError
-from hsrwalk.libm import JIT_DISABLED
 from hsrwalk.robot.model import RobotModel
 from hsrwalk.robot.sides import SIDES
 from hsrwalk.sim.engine import Engine, Sensing
@@ -272,7 +271,7 @@ class MujocoEngine(Engine):
     def _native_step(self) -> NativeStep | None:
         """The compiled physics of this engine, or None (logged) when MuJoCo's library or
         ``mjData`` are not what it is written for, or numba's JIT is off."""
-        if JIT_DISABLED:
+        if getattr(config, "DISABLE_JIT", False):
             _fall_back("NUMBA_DISABLE_JIT is set")
             return None
         try:  # after a forward: the servo rows exist

@@ -89,7 +89,7 @@ def rollout(spec: WalkSpec, keep_trace: bool = True, world: Engine | None = None
         if handle is not None:
             assert isinstance(w, compiled.MujocoEngine)
             scorer, end, pattern, rows = compiled.walk_compiled(spec, w, handle)
-            return Rollout(scorer.metrics(pattern, end), None, [], rows)
+            return Rollout(scorer.metrics(pattern, end, rows), None, [], rows)
         return _walk(spec, w, keep_trace)
     finally:
         if own:
@@ -133,9 +133,10 @@ def _walk(spec: WalkSpec, world: Engine, keep_trace: bool) -> Rollout:
         end.outcome = world.outcome(sensed)
         if end.outcome is not None:
             break
+    rows = height.trace()
     return Rollout(
-        scorer.metrics(pattern, end),
+        scorer.metrics(pattern, end, rows),
         trace.frame(world.model) if trace is not None else None,
         list(pattern.events),
-        height.trace(),
+        rows,
     )

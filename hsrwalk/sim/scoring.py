@@ -16,6 +16,7 @@ from numpy.typing import NDArray
 
 from hsrwalk.gait.kernels import DOUBLE_SUPPORT, FINAL, INIT, SINGLE_SUPPORT
 from hsrwalk.geometry import support_distance
+from hsrwalk.sim import phases as gait_phases
 from hsrwalk.sim.engine import Sensing
 from hsrwalk.spec.walk import WalkSpec
 
@@ -74,6 +75,15 @@ class WalkMetrics:
         zmp_outside_frac: Fraction of scored samples with a ZMP whose measured ZMP lies more than
             :data:`ZMP_TOL` outside the planned support polygon (NaN without any).
         zmp_max_outside_cm: The largest such distance [cm].
+        f_touchdown_N: f's part in the touchdown windows (:mod:`hsrwalk.sim.phases`) [N].
+        f_liftoff_N: Its part in the lift-off windows [N].
+        f_single_N: Its part in the rest of the single supports [N].
+        f_double_N: Its part in the rest of the double supports [N].
+        f_other_N: Its part in the weight shift and the closing phase (window ``walk``) [N].
+        cpg_lag_mean_ms: Mean lag of o1's downward zero crossing behind the touchdown it should
+            meet (NaN without a CPG) [ms].
+        cpg_lag_max_ms: The largest |lag| [ms].
+        cpg_lag_drift_ms: The lag's change per step (least-squares slope) [ms].
     """
 
     condition: str
@@ -93,6 +103,14 @@ class WalkMetrics:
     duration_s: float
     zmp_outside_frac: float
     zmp_max_outside_cm: float
+    f_touchdown_N: float  # noqa: N815
+    f_liftoff_N: float  # noqa: N815
+    f_single_N: float  # noqa: N815
+    f_double_N: float  # noqa: N815
+    f_other_N: float  # noqa: N815
+    cpg_lag_mean_ms: float
+    cpg_lag_max_ms: float
+    cpg_lag_drift_ms: float
 
     def to_dict(self) -> dict[str, Any]:
         """The metrics as a JSON-ready mapping, in field order."""
@@ -136,7 +154,7 @@ class ScoreConstants(NamedTuple):
 
 
 @njit(cache=True)
-def score_sample(k, row, force, zmp_x, zmp_y, c, grf, dev, outside, scored) -> float:
+def score_sample(k, row, force, zmp_x, zmp_y, c, grf, dev, outside, scored, phase) -> float:
     """Score sample ``k``: its GRF error, ZMP deviation and ZMP excursion.
 
     Args:
@@ -151,14 +169,15 @@ def score_sample(k, row, force, zmp_x, zmp_y, c, grf, dev, outside, scored) -> f
         outside: Out: the ZMP's distance outside the planned soles on the ground (within
             :data:`GROUND_TOL` of it) per scored sample [m].
         scored: Out: whether each sample is in the metrics window.
+        phase: Out: each sample's phase code.
 
     Returns:
         The GRF error F_l + F_r - m g [N].
     """
     grf[k] = force - c.mg
-    phase = row.phase
-    sc = phase in (SINGLE_SUPPORT, DOUBLE_SUPPORT)
-    sc = sc or (c.window_walk and phase in (INIT, FINAL))
+    code = phase[k] = row.phase
+    sc = code in (SINGLE_SUPPORT, DOUBLE_SUPPORT)
+    sc = sc or (c.window_walk and code in (INIT, FINAL))
     scored[k] = sc
     if math.isfinite(zmp_x) and math.isfinite(zmp_y):
         dev[k, 0], dev[k, 1] = zmp_x - row.zmp[0], zmp_y - row.zmp[1]
@@ -189,6 +208,7 @@ class WalkScorer:
     dev: Vec = field(init=False)
     outside: Vec = field(init=False)
     scored: NDArray[np.bool_] = field(init=False)
+    phase: NDArray[np.int64] = field(init=False)
     k: int = 0
 
     def __post_init__(self) -> None:
@@ -196,15 +216,16 @@ class WalkScorer:
         self.dev = np.full((self.n_max, 2), np.nan)
         self.outside = np.zeros(self.n_max)
         self.scored = np.zeros(self.n_max, dtype=bool)
+        self.phase = np.zeros(self.n_max, dtype=np.int64)
         foot = self.spec.robot.legs.foot
         self.constants = ScoreConstants(
             self.mg, self.spec.metrics.window == "walk", foot.length, foot.width
         )
 
     @property
-    def arrays(self) -> tuple[Vec, Vec, Vec, NDArray[np.bool_]]:
-        """(grf, dev, outside, scored): what :func:`score_sample` writes."""
-        return self.grf, self.dev, self.outside, self.scored
+    def arrays(self) -> tuple[Vec, Vec, Vec, NDArray[np.bool_], NDArray[np.int64]]:
+        """(grf, dev, outside, scored, phase): what :func:`score_sample` writes."""
+        return self.grf, self.dev, self.outside, self.scored, self.phase
 
     def add(self, row: np.void, s: Sensing) -> float:
         """Score one sample (:func:`score_sample`) from its pattern row (a
@@ -215,9 +236,19 @@ class WalkScorer:
         self.k += 1
         return float(err)
 
-    def metrics(self, pattern: PatternState, end: WalkEnd) -> WalkMetrics:
-        """The walk's :class:`WalkMetrics` from the samples scored so far."""
+    def parts(self) -> dict[str, float]:
+        """f's part in each window of :data:`hsrwalk.sim.phases.F_PARTS` [N], so far."""
         k, dt = self.k, self.spec.sim.control_period
+        window = round(self.spec.metrics.transition_window / dt)
+        return gait_phases.f_parts(self.grf[:k], self.phase[:k], self.scored[:k], window)
+
+    def metrics(self, pattern: PatternState, end: WalkEnd, cpg: Vec | None = None) -> WalkMetrics:
+        """The walk's :class:`WalkMetrics` from the samples scored so far (``cpg``: the CPG's
+        rows (t [s], o1, o2), for its lag behind the gait)."""
+        k, dt = self.k, self.spec.sim.control_period
+        parts = self.parts()
+        rows = cpg if cpg is not None else np.zeros((0, 3))
+        lag = gait_phases.cpg_lag(rows, self.phase[:k], dt)
         scored, dev = self.scored[:k], self.dev[:k]
         d = dev[scored]
         d = d[np.all(np.isfinite(d), axis=1)]
@@ -232,7 +263,7 @@ class WalkScorer:
             outcome=end.status,
             fell=bool(fell),
             fall_time_s=float(k * dt) if fell else None,
-            f_N=float(np.sum(np.abs(self.grf[:k][scored]))),
+            f_N=gait_phases.f_total(parts),
             zmp_var_x_cm2=float(var[0]),
             zmp_var_y_cm2=float(var[1]),
             zmp_rms_cm=rms,
@@ -244,4 +275,8 @@ class WalkScorer:
             duration_s=float(k * dt),
             zmp_outside_frac=float(n_out / n_zmp) if n_zmp else float("nan"),
             zmp_max_outside_cm=float(100 * np.max(self.outside[:k])) if k else 0.0,
+            **{f"f_{name}_N": value for name, value in parts.items()},
+            cpg_lag_mean_ms=lag[0],
+            cpg_lag_max_ms=lag[1],
+            cpg_lag_drift_ms=lag[2],
         )

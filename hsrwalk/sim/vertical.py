@@ -68,6 +68,7 @@ class HeightConstants(NamedTuple):
         a_foot: A_foot of eq. (6) [m].
         centred: Eq. (5)'s centred reading (else the dip reading).
         foot_height: The cycloid's lift in the constant-height condition [m].
+        signed: Eq. (7)'s signed reading, feed = k (sum F - m g) (else k |sum F - m g|).
     """
 
     cpg: bool
@@ -83,6 +84,7 @@ class HeightConstants(NamedTuple):
     a_foot: float
     centred: bool
     foot_height: float
+    signed: bool
 
 
 def height_constants(spec: WalkSpec) -> HeightConstants:
@@ -105,13 +107,15 @@ def height_constants(spec: WalkSpec) -> HeightConstants:
         a_foot=p.a_foot if p is not None else 0.0,
         centred=p is not None and p.com_reading == "centred",
         foot_height=g.foot_height,
+        signed=p is not None and p.feedback.law == "signed",
     )
 
 
 @njit(cache=True)
 def cpg_advance(c, before, force: float, mg: float, coef: Vec, cpg: Vec, h) -> bool:
-    """One CPG step before a sample, fed by the last sensed GRF (eq. 7), from the last
-    weight-shift sample on; sets the swing sole's lift z_foot (eq. 6).
+    """One CPG step before a sample, fed by the last sensed GRF error (eq. 7: k |sum F - m g|, or
+    k (sum F - m g) in the signed reading), from the last weight-shift sample on; sets the swing
+    sole's lift z_foot (eq. 6).
 
     Args:
         c: :class:`HeightConstants`.
@@ -131,7 +135,7 @@ def cpg_advance(c, before, force: float, mg: float, coef: Vec, cpg: Vec, h) -> b
     )
     if not in_walk:
         return False
-    err = abs(force - mg)
+    err = force - mg if c.signed else abs(force - mg)
     h.feed1, h.feed2 = c.k_com * err, c.k_foot * err
     h.o1, h.o2 = cpg_step(cpg, coef, h.feed1, h.feed2)
     ease = 1.0
@@ -198,8 +202,8 @@ class CpgOutputs:
     Attributes:
         o1: COM oscillator output [1].
         o2: Foot oscillator output [1].
-        feed1: Feedback into the COM oscillator, k_com |sum F - m g| [1].
-        feed2: Feedback into the foot oscillator, k_foot |sum F - m g| [1].
+        feed1: Feedback into the COM oscillator, k_com |sum F - m g| (or signed) [1].
+        feed2: Feedback into the foot oscillator, k_foot |sum F - m g| (or signed) [1].
     """
 
     o1: float = 0.0

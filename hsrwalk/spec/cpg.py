@@ -29,6 +29,22 @@ class CrossWeights(SpecModel):
     ff: float = field("From the flexor of j to the flexor of i", "1", ge=0)
 
 
+class FeedbackSpec(SpecModel):
+    """How the GRF error enters the oscillators (paper eq. 7).
+
+    The OCR'd paper prints feed = k |F_l + F_r - m g| (``absolute``, the default): the oscillators
+    are pushed the same way by an overload and an unload. ``signed``, feed = k (F_l + F_r - m g),
+    is the reading of a reader who takes the bars for an OCR artefact: it opposes an overload and
+    an unload alike, as a damping term would.
+    """
+
+    law: Literal["absolute", "signed"] = field(
+        "'absolute': feed = k |F_l + F_r - m g| (eq. 7 as printed, default); 'signed': feed = "
+        "k (F_l + F_r - m g)",
+        default="absolute",
+    )
+
+
 class CpgParams(SpecModel):
     """The CPG of two Matsuoka oscillators: NO1 drives the vertical COM, NO2 the swing foot.
 
@@ -44,6 +60,9 @@ class CpgParams(SpecModel):
     )
     k_com: float = field("Feedback gain k_com of NO1 (eq. 7)", "1/N")
     k_foot: float = field("Feedback gain k_foot of NO2 (eq. 7)", "1/N")
+    feedback: FeedbackSpec = field(
+        "The feedback's law (eq. 7): absolute or signed GRF error", default_factory=FeedbackSpec
+    )
     beta: float = field("Self-inhibition weight beta (Table 1)", "1", default=2.5, gt=0)
     w_fe: float = field(
         "Mutual inhibition of extensor and flexor inside an oscillator (Table 1)",

@@ -25,6 +25,14 @@ class MetricsSpec(SpecModel):
         "(the paper's seven walking steps, default), 'walk' everything from the weight shift on",
         default="steps",
     )
+    transition_window: float = field(
+        "Length of the touchdown and lift-off windows of f's split by gait phase: the first "
+        "samples of each double support (touchdown) and of each single support (lift-off)",
+        "s",
+        default=0.05,
+        gt=0,
+        le=0.4,
+    )
 
 
 class WalkSpec(SpecModel):
