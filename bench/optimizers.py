@@ -53,6 +53,8 @@ NEW_OPTIONS_OFF: dict[str, dict[str, Any]] = {
     "floor": {"sigma_floor": 0.0},
     "restarts": {"restarts": 1},
     "final": {"final_fraction": 0.0},
+    "runs": {"run_budget": 0},
+    "local": {"local_fraction": 0.0},
 }
 TPEP_1997: dict[str, Any] = {k: v for off in NEW_OPTIONS_OFF.values() for k, v in off.items()}
 assert TPEP_1997 == OPTIONS_1997
@@ -274,3 +276,49 @@ def table(results: dict[str, Any], solvers_shown: tuple[str, ...] | None = None)
 
 if __name__ == "__main__":
     print(table(run_comparison()))
+
+
+def _trace_row(h: dict[str, Any], b: Benchmark) -> dict[str, Any]:
+    feasible = h["max_violation"] <= FEAS_TOL
+    return {
+        "n_evals": h["n_evals"],
+        "feasible": feasible,
+        "error": h["best_f"] - b.f_star if feasible else math.inf,
+        "violation": h["max_violation"],
+        "sigma": h.get("sigma", math.nan),
+    }
+
+
+def trace(problem: str, seed: int, budget: int = BUDGET, **options: Any) -> dict[str, Any]:
+    """Where a TPEP run spends its budget: the best point's error f - f* (inf while infeasible),
+    violation and the population's median step (fraction of the range) at the first feasible
+    generation, the end of phase 1, the end of each phase-2 stage and of the run, and the evaluations
+    to success (the diagnosis of issue 28)."""
+    b = SUITE[problem]
+    obs = Observed(b)
+    opts = {"feasibility_tol": FEAS_TOL, **options}
+    r = minimize_problem(obs, b.bounds, seed=seed, max_evals=budget, **opts)
+    hist = r.history
+    marks: dict[str, Any] = {}
+    first = next((h for h in hist if h["max_violation"] <= FEAS_TOL), None)
+    marks["first_feasible"] = _trace_row(first, b) if first else None
+    for i, h in enumerate(hist):
+        nxt = hist[i + 1] if i + 1 < len(hist) else None
+        key = f"{h['phase']}:{h.get('stage', 'ep')}:{h.get('run', 0)}"
+        if nxt is None or key != f"{nxt['phase']}:{nxt.get('stage', 'ep')}:{nxt.get('run', 0)}":
+            marks[f"end {key}"] = _trace_row(h, b)
+    return {
+        "problem": problem, "seed": seed, "evals_to_success": obs.first_success, "marks": marks,
+    }  # fmt: skip
+
+
+def _trace_one(args: tuple[str, int, dict[str, Any]]) -> dict[str, Any]:
+    return trace(args[0], args[1], **args[2])
+
+
+def run_traces(
+    pairs: list[tuple[str, int]], workers: int = 2, **options: Any
+) -> list[dict[str, Any]]:
+    """:func:`trace` for each (problem, seed), on ``workers`` processes."""
+    with ProcessPoolExecutor(workers) as pool:
+        return list(pool.map(_trace_one, [(p, s, options) for p, s in pairs]))

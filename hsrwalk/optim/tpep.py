@@ -71,10 +71,11 @@ from numpy.typing import NDArray
 
 from hsrwalk.errors import CheckpointError, OptionsError
 from hsrwalk.io import atomic_write
+from hsrwalk.optim import sqp
 from hsrwalk.optim.evaluators import Evaluator, SerialEvaluator
 from hsrwalk.optim.problem import Evaluation, FunctionProblem, Problem, Vec
 
-CHECKPOINT_VERSION = 2
+CHECKPOINT_VERSION = 3
 
 
 @dataclass(frozen=True)
@@ -105,6 +106,12 @@ class TpepOptions:
     elite_distance: float = 0.1
     final_fraction: float = 0.3
     sigma_final: float = 1e-9
+    run_budget: int = 1000
+    run_growth: float = 2.0
+    run_population_growth: float = 1.5
+    local_fraction: float = 0.3
+    local_step: float = 1e-7
+    local_tolerance: float = 0.9
 
     def __post_init__(self) -> None:
         if self.population < 2:
@@ -129,6 +136,19 @@ class TpepOptions:
             raise OptionsError(f"final_fraction: must be in [0, 1), got {self.final_fraction}")
         if not 0.0 < self.sigma_final < 1.0:
             raise OptionsError(f"sigma_final: must be in (0, 1), got {self.sigma_final}")
+        if self.run_budget != 0 and self.run_budget < 2 * self.population:
+            raise OptionsError(
+                f"run_budget: must be 0 or >= 2 population ({2 * self.population}), "
+                f"got {self.run_budget}"
+            )
+        if self.run_growth < 1.0 or self.run_population_growth < 1.0:
+            raise OptionsError("run_growth, run_population_growth: must be >= 1")
+        if not 0.0 <= self.local_fraction < 1.0:
+            raise OptionsError(f"local_fraction: must be in [0, 1), got {self.local_fraction}")
+        if not 0.0 <= self.local_tolerance < 1.0:
+            raise OptionsError(f"local_tolerance: must be in [0, 1), got {self.local_tolerance}")
+        if not 0.0 < self.local_step < 0.5:
+            raise OptionsError(f"local_step: must be in (0, 0.5), got {self.local_step}")
 
 
 #: The options that issue 15 added or retuned, at the values that give back the scheme as first
@@ -143,7 +163,13 @@ OPTIONS_1997: dict[str, Any] = {
     "sigma_floor": 0.0,
     "restarts": 1,
     "final_fraction": 0.0,
+    "run_budget": 0,
+    "local_fraction": 0.0,
 }
+
+#: The options that issue 28 added, at the values that give back issue 15's defaults (one run over
+#: the whole budget, no local refinement).
+OPTIONS_ISSUE15: dict[str, Any] = {"run_budget": 0, "local_fraction": 0.0}
 
 
 @dataclass
@@ -206,6 +232,15 @@ class _State:
     snapshot: dict[str, Any] | None = None
     best_x: NDArray[np.float64] | None = None
     best_e: Evaluation | None = None
+    run: int = 0
+    run_start: int = 0
+    run_end: int = 0
+    ep_end: int = 0
+    pop: int = 0
+    pop2: int = 0
+    run_best_x: NDArray[np.float64] | None = None
+    run_best_e: Evaluation | None = None
+    local: dict[str, Any] | None = None
     history: list[dict[str, Any]] = field(default_factory=list)
     failures: list[dict[str, Any]] = field(default_factory=list)
     version: int = CHECKPOINT_VERSION
@@ -349,7 +384,7 @@ def minimize_problem(
         state = _State(seed, max_evals, asdict(opts), b)
     n_con = problem.n_eq + problem.n_ineq
     if not state.history:  # a fresh run (a checkpoint always holds generation 0's row)
-        _init(state, problem, ev, opts, n_con)
+        _start_run(state, problem, ev, opts, n_con)
         _after_generation(state, problem, opts, path, callback)
     while state.n_evals < state.max_evals:
         _generation(state, problem, ev, opts)
@@ -378,6 +413,13 @@ def _load(path: Path, seed: int, max_evals: int, opts: TpepOptions, bounds: Vec)
             f"{path}: checkpoint is of another run (seed, options or bounds differ)"
         )
     state.max_evals = max_evals
+    if state.run_end >= state.max_evals or (
+        opts.run_budget == 0 and state.local is None and not state.final
+    ):  # the last run, or the only one: its schedule follows the new budget
+        state.run_end = state.max_evals
+        if state.local is None and not state.final:
+            span = state.run_end - state.run_start
+            state.ep_end = state.run_start + round((1.0 - opts.local_fraction) * span)
     return state
 
 
@@ -399,19 +441,53 @@ def _evaluate(state: _State, problem: Problem, ev: Evaluator, X: Vec) -> list[Ev
 
 
 def _track_best(state: _State, X: Vec, E: list[Evaluation], tol: float) -> None:
+    """The best individual of the whole search and of the current run (feasibility rule)."""
     for x, e in zip(X, E, strict=True):
         if _better(e, state.best_e, tol):
             state.best_x, state.best_e = np.array(x), e
+        if _better(e, state.run_best_e, tol):
+            state.run_best_x, state.run_best_e = np.array(x), e
 
 
-def _init(state: _State, problem: Problem, ev: Evaluator, opts: TpepOptions, n_con: int) -> None:
-    rng = np.random.default_rng([state.seed, 0])
+def _run_end(state: _State, opts: TpepOptions) -> int:
+    """The evaluation count at which the current run ends: ``run_budget`` run_growth^k evaluations
+    for run k, the last run (the one after which the next would not fit) all that remains."""
+    if opts.run_budget == 0:
+        return state.max_evals
+    size = int(opts.run_budget * opts.run_growth**state.run)
+    following = int(opts.run_budget * opts.run_growth ** (state.run + 1))
+    if state.max_evals - state.run_start - size < following:
+        return state.max_evals
+    return state.run_start + size
+
+
+def _run_population(opts: TpepOptions, k: int) -> tuple[int, int]:
+    """Phase-1 and phase-2 population of run k (grown by ``run_population_growth`` per run)."""
+    g = opts.run_population_growth**k
+    return round(opts.population * g), round(opts.phase2_population * g)
+
+
+def _start_run(
+    state: _State, problem: Problem, ev: Evaluator, opts: TpepOptions, n_con: int
+) -> None:
+    """Run ``state.run``: its budget and populations, then phase 1's first population (``initial``
+    and the rest uniform in the bounds), evaluated."""
+    k = state.run
+    rng = np.random.default_rng([state.seed, 0] if k == 0 else [state.seed, 0, k])
+    state.pop, state.pop2 = _run_population(opts, k)
+    state.run_start = state.n_evals
+    state.run_end = _run_end(state, opts)
+    span = state.run_end - state.run_start
+    state.ep_end = state.run_start + round((1.0 - opts.local_fraction) * span)
+    state.phase, state.final, state.snapshot, state.local = 1, False, None, None
+    state.restart, state.inner = 0, 0
+    state.run_best_x, state.run_best_e = None, None
     lo, hi = state.bounds[:, 0], state.bounds[:, 1]
-    X = lo + rng.random((opts.population, len(lo))) * (hi - lo)
-    for i, x0 in enumerate(opts.initial[: opts.population]):
+    X = lo + rng.random((state.pop, len(lo))) * (hi - lo)
+    for i, x0 in enumerate(opts.initial[: state.pop]):
         X[i] = np.clip(np.asarray(x0, dtype=float), lo, hi)
     state.X = X
-    state.S = np.tile(opts.sigma_init * (hi - lo), (opts.population, 1))
+    state.S = np.tile(opts.sigma_init * (hi - lo), (state.pop, 1))
     state.E = _evaluate(state, problem, ev, X)
     state.lam = np.zeros(n_con)
     state.prev_viol = np.full(n_con, np.inf)
@@ -444,8 +520,9 @@ def _epsilon(state: _State, opts: TpepOptions) -> Vec | None:
     """Phase 1's tolerances eps(t) = eps0 (1 - t / T1)^p after t of the T1 phase-1 evaluations."""
     if not np.any(state.eps0 > 0.0):
         return None
-    t1 = opts.phase1_fraction * state.max_evals
-    return state.eps0 * max(0.0, 1.0 - state.n_evals / t1) ** opts.epsilon_power
+    t1 = opts.phase1_fraction * (state.ep_end - state.run_start)
+    done = (state.n_evals - state.run_start) / t1
+    return state.eps0 * max(0.0, 1.0 - done) ** opts.epsilon_power
 
 
 def _fitness(state: _State, E: list[Evaluation], problem: Problem, opts: TpepOptions) -> Vec:
@@ -493,15 +570,15 @@ def _enter_phase2(state: _State, problem: Problem, opts: TpepOptions) -> None:
 def _start_restart(state: _State, problem: Problem, opts: TpepOptions, r: int) -> None:
     """Phase 2 from elite r: the elite and its phase-1 neighbours, fresh multipliers and penalties."""
     X, S, E = state.p1_x, state.p1_s, state.p1_e
-    m = opts.phase2_population
-    if r == 0:  # phase 1's best individual and the best by penalised fitness
+    m = state.pop2
+    if r == 0:  # the run's best individual and the best by penalised fitness
         scale = state.scale if opts.normalise else None
         fit = np.array([_penalised(e, opts.penalty, None, scale) for e in E])
         order = np.lexsort((np.arange(len(fit)), fit))[:m]
-        assert state.best_x is not None and state.best_e is not None
-        state.X = np.vstack([state.best_x[None, :], X[order[:-1]]])
+        assert state.run_best_x is not None and state.run_best_e is not None
+        state.X = np.vstack([state.run_best_x[None, :], X[order[:-1]]])
         state.S = np.vstack([S[order[:1]], S[order[:-1]]])
-        state.E = [state.best_e, *[E[i] for i in order[:-1]]]
+        state.E = [state.run_best_e, *[E[i] for i in order[:-1]]]
     else:
         span = state.bounds[:, 1] - state.bounds[:, 0]
         dist = np.linalg.norm((X - X[state.elites[r]]) / span, axis=1)
@@ -521,7 +598,7 @@ def _start_restart(state: _State, problem: Problem, opts: TpepOptions, r: int) -
 
 def _restart_end(state: _State, opts: TpepOptions, r: int) -> int:
     """The evaluation count at which restart r ends (the final phase takes the last share)."""
-    p2 = state.max_evals - state.p1_evals
+    p2 = state.ep_end - state.p1_evals
     explore = p2 - int(opts.final_fraction * p2)
     return state.p1_evals + (r + 1) * explore // opts.restarts
 
@@ -550,6 +627,12 @@ def _end_restart(state: _State, problem: Problem, opts: TpepOptions) -> None:
     state.X, state.S, state.E = snap["X"], snap["S"], snap["E"]
     state.lam, state.pen, state.prev_viol = snap["lam"], snap["pen"], snap["prev_viol"]
     state.inner = snap["inner"]
+    _to_final(state, opts)
+
+
+def _to_final(state: _State, opts: TpepOptions) -> None:
+    """Start phase 2's final stage: the step scheduled from the population's median to
+    ``sigma_final``."""
     state.final, state.final_start = True, state.n_evals
     lo, hi = state.bounds[:, 0], state.bounds[:, 1]
     state.sigma_start = np.maximum(
@@ -561,7 +644,7 @@ def _end_restart(state: _State, problem: Problem, opts: TpepOptions) -> None:
 def _final_sigma(state: _State, opts: TpepOptions) -> Vec:
     """The final phase's step: geometric from sigma_start to ``sigma_final`` of the range."""
     span = state.bounds[:, 1] - state.bounds[:, 0]
-    done = (state.n_evals - state.final_start) / max(1, state.max_evals - state.final_start)
+    done = (state.n_evals - state.final_start) / max(1, state.ep_end - state.final_start)
     end = np.minimum(opts.sigma_final * span, state.sigma_start)
     return state.sigma_start * (end / state.sigma_start) ** done
 
@@ -573,8 +656,10 @@ def _sigma_floor(state: _State, opts: TpepOptions) -> Vec:
     span = state.bounds[:, 1] - state.bounds[:, 0]
     if opts.sigma_floor <= 0.0:
         return opts.sigma_min * span
-    end = state.max_evals * (1.0 - opts.final_fraction * (1.0 - opts.phase1_fraction))
-    done = min(1.0, state.n_evals / end)
+    end = (state.ep_end - state.run_start) * (
+        1.0 - opts.final_fraction * (1.0 - opts.phase1_fraction)
+    )
+    done = min(1.0, (state.n_evals - state.run_start) / end)
     return opts.sigma_floor * (opts.sigma_floor_end / opts.sigma_floor) ** done * span
 
 
@@ -600,9 +685,19 @@ def _mutate(
 
 def _generation(state: _State, problem: Problem, ev: Evaluator, opts: TpepOptions) -> None:
     state.generation += 1
+    if state.local is not None:
+        _local_generation(state, problem, ev, opts)
+        return
+    _ep_generation(state, problem, ev, opts)
+    if state.n_evals >= state.ep_end:
+        _end_ep(state, problem, ev, opts)
+
+
+def _ep_generation(state: _State, problem: Problem, ev: Evaluator, opts: TpepOptions) -> None:
+    """One generation of EP: phase 1 on the penalised f, phase 2 on the Lagrangian."""
     rng = np.random.default_rng([state.seed, state.generation])
     mu = len(state.X)
-    n_child = min(mu, state.max_evals - state.n_evals)
+    n_child = min(mu, state.ep_end - state.n_evals, state.max_evals - state.n_evals)
     if state.phase == 2 and not state.final:
         n_child = min(n_child, _restart_end(state, opts, state.restart) - state.n_evals)
     X, S = _mutate(state, opts, rng, n_child)
@@ -614,7 +709,8 @@ def _generation(state: _State, problem: Problem, ev: Evaluator, opts: TpepOption
     keep = _tournament(_fitness(state, allE, problem, opts), mu, opts.tournament, rng)
     state.X, state.S, state.E = allX[keep], allS[keep], [allE[i] for i in keep]
     if state.phase == 1:
-        if state.n_evals >= opts.phase1_fraction * state.max_evals:
+        done = state.n_evals - state.run_start
+        if done >= opts.phase1_fraction * (state.ep_end - state.run_start):
             _enter_phase2(state, problem, opts)
         return
     state.inner += 1
@@ -622,6 +718,120 @@ def _generation(state: _State, problem: Problem, ev: Evaluator, opts: TpepOption
         _update_multipliers(state, problem, opts)
     if not state.final and state.n_evals >= _restart_end(state, opts, state.restart):
         _end_restart(state, problem, opts)
+
+
+def _end_ep(state: _State, problem: Problem, ev: Evaluator, opts: TpepOptions) -> None:
+    """The run's EP has spent its share: on to the local refinement, else the run is over."""
+    if state.n_evals >= state.max_evals:
+        return
+    if opts.local_fraction > 0.0 and state.ep_end < state.run_end:
+        _enter_local(state, problem, ev, opts)
+    else:
+        _end_run(state, problem, ev, opts)
+
+
+def _end_run(state: _State, problem: Problem, ev: Evaluator, opts: TpepOptions) -> None:
+    """Start the next run if the rest of the budget holds one (``run_budget`` and twice its
+    population); otherwise spend the rest on the EP's final stage, the run's best individual put in
+    its population in place of the last (Lamarckian)."""
+    rest = state.max_evals - state.n_evals
+    if rest <= 0:
+        return
+    if opts.run_budget and rest >= max(opts.run_budget, 2 * _run_population(opts, state.run + 1)[0]):
+        state.run += 1
+        _start_run(state, problem, ev, opts, problem.n_eq + problem.n_ineq)
+        return
+    assert state.run_best_x is not None and state.run_best_e is not None
+    state.X = np.vstack([state.X[:-1], state.run_best_x[None, :]])
+    state.S = np.vstack([state.S[:-1], np.median(state.S, axis=0)[None, :]])
+    state.E = [*state.E[:-1], state.run_best_e]
+    state.ep_end = state.run_end = state.max_evals
+    if state.phase == 2 and not state.final:
+        _to_final(state, opts)
+
+
+#: Step lengths of the local refinement's line search, evaluated as one batch.
+LINE_SEARCH = (1.0, 0.5, 0.25, 0.1)
+
+
+def _enter_local(state: _State, problem: Problem, ev: Evaluator, opts: TpepOptions) -> None:
+    """Start the local refinement (SQP, :mod:`hsrwalk.optim.sqp`) at the run's best individual."""
+    e = state.run_best_e
+    if state.run_best_x is None or e is None or e.failed is not None or not math.isfinite(e.f):
+        _end_run(state, problem, ev, opts)
+        return
+    lo, span = state.bounds[:, 0], state.bounds[:, 1] - state.bounds[:, 0]
+    z = np.clip((state.run_best_x - lo) / span, 0.0, 1.0)
+    state.local = {"z": z, "e": e, "B": None, "prev": None, "mu": 0.0, "fails": 0, "step": 0.0}
+
+
+def _local_generation(state: _State, problem: Problem, ev: Evaluator, opts: TpepOptions) -> None:
+    """One SQP iteration: a batch of difference points, the QP step, a batch of step lengths;
+    the refinement ends when the run's budget cannot hold another iteration, when the step falls
+    below 1e-10 of the range, or after two iterations without a decrease of the merit."""
+    L = state.local
+    assert L is not None
+    n = len(L["z"])
+    if state.n_evals + n + len(LINE_SEARCH) > min(state.run_end, state.max_evals):
+        _end_local(state, problem, ev, opts)
+        return
+    lo, span = state.bounds[:, 0], state.bounds[:, 1] - state.bounds[:, 0]
+    Z, h = sqp.fd_points(L["z"], opts.local_step)
+    E = _evaluate(state, problem, ev, lo + Z * span)
+    _track_best(state, lo + Z * span, E, opts.feasibility_tol)
+    if any(e.failed is not None or not math.isfinite(e.f) for e in E):
+        _end_local(state, problem, ev, opts)
+        return
+    tol = opts.local_tolerance * opts.feasibility_tol
+    d = _local_step(L, *sqp.derivatives(L["e"], E, h), tol)
+    if float(np.max(np.abs(d), initial=0.0)) < 1e-10:
+        _end_local(state, problem, ev, opts)
+        return
+    Zc = np.clip(L["z"][None, :] + np.outer(LINE_SEARCH, d), 0.0, 1.0)
+    Ec = _evaluate(state, problem, ev, lo + Zc * span)
+    _track_best(state, lo + Zc * span, Ec, opts.feasibility_tol)
+    _line_search(L, Zc, Ec, tol)
+    if L["fails"] >= 2:
+        _end_local(state, problem, ev, opts)
+
+
+def _local_step(L: dict[str, Any], grad: Vec, jh: Vec, jg: Vec, tol: float) -> Vec:
+    """The BFGS update from the last accepted step, then the QP's step at the current point
+    (:func:`~hsrwalk.optim.sqp.linearised`: |h| and g within ``tol``, the unit box); raises the
+    merit's weight mu above twice the largest multiplier."""
+    z, e = L["z"], L["e"]
+    n = len(z)
+    if L["B"] is None:
+        L["B"] = np.eye(n) * max(10.0 * float(np.linalg.norm(grad)), 1e-8)
+    elif L["prev"] is not None:
+        s, old, lam_h, lam_g = L["prev"]
+        L["B"] = sqp.damped_bfgs(L["B"], s, grad + jh.T @ lam_h + jg.T @ lam_g - old)
+    d, lam_e, lam_in = sqp.solve_qp(L["B"], grad, *sqp.linearised(e, jh, jg, z, tol))
+    lam_h, lam_g = sqp.multipliers(lam_e, lam_in, len(e.h), len(e.g), tol)
+    L["mu"] = max(L["mu"], 2.0 * float(np.max(np.abs(np.concatenate([lam_h, lam_g])), initial=0.0)))
+    L["grad_l"] = (grad + jh.T @ lam_h + jg.T @ lam_g, lam_h, lam_g)
+    return d
+
+
+def _line_search(L: dict[str, Any], Zc: Vec, Ec: list[Evaluation], tol: float) -> None:
+    """Accept the step length of lowest merit if it lowers the merit; otherwise count a failure
+    and restart B from the identity."""
+    phi = [sqp.merit(e, L["mu"], tol) for e in Ec]
+    i = int(np.argmin(phi))
+    if phi[i] < sqp.merit(L["e"], L["mu"], tol):
+        s = Zc[i] - L["z"]
+        old, lam_h, lam_g = L["grad_l"]
+        L["prev"] = (s, old, lam_h, lam_g)
+        L["z"], L["e"], L["fails"] = Zc[i], Ec[i], 0
+        L["step"] = float(np.max(np.abs(s)))
+    else:
+        L["fails"] += 1
+        L["B"], L["prev"] = None, None
+
+
+def _end_local(state: _State, problem: Problem, ev: Evaluator, opts: TpepOptions) -> None:
+    state.local = None
+    _end_run(state, problem, ev, opts)
 
 
 def _update_multipliers(state: _State, problem: Problem, opts: TpepOptions) -> None:
@@ -646,6 +856,15 @@ def _update_multipliers(state: _State, problem: Problem, opts: TpepOptions) -> N
         state.prev_viol = viol
 
 
+def _median_step(state: _State, opts: TpepOptions) -> float:
+    """The population's median mutation step over the variables, as a fraction of their ranges."""
+    if state.local is not None:
+        return float(state.local["step"])
+    span = state.bounds[:, 1] - state.bounds[:, 0]
+    step = _final_sigma(state, opts) if state.final else np.median(state.S, axis=0)
+    return float(np.median(step / span))
+
+
 def _after_generation(
     state: _State,
     problem: Problem,
@@ -662,6 +881,9 @@ def _after_generation(
         "max_violation": state.best_e.violation(),
         "feasible": bool(state.best_e.violation() <= opts.feasibility_tol),
         "lambdas": state.lam.tolist(),
+        "stage": "local" if state.local else ("final" if state.final else "ep"),
+        "run": state.run,
+        "sigma": _median_step(state, opts),
     }
     state.history.append(row)
     if path is not None:
