@@ -39,7 +39,7 @@ import numpy as np
 from hsrwalk.optim.benchmarks import SUITE, Benchmark
 from hsrwalk.optim.problem import Evaluation
 from hsrwalk.optim.scoring import FEAS_TOL, Observed, score
-from hsrwalk.optim.tpep import OPTIONS_1997, minimize_problem
+from hsrwalk.optim.tpep import OPTIONS_1997, OPTIONS_ISSUE15, minimize_problem
 
 BUDGET = 100_000
 SEEDS = (0, 1)
@@ -54,7 +54,7 @@ NEW_OPTIONS_OFF: dict[str, dict[str, Any]] = {
     "restarts": {"restarts": 1},
     "final": {"final_fraction": 0.0},
     "runs": {"run_budget": 0},
-    "local": {"local_fraction": 0.0},
+    "local": {"local_search": False},
 }
 TPEP_1997: dict[str, Any] = {k: v for off in NEW_OPTIONS_OFF.values() for k, v in off.items()}
 assert TPEP_1997 == OPTIONS_1997
@@ -159,12 +159,13 @@ def _isres(c: _Charged, b: Benchmark, seed: int, budget: int) -> None:
 SOLVERS: dict[str, Callable[[_Charged, Benchmark, int, int], None]] = {
     "tpep": _tpep({}),
     "tpep-1997": _tpep(TPEP_1997),
+    "tpep-issue15": _tpep(OPTIONS_ISSUE15),
     "scipy-de": _de,
     "cma-es": _cma,
     "pymoo-isres": _isres,
     **{f"tpep-no-{k}": _tpep(off) for k, off in NEW_OPTIONS_OFF.items()},
 }
-COMPARISON = ("tpep", "tpep-1997", "scipy-de", "cma-es", "pymoo-isres")
+COMPARISON = ("tpep", "tpep-issue15", "tpep-1997", "scipy-de", "cma-es", "pymoo-isres")
 ABLATION = tuple(f"tpep-no-{k}" for k in NEW_OPTIONS_OFF)
 
 

@@ -9,8 +9,9 @@ an equality as the two inequalities |h| - tol <= 0; it stops when the budget is 
 scored the same way: the best point evaluated by the feasibility rule at ``tol`` (feasible first,
 then lower f, then lower violation).
 
-``python -m bench --only walk-optimizers`` runs it on the quick optimisation's walk problem
-(:func:`walk_suite`); tests run it on a cheap benchmark problem.
+``python -m bench --only walk-optimizers`` runs it on the default optimisation's walk problem in
+MuJoCo with wide feedback-gain bounds (:func:`walk_suite`); tests run it on a cheap benchmark
+problem.
 """
 
 from __future__ import annotations
@@ -146,15 +147,40 @@ def walk_optimizer_comparison(
 #: Seeds of :func:`walk_suite`.
 WALK_SEEDS = (0, 1, 2)
 
+#: The walk comparison's overrides of ``experiments/optimize.yaml`` (issue 28): MuJoCo, and both signs
+#: of both feedback gains over ranges wide enough that the optimum is not on a bound (the shipped
+#: spec searches k_com in [-0.005, 0.001] and k_foot in [-0.001, 0.0005] 1/N).
+WALK_OVERRIDES: dict[str, Any] = {
+    "sim.engine": "mujoco",
+    "bounds.k_com.low": -0.01,
+    "bounds.k_com.high": 0.01,
+    "bounds.k_foot.low": -0.2,
+    "bounds.k_foot.high": 0.2,
+}
+
+
+def _start_rows(
+    problem: Any, initial: Sequence[Sequence[float]], tol: float
+) -> list[dict[str, Any]]:
+    """The known starts (Table 3, the presolve's point with gains 0 and with Table 3's), walked."""
+    names = ("table3", "presolve-gains-0", "presolve-gains-table3")[-len(initial) :]
+    rows = []
+    for name, x in zip(names, initial, strict=True):
+        e = problem.evaluate(np.asarray(x, dtype=float))
+        rows.append(_row(name, -1, e, x, 1, tol))
+    return rows
+
 
 def walk_suite(overrides: dict[str, Any] | None = None) -> dict[str, Any]:
-    """TPEP (the quick spec's settings) and CMA-ES on the quick optimisation's walk problem (the
-    mean f of 2 paired replicates per candidate), 72 candidates each, seeds :data:`WALK_SEEDS`,
-    walks in a 2-worker pool: ``python -m bench --only walk-optimizers`` (about 20 min).
+    """TPEP (the default spec's settings, TpepOptions' defaults for the rest) and CMA-ES on the
+    default optimisation's walk problem (the mean f of 2 paired replicates per candidate) in MuJoCo
+    with :data:`WALK_OVERRIDES`' gain bounds, 480 candidates each, seeds :data:`WALK_SEEDS`, walks in
+    a 2-worker pool: ``python -m bench --only walk-optimizers``.
 
     Both start where ``hsrwalk optimize`` starts: TPEP's first population holds Table 3 and the
     presolve's two points (:func:`~hsrwalk.experiment.optimize.initial_population`); CMA-ES's
-    mean starts at the presolve's point with Table 3's feedback gains.
+    mean starts at the presolve's point with Table 3's feedback gains. The starts' own f and
+    violation are the ``starts`` rows.
     """
     from pathlib import Path
 
@@ -164,7 +190,8 @@ def walk_suite(overrides: dict[str, Any] | None = None) -> dict[str, Any]:
     from hsrwalk.spec.optimize import load_optimize
 
     spec = load_optimize(
-        Path(__file__).resolve().parents[1] / "experiments" / "optimize-quick.yaml", overrides
+        Path(__file__).resolve().parents[1] / "experiments" / "optimize.yaml",
+        {**WALK_OVERRIDES, **(overrides or {})},
     )
     initial = initial_population(spec, None)
     x0 = initial[-1]
@@ -173,10 +200,11 @@ def walk_suite(overrides: dict[str, Any] | None = None) -> dict[str, Any]:
         **t.model_dump(exclude={"max_evals", "include_start", "feasibility_tol"}),
         "initial": initial,
     }
+    problem = CpgWalkProblem(spec)
     ev = make_evaluator("pool", 2, None)
     try:
         rows = walk_optimizer_comparison(
-            CpgWalkProblem(spec), t.max_evals, WALK_SEEDS, bounds=spec.bounds.as_list(),
+            problem, t.max_evals, WALK_SEEDS, bounds=spec.bounds.as_list(),
             tol=t.feasibility_tol, evaluator=ev, tpep_options=opts, x0=x0,
         )  # fmt: skip
     finally:
@@ -186,6 +214,8 @@ def walk_suite(overrides: dict[str, Any] | None = None) -> dict[str, Any]:
         "replicates": spec.replicates.n,
         "engine": spec.sim.engine,
         "presolve": spec.presolve,
+        "bounds": spec.bounds.as_list(),
+        "starts": _start_rows(problem, initial, t.feasibility_tol),
         "runs": rows,
     }
 

@@ -81,9 +81,10 @@ def presolve(spec: OptimizeSpec, max_evals: int) -> Presolve:
         return float(np.max(np.abs(open_loop_constraints(spec, params))))
 
     x0 = tuple(float(getattr(base, n)) for n in OSCILLATOR)
-    r = minimize(
-        violation, spec.bounds.as_list()[:4], seed=spec.seed, max_evals=max_evals, initial=(x0,)
-    )
+    r = minimize(  # no SQP refinement: max |c_i| is not smooth
+        violation, spec.bounds.as_list()[:4], seed=spec.seed, max_evals=max_evals, initial=(x0,),
+        local_search=False,
+    )  # fmt: skip
     x = tuple(float(v) for v in r.x)
     assert len(x) == 4
     return Presolve((x[0], x[1], x[2], x[3]), r.fun, violation(np.array(x0)), r.n_evals)

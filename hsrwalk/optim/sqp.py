@@ -53,9 +53,7 @@ def derivatives(e0: Evaluation, E: list[Evaluation], h: Vec) -> tuple[Vec, Vec, 
     return grad, jh, jg
 
 
-def solve_qp(
-    B: Vec, c: Vec, Ae: Vec, be: Vec, Ai: Vec, bi: Vec
-) -> tuple[Vec, Vec, Vec]:
+def solve_qp(B: Vec, c: Vec, Ae: Vec, be: Vec, Ai: Vec, bi: Vec) -> tuple[Vec, Vec, Vec]:
     """min 1/2 d'Bd + c'd subject to Ae d = be and Ai d <= bi, by a primal active-set search.
 
     The working set starts with the inequalities active or violated at d = 0 (bi <= 0); each
@@ -116,9 +114,7 @@ def merit(e: Evaluation, mu: float, tol: float = 0.0) -> float:
     return out if math.isfinite(out) else math.inf
 
 
-def linearised(
-    e: Evaluation, jh: Vec, jg: Vec, z: Vec, tol: float
-) -> tuple[Vec, Vec, Vec, Vec]:
+def linearised(e: Evaluation, jh: Vec, jg: Vec, z: Vec, tol: float) -> tuple[Vec, Vec, Vec, Vec]:
     """The QP's constraints at z: |h + J_h d| <= tol (as two inequalities; h + J_h d = 0 when tol is
     0), g + J_g d <= tol and the unit box 0 <= z + d <= 1.
 

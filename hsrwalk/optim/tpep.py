@@ -106,10 +106,10 @@ class TpepOptions:
     elite_distance: float = 0.1
     final_fraction: float = 0.3
     sigma_final: float = 1e-9
-    run_budget: int = 1000
+    run_budget: int = 600
     run_growth: float = 2.0
     run_population_growth: float = 1.5
-    local_fraction: float = 0.3
+    local_search: bool = True
     local_step: float = 1e-7
     local_tolerance: float = 0.9
 
@@ -143,8 +143,6 @@ class TpepOptions:
             )
         if self.run_growth < 1.0 or self.run_population_growth < 1.0:
             raise OptionsError("run_growth, run_population_growth: must be >= 1")
-        if not 0.0 <= self.local_fraction < 1.0:
-            raise OptionsError(f"local_fraction: must be in [0, 1), got {self.local_fraction}")
         if not 0.0 <= self.local_tolerance < 1.0:
             raise OptionsError(f"local_tolerance: must be in [0, 1), got {self.local_tolerance}")
         if not 0.0 < self.local_step < 0.5:
@@ -164,12 +162,12 @@ OPTIONS_1997: dict[str, Any] = {
     "restarts": 1,
     "final_fraction": 0.0,
     "run_budget": 0,
-    "local_fraction": 0.0,
+    "local_search": False,
 }
 
 #: The options that issue 28 added, at the values that give back issue 15's defaults (one run over
 #: the whole budget, no local refinement).
-OPTIONS_ISSUE15: dict[str, Any] = {"run_budget": 0, "local_fraction": 0.0}
+OPTIONS_ISSUE15: dict[str, Any] = {"run_budget": 0, "local_search": False}
 
 
 @dataclass
@@ -416,10 +414,7 @@ def _load(path: Path, seed: int, max_evals: int, opts: TpepOptions, bounds: Vec)
     if state.run_end >= state.max_evals or (
         opts.run_budget == 0 and state.local is None and not state.final
     ):  # the last run, or the only one: its schedule follows the new budget
-        state.run_end = state.max_evals
-        if state.local is None and not state.final:
-            span = state.run_end - state.run_start
-            state.ep_end = state.run_start + round((1.0 - opts.local_fraction) * span)
+        state.run_end = state.ep_end = state.max_evals
     return state
 
 
@@ -477,8 +472,7 @@ def _start_run(
     state.pop, state.pop2 = _run_population(opts, k)
     state.run_start = state.n_evals
     state.run_end = _run_end(state, opts)
-    span = state.run_end - state.run_start
-    state.ep_end = state.run_start + round((1.0 - opts.local_fraction) * span)
+    state.ep_end = state.run_end
     state.phase, state.final, state.snapshot, state.local = 1, False, None, None
     state.restart, state.inner = 0, 0
     state.run_best_x, state.run_best_e = None, None
@@ -612,7 +606,7 @@ def _population_best(state: _State, opts: TpepOptions) -> Evaluation:
     return best
 
 
-def _end_restart(state: _State, problem: Problem, opts: TpepOptions) -> None:
+def _end_restart(state: _State, problem: Problem, ev: Evaluator, opts: TpepOptions) -> None:
     """Keep the restart's state if its best is the best so far; start the next or the final phase."""
     best = _population_best(state, opts)
     if state.snapshot is None or _better(best, state.snapshot["best"], opts.feasibility_tol):
@@ -627,7 +621,10 @@ def _end_restart(state: _State, problem: Problem, opts: TpepOptions) -> None:
     state.X, state.S, state.E = snap["X"], snap["S"], snap["E"]
     state.lam, state.pen, state.prev_viol = snap["lam"], snap["pen"], snap["prev_viol"]
     state.inner = snap["inner"]
-    _to_final(state, opts)
+    if opts.local_search:
+        _enter_local(state, problem, ev, opts)
+    else:
+        _to_final(state, opts)
 
 
 def _to_final(state: _State, opts: TpepOptions) -> None:
@@ -717,34 +714,27 @@ def _ep_generation(state: _State, problem: Problem, ev: Evaluator, opts: TpepOpt
     if state.inner % opts.inner_generations == 0:
         _update_multipliers(state, problem, opts)
     if not state.final and state.n_evals >= _restart_end(state, opts, state.restart):
-        _end_restart(state, problem, opts)
+        _end_restart(state, problem, ev, opts)
 
 
 def _end_ep(state: _State, problem: Problem, ev: Evaluator, opts: TpepOptions) -> None:
-    """The run's EP has spent its share: on to the local refinement, else the run is over."""
-    if state.n_evals >= state.max_evals:
-        return
-    if opts.local_fraction > 0.0 and state.ep_end < state.run_end:
-        _enter_local(state, problem, ev, opts)
-    else:
+    """The run's budget is spent: on to the next run (if any)."""
+    if state.n_evals < state.max_evals:
         _end_run(state, problem, ev, opts)
 
 
 def _end_run(state: _State, problem: Problem, ev: Evaluator, opts: TpepOptions) -> None:
     """Start the next run if the rest of the budget holds one (``run_budget`` and twice its
-    population); otherwise spend the rest on the EP's final stage, the run's best individual put in
-    its population in place of the last (Lamarckian)."""
+    population); otherwise spend the rest on the EP's final stage."""
     rest = state.max_evals - state.n_evals
     if rest <= 0:
         return
-    if opts.run_budget and rest >= max(opts.run_budget, 2 * _run_population(opts, state.run + 1)[0]):
+    if opts.run_budget and rest >= max(
+        opts.run_budget, 2 * _run_population(opts, state.run + 1)[0]
+    ):
         state.run += 1
         _start_run(state, problem, ev, opts, problem.n_eq + problem.n_ineq)
         return
-    assert state.run_best_x is not None and state.run_best_e is not None
-    state.X = np.vstack([state.X[:-1], state.run_best_x[None, :]])
-    state.S = np.vstack([state.S[:-1], np.median(state.S, axis=0)[None, :]])
-    state.E = [*state.E[:-1], state.run_best_e]
     state.ep_end = state.run_end = state.max_evals
     if state.phase == 2 and not state.final:
         _to_final(state, opts)
@@ -758,7 +748,7 @@ def _enter_local(state: _State, problem: Problem, ev: Evaluator, opts: TpepOptio
     """Start the local refinement (SQP, :mod:`hsrwalk.optim.sqp`) at the run's best individual."""
     e = state.run_best_e
     if state.run_best_x is None or e is None or e.failed is not None or not math.isfinite(e.f):
-        _end_run(state, problem, ev, opts)
+        _to_final(state, opts)
         return
     lo, span = state.bounds[:, 0], state.bounds[:, 1] - state.bounds[:, 0]
     z = np.clip((state.run_best_x - lo) / span, 0.0, 1.0)
@@ -772,7 +762,7 @@ def _local_generation(state: _State, problem: Problem, ev: Evaluator, opts: Tpep
     L = state.local
     assert L is not None
     n = len(L["z"])
-    if state.n_evals + n + len(LINE_SEARCH) > min(state.run_end, state.max_evals):
+    if state.n_evals + n + len(LINE_SEARCH) > min(state.ep_end, state.max_evals):
         _end_local(state, problem, ev, opts)
         return
     lo, span = state.bounds[:, 0], state.bounds[:, 1] - state.bounds[:, 0]
@@ -830,8 +820,17 @@ def _line_search(L: dict[str, Any], Zc: Vec, Ec: list[Evaluation], tol: float) -
 
 
 def _end_local(state: _State, problem: Problem, ev: Evaluator, opts: TpepOptions) -> None:
+    """The final stage's EP spends what the refinement left of the run, from a population holding
+    the run's best individual in place of its last (Lamarckian); or the run is over."""
     state.local = None
-    _end_run(state, problem, ev, opts)
+    if state.n_evals >= min(state.ep_end, state.max_evals):
+        _end_ep(state, problem, ev, opts)
+        return
+    assert state.run_best_x is not None and state.run_best_e is not None
+    state.X = np.vstack([state.X[:-1], state.run_best_x[None, :]])
+    state.S = np.vstack([state.S[:-1], np.median(state.S, axis=0)[None, :]])
+    state.E = [*state.E[:-1], state.run_best_e]
+    _to_final(state, opts)
 
 
 def _update_multipliers(state: _State, problem: Problem, opts: TpepOptions) -> None:
