@@ -46,9 +46,28 @@ optimizers-comparison``, and :data:`OPTIONS_1997` turns them all off):
   no longer self-adapted but shrinking geometrically from the population's median step to
   ``sigma_final`` of the range.
 
+Added for issue 28 (where issue 15's TPEP lost to CMA-ES and ISRES: its steps ride the floor's
+budget-long schedule, so precision comes only late in the budget, and isotropic steps cannot follow
+thin equality manifolds; :data:`OPTIONS_ISSUE15` turns both off):
+- ``run_budget``, ``run_growth``, ``run_population_growth``: the budget is spent in runs of the whole
+  two-phase scheme, run k with ``run_budget`` run_growth^k evaluations (the last run all that remains
+  once the next would not fit) and populations grown by run_population_growth^k, each from its own
+  uniform first population (holding ``initial``): restarts with a growing population after IPOP
+  (A. Auger and N. Hansen, "A restart CMA evolution strategy with increasing population size", IEEE
+  CEC 2005). Each run's schedules (phase-1 share, epsilon, step floor, restarts, final phase) are
+  fractions of its own budget; ``run_budget`` 0 is one run over the whole budget;
+- ``local_search``, ``local_step``, ``local_tolerance``: each run's final stage opens with a local
+  refinement of the run's best individual by SQP on forward differences (step ``local_step`` of
+  each range; :mod:`hsrwalk.optim.sqp`: Powell 1978, the equality step a Newton projection onto the
+  manifold as in Chootinan & Chen 2006's repair), with |h| and g held within ``local_tolerance``
+  ``feasibility_tol``, the feasibility the rule accepts; it stops when an iteration no longer fits in
+  the run, the step falls below 1e-10 of the range, or after two iterations without a decrease of
+  the l1 merit; the final stage's EP then spends the rest of the run from a population holding the
+  refined point (Lamarckian).
+
 With the defaults, on the 15-problem suite at 100,000 evaluations, TPEP reaches the published optimum
-on 12 problems in one of two seeds and is feasible on all 15 (5 and 14 with
-:data:`OPTIONS_1997`); see the README.
+on 14 problems in one of two seeds (12 with :data:`OPTIONS_ISSUE15`, 5 with :data:`OPTIONS_1997`);
+see the README.
 
 Reproducibility: generation k draws all its random numbers from ``numpy.random.default_rng([seed, k])``
 and a population is evaluated as a whole, its results placed by index, so that the result is
@@ -80,7 +99,13 @@ CHECKPOINT_VERSION = 3
 
 @dataclass(frozen=True)
 class TpepOptions:
-    """TPEP settings (see the module docstring for the reconstructed ones)."""
+    """TPEP settings (see the module docstring for the reconstructed and added ones).
+
+    The issue-28 fields: ``run_budget`` (evaluations of the first run; 0: one run), ``run_growth``
+    (budget factor per run), ``run_population_growth`` (population factor per run), ``local_search``
+    (SQP refinement opening each run's final stage), ``local_step`` (its difference step, fraction of
+    each range) and ``local_tolerance`` (the share of ``feasibility_tol`` its |h| and g may use).
+    """
 
     population: int = 30
     tournament: int = 10
