@@ -13,8 +13,8 @@ bounds:
   tau:       {low: 0.2,     high: 0.45}     # s
   tau_prime: {low: 0.12,    high: 0.3}      # s
   a:         {low: 0.35,    high: 0.75}
-  k_com:     {low: -0.005,  high: 0.001}    # 1/N
-  k_foot:    {low: -0.001,  high: 0.0005}   # 1/N
+  k_com:     {low: -0.01,   high: 0.01}     # 1/N, both signs
+  k_foot:    {low: -0.1,    high: 0.4}      # 1/N, both signs
 fall_penalty: 100000.0                      # N (P of eq. 8; the paper's value is lost in the OCR)
 replicates: 2               # each candidate: the mean f of 2 paired micro-perturbed walks
 validation_replicates: 4    # then the optimum and Table 3 on 4 paired replicates

@@ -13,8 +13,8 @@ bounds:
   tau:       {low: 0.2,     high: 0.45}     # s
   tau_prime: {low: 0.12,    high: 0.3}      # s
   a:         {low: 0.35,    high: 0.75}
-  k_com:     {low: -0.005,  high: 0.001}    # 1/N
-  k_foot:    {low: -0.001,  high: 0.0005}   # 1/N
+  k_com:     {low: -0.01,   high: 0.01}     # 1/N, both signs (the gain map's optimum is inside)
+  k_foot:    {low: -0.1,    high: 0.4}      # 1/N, both signs; f rises again beyond about 0.2
 fall_penalty: 100000.0                      # N (P of eq. 8; the paper's value is lost in the OCR)
 replicates: 2               # each candidate: the mean f of 2 paired micro-perturbed walks
 validation_replicates: 8    # then the optimum and Table 3 on 8 paired replicates, with intervals
@@ -28,5 +28,6 @@ tpep:
   inner_generations: 4
   penalty2_init: 1000.0
   include_start: true        # Table 3 is one individual of the first population
+  local_search: false        # PyBullet's walks are chaotic at the SQP's 1e-7 difference step
 seed: 0
 backend: pool

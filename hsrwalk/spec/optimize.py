@@ -113,6 +113,17 @@ class TpepSpec(SpecModel):
         ge=0,
         lt=1,
     )
+    run_budget: int = field(
+        "Evaluations of the first of the growing runs (TpepOptions.run_budget; 0: one run)",
+        "1",
+        default=600,
+        ge=0,
+    )
+    local_search: bool = field(
+        "Open each run's final stage with the SQP refinement on finite differences "
+        "(TpepOptions.local_search); off where the objective is chaotic at the difference step",
+        default=True,
+    )
 
 
 class OptimizeSpec(SpecModel):
