@@ -8,8 +8,8 @@ experiment: paper-table3.yaml
 grid:
   sim.engine: [pybullet]
   cpg.feedback.law: [absolute, signed]
-  cpg.k_com: [-0.005, -0.001959, 0.0, 0.005, 0.01]   # 1/N
-  cpg.k_foot: [-0.000165, 0.0, 0.02, 0.1]             # 1/N
+  cpg.k_com: [-0.005, -0.001959, 0.0, 0.0025, 0.01]  # 1/N
+  cpg.k_foot: [-0.000165, 0.0, 0.1, 0.2]              # 1/N
   condition: [cpg-feedback]
 step_length: 0.055
 replicates: {n: 4, kind: seeded, com_offset: 1.0e-6, posture_offset: 1.0e-6}

@@ -6,13 +6,13 @@
 # point of its law (the feedback walk without feedback is the cpg walk bit for bit); the map
 # (figures/gain-map.png, gain-map.csv) shows f with feedback / f without and marks where the 95 %
 # interval excludes 1. The oscillator is Table 3's, so the map does not depend on our optimisation.
-# Run: hsrwalk sweep experiments/sweep-feedback.yaml --out runs/gain-map     (about 2 minutes)
+# Run: hsrwalk sweep experiments/sweep-feedback.yaml --out runs/gain-map     (about 3 minutes)
 experiment: paper-table3.yaml
 grid:
   sim.engine: [mujoco]
   cpg.feedback.law: [absolute, signed]
   cpg.k_com: [-0.01, -0.005, -0.001959, -0.001, 0.0, 0.001, 0.0025, 0.005, 0.01]   # 1/N
-  cpg.k_foot: [-0.05, -0.01, -0.000165, 0.0, 0.002, 0.02, 0.1]                      # 1/N
+  cpg.k_foot: [-0.05, -0.01, -0.000165, 0.0, 0.02, 0.1, 0.2, 0.3]                  # 1/N
   condition: [cpg-feedback]
 step_length: 0.055
 replicates: {n: 4, kind: seeded, com_offset: 1.0e-6, posture_offset: 1.0e-6}
