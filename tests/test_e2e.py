@@ -53,6 +53,12 @@ def test_pipeline(tmp_path):
     assert r.exit_code == 0, r.output
     table = pd.read_csv(tmp_path / "exp" / "results.csv")
     assert len(table) == 12  # 3 conditions x 2 protocols x 2 replicates
+    for _, row in table[table["outcome"] == "completed"].iterrows():  # f by gait phase sums to f
+        parts = [row[f"f_{p}_N"] for p in ("touchdown", "liftoff", "single", "double", "other")]
+        total = 0.0
+        for v in parts:
+            total += v
+        assert total == row["f_N"]
     resolved = load_yaml(tmp_path / "exp" / "spec.resolved.yaml")
     assert resolved["cpg"]["c"] == params.c  # the optimised parameters were used
 
@@ -68,7 +74,7 @@ def test_pipeline(tmp_path):
     walked = set(table[(table.protocol == "paper") & table.walk_dir.notna()].condition)
     assert "constant" in walked  # the constant-height walk does not depend on the optimisation
     expected = {"tpep_convergence.png", "fig07_10_12_zmp.png", "fig08_11_13_grf.png",
-                "grf_band.png", "f_box.png"}  # fmt: skip
+                "grf_band.png", "f_box.png", "f_phases.png"}  # fmt: skip
     if "cpg" in walked:
         expected.add("fig09_cpg.png")
     if "cpg-feedback" in walked:
