@@ -11,8 +11,8 @@ import pytest
 from hsrwalk.errors import RunDirError
 from hsrwalk.experiment.findings import findings, summary
 from hsrwalk.paper import PAPER
-from hsrwalk.report.report import load_results, make_report, means
-from hsrwalk.report.tables import findings_table, means_tables, print_tables
+from hsrwalk.report.report import load_results, make_report, means, phase_means
+from hsrwalk.report.tables import findings_table, means_tables, phase_table, print_tables
 
 #: f per condition, and how each replicate scales it (the same in every condition: paired).
 F = {"constant": 1000.0, "cpg": 1300.0, "cpg-feedback": 900.0}
@@ -188,3 +188,22 @@ def test_not_a_run_directory(tmp_path):
         RunDirError, match=r"corrupt results file \(missing columns: perturbation, replicate"
     ):
         load_results(tmp_path)
+
+
+def test_f_by_phase_rows_and_figure(tmp_path):
+    """f's parts by gait phase: their means per condition add up to the mean f, the table prints
+    whole at 80 columns, and the report draws the stacked bars."""
+    t = _table()
+    share = {"touchdown": 0.2, "liftoff": 0.25, "single": 0.35, "double": 0.2, "other": 0.0}
+    for part, w in share.items():
+        t[f"f_{part}_N"] = t["f_N"] * w
+    t["cpg_lag_mean_ms"], t["cpg_lag_max_ms"], t["cpg_lag_drift_ms"] = -3.5, 22.1, 7.6
+    pm = phase_means(t)
+    parts = pm[[f"f_{p}_N" for p in share]].sum(axis=1)
+    assert parts.to_numpy() == pytest.approx(pm["f_N"].to_numpy(), rel=1e-12)
+    text = _assert_whole_at_80([phase_table(pm)])
+    assert f"{pm['f_N'].iloc[0]:.0f}" in text and "-3.5" in text
+    t.to_csv(tmp_path / "results.csv", index=False)
+    make_report(tmp_path)
+    assert (tmp_path / "figures" / "f_phases.png").exists()
+    assert "## f by gait phase" in (tmp_path / "report.md").read_text()
