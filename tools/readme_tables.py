@@ -4,6 +4,8 @@ python tools/readme_tables.py experiment RUN_DIR     # means and findings (summa
 python tools/readme_tables.py fidelity SWEEP_DIR     # one row per case of a sweep with cases
 python tools/readme_tables.py feedback SWEEP_DIR     # paired cpg-feedback / cpg per case
 python tools/readme_tables.py engines [LABEL=]RUN ...  # the findings of several runs side by side
+python tools/readme_tables.py gainmap SWEEP_DIR      # the best point of each gain map, and Table 3's
+python tools/readme_tables.py phases RUN_DIR         # f by gait phase and the CPG's lag, per condition
 """
 
 from __future__ import annotations
@@ -95,10 +97,47 @@ def engines(*runs: str) -> str:
     return _md(rows, ["finding", "protocol", "paper", *(label for label, _ in labelled)])
 
 
+def gainmap(sweep: Path) -> str:
+    """Per map (law, engine): the best point whose walks all completed, Table 3's point and the
+    largest ratio, each f with feedback / f without (95 % interval)."""
+    g = pd.read_csv(sweep / "gain-map.csv")
+    keys = [c for c in ("sim.engine", "cpg.feedback.law") if c in g.columns]
+    rows = []
+    for key, m in g.groupby(keys, sort=False):
+        full = m[m["completed"] == m["walks"]]
+        best = full.loc[full["ratio"].idxmin()]
+        t3 = m[(m["cpg.k_com"] == -0.001959) & (m["cpg.k_foot"] == -0.000165)].iloc[0]
+        cell = lambda r: f"{r.ratio:.3f} ({r.ci_low:.3f} to {r.ci_high:.3f})"  # noqa: E731
+        rows.append([*(key if isinstance(key, tuple) else (key,)), f"{best['cpg.k_com']:g}",
+                     f"{best['cpg.k_foot']:g}", cell(best), cell(t3),
+                     f"{int((m['completed'] < m['walks']).sum())}/{len(m)}"])  # fmt: skip
+    head = [*keys, "best k_com [1/N]", "best k_foot [1/N]", "best ratio (95 %)",
+            "Table 3's point (95 %)", "points with a failed walk"]  # fmt: skip
+    return _md(rows, head)
+
+
+def phases(run: Path) -> str:
+    """f by gait phase (means over the completed walks) and the CPG's lag, per protocol and
+    condition."""
+    t = pd.read_csv(run / "results.csv")
+    t = t[t["outcome"] == "completed"]
+    cols = ["f_N", "f_touchdown_N", "f_liftoff_N", "f_single_N", "f_double_N", "cpg_lag_mean_ms",
+            "cpg_lag_max_ms", "cpg_lag_drift_ms"]  # fmt: skip
+    rows = []
+    for (protocol, cond), g in t.groupby(["protocol", "condition"], sort=False):
+        m = g[cols].mean()
+        rows.append([protocol, cond, *(f"{m[c]:.0f}" for c in cols[:5]),
+                     *(f"{m[c]:.1f}" for c in cols[5:])])  # fmt: skip
+    head = ["protocol", "condition", "f [N]", "touchdown", "lift-off", "single", "double",
+            "lag [ms]", "max lag [ms]", "drift [ms/step]"]  # fmt: skip
+    return _md(rows, head)
+
+
 if __name__ == "__main__":
     kind = sys.argv[1]
     if kind == "engines":
         print(engines(*sys.argv[2:]))
     else:
-        tables = {"experiment": experiment, "fidelity": fidelity, "feedback": feedback}
+        tables = {"experiment": experiment, "fidelity": fidelity, "feedback": feedback,
+                  "gainmap": gainmap, "phases": phases}  # fmt: skip
         print(tables[kind](Path(sys.argv[2])))
