@@ -472,8 +472,10 @@ def run_experiment_cmd(
     from hsrwalk.report.report import means
     from hsrwalk.report.tables import print_report
 
+    from hsrwalk.report.report import model_sensitivity
+
     seed = spec.replicates.seed
-    print_report(means(table, seed), findings(table, seed))
+    print_report(means(table, seed), findings(table, seed), model_sensitivity(target, table))
     typer.echo(f"run directory: {target}   (next: hsrwalk report {target})")
 
 
@@ -763,7 +765,7 @@ def report(
     from hsrwalk.report.tables import print_report
 
     out = make_report(run_dir, history)
-    print_report(out["means"], out["findings"])
+    print_report(out["means"], out["findings"], out["sensitivity"])  # type: ignore[arg-type]
     for f in out["figures"]:  # type: ignore[attr-defined]
         typer.echo(f"wrote {f}")
     typer.echo(f"wrote {run_dir / 'report.md'}")

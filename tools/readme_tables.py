@@ -4,6 +4,7 @@ python tools/readme_tables.py experiment RUN_DIR     # means and findings (summa
 python tools/readme_tables.py fidelity SWEEP_DIR     # one row per case of a sweep with cases
 python tools/readme_tables.py feedback SWEEP_DIR     # paired cpg-feedback / cpg per case
 python tools/readme_tables.py engines [LABEL=]RUN ...  # the findings of several runs side by side
+python tools/readme_tables.py shares [LABEL=]RUN ...   # model runs: each finding's main factors
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from pathlib import Path
 import pandas as pd
 
 from hsrwalk.paper import PAPER
+from hsrwalk.report.report import main_factors, sensitivity_wide
 from hsrwalk.stats import ratio_interval
 
 
@@ -78,10 +80,14 @@ def feedback(sweep: Path) -> str:
     return _md(rows, head)
 
 
+def _labelled(runs: tuple[str, ...]) -> list[list[str]]:
+    return [r.split("=", 1) if "=" in r else [Path(r).name, r] for r in runs]
+
+
 def engines(*runs: str) -> str:
     """One row per finding and protocol, a column per run (``LABEL=DIR`` or ``DIR``): ratio (95 %
     interval), verdict."""
-    labelled = [r.split("=", 1) if "=" in r else [Path(r).name, r] for r in runs]
+    labelled = _labelled(runs)
     tables = [pd.read_csv(Path(d) / "findings.csv").set_index(["finding", "protocol"])
               for _, d in labelled]  # fmt: skip
     rows = []
@@ -95,10 +101,20 @@ def engines(*runs: str) -> str:
     return _md(rows, ["finding", "protocol", "paper", *(label for label, _ in labelled)])
 
 
+def shares(*runs: str) -> str:
+    """One row per finding and protocol, a column per model run: the sd of the pairs' ratio and
+    the factors that explain at least 20 % of its variance (from sensitivity.csv)."""
+    labelled = _labelled(runs)
+    tables = [sensitivity_wide(pd.read_csv(Path(d) / "sensitivity.csv")) for _, d in labelled]
+    rows = [[str(r0.finding), str(r0.protocol), *(main_factors(t.iloc[i]) for t in tables)]
+            for i, r0 in enumerate(tables[0].itertuples())]  # fmt: skip
+    return _md(rows, ["finding", "protocol", *(label for label, _ in labelled)])
+
+
 if __name__ == "__main__":
     kind = sys.argv[1]
-    if kind == "engines":
-        print(engines(*sys.argv[2:]))
+    if kind in ("engines", "shares"):
+        print({"engines": engines, "shares": shares}[kind](*sys.argv[2:]))
     else:
         tables = {"experiment": experiment, "fidelity": fidelity, "feedback": feedback}
         print(tables[kind](Path(sys.argv[2])))

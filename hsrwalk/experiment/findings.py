@@ -4,7 +4,8 @@
 perturbation and replicate) with its seeded 95 % bootstrap interval. ``findings`` tests the paper's
 claims as paired ratios of means between two conditions (pairs: the same perturbation and
 replicate), with a paired bootstrap interval and the verdict it gives (see
-:func:`hsrwalk.stats.verdict`).
+:func:`hsrwalk.stats.verdict`). ``sensitivity`` says, for model replicates, which drawn factor the
+spread of each finding comes from.
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ from __future__ import annotations
 import math
 from typing import Literal, NamedTuple
 
+import numpy as np
 import pandas as pd
 
 from hsrwalk.paper import PAPER
@@ -84,8 +86,8 @@ def summary(table: pd.DataFrame, seed: int = 0) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=list(SUMMARY_COLUMNS))
 
 
-def _pairs(table: pd.DataFrame, protocol: str, f: Finding) -> tuple[list[float], list[float]]:
-    """The paired values (same perturbation and replicate) of ``f``'s two conditions."""
+def _paired(table: pd.DataFrame, protocol: str, f: Finding) -> tuple[pd.Series, pd.Series]:
+    """The paired values of ``f``'s two conditions, indexed by (perturbation, replicate)."""
     t = table[table["protocol"] == protocol]
     if f.metric != "replicate_max_step_cm":
         t = _scored(t)
@@ -93,7 +95,21 @@ def _pairs(table: pd.DataFrame, protocol: str, f: Finding) -> tuple[list[float],
     a = keyed.xs(f.num, level="condition") if f.num in t["condition"].values else keyed.iloc[:0]
     b = keyed.xs(f.den, level="condition") if f.den in t["condition"].values else keyed.iloc[:0]
     both = a.index.intersection(b.index)
-    return a.loc[both].astype(float).tolist(), b.loc[both].astype(float).tolist()
+    return a.loc[both].astype(float), b.loc[both].astype(float)
+
+
+def _pairs(table: pd.DataFrame, protocol: str, f: Finding) -> tuple[list[float], list[float]]:
+    """The paired values (same perturbation and replicate) of ``f``'s two conditions."""
+    a, b = _paired(table, protocol, f)
+    return a.tolist(), b.tolist()
+
+
+def _protocols(table: pd.DataFrame, f: Finding) -> list[tuple[str, str]]:
+    """(protocol in the table, protocol as reported) of finding ``f`` that ``table`` has."""
+    search = f.metric == "replicate_max_step_cm"
+    here = set(table["protocol"])
+    return [(p, "search" if search else p) for p in (["paper"] if search else ["paper", "common"])
+            if p in here]  # fmt: skip
 
 
 def findings(table: pd.DataFrame, seed: int = 0) -> pd.DataFrame:
@@ -101,15 +117,61 @@ def findings(table: pd.DataFrame, seed: int = 0) -> pd.DataFrame:
     verdict (the maximum step once, as protocol ``search``)."""
     rows = []
     for f in FINDINGS:
-        protocols = ["paper"] if f.metric == "replicate_max_step_cm" else ["paper", "common"]
-        for protocol in protocols:
-            if protocol not in set(table["protocol"]):
-                continue
+        for protocol, shown in _protocols(table, f):
             iv = ratio_interval(*_pairs(table, protocol, f), seed=seed)
             rows.append(
-                {"finding": f.name,
-                 "protocol": "search" if f.metric == "replicate_max_step_cm" else protocol,
+                {"finding": f.name, "protocol": shown,
                  "paper_ratio": f.paper, "ratio": iv.value, "ci_low": iv.low, "ci_high": iv.high,
                  "verdict": verdict(iv, f.side), "n": iv.n}
             )  # fmt: skip
     return pd.DataFrame(rows, columns=list(FINDING_COLUMNS))
+
+
+#: The drawn factors a finding's spread is regressed on (columns of the draws table, see
+#: :func:`hsrwalk.experiment.replicates.draws_table`; the 13 link masses enter as their total
+#: change and their left-right difference, since 16 replicates cannot resolve 13 factors).
+FACTORS = (
+    "com_dx_m", "com_dy_m", "mass_total_kg", "mass_left_minus_right_kg", "pad_stiffness",
+    "pad_damping", "servo_gain", "friction", "fsr_noise_N",
+)  # fmt: skip
+SENSITIVITY_COLUMNS = ("finding", "protocol", "factor", "r", "share", "ratio_sd", "n")
+
+
+def sensitivity(table: pd.DataFrame, draws: pd.DataFrame) -> pd.DataFrame:
+    """Which drawn factor each finding's spread comes from: a first-order sensitivity.
+
+    Per finding and protocol, each pair's ratio (num / den of one perturbation and replicate) is
+    regressed on each factor of :data:`FACTORS` alone; ``share`` is that regression's R^2 (the
+    squared correlation ``r``), the fraction of the ratio's variance the factor explains to first
+    order. The factors are drawn independently, so the shares estimate first-order (linear) Sobol
+    indices; with n pairs an irrelevant factor's share is about 1 / (n - 1) by chance alone. A
+    factor that was not drawn (no spread), or a ratio without spread, has share NaN.
+
+    Args:
+        table: The results table (see :func:`hsrwalk.experiment.run.result_table`).
+        draws: The replicates' draws, one row per replicate (``replicates.csv``).
+
+    Returns:
+        One row per finding, protocol and factor (:data:`SENSITIVITY_COLUMNS`).
+    """
+    by_rep = draws.set_index("replicate")
+    rows = []
+    for f in FINDINGS:
+        for protocol, shown in _protocols(table, f):
+            a, b = _paired(table, protocol, f)
+            ratio = (a / b).replace([math.inf, -math.inf], math.nan).dropna()
+            x = by_rep.reindex(ratio.index.get_level_values("replicate"))
+            for factor in FACTORS:
+                r = _correlation(x[factor].to_numpy(float), ratio.to_numpy(float))
+                rows.append(
+                    {"finding": f.name, "protocol": shown, "factor": factor, "r": r,
+                     "share": r * r, "ratio_sd": float(ratio.std(ddof=1)), "n": len(ratio)}
+                )  # fmt: skip
+    return pd.DataFrame(rows, columns=list(SENSITIVITY_COLUMNS))
+
+
+def _correlation(x: np.ndarray, y: np.ndarray) -> float:
+    """Pearson's r of ``x`` and ``y``; NaN when either has no spread or there are < 3 pairs."""
+    if len(x) < 3 or np.ptp(x) == 0 or np.ptp(y) == 0:
+        return math.nan
+    return float(np.corrcoef(x, y)[0, 1])

@@ -1,16 +1,52 @@
-"""Replicates as micro-perturbations of a walk (see :class:`~hsrwalk.spec.replicate.ReplicateSpec`)."""
+"""Replicates as perturbations of a walk (see :class:`~hsrwalk.spec.replicate.ReplicateSpec`).
+
+A replicate is applied by :func:`perturbed`, which returns a modified :class:`WalkSpec` (robot and
+sim fields): both engines build the perturbed robot from the spec, so that a model replicate is the
+same robot in PyBullet and MuJoCo, and caching, the backends and the bit-identity across worker
+counts see nothing but another spec.
+"""
 
 from __future__ import annotations
 
 from typing import NamedTuple
 
 import numpy as np
+import pandas as pd
+from scipy import special
 
-from hsrwalk.spec.replicate import ReplicateSpec
+from hsrwalk.spec.replicate import ModelSpread, ReplicateSpec
+from hsrwalk.spec.robot import LegLinkMasses, RobotSpec
+from hsrwalk.spec.sim import SimSpec
 from hsrwalk.spec.walk import WalkSpec
 
 #: Joints whose initial angle a seeded replicate perturbs (all twelve).
 N_JOINTS = 12
+#: The leg links whose masses a model replicate draws (per leg).
+LEG_LINKS: tuple[str, ...] = tuple(LegLinkMasses.model_fields)
+#: Every link whose mass a model replicate draws, in the order of :attr:`ModelDraw.mass_scale`.
+MASS_LINKS: tuple[str, ...] = ("torso", *(f"{s}_{k}" for s in "lr" for k in LEG_LINKS))
+#: A truncated normal draw is N(0, 1) cut at +-this many standard deviations (then halved).
+NORMAL_CUT = 2.0
+
+
+class ModelDraw(NamedTuple):
+    """One model replicate's robot and world, as changes of the nominal.
+
+    Attributes:
+        mass_scale: Factor of each link's mass, :data:`MASS_LINKS` order [1].
+        pad_stiffness: Factor of the pads' Young's modulus [1].
+        pad_damping: Factor of the pads' viscosity [1].
+        servo_gain: Factor of the position-servo gain Kp [1].
+        friction: Factor of the floor friction coefficient [1].
+        fsr_noise: FSR noise added to the spec's, per reading [N].
+    """
+
+    mass_scale: tuple[float, ...]
+    pad_stiffness: float
+    pad_damping: float
+    servo_gain: float
+    friction: float
+    fsr_noise: float
 
 
 class Replicate(NamedTuple):
@@ -21,12 +57,43 @@ class Replicate(NamedTuple):
         com_dx: Torso COM forward offset [m].
         com_dy: Torso COM lateral offset [m].
         posture: Initial joint-angle offsets [rad], empty for none.
+        model: The drawn robot and world of a model replicate, None for the others.
     """
 
     number: int
     com_dx: float
     com_dy: float
     posture: tuple[float, ...]
+    model: ModelDraw | None = None
+
+
+def unit_draws(spread: ModelSpread, rng: np.random.Generator, n: int) -> np.ndarray:
+    """``n`` independent draws in [-1, 1]: uniform, or a normal of sd 1/2 truncated at +-1.
+
+    Both use one uniform number each (by inverse transform), so that the two distributions of one
+    seed are the same quantiles.
+    """
+    u = rng.random(n)
+    if spread.distribution == "uniform":
+        return 2.0 * u - 1.0
+    lo, hi = special.ndtr(-NORMAL_CUT), special.ndtr(NORMAL_CUT)
+    return np.asarray(special.ndtri(lo + u * (hi - lo)) / NORMAL_CUT)
+
+
+def model_replicate(spec: ReplicateSpec, i: int) -> Replicate:
+    """Model replicate ``i >= 1`` of ``spec``: every factor drawn, seeded by (seed, i)."""
+    m = spec.spread
+    t = unit_draws(m, np.random.default_rng([spec.seed, i]), 7 + len(MASS_LINKS))
+    dx, dy, k, c, kp, mu, noise = (float(v) for v in t[:7])
+    draw = ModelDraw(
+        mass_scale=tuple(float(1.0 + m.link_mass * v) for v in t[7:]),
+        pad_stiffness=1.0 + m.pad_stiffness * k,
+        pad_damping=1.0 + m.pad_damping * c,
+        servo_gain=1.0 + m.servo_gain * kp,
+        friction=1.0 + m.friction * mu,
+        fsr_noise=m.fsr_noise * abs(noise),
+    )
+    return Replicate(i, m.com_offset * dx, m.com_offset * dy, (), draw)
 
 
 def replicate(spec: ReplicateSpec, i: int) -> Replicate:
@@ -35,6 +102,8 @@ def replicate(spec: ReplicateSpec, i: int) -> Replicate:
         return Replicate(0, 0.0, 0.0, ())
     if spec.kind == "ladder":
         return Replicate(i, 0.0, i * spec.com_offset, ())
+    if spec.kind == "model":
+        return model_replicate(spec, i)
     rng = np.random.default_rng([spec.seed, i])
     dx, dy = (float(v) for v in rng.normal(0.0, spec.com_offset, 2))
     q = tuple(float(v) for v in rng.normal(0.0, spec.posture_offset, N_JOINTS))
@@ -47,14 +116,90 @@ def replicates(spec: ReplicateSpec) -> list[Replicate]:
 
 
 def perturbed(walk: WalkSpec, r: Replicate) -> WalkSpec:
-    """``walk`` with replicate ``r``'s torso COM and posture offsets added."""
+    """``walk`` with replicate ``r`` applied: its torso COM and posture offsets, and a model
+    replicate's drawn robot and world (:func:`drawn_robot`, :func:`drawn_sim`)."""
     if r.number == 0:
         return walk
-    torso = walk.robot.torso
+    robot = walk.robot if r.model is None else drawn_robot(walk.robot, r.model)
+    torso = robot.torso
     torso = torso.model_copy(
         update={"com_x": torso.com_x + r.com_dx, "com_y": torso.com_y + r.com_dy}
     )
-    robot = walk.robot.model_copy(update={"torso": torso})
+    robot = robot.model_copy(update={"torso": torso})
+    sim = walk.sim if r.model is None else drawn_sim(walk, r.model)
     return walk.model_copy(
-        update={"robot": robot, "posture_offsets": r.posture, "replicate": r.number}
+        update={"robot": robot, "sim": sim, "posture_offsets": r.posture, "replicate": r.number}
     )
+
+
+def link_masses(robot: RobotSpec) -> tuple[float, ...]:
+    """Every link's mass [kg], :data:`MASS_LINKS` order."""
+    legs = robot.legs
+    sides = [getattr(legs.side_masses(s), k) for s in "lr" for k in LEG_LINKS]
+    return (robot.torso_mass, *sides)
+
+
+def drawn_robot(robot: RobotSpec, d: ModelDraw) -> RobotSpec:
+    """``robot`` with each link's mass scaled by the draw; the total mass is the scaled links'
+    sum (the torso mass, derived from it, is then the scaled torso)."""
+    scaled = dict(zip(MASS_LINKS, np.multiply(link_masses(robot), d.mass_scale), strict=True))
+    left, right = (
+        LegLinkMasses(**{k: float(scaled[f"{s}_{k}"]) for k in LEG_LINKS}) for s in "lr"
+    )
+    legs = robot.legs.model_copy(update={"masses": left, "right_masses": right})
+    mass = float(scaled["torso"]) + left.total() + right.total()
+    return robot.model_copy(update={"legs": legs, "mass": mass})
+
+
+def drawn_sim(walk: WalkSpec, d: ModelDraw) -> SimSpec:
+    """The walk's sim with the drawn pad stiffness and damping, servo gain, friction and FSR
+    noise."""
+    sim = walk.sim
+    contact, pad = sim.contact, sim.contact.pad
+    pad = pad.model_copy(
+        update={
+            "youngs_modulus": pad.youngs_modulus * d.pad_stiffness,
+            "viscosity": pad.viscosity * d.pad_damping,
+        }
+    )
+    contact = contact.model_copy(
+        update={"pad": pad, "lateral_friction": contact.lateral_friction * d.friction}
+    )
+    fsr = sim.fsr.model_copy(update={"noise": sim.fsr.noise + d.fsr_noise})
+    return sim.model_copy(
+        update={
+            "contact": contact,
+            "fsr": fsr,
+            "position_gain": sim.position_gain * d.servo_gain,
+        }
+    )
+
+
+#: Columns of the draws table besides the per-link mass factors (see :func:`draws_table`).
+DRAW_COLUMNS = (
+    "replicate", "com_dx_m", "com_dy_m", "mass_total_kg", "mass_left_minus_right_kg",
+    "pad_stiffness", "pad_damping", "servo_gain", "friction", "fsr_noise_N",
+)  # fmt: skip
+
+
+def draws_table(reps: list[Replicate], robot: RobotSpec) -> pd.DataFrame:
+    """One row per replicate: what it changes (nominal values for replicate 0).
+
+    Columns: :data:`DRAW_COLUMNS`, then ``mass_<link>`` (the factor of each link's mass). The
+    total mass change and the left leg's minus the right leg's [kg] are of ``robot``'s links.
+    """
+    nominal = np.array(link_masses(robot))
+    rows = []
+    for r in reps:
+        d = r.model or ModelDraw((1.0,) * len(MASS_LINKS), 1.0, 1.0, 1.0, 1.0, 0.0)
+        delta = nominal * (np.array(d.mass_scale) - 1.0)
+        half = len(LEG_LINKS)
+        rows.append(
+            {"replicate": r.number, "com_dx_m": r.com_dx, "com_dy_m": r.com_dy,
+             "mass_total_kg": float(delta.sum()),
+             "mass_left_minus_right_kg": float(delta[1:1 + half].sum() - delta[1 + half:].sum()),
+             "pad_stiffness": d.pad_stiffness, "pad_damping": d.pad_damping,
+             "servo_gain": d.servo_gain, "friction": d.friction, "fsr_noise_N": d.fsr_noise,
+             **{f"mass_{k}": s for k, s in zip(MASS_LINKS, d.mass_scale, strict=True)}}
+        )  # fmt: skip
+    return pd.DataFrame(rows)

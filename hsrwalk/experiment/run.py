@@ -9,7 +9,8 @@ walks under two protocols:
 - ``common``: every condition at one step length (``common_step``, or the largest that all reach),
   since f grows with the step length.
 
-The replicates are the same micro-perturbations in every condition, so that comparisons are paired.
+The replicates are the same perturbations in every condition (micro-perturbations, or drawn robots
+and worlds for model replicates), so that comparisons are paired.
 All independent walks of a round run in parallel on the configured backend. Every finished walk is
 cached in the run directory, so that an interrupted run resumes without redoing any. Replicate 0's
 final walks keep a rerun recording; every final walk keeps its trace.
@@ -29,7 +30,7 @@ from hsrwalk.experiment.cache import RolloutCache, walk_key
 from hsrwalk.experiment.layout import walk_dir_name
 from hsrwalk.experiment.lock import claim_run_dir
 from hsrwalk.experiment.max_step import GridSearch, ReplicatedSearch, worked
-from hsrwalk.experiment.replicates import Replicate, perturbed, replicates
+from hsrwalk.experiment.replicates import Replicate, draws_table, perturbed, replicates
 from hsrwalk.experiment.tasks import run_walks
 from hsrwalk.io import atomic_write, atomic_write_json
 from hsrwalk.optim.evaluators import Evaluator, make_evaluator
@@ -351,7 +352,8 @@ def result_table(
 def write_results(
     out: Path, spec: ExperimentSpec, table: pd.DataFrame, searches: dict[Any, ReplicatedSearch]
 ) -> None:
-    """Writing: results.csv/.parquet, summary.csv, findings.csv and max_step.json, atomically.
+    """Writing: results.csv/.parquet, summary.csv, findings.csv, replicates.csv (what each
+    replicate changes), max_step.json and, for model replicates, sensitivity.csv, atomically.
 
     Args:
         out: The run directory.
@@ -359,7 +361,7 @@ def write_results(
         table: The results table (see :func:`result_table`).
         searches: The maximum-step searches by (perturbation name, condition).
     """
-    from hsrwalk.experiment.findings import findings, summary
+    from hsrwalk.experiment.findings import findings, sensitivity, summary
 
     atomic_write(out / "results.csv", lambda tmp: table.to_csv(tmp, index=False))
     atomic_write(out / "results.parquet", lambda tmp: table.to_parquet(tmp, index=False))
@@ -367,6 +369,11 @@ def write_results(
     s, f = summary(table, seed), findings(table, seed)
     atomic_write(out / "summary.csv", lambda tmp: s.to_csv(tmp, index=False))
     atomic_write(out / "findings.csv", lambda tmp: f.to_csv(tmp, index=False))
+    draws = draws_table(replicates(spec.replicates), spec.robot)
+    atomic_write(out / "replicates.csv", lambda tmp: draws.to_csv(tmp, index=False))
+    if spec.replicates.kind == "model":
+        sens = sensitivity(table, draws)
+        atomic_write(out / "sensitivity.csv", lambda tmp: sens.to_csv(tmp, index=False))
     atomic_write_json(
         out / "max_step.json",
         {

@@ -9,7 +9,7 @@ from pathlib import Path
 import pandas as pd
 
 from hsrwalk.errors import RunDirError
-from hsrwalk.experiment.findings import findings, summary
+from hsrwalk.experiment.findings import FACTORS, findings, sensitivity, summary
 from hsrwalk.io import atomic_write, atomic_write_text
 from hsrwalk.paper import PAPER
 from hsrwalk.record.trace import read_trace
@@ -93,20 +93,89 @@ def run_spec(run_dir: Path) -> ExperimentSpec | None:
     return validate(ExperimentSpec, load_yaml(f)) if f.exists() else None
 
 
+#: Short names of the drawn factors (:data:`~hsrwalk.experiment.findings.FACTORS`) in tables.
+FACTOR_LABELS = dict(
+    zip(FACTORS, ("COM x", "COM y", "mass", "mass L-R", "pad k", "pad c", "servo Kp", "friction",
+                  "FSR noise"), strict=True)
+)  # fmt: skip
+
+
+def model_sensitivity(run_dir: Path, table: pd.DataFrame) -> pd.DataFrame | None:
+    """The first-order sensitivity of a model-replicate run (see
+    :func:`~hsrwalk.experiment.findings.sensitivity`), or None for the other kinds."""
+    spec = run_spec(run_dir)
+    draws = run_dir / "replicates.csv"
+    if spec is None or spec.replicates.kind != "model" or not draws.exists():
+        return None
+    return sensitivity(table, pd.read_csv(draws))
+
+
+#: A factor is named among a finding's main factors when it explains at least this share.
+SHARE_SHOWN = 0.2
+
+
+def sensitivity_wide(sens: pd.DataFrame) -> pd.DataFrame:
+    """One row per finding and protocol: n, the ratio's spread and each factor's share of it."""
+    rows = []
+    for (finding, protocol), g in sens.groupby(["finding", "protocol"], sort=False):
+        shares = dict(zip(g["factor"], g["share"], strict=True))
+        rows.append(
+            {"finding": finding, "protocol": protocol, "n": int(g["n"].iloc[0]),
+             "ratio_sd": float(g["ratio_sd"].iloc[0]),
+             **{FACTOR_LABELS[k]: shares.get(k, math.nan) for k in FACTORS}}
+        )  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def main_factors(row: pd.Series) -> str:
+    """A :func:`sensitivity_wide` row in words: the ratio's sd and the factors explaining at least
+    :data:`SHARE_SHOWN` of its variance, largest first (e.g. ``sd 0.123: pad c 0.61``)."""
+    shares = row[list(FACTOR_LABELS.values())].astype(float)
+    top = shares[shares >= SHARE_SHOWN].sort_values(ascending=False)
+    named = ", ".join(f"{k} {v:.2f}" for k, v in top.items())
+    return f"sd {row['ratio_sd']:.3f}: " + (named or f"none >= {SHARE_SHOWN:g}")
+
+
 def make_report(run_dir: Path, history: Path | None = None) -> dict[str, object]:
-    """Write ``report.md``, ``report.csv`` (means), ``findings.csv`` and ``figures/*.png``."""
+    """Write ``report.md``, ``report.csv`` (means), ``findings.csv``, ``figures/*.png`` and, for
+    model replicates, ``sensitivity.csv``."""
     table = load_results(run_dir)
     seed = run_seed(run_dir)
     m, f = means(table, seed), findings(table, seed)
     atomic_write(run_dir / "report.csv", lambda tmp: m.to_csv(tmp, index=False))
     atomic_write(run_dir / "findings.csv", lambda tmp: f.to_csv(tmp, index=False))
+    sens = model_sensitivity(run_dir, table)
+    if sens is not None:
+        atomic_write(run_dir / "sensitivity.csv", lambda tmp: sens.to_csv(tmp, index=False))
     figs = _figures(run_dir, table, history)
-    atomic_write_text(run_dir / "report.md", _markdown(run_dir, table, m, f, figs))
-    return {"means": m, "findings": f, "figures": figs}
+    text = _markdown(run_dir, table, m, f, figs, sens)
+    atomic_write_text(run_dir / "report.md", text)
+    return {"means": m, "findings": f, "figures": figs, "sensitivity": sens}
+
+
+def _sensitivity_markdown(sens: pd.DataFrame | None) -> list[str]:
+    """The report's section on which drawn factor each finding's spread comes from."""
+    if sens is None:
+        return []
+    return [
+        "## Which uncertainty matters",
+        "",
+        "Per finding, the standard deviation of the pairs' ratios over the model replicates and "
+        "the share of its variance each drawn factor explains alone (R^2 of the ratio regressed "
+        "on the factor: a first-order sensitivity; about 1 / (n - 1) by chance alone).",
+        "",
+        markdown_table(sensitivity_wide(sens), ".3f"),
+        "",
+    ]
 
 
 def _markdown(
-    run_dir: Path, table: pd.DataFrame, m: pd.DataFrame, f: pd.DataFrame, figs: list[Path]
+    run_dir: Path,
+    table: pd.DataFrame,
+    m: pd.DataFrame,
+    f: pd.DataFrame,
+    figs: list[Path],
+    sens: pd.DataFrame | None = None,
 ) -> str:
     n = table["replicate"].nunique()
     cols = ["protocol", "condition", "step_length_cm", "completed", "f_N", "f_N_low", "f_N_high",
@@ -130,6 +199,7 @@ def _markdown(
             "",
             markdown_table(f),
             "",
+            *_sensitivity_markdown(sens),
             "## Figures",
             "",
             *[f"![{p.stem}](figures/{p.name})" for p in figs],
@@ -174,4 +244,7 @@ def _figures(run_dir: Path, table: pd.DataFrame, history: Path | None) -> list[P
     return made
 
 
-__all__ = ["load_results", "make_report", "markdown_table", "means", "run_seed", "run_spec"]
+__all__ = [
+    "load_results", "main_factors", "make_report", "markdown_table", "means", "model_sensitivity",
+    "run_seed", "run_spec", "sensitivity_wide",
+]  # fmt: skip

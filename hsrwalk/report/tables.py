@@ -108,9 +108,27 @@ def print_tables(tables: list[Any], width: int | None = None) -> str:
     return console.export_text()
 
 
-def print_report(m: pd.DataFrame, f: pd.DataFrame) -> str:
-    """Print the means and the findings of a replicated experiment; returns the text."""
-    return print_tables([*means_tables(m), findings_table(f)])
+def shares_table(wide: pd.DataFrame) -> Any:
+    """Model replicates: per finding, the ratio's spread (sd) and the drawn factors that explain
+    most of its variance (see :func:`hsrwalk.report.report.main_factors`)."""
+    from hsrwalk.report.report import main_factors
+
+    t = _table("which uncertainty matters (first-order shares of each finding's variance)",
+               ["finding", "protocol", "n", "sd and main factors"], 2)  # fmt: skip
+    for _, r in wide.iterrows():
+        t.add_row(short(str(r["finding"])), str(r["protocol"]), str(r["n"]), main_factors(r))
+    return t
+
+
+def print_report(m: pd.DataFrame, f: pd.DataFrame, sens: pd.DataFrame | None = None) -> str:
+    """Print the means and the findings of a replicated experiment (and, for model replicates,
+    the sensitivity: :func:`hsrwalk.experiment.findings.sensitivity`); returns the text."""
+    extra = []
+    if sens is not None:
+        from hsrwalk.report.report import sensitivity_wide
+
+        extra.append(shares_table(sensitivity_wide(sens)))
+    return print_tables([*means_tables(m), findings_table(f), *extra])
 
 
 def robot_table(name: str, model: RobotModel, com_height: float, report: StandReport) -> Any:

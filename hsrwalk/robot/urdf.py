@@ -102,7 +102,7 @@ def _torso_link(spec: RobotSpec) -> list[str]:
 
 def _leg(spec: RobotSpec, side: str, sign: float) -> list[str]:
     """One leg's joints and links, from the hip down, ``sign`` +1 for the left leg, -1 the right."""
-    legs, masses, foot = spec.legs, spec.legs.masses, spec.legs.foot
+    legs, masses, foot = spec.legs, spec.legs.side_masses(side), spec.legs.foot
     seg = 0.03  # cross-section of the leg links' inertia boxes and visuals [m]
     link_geo = {
         "hip_yaw_link": ((0.0, 0.0, 0.0), (seg, seg, seg), masses.hip_yaw),

@@ -1,9 +1,11 @@
-"""The replicate spec: how a walk is repeated under micro-perturbations, so that a result is a mean.
+"""The replicate spec: how a walk is repeated, so that a result is a mean with an interval.
 
 One walk's f is partly chaos: a change far below anything physical moves it. A result is therefore
 the mean over replicates, each the same walk with the robot perturbed at the micrometre/microradian
-level. Replicates are shared by all conditions (common random numbers), so that comparisons between
-conditions are paired.
+level (``seeded``, ``ladder``). That measures numerical chaos only; ``kind: model`` draws instead
+each replicate's robot and world from stated ranges of model error (:class:`ModelSpread`), so that
+an interval says whether a finding holds across what we do not know of the robot. Replicates are
+shared by all conditions (common random numbers), so that comparisons between conditions are paired.
 """
 
 from __future__ import annotations
@@ -17,18 +19,79 @@ from pydantic_core import CoreSchema
 from hsrwalk.spec.base import SpecModel, field
 
 
+#: Largest torso COM offset a model replicate may draw [m].
+MAX_COM_SPREAD = 0.02
+
+
+def _relative(description: str, default: float) -> Any:
+    """A relative half-width: the nominal value is multiplied by 1 + x, |x| <= it (< 1)."""
+    return field(
+        f"{description}: half-width of the drawn relative change (0.25: within +-25 %)",
+        "1",
+        default=default,
+        ge=0,
+        lt=1,
+    )
+
+
+class ModelSpread(SpecModel):
+    """How far a model replicate's robot and world may lie from the nominal (``kind: model``).
+
+    Replicate 0 is the nominal robot. Replicate i >= 1 draws every factor independently, with a
+    generator seeded by (seed, i): the torso COM offset in x and in y, each of the 13 link masses
+    (the torso and the six links of each leg, the legs drawn apart, so that the robot is asymmetric
+    as the real one was), the pads' stiffness (their Young's modulus) and damping (their
+    viscosity), the position-servo gain Kp, the floor's friction coefficient and the FSR noise.
+    Relative half-widths multiply the nominal value by 1 + x; they are below 1, so that no drawn
+    mass, stiffness, gain or friction reaches 0. Every factor is drawn whatever its half-width, so
+    that setting one to 0 leaves the others' draws as they were.
+
+    ``distribution: uniform`` (default) draws x uniformly within +- the half-width: a factor known
+    only to lie in a range, no value preferred, which is what a reconstruction is. ``normal`` draws
+    it from a normal of standard deviation half-width / 2 truncated at +- the half-width (values
+    near the nominal preferred, the same bounds). The FSR noise is a standard deviation, so its
+    draw is the half-width times |x / half-width|: within [0, fsr_noise].
+    """
+
+    distribution: Literal["uniform", "normal"] = field(
+        "'uniform' within +- each half-width (default) or 'normal' (sd half-width / 2, truncated at "
+        "+- the half-width)",
+        default="uniform",
+    )
+    com_offset: float = field(
+        "Torso COM offset, drawn in x and in y: half-width", "m", default=0.003, ge=0,
+        le=MAX_COM_SPREAD,
+    )  # fmt: skip
+    link_mass: float = _relative("Each link's mass (13 links, each drawn)", 0.05)
+    pad_stiffness: float = _relative("Sole pads' stiffness (their Young's modulus)", 0.25)
+    pad_damping: float = _relative("Sole pads' damping (their viscosity)", 0.25)
+    servo_gain: float = _relative("Position-servo gain Kp (sim.position_gain)", 0.20)
+    friction: float = _relative("Floor friction coefficient (sim.contact.lateral_friction)", 0.20)
+    fsr_noise: float = field(
+        "Largest FSR noise: each replicate's standard deviation per reading is drawn in [0, this] "
+        "and added to sim.fsr.noise (0: the FSRs as the spec has them)",
+        "N",
+        default=0.0,
+        ge=0,
+        le=100,
+    )
+
+
 class ReplicateSpec(SpecModel):
-    """Micro-perturbed replicates of every walk (also written as a bare count: ``replicates: 8``).
+    """Replicates of every walk (also written as a bare count: ``replicates: 8``).
 
     Replicate 0 is the unperturbed robot. ``kind: seeded`` draws, for replicate i >= 1, the torso
     COM offsets in x and y from N(0, com_offset^2) and the twelve initial joint-angle offsets from
     N(0, posture_offset^2), with a generator seeded by (seed, i). ``kind: ladder`` moves the torso
     COM sideways by i * com_offset and nothing else (the sensitivity probe of k micrometres).
+    ``kind: model`` draws each replicate's robot and world from ``model`` (model uncertainty; see
+    :class:`ModelSpread`; ``com_offset`` and ``posture_offset`` are not used).
     """
 
     n: int = field("Replicates of every walk", "1", default=8, ge=1, le=10_000)
-    kind: Literal["seeded", "ladder"] = field(
-        "'seeded' (random COM and posture offsets) or 'ladder' (COM y offset i * com_offset)",
+    kind: Literal["seeded", "ladder", "model"] = field(
+        "'seeded' (random COM and posture offsets), 'ladder' (COM y offset i * com_offset) or "
+        "'model' (the robot and world drawn from the ranges of ``model``)",
         default="seeded",
     )
     com_offset: float = field(
@@ -46,7 +109,21 @@ class ReplicateSpec(SpecModel):
         ge=0,
         le=1e-2,
     )
-    seed: int = field("Seed of the seeded offsets", "1", default=0, ge=0)
+    seed: int = field("Seed of the seeded offsets and of the model draws", "1", default=0, ge=0)
+    model: ModelSpread | None = field(
+        "The ranges of model error (kind 'model'; default the ModelSpread defaults)", default=None
+    )
+
+    @model_validator(mode="after")
+    def _model_needs_kind(self) -> ReplicateSpec:
+        if self.model is not None and self.kind != "model":
+            raise ValueError(f"model ranges need kind 'model', got kind {self.kind!r}")
+        return self
+
+    @property
+    def spread(self) -> ModelSpread:
+        """The model kind's ranges (the defaults when ``model`` is not given)."""
+        return self.model if self.model is not None else ModelSpread()
 
     @model_validator(mode="before")
     @classmethod

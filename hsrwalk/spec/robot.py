@@ -92,7 +92,20 @@ class LegSpec(SpecModel):
     ankle_height: float = field("Ankle axis to the bottom of the sole", "m", gt=0)
     hip_spacing: float = field("Lateral distance between the left and right hip joints", "m", gt=0)
     masses: LegLinkMasses
+    right_masses: LegLinkMasses | None = field(
+        "The right leg's link masses where they differ from the left's (a model replicate's drawn "
+        "robot); none: both legs have ``masses``",
+        default=None,
+    )
     foot: FootSpec
+
+    def side_masses(self, side: str) -> LegLinkMasses:
+        """The link masses of the ``side`` ('l' or 'r') leg."""
+        return self.right_masses if side == "r" and self.right_masses is not None else self.masses
+
+    def mass(self) -> float:
+        """Mass of both legs [kg]."""
+        return self.side_masses("l").total() + self.side_masses("r").total()
 
 
 class TorsoSpec(SpecModel):
@@ -147,7 +160,7 @@ class RobotSpec(SpecModel):
             )
         if self.torso_mass <= 0:
             raise ValueError(
-                f"mass must exceed both legs' {2 * self.legs.masses.total():.4f} kg, got {self.mass}"
+                f"mass must exceed both legs' {self.legs.mass():.4f} kg, got {self.mass}"
             )
         return self
 
@@ -164,7 +177,7 @@ class RobotSpec(SpecModel):
     @property
     def torso_mass(self) -> float:
         """Torso and upper-body mass [kg] (derived)."""
-        return self.mass - 2 * self.legs.masses.total()
+        return self.mass - self.legs.mass()
 
     @property
     def foot_spacing(self) -> float:

@@ -1,0 +1,36 @@
+# yaml-language-server: $schema=../docs/schemas/experiment.json
+# Model uncertainty with the paper's Table 3 CPG: experiments/paper-table3.yaml with the 16 model
+# replicates of experiments/paper-model.yaml (the same drawn robots and worlds).
+# Hong & Lee 2016, section 3, with the paper's own Table 3 CPG parameters.
+#   1. constant COM height, cycloid swing foot;
+#   2. vertical COM and foot motions from the CPG, no feedback (k_com = k_foot = 0);
+#   3. the same with the GRF feedback of eq. (7).
+# For each: the maximum step length (raised until the knee-stretch singularity or a fall), then the
+# seven-step walk that gives f and the ZMP variance. The feedback condition walks at the step length
+# of the one without feedback, as in the paper; a second table compares all three at one step length.
+# Run: hsrwalk run-experiment experiments/paper-model-table3.yaml [--engine mujoco]
+robot: ../data/robots/hsrix-calibrated.yaml   # legs calibrated so that (1) reaches the paper's 5.5 cm
+cpg: ../data/cpg/paper-table3.yaml            # the paper's Table 3 instead of our optimisation
+gait:
+  command: {single_support: 0.8, double_support: 0.4}   # Tss, Tds [s] (paper); S is set by the protocols
+  n_steps: 7
+conditions: [constant, cpg, cpg-feedback]
+max_step: {low: 0.01, high: 0.12, resolution: 0.001, method: bisect}   # m
+feedback_step: same-as-cpg
+common_step: null               # the largest step that every condition reaches
+perturbations:
+  - {name: nominal, seed: 0}
+backend: pool
+replicates:
+  kind: model     # each replicate a robot and world drawn from the ranges below; replicate 0 nominal
+  n: 16
+  seed: 0
+  model:
+    distribution: uniform   # within +- each half-width
+    com_offset: 0.003       # m, torso COM in x and in y
+    link_mass: 0.05         # each of the 13 links' masses, +-5 %
+    pad_stiffness: 0.25     # sole pads' Young's modulus, +-25 %
+    pad_damping: 0.25       # sole pads' viscosity, +-25 %
+    servo_gain: 0.20        # position-servo gain Kp, +-20 %
+    friction: 0.20          # floor friction coefficient, +-20 %
+    fsr_noise: 0.0          # N; the calibrated 4.32 N would make f 98 % noise (see the README)
