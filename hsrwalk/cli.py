@@ -469,10 +469,8 @@ def run_experiment_cmd(
     ):
         table = run_experiment(spec, target, progress=lambda w, r, t: status.update(w), force=force)
     from hsrwalk.experiment.findings import findings
-    from hsrwalk.report.report import means
+    from hsrwalk.report.report import means, model_sensitivity
     from hsrwalk.report.tables import print_report
-
-    from hsrwalk.report.report import model_sensitivity
 
     seed = spec.replicates.seed
     print_report(means(table, seed), findings(table, seed), model_sensitivity(target, table))
@@ -765,7 +763,7 @@ def report(
     from hsrwalk.report.tables import print_report
 
     out = make_report(run_dir, history)
-    print_report(out["means"], out["findings"], out["sensitivity"])  # type: ignore[arg-type]
+    print_report(out["means"], out["findings"], out["sensitivity"])
     for f in out["figures"]:  # type: ignore[attr-defined]
         typer.echo(f"wrote {f}")
     typer.echo(f"wrote {run_dir / 'report.md'}")

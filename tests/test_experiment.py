@@ -162,3 +162,40 @@ def test_shipped_calibrated_robot_documents_itself():
     )
     assert cal.legs.thigh_length < raw.legs.thigh_length
     assert np.isclose(cal.height, raw.height)
+
+
+def test_model_replicates_in_mujoco_have_intervals(mujoco_model_run):
+    """MuJoCo is not chaotic, so micro-perturbed replicates give point intervals; model replicates
+    are different robots, and every f finding's interval has a non-zero width."""
+    _, out, table = mujoco_model_run
+    assert (table["outcome"] == "completed").all()
+    f = pd.read_csv(out / "findings.csv")
+    f = f[f["finding"].str.startswith("f ")]
+    assert len(f) == 6 and (f["ci_high"] - f["ci_low"] > 1e-3).all()
+    assert (f["n"] == 4).all()
+
+
+def test_model_run_writes_its_draws_and_sensitivity(mujoco_model_run):
+    """replicates.csv holds every replicate's draws (replicate 0 nominal), as drawn from the spec;
+    sensitivity.csv a share in [0, 1] or NaN per finding, protocol and drawn factor."""
+    from hsrwalk.experiment.findings import FACTORS
+    from hsrwalk.experiment.replicates import draws_table, replicates
+
+    spec, out, _ = mujoco_model_run
+    draws = pd.read_csv(out / "replicates.csv")
+    expected = draws_table(replicates(spec.replicates), spec.robot)
+    pd.testing.assert_frame_equal(draws, expected, check_exact=False, rtol=1e-12)
+    assert draws.iloc[0]["pad_stiffness"] == 1.0 and draws.iloc[1]["pad_stiffness"] != 1.0
+    sens = pd.read_csv(out / "sensitivity.csv")
+    assert len(sens) == 15 * len(FACTORS)
+    shares = sens["share"].dropna()
+    assert len(shares) > 0 and ((shares >= 0) & (shares <= 1)).all()
+
+
+def test_seeded_run_writes_its_offsets(done):
+    """A micro-perturbed run writes replicates.csv too (its COM offsets), and no sensitivity."""
+    out, _ = done
+    draws = pd.read_csv(out / "replicates.csv")
+    assert list(draws["replicate"]) == [0, 1]
+    assert draws.iloc[1]["com_dy_m"] == pytest.approx(1e-6)
+    assert not (out / "sensitivity.csv").exists()

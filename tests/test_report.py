@@ -188,3 +188,22 @@ def test_not_a_run_directory(tmp_path):
         RunDirError, match=r"corrupt results file \(missing columns: perturbation, replicate"
     ):
         load_results(tmp_path)
+
+
+def test_report_of_a_model_run_says_which_uncertainty_matters(mujoco_model_run):
+    """On a model-replicate run, report writes sensitivity.csv and a section naming, per finding,
+    the ratio's spread and every factor's share; the command prints it whole at 80 columns."""
+    from typer.testing import CliRunner
+
+    from hsrwalk.cli import app
+
+    _, out, _ = mujoco_model_run
+    made = make_report(out)
+    assert made["sensitivity"] is not None and (out / "sensitivity.csv").exists()
+    md = (out / "report.md").read_text()
+    assert "## Which uncertainty matters" in md and "| pad k | pad c | servo Kp |" in md
+    result = CliRunner().invoke(app, ["report", str(out)], env={"COLUMNS": "80"})
+    assert result.exit_code == 0, result.output
+    tables = result.output.split("\nwrote ")[0]
+    assert "which uncertainty matters" in tables and "sd " in tables
+    assert max(len(line) for line in tables.splitlines()) <= 80 and "…" not in tables

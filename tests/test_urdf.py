@@ -73,3 +73,15 @@ def test_mass_and_height_agree_in_pybullet(robot_spec, tmp_path):
         assert top - bottom == pytest.approx(0.528, abs=1e-9)
     finally:
         pybullet.disconnect(c)
+
+
+def test_right_masses_make_the_legs_differ(robot_spec):
+    """legs.right_masses sets the right leg's links alone; the torso keeps the rest of ``mass``."""
+    heavy = robot_spec.legs.masses.model_copy(update={"thigh": robot_spec.legs.masses.thigh * 2})
+    legs = robot_spec.legs.model_copy(update={"right_masses": heavy})
+    spec = robot_spec.model_copy(update={"legs": legs})
+    root = ET.fromstring(generate_urdf(spec))
+    mass = {ln.get("name"): float(ln.find("inertial/mass").get("value")) for ln in root.iter("link")}
+    assert mass["r_thigh"] == pytest.approx(2 * mass["l_thigh"], rel=1e-8)
+    assert sum(mass.values()) == pytest.approx(robot_spec.mass, abs=1e-8)
+    assert spec.torso_mass == pytest.approx(robot_spec.torso_mass - robot_spec.legs.masses.thigh)

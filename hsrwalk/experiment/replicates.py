@@ -143,9 +143,7 @@ def drawn_robot(robot: RobotSpec, d: ModelDraw) -> RobotSpec:
     """``robot`` with each link's mass scaled by the draw; the total mass is the scaled links'
     sum (the torso mass, derived from it, is then the scaled torso)."""
     scaled = dict(zip(MASS_LINKS, np.multiply(link_masses(robot), d.mass_scale), strict=True))
-    left, right = (
-        LegLinkMasses(**{k: float(scaled[f"{s}_{k}"]) for k in LEG_LINKS}) for s in "lr"
-    )
+    left, right = (LegLinkMasses(**{k: float(scaled[f"{s}_{k}"]) for k in LEG_LINKS}) for s in "lr")
     legs = robot.legs.model_copy(update={"masses": left, "right_masses": right})
     mass = float(scaled["torso"]) + left.total() + right.total()
     return robot.model_copy(update={"legs": legs, "mass": mass})

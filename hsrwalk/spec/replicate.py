@@ -18,7 +18,6 @@ from pydantic_core import CoreSchema
 
 from hsrwalk.spec.base import SpecModel, field
 
-
 #: Largest torso COM offset a model replicate may draw [m].
 MAX_COM_SPREAD = 0.02
 
