@@ -127,6 +127,7 @@ def test_model_draws_within_their_ranges(distribution):
 
 def test_normal_draws_prefer_the_nominal():
     """The truncated normal puts more draws near the nominal than the uniform (same quantiles)."""
+
     def spread_of(distribution):
         spec = ReplicateSpec(n=400, kind="model", model=ModelSpread(distribution=distribution))
         return np.std([r.model.pad_stiffness for r in replicates(spec)[1:]])

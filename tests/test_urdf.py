@@ -81,7 +81,9 @@ def test_right_masses_make_the_legs_differ(robot_spec):
     legs = robot_spec.legs.model_copy(update={"right_masses": heavy})
     spec = robot_spec.model_copy(update={"legs": legs})
     root = ET.fromstring(generate_urdf(spec))
-    mass = {ln.get("name"): float(ln.find("inertial/mass").get("value")) for ln in root.iter("link")}
+    mass = {
+        ln.get("name"): float(ln.find("inertial/mass").get("value")) for ln in root.iter("link")
+    }
     assert mass["r_thigh"] == pytest.approx(2 * mass["l_thigh"], rel=1e-8)
     assert sum(mass.values()) == pytest.approx(robot_spec.mass, abs=1e-8)
     assert spec.torso_mass == pytest.approx(robot_spec.torso_mass - robot_spec.legs.masses.thigh)
