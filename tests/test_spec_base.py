@@ -29,7 +29,7 @@ def test_unknown_key_lists_allowed_keys(robot_data):
     robot_data["legs"]["tibia"] = 0.1
     assert _err(RobotSpec, robot_data) == (
         "robot.legs.tibia: unknown key, got 0.1 (allowed: thigh_length, shank_length, "
-        "ankle_height, hip_spacing, masses, foot)"
+        "ankle_height, hip_spacing, masses, right_masses, foot)"
     )
 
 
