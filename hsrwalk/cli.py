@@ -469,11 +469,12 @@ def run_experiment_cmd(
     ):
         table = run_experiment(spec, target, progress=lambda w, r, t: status.update(w), force=force)
     from hsrwalk.experiment.findings import findings
-    from hsrwalk.report.report import means, phase_means
+    from hsrwalk.report.report import means, model_sensitivity, phase_means
     from hsrwalk.report.tables import print_report
 
     seed = spec.replicates.seed
-    print_report(means(table, seed), findings(table, seed), phase_means(table))
+    sens = model_sensitivity(target, table)
+    print_report(means(table, seed), findings(table, seed), sens, phase_means(table))
     typer.echo(f"run directory: {target}   (next: hsrwalk report {target})")
 
 
@@ -765,7 +766,7 @@ def report(
     from hsrwalk.report.tables import print_report
 
     out = make_report(run_dir, history)
-    print_report(out["means"], out["findings"], phase_means(out["table"]))
+    print_report(out["means"], out["findings"], out["sensitivity"], phase_means(out["table"]))
     for f in out["figures"]:  # type: ignore[attr-defined]
         typer.echo(f"wrote {f}")
     typer.echo(f"wrote {run_dir / 'report.md'}")

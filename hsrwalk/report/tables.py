@@ -120,11 +120,35 @@ def phase_table(pm: pd.DataFrame) -> Any:
     return t
 
 
-def print_report(m: pd.DataFrame, f: pd.DataFrame, pm: pd.DataFrame | None = None) -> str:
-    """Print the means, the findings and (``pm``) f by gait phase of a replicated experiment;
+def shares_table(wide: pd.DataFrame) -> Any:
+    """Model replicates: per finding, the ratio's spread (sd) and the drawn factors that explain
+    most of its variance (see :func:`hsrwalk.report.report.main_factors`)."""
+    from hsrwalk.report.report import main_factors
+
+    t = _table("which uncertainty matters (first-order shares of each finding's variance)",
+               ["finding", "protocol", "n", "sd and main factors"], 2)  # fmt: skip
+    for _, r in wide.iterrows():
+        t.add_row(short(str(r["finding"])), str(r["protocol"]), str(r["n"]), main_factors(r))
+    return t
+
+
+def print_report(
+    m: pd.DataFrame,
+    f: pd.DataFrame,
+    sens: pd.DataFrame | None = None,
+    pm: pd.DataFrame | None = None,
+) -> str:
+    """Print the means and the findings of a replicated experiment, for model replicates the
+    sensitivity (:func:`hsrwalk.experiment.findings.sensitivity`), and (``pm``) f by gait phase;
     returns the text."""
-    phases = [phase_table(pm)] if pm is not None and len(pm) else []
-    return print_tables([*means_tables(m), findings_table(f), *phases])
+    extra = []
+    if sens is not None:
+        from hsrwalk.report.report import sensitivity_wide
+
+        extra.append(shares_table(sensitivity_wide(sens)))
+    if pm is not None and len(pm):
+        extra.append(phase_table(pm))
+    return print_tables([*means_tables(m), findings_table(f), *extra])
 
 
 def robot_table(name: str, model: RobotModel, com_height: float, report: StandReport) -> Any:
