@@ -166,16 +166,14 @@ def sweep_figures(
 ) -> list[Path]:
     """One :func:`sweep_figure` per swept field (the condition aside) into ``out/figures``, named
     ``sweep-<field>.png`` (dots as underscores); for a gain map (both feedback gains swept, and
-    the sweep's walks ``table`` given), :func:`gain_map_figure` instead of the gains' figures, and
-    ``gain-map.csv``."""
-    from hsrwalk.experiment.gain_map import GAINS, gain_map, is_gain_map
+    the sweep's walks ``table`` given), :func:`gain_map_figure` and ``gain-map.csv`` instead."""
+    from hsrwalk.experiment.gain_map import gain_map, is_gain_map
 
     made: list[Path] = []
-    if table is not None and is_gain_map(fields):
+    if table is not None and is_gain_map(fields):  # the map; a line per gain pair would not read
         gmap = gain_map(table, fields)
         atomic_write(out / "gain-map.csv", lambda tmp: gmap.to_csv(tmp, index=False))
-        made.append(gain_map_figure(gmap, fields, out / "figures" / "gain-map.png"))
-        fields = [f for f in fields if f not in GAINS]
+        return [gain_map_figure(gmap, fields, out / "figures" / "gain-map.png")]
     made += [
         sweep_figure(summary, f, out / "figures" / f"sweep-{f.replace('.', '_')}.png")
         for f in fields
@@ -185,7 +183,8 @@ def sweep_figures(
 
 
 def _map_panel(ax: Any, g: pd.DataFrame, axes: tuple[list[float], list[float]], norm: Any) -> Any:
-    """One map's heatmap of ratios on ``ax``, with its marks (see :func:`gain_map_figure`)."""
+    """One map's heatmap of ratios on ``ax``, each cell written (bold where the 95 % interval
+    excludes 1, "x" where a walk did not complete; see :func:`gain_map_figure`)."""
     from hsrwalk.experiment.gain_map import GAINS
 
     kc, kf = axes
@@ -193,23 +192,22 @@ def _map_panel(ax: Any, g: pd.DataFrame, axes: tuple[list[float], list[float]], 
     for _, r in g.iterrows():
         i, j = kf.index(r[GAINS[1]]), kc.index(r[GAINS[0]])
         grid[i, j] = r["ratio"]
-        if r["excludes_1"]:
-            ax.plot(j, i, "o", ms=3, color="k")
-        if r["completed"] < r["walks"]:
-            ax.plot(j, i, "x", ms=7, color="k")
+        text = "x" if r["completed"] < r["walks"] else f"{r['ratio']:.2f}"
+        weight = "bold" if r["excludes_1"] and text != "x" else "normal"
+        ax.text(j, i, text, ha="center", va="center", fontsize=6, weight=weight)
     im = ax.imshow(grid, origin="lower", cmap="RdBu_r", norm=norm, aspect="auto")
-    ax.set_xticks(range(len(kc)), [f"{v:g}" for v in kc], rotation=60, fontsize=7)
-    ax.set_yticks(range(len(kf)), [f"{v:g}" for v in kf], fontsize=7)
+    ax.set_xticks(range(len(kc)), [f"{v:.4g}" for v in kc], rotation=60, fontsize=7)
+    ax.set_yticks(range(len(kf)), [f"{v:.4g}" for v in kf], fontsize=7)
     ax.set_xlabel("k_com [1/N]")
-    ax.set_ylabel("k_foot [1/N]")
     return im
 
 
 def gain_map_figure(gmap: pd.DataFrame, fields: list[str], path: Path, title: str = "") -> Path:
     """Heatmaps of f with feedback relative to f without, over (k_com, k_foot), a panel per
-    combination of the other swept fields (e.g. the law); a dot where the 95 % interval excludes
-    1, a cross where not every walk completed, a ring at the best point."""
-    from matplotlib.colors import TwoSlopeNorm
+    combination of the other swept fields (e.g. the law): every cell's ratio (bold where the 95 %
+    interval excludes 1, "x" where not every walk completed), a ring at the best point; the colour
+    scale is clipped to [0.4, 2.5]."""
+    from matplotlib.colors import LogNorm
 
     from hsrwalk.experiment.gain_map import GAINS, best_points, map_groups, maps
 
@@ -217,19 +215,24 @@ def gain_map_figure(gmap: pd.DataFrame, fields: list[str], path: Path, title: st
     groups = map_groups(gmap, fields)
     panels = maps(gmap, groups)
     axes_values = (sorted(set(gmap[GAINS[0]])), sorted(set(gmap[GAINS[1]])))
-    ratios = gmap["ratio"][gmap["ratio"].map(np.isfinite)]
-    lo, hi = min(float(ratios.min()), 0.99), max(float(ratios.max()), 1.01)
-    norm = TwoSlopeNorm(vcenter=1.0, vmin=lo, vmax=hi)
-    fig, axs = plt.subplots(1, len(panels), figsize=(4.6 * len(panels) + 1.2, 4.2), squeeze=False)
+    norm = LogNorm(vmin=0.4, vmax=2.5, clip=True)
+    fig, axs = plt.subplots(
+        1, len(panels), figsize=(5.0 * len(panels) + 1.0, 4.6), squeeze=False,
+        constrained_layout=True,
+    )  # fmt: skip
     best = dict(maps(best_points(gmap, fields), groups))
     for ax, (key, g) in zip(axs[0], panels, strict=True):
         im = _map_panel(ax, g, axes_values, norm)
         for _, r in best.get(key, g.iloc[:0]).iterrows():
             x, y = axes_values[0].index(r[GAINS[0]]), axes_values[1].index(r[GAINS[1]])
-            ax.plot(x, y, "o", ms=12, mfc="none", color="k")
+            ax.plot(x, y, "o", ms=18, mfc="none", color="k")
         ax.set_title(", ".join(str(v) for v in key) or "map", fontsize=9)
-    fig.colorbar(im, ax=axs[0].tolist(), label="f with feedback / f without")
-    fig.suptitle(title or "f relative to no feedback (dot: 95 % interval excludes 1; x: a walk "
+    axs[0][0].set_ylabel("k_foot [1/N]")
+    bar = fig.colorbar(im, ax=axs[0].tolist(), label="f with feedback / f without")
+    ticks = [0.5, 0.7, 1.0, 1.4, 2.0]
+    bar.set_ticks(ticks, labels=[f"{t:g}" for t in ticks])
+    bar.minorticks_off()
+    fig.suptitle(title or "f with feedback / f without (bold: 95 % interval excludes 1; x: a walk "
                  "did not complete; ring: best)", fontsize=9)  # fmt: skip
     return _save(fig, path)
 
