@@ -580,6 +580,9 @@ def sweep(
 
       hsrwalk sweep experiments/sweep-feedback.yaml --workers 2
     """
+    import pandas as pd
+
+    from hsrwalk.experiment.gain_map import is_gain_map
     from hsrwalk.experiment.runs import default_run_dir
     from hsrwalk.experiment.sweep import check, run_sweep, swept
     from hsrwalk.report.figures import sweep_figures
@@ -600,8 +603,12 @@ def sweep(
 
         with _resumable(f"hsrwalk sweep {spec_file} --out {target}"):
             table, summary = run_sweep(spec, target, show)
-    sweep_figures(target, summary, swept(spec), table)
-    print_sweep(summary)
+    fields = swept(spec)
+    sweep_figures(target, summary, fields, table)
+    if is_gain_map(fields):
+        print_sweep(summary, pd.read_csv(target / "gain-map.csv"), fields)
+    else:
+        print_sweep(summary)
     typer.echo(f"run directory: {target}")
 
 

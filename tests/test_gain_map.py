@@ -55,3 +55,17 @@ def test_a_grid_without_zero_is_refused():
     with pytest.raises(SpecError) as exc:
         gain_map(t, FIELDS)
     assert str(exc.value) == "sweep.grid: cpg.k_com and cpg.k_foot need the point (0, 0)"
+
+
+def test_the_map_table_prints_whole_at_80_columns():
+    """The sweep command's gain-map table: per map its best point and how many points lie
+    below and above 1, every cell whole at 80 columns."""
+    from hsrwalk.report.tables import gain_map_table, print_tables
+
+    t = _table({("absolute", 0.0, 0.0): [10.0, 11.0, 12.0, 13.0],
+                ("absolute", 0.0, 0.1): [7.0, 7.7, 8.4, 9.1],
+                ("signed", 0.0, 0.0): [10.0, 11.0, 12.0, 13.0],
+                ("signed", -0.001959, -0.000165): [12.0, 13.2, 14.4, 15.6]})  # fmt: skip
+    text = print_tables([gain_map_table(gain_map(t, FIELDS), FIELDS)], width=80)
+    assert max(len(line) for line in text.splitlines()) <= 80 and "…" not in text
+    assert "absolute" in text and "0.700" in text and "-0.001959" not in text  # best: 0 (ratio 1)

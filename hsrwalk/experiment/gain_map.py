@@ -11,6 +11,7 @@ point whose walks did not all complete is marked (its ratio covers the completed
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import pandas as pd
 
@@ -84,3 +85,14 @@ def best_points(gmap: pd.DataFrame, fields: list[str]) -> pd.DataFrame:
     full = gmap[(gmap["completed"] == gmap["walks"]) & gmap["ratio"].map(math.isfinite)]
     best = [g.nsmallest(1, "ratio") for _, g in maps(full, map_groups(gmap, fields))]
     return pd.concat(best) if best else full
+
+
+def write_gain_map(
+    out: Path, table: pd.DataFrame, fields: list[str], seed: int = 0
+) -> pd.DataFrame:
+    """:func:`gain_map` of a sweep's walks, written to ``out/gain-map.csv``."""
+    from hsrwalk.io import atomic_write
+
+    gmap = gain_map(table, fields, seed)
+    atomic_write(out / "gain-map.csv", lambda tmp: gmap.to_csv(tmp, index=False))
+    return gmap

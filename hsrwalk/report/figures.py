@@ -166,20 +166,18 @@ def sweep_figures(
 ) -> list[Path]:
     """One :func:`sweep_figure` per swept field (the condition aside) into ``out/figures``, named
     ``sweep-<field>.png`` (dots as underscores); for a gain map (both feedback gains swept, and
-    the sweep's walks ``table`` given), :func:`gain_map_figure` and ``gain-map.csv`` instead."""
-    from hsrwalk.experiment.gain_map import gain_map, is_gain_map
+    the sweep's walks ``table`` given), :func:`gain_map_figure` and ``gain-map.csv`` instead
+    (:func:`hsrwalk.experiment.gain_map.write_gain_map`)."""
+    from hsrwalk.experiment.gain_map import is_gain_map, write_gain_map
 
-    made: list[Path] = []
     if table is not None and is_gain_map(fields):  # the map; a line per gain pair would not read
-        gmap = gain_map(table, fields)
-        atomic_write(out / "gain-map.csv", lambda tmp: gmap.to_csv(tmp, index=False))
+        gmap = write_gain_map(out, table, fields)
         return [gain_map_figure(gmap, fields, out / "figures" / "gain-map.png")]
-    made += [
+    return [
         sweep_figure(summary, f, out / "figures" / f"sweep-{f.replace('.', '_')}.png")
         for f in fields
         if f != "condition"
     ]
-    return made
 
 
 def _map_panel(ax: Any, g: pd.DataFrame, axes: tuple[list[float], list[float]], norm: Any) -> Any:

@@ -278,8 +278,40 @@ def sweep_table(summary: pd.DataFrame) -> Any:
     return t
 
 
-def print_sweep(summary: pd.DataFrame) -> str:
-    """Print :func:`sweep_table`; returns the text."""
+def gain_map_table(gmap: pd.DataFrame, fields: list[str]) -> Any:
+    """A gain map's summary: per map, its best point (all walks completed) and the points whose
+    interval excludes 1 on either side (:mod:`hsrwalk.experiment.gain_map`)."""
+    from hsrwalk.experiment.gain_map import GAINS, best_points, map_groups, maps
+
+    groups = map_groups(gmap, fields)
+    from rich import box
+
+    t = _plain_table("gain map: f with feedback / f without, paired with the zero-gain point",
+                     ["map", "best k_com", "k_foot", "ratio", "95 % CI", "<1", ">1", "failed"],
+                     ["map"], box=box.SIMPLE_HEAD,
+                     caption="<1, >1: points whose 95 % interval lies below, above 1")  # fmt: skip
+    t.columns[0].no_wrap = True
+    best = dict(maps(best_points(gmap, fields), groups))
+    for key, g in maps(gmap, groups):
+        b = best.get(key)
+        row = b.iloc[0] if b is not None and len(b) else None
+        below = int((g["excludes_1"] & (g["ratio"] < 1)).sum())
+        above = int((g["excludes_1"] & (g["ratio"] > 1)).sum())
+        cells = ("-",) * 4 if row is None else (
+            f"{row[GAINS[0]]:.4g}", f"{row[GAINS[1]]:.4g}", _fmt(row["ratio"], 3),
+            f"{_fmt(row['ci_low'], 3)}-{_fmt(row['ci_high'], 3)}",
+        )  # fmt: skip
+        failed = int((g["completed"] < g["walks"]).sum())
+        t.add_row("/".join(str(v) for v in key) or "-", *cells, str(below), str(above), str(failed))
+    return t
+
+
+def print_sweep(
+    summary: pd.DataFrame, gmap: pd.DataFrame | None = None, fields: list[str] | None = None
+) -> str:
+    """Print :func:`sweep_table`, or for a gain map :func:`gain_map_table`; returns the text."""
+    if gmap is not None and fields is not None:
+        return print_tables([gain_map_table(gmap, fields)])
     return print_tables([sweep_table(summary)])
 
 
