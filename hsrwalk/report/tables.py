@@ -287,10 +287,12 @@ def gain_map_table(gmap: pd.DataFrame, fields: list[str]) -> Any:
     from rich import box
 
     t = _plain_table("gain map: f with feedback / f without, paired with the zero-gain point",
-                     ["map", "best k_com", "k_foot", "ratio", "95 % CI", "<1", ">1", "failed"],
-                     ["map"], box=box.SIMPLE_HEAD,
-                     caption="<1, >1: points whose 95 % interval lies below, above 1")  # fmt: skip
-    t.columns[0].no_wrap = True
+                     ["map", "best k_com", "k_foot", "ratio", "95 % CI", "<1", ">1", "fail"],
+                     ["map"], box=box.SIMPLE_HEAD, collapse_padding=True, pad_edge=False,
+                     caption="<1, >1: points whose 95 % interval lies below, above 1; fail: points with a "
+                     "walk that did not complete")  # fmt: skip
+    for col in t.columns:  # about 70 characters: nothing needs folding
+        col.no_wrap = True
     best = dict(maps(best_points(gmap, fields), groups))
     for key, g in maps(gmap, groups):
         b = best.get(key)
