@@ -41,3 +41,16 @@ def test_presolve_lowers_the_violation_within_its_budget(spec):
     assert zero[:4] == base[:4] == found.x
     again = presolve(spec, 500)
     assert again == found  # seeded: the same start every time
+
+
+def test_the_shipped_presolve_meets_the_constraints_to_its_tolerance():
+    """The default spec's presolve (2000 open-loop runs, one run of TPEP without the SQP) brings
+    max |c_i| to 0.003 or less, within the 1 % feasibility tolerance (the issue-15 result; TPEP's
+    growing runs would leave it at 0.012)."""
+    from hsrwalk.experiment.presolve import presolve
+    from hsrwalk.spec.optimize import load_optimize
+
+    from .conftest import ROOT
+
+    r = presolve(load_optimize(ROOT / "experiments" / "optimize.yaml"), 2000)
+    assert r.max_violation <= 0.003 < r.base_violation

@@ -81,9 +81,9 @@ def presolve(spec: OptimizeSpec, max_evals: int) -> Presolve:
         return float(np.max(np.abs(open_loop_constraints(spec, params))))
 
     x0 = tuple(float(getattr(base, n)) for n in OSCILLATOR)
-    r = minimize(  # no SQP refinement: max |c_i| is not smooth
+    r = minimize(  # one run, no SQP refinement: max |c_i| is not smooth (issue 15's scheme)
         violation, spec.bounds.as_list()[:4], seed=spec.seed, max_evals=max_evals, initial=(x0,),
-        local_search=False,
+        local_search=False, run_budget=0,
     )  # fmt: skip
     x = tuple(float(v) for v in r.x)
     assert len(x) == 4
