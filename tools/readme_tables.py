@@ -5,6 +5,7 @@ python tools/readme_tables.py fidelity SWEEP_DIR     # one row per case of a swe
 python tools/readme_tables.py feedback SWEEP_DIR     # paired cpg-feedback / cpg per case
 python tools/readme_tables.py engines [LABEL=]RUN ...  # the findings of several runs side by side
 python tools/readme_tables.py shares [LABEL=]RUN ...   # model runs: each finding's main factors
+python tools/readme_tables.py holds UM_RUN [LABEL=]MODEL_RUN ...  # um verdicts against model ones
 """
 
 from __future__ import annotations
@@ -101,6 +102,30 @@ def engines(*runs: str) -> str:
     return _md(rows, ["finding", "protocol", "paper", *(label for label, _ in labelled)])
 
 
+def holds(um: str, *runs: str) -> str:
+    """Per finding: the verdict of the micro-perturbed run ``um``, each model run's ratio (95 %
+    interval), verdict and pairs, and whether every model run's verdict is the um one."""
+    base = pd.read_csv(Path(um) / "findings.csv").set_index(["finding", "protocol"])
+    labelled = _labelled(runs)
+    tables = [pd.read_csv(Path(d) / "findings.csv").set_index(["finding", "protocol"])
+              for _, d in labelled]  # fmt: skip
+    rows = []
+    for key, r0 in base.iterrows():
+        cells, differ = [], []
+        for (label, _), t in zip(labelled, tables, strict=True):
+            r = t.loc[key]
+            cells.append(f"{r.ratio:.3f} ({r.ci_low:.3f} to {r.ci_high:.3f}) **{r.verdict}**, "
+                         f"{r.n}")  # fmt: skip
+            if r.verdict != r0.verdict:
+                differ.append(f"{r.verdict} in {label}")
+        paper = "-" if pd.isna(r0.paper_ratio) else f"{r0.paper_ratio:.2f}"
+        verdict = "yes" if not differ else "no: " + ", ".join(differ)
+        rows.append([*map(str, key), paper, str(r0.verdict), *cells, verdict])
+    head = ["finding", "protocol", "paper", "um verdict", *(label for label, _ in labelled),
+            "holds across model error"]  # fmt: skip
+    return _md(rows, head)
+
+
 def shares(*runs: str) -> str:
     """One row per finding and protocol, a column per model run: the sd of the pairs' ratio and
     the factors that explain at least 20 % of its variance (from sensitivity.csv)."""
@@ -113,8 +138,8 @@ def shares(*runs: str) -> str:
 
 if __name__ == "__main__":
     kind = sys.argv[1]
-    if kind in ("engines", "shares"):
-        print({"engines": engines, "shares": shares}[kind](*sys.argv[2:]))
+    if kind in ("engines", "shares", "holds"):
+        print({"engines": engines, "shares": shares, "holds": holds}[kind](*sys.argv[2:]))
     else:
         tables = {"experiment": experiment, "fidelity": fidelity, "feedback": feedback}
         print(tables[kind](Path(sys.argv[2])))
