@@ -21,7 +21,13 @@ from hsrwalk.spec.walk import load_walk
 
 from .conftest import ROOT
 
-SHIPPED = sorted([*(ROOT / "experiments").glob("*.yaml"), *(ROOT / "data").rglob("*.yaml")])
+#: The shipped specs (a shipped run directory's spec.resolved.yaml is a record of a run, not a spec
+#: to edit: it carries no schema line).
+SHIPPED = sorted(
+    [*(ROOT / "experiments").glob("*.yaml"), *(ROOT / "data").rglob("*.yaml")],
+    key=str,
+)
+SHIPPED = [p for p in SHIPPED if "runs" not in p.relative_to(ROOT).parts]
 LOADERS = {
     "robot": load_robot,
     "cpg": lambda p: validate(CpgParams, load_yaml(p), prefix="cpg"),
