@@ -9,12 +9,13 @@ from pathlib import Path
 import pandas as pd
 
 from hsrwalk.errors import RunDirError
-from hsrwalk.experiment.findings import FACTORS, findings, sensitivity, summary
+from hsrwalk.experiment.findings import findings, sensitivity, summary
 from hsrwalk.experiment.run import PHASE_COLUMNS
 from hsrwalk.io import atomic_write, atomic_write_text
 from hsrwalk.paper import PAPER
 from hsrwalk.record.trace import read_trace
 from hsrwalk.report import figures
+from hsrwalk.report.tables import main_factors, sensitivity_wide
 from hsrwalk.spec.base import load_yaml, validate
 from hsrwalk.spec.experiment import ExperimentSpec
 
@@ -103,13 +104,6 @@ def run_spec(run_dir: Path) -> ExperimentSpec | None:
     return validate(ExperimentSpec, load_yaml(f)) if f.exists() else None
 
 
-#: Short names of the drawn factors (:data:`~hsrwalk.experiment.findings.FACTORS`) in tables.
-FACTOR_LABELS = dict(
-    zip(FACTORS, ("COM x", "COM y", "mass", "mass L-R", "pad k", "pad c", "servo Kp", "friction",
-                  "FSR noise"), strict=True)
-)  # fmt: skip
-
-
 def model_sensitivity(run_dir: Path, table: pd.DataFrame) -> pd.DataFrame | None:
     """The first-order sensitivity of a model-replicate run (see
     :func:`~hsrwalk.experiment.findings.sensitivity`), or None for the other kinds."""
@@ -118,32 +112,6 @@ def model_sensitivity(run_dir: Path, table: pd.DataFrame) -> pd.DataFrame | None
     if spec is None or spec.replicates.kind != "model" or not draws.exists():
         return None
     return sensitivity(table, pd.read_csv(draws))
-
-
-#: A factor is named among a finding's main factors when it explains at least this share.
-SHARE_SHOWN = 0.2
-
-
-def sensitivity_wide(sens: pd.DataFrame) -> pd.DataFrame:
-    """One row per finding and protocol: n, the ratio's spread and each factor's share of it."""
-    rows = []
-    for (finding, protocol), g in sens.groupby(["finding", "protocol"], sort=False):
-        shares = dict(zip(g["factor"], g["share"], strict=True))
-        rows.append(
-            {"finding": finding, "protocol": protocol, "n": int(g["n"].iloc[0]),
-             "ratio_sd": float(g["ratio_sd"].iloc[0]),
-             **{FACTOR_LABELS[k]: shares.get(k, math.nan) for k in FACTORS}}
-        )  # fmt: skip
-    return pd.DataFrame(rows)
-
-
-def main_factors(row: pd.Series) -> str:
-    """A :func:`sensitivity_wide` row in words: the ratio's sd and the factors explaining at least
-    :data:`SHARE_SHOWN` of its variance, largest first (e.g. ``sd 0.123: pad c 0.61``)."""
-    shares = row[list(FACTOR_LABELS.values())].astype(float)
-    top = shares[shares >= SHARE_SHOWN].sort_values(ascending=False)
-    named = ", ".join(f"{k} {v:.2f}" for k, v in top.items())
-    return f"sd {row['ratio_sd']:.3f}: " + (named or f"none >= {SHARE_SHOWN:g}")
 
 
 def make_report(run_dir: Path, history: Path | None = None) -> dict[str, object]:

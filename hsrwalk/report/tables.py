@@ -8,6 +8,8 @@ from typing import TYPE_CHECKING, Any
 
 import pandas as pd
 
+from hsrwalk.experiment.findings import FACTORS
+
 if TYPE_CHECKING:
     from hsrwalk.cpg.analysis import CpgAnalysis
     from hsrwalk.robot.model import RobotModel
@@ -120,11 +122,42 @@ def phase_table(pm: pd.DataFrame) -> Any:
     return t
 
 
+#: Short names of the drawn factors (:data:`~hsrwalk.experiment.findings.FACTORS`) in tables.
+FACTOR_LABELS = dict(
+    zip(FACTORS, ("COM x", "COM y", "mass", "mass L-R", "pad k", "pad c", "servo Kp", "friction",
+                  "FSR noise"), strict=True)
+)  # fmt: skip
+
+
+#: A factor is named among a finding's main factors when it explains at least this share.
+SHARE_SHOWN = 0.2
+
+
+def sensitivity_wide(sens: pd.DataFrame) -> pd.DataFrame:
+    """One row per finding and protocol: n, the ratio's spread and each factor's share of it."""
+    rows = []
+    for (finding, protocol), g in sens.groupby(["finding", "protocol"], sort=False):
+        shares = dict(zip(g["factor"], g["share"], strict=True))
+        rows.append(
+            {"finding": finding, "protocol": protocol, "n": int(g["n"].iloc[0]),
+             "ratio_sd": float(g["ratio_sd"].iloc[0]),
+             **{FACTOR_LABELS[k]: shares.get(k, math.nan) for k in FACTORS}}
+        )  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def main_factors(row: pd.Series) -> str:
+    """A :func:`sensitivity_wide` row in words: the ratio's sd and the factors explaining at least
+    :data:`SHARE_SHOWN` of its variance, largest first (e.g. ``sd 0.123: pad c 0.61``)."""
+    shares = row[list(FACTOR_LABELS.values())].astype(float)
+    top = shares[shares >= SHARE_SHOWN].sort_values(ascending=False)
+    named = ", ".join(f"{k} {v:.2f}" for k, v in top.items())
+    return f"sd {row['ratio_sd']:.3f}: " + (named or f"none >= {SHARE_SHOWN:g}")
+
+
 def shares_table(wide: pd.DataFrame) -> Any:
     """Model replicates: per finding, the ratio's spread (sd) and the drawn factors that explain
-    most of its variance (see :func:`hsrwalk.report.report.main_factors`)."""
-    from hsrwalk.report.report import main_factors
-
+    most of its variance (see :func:`main_factors`)."""
     t = _table("which uncertainty matters (first-order shares of each finding's variance)",
                ["finding", "protocol", "n", "sd and main factors"], 2)  # fmt: skip
     for _, r in wide.iterrows():
@@ -143,8 +176,6 @@ def print_report(
     returns the text."""
     extra = []
     if sens is not None:
-        from hsrwalk.report.report import sensitivity_wide
-
         extra.append(shares_table(sensitivity_wide(sens)))
     if pm is not None and len(pm):
         extra.append(phase_table(pm))
