@@ -10,7 +10,7 @@
 # of the one without feedback, as in the paper; a second table compares all three at one step length.
 # Run: hsrwalk run-experiment experiments/paper-mujoco.yaml --out runs/paper-mujoco
 robot: ../data/robots/hsrix-calibrated.yaml   # legs calibrated so that (1) reaches the paper's 5.5 cm
-cpg: ../data/cpg/optimized.yaml               # shipped TPEP result; or ../data/cpg/paper-table3.yaml
+cpg: ../data/cpg/optimized-table3-gains.yaml   # the shipped optimisation, with Table 3's feedback gains
 gait:
   command: {single_support: 0.8, double_support: 0.4}   # Tss, Tds [s] (paper); S is set by the protocols
   n_steps: 7

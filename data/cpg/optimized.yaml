@@ -1,11 +1,13 @@
 # yaml-language-server: $schema=../../docs/schemas/cpg.json
-# CPG parameters optimised by TPEP (hsrwalk optimize), seed 0, 480 candidates x 2 replicates; mean f = 1915.702 N, max |c| = 0.00284
+# CPG parameters optimised by TPEP (hsrwalk optimize), seed 0, 480 candidates x 2 replicates; mean f = 1913.627 N, max |c| = 0.00284
 c: 2.999695583157964
 tau: 0.31718173092540725
 tau_prime: 0.20653682271757043
 a: 0.4968996642116032
 k_com: 0.0
 k_foot: 0.0
+feedback:
+  law: absolute
 beta: 2.5
 w_fe: 2.0
 cross:
