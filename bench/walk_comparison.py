@@ -10,7 +10,7 @@ scored the same way: the best point evaluated by the feasibility rule at ``tol``
 then lower f, then lower violation).
 
 ``python -m bench --only walk-optimizers`` runs it on the default optimisation's walk problem in
-MuJoCo with wide feedback-gain bounds (:func:`walk_suite`); tests run it on a cheap benchmark
+MuJoCo with the spec's feedback-gain bounds (:func:`walk_suite`); tests run it on a cheap benchmark
 problem.
 """
 
@@ -147,15 +147,13 @@ def walk_optimizer_comparison(
 #: Seeds of :func:`walk_suite`.
 WALK_SEEDS = (0, 1, 2)
 
-#: The walk comparison's overrides of ``experiments/optimize.yaml`` (issue 28): MuJoCo, and both signs
-#: of both feedback gains over ranges wide enough that the optimum is not on a bound (the shipped
-#: spec searches k_com in [-0.005, 0.001] and k_foot in [-0.001, 0.0005] 1/N).
+#: The walk comparison's overrides of ``experiments/optimize.yaml`` (issue 28): MuJoCo (whose walks are
+#: smooth at the SQP's difference step, so TPEP's local refinement is on); the gain bounds are the
+#: spec's own, both signs of both gains (k_com in [-0.01, 0.01], k_foot in [-0.1, 0.4] 1/N: the
+#: feedback issue's gain map has its optimum inside them).
 WALK_OVERRIDES: dict[str, Any] = {
     "sim.engine": "mujoco",
-    "bounds.k_com.low": -0.01,
-    "bounds.k_com.high": 0.01,
-    "bounds.k_foot.low": -0.2,
-    "bounds.k_foot.high": 0.2,
+    "tpep.local_search": True,
 }
 
 
@@ -174,7 +172,7 @@ def _start_rows(
 def walk_suite(overrides: dict[str, Any] | None = None) -> dict[str, Any]:
     """TPEP (the default spec's settings, TpepOptions' defaults for the rest) and CMA-ES on the
     default optimisation's walk problem (the mean f of 2 paired replicates per candidate) in MuJoCo
-    with :data:`WALK_OVERRIDES`' gain bounds, 480 candidates each, seeds :data:`WALK_SEEDS`, walks in
+    with :data:`WALK_OVERRIDES`, 480 candidates each, seeds :data:`WALK_SEEDS`, walks in
     a 2-worker pool: ``python -m bench --only walk-optimizers``.
 
     Both start where ``hsrwalk optimize`` starts: TPEP's first population holds Table 3 and the

@@ -1,5 +1,5 @@
 # yaml-language-server: $schema=../docs/schemas/experiment.json
-# Model uncertainty with the paper's Table 3 CPG: experiments/paper-table3.yaml with the 16 model
+# Model uncertainty with the paper's Table 3 CPG: experiments/paper-table3.yaml with the 18 model
 # replicates of experiments/paper-model.yaml (the same drawn robots and worlds).
 # Hong & Lee 2016, section 3, with the paper's own Table 3 CPG parameters.
 #   1. constant COM height, cycloid swing foot;
@@ -23,7 +23,7 @@ perturbations:
 backend: pool
 replicates:
   kind: model     # each replicate a robot and world drawn from the ranges below; replicate 0 nominal
-  n: 16
+  n: 18      # 18 drawn robots: one (replicate 11) meets the knee singularity, so n >= 16 pairs
   seed: 0
   model:
     distribution: uniform   # within +- each half-width

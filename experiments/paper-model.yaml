@@ -1,5 +1,5 @@
 # yaml-language-server: $schema=../docs/schemas/experiment.json
-# Model uncertainty: experiments/paper.yaml (the shipped optimised CPG) with 16 replicates whose
+# Model uncertainty: experiments/paper.yaml (the shipped optimised CPG with Table 3's gains) with 18 replicates whose
 # robot and world are drawn from stated ranges of model error (replicates.kind: model): the torso
 # COM, every link mass, the pads, the servo gain and the floor friction. Replicate 0 is the nominal
 # robot; the draws are written to the run directory (replicates.csv), and sensitivity.csv says
@@ -13,7 +13,7 @@
 # of the one without feedback, as in the paper; a second table compares all three at one step length.
 # Run: hsrwalk run-experiment experiments/paper-model.yaml [--engine mujoco]
 robot: ../data/robots/hsrix-calibrated.yaml   # legs calibrated so that (1) reaches the paper's 5.5 cm
-cpg: ../data/cpg/optimized.yaml               # shipped TPEP result; or ../data/cpg/paper-table3.yaml
+cpg: ../data/cpg/optimized-table3-gains.yaml   # the shipped optimisation, with Table 3's feedback gains
 gait:
   command: {single_support: 0.8, double_support: 0.4}   # Tss, Tds [s] (paper); S is set by the protocols
   n_steps: 7
@@ -26,7 +26,7 @@ perturbations:
 backend: pool
 replicates:
   kind: model     # each replicate a robot and world drawn from the ranges below; replicate 0 nominal
-  n: 16
+  n: 18      # 18 drawn robots: one (replicate 11) meets the knee singularity, so n >= 16 pairs
   seed: 0
   model:
     distribution: uniform   # within +- each half-width
