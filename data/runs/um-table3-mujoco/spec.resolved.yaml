@@ -1,4 +1,3 @@
-# yaml-language-server: $schema=../../../docs/schemas/experiment.json
 robot:
   name: hsrix
   height: 0.528
@@ -119,6 +118,8 @@ cpg:
   a: 0.522
   k_com: -0.001959
   k_foot: -0.000165
+  feedback:
+    law: absolute
   beta: 2.5
   w_fe: 2.0
   cross:
@@ -166,7 +167,8 @@ replicates:
   model: null
 metrics:
   window: steps
+  transition_window: 0.05
 backend: pool
-workers: 2
+workers: null
 ray_address: null
 record: true
