@@ -37,6 +37,11 @@ class FoldLimitError(HsrwalkError):
     """A leg target lies closer to the hip than the leg can fold (|thigh - shank|)."""
 
 
+class LegChainError(HsrwalkError):
+    """A leg's joints do not form a 6-DoF revolute chain to its sole frame (the message names the
+    joint or frame)."""
+
+
 class InfeasibleCommandError(HsrwalkError):
     """A command state cannot be realised even after replacing it by the nearest feasible one."""
 

@@ -1,0 +1,153 @@
+"""The leg-chain description: HSR-IX's geometry read back from pinocchio, the closed form's layout
+detected only where it holds, the reach found from any leg's geometry, one-line errors."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from hsrwalk.errors import HsrwalkError, LegChainError
+from hsrwalk.robot.chain import is_kajita, leg_chain
+from hsrwalk.robot.ik import LegIK
+from hsrwalk.robot.model import RobotModel
+from hsrwalk.robot.urdf import generate_urdf
+from tests.leg_variants import (
+    backwards,
+    edit_joint,
+    joints,
+    model_of,
+    offset_hip,
+    pitch_roll_yaw,
+    sole_fk,
+)
+
+
+@pytest.fixture(scope="module")
+def hsrix(robot_spec):
+    return RobotModel(robot_spec).model
+
+
+def _chain(model, spec, side="l"):
+    return leg_chain(model, joints(side), f"{side}_sole", spec.knee_margin)
+
+
+@pytest.mark.parametrize("side", ["l", "r"])
+def test_hsrix_chain_is_the_urdf_geometry(hsrix, robot_spec, side):
+    """HSR-IX's chain: the URDF's principal axes, its limits, the hip centre at the closed form's
+    hip offset, and the reach and fold limits equal to the closed form's to the bit."""
+    chain = _chain(hsrix, robot_spec, side)
+    ik = LegIK(robot_spec)
+    sign = 1.0 if side == "l" else -1.0
+    assert chain.axis.tolist() == [[0, 0, 1], [1, 0, 0], [0, 1, 0], [0, 1, 0], [0, 1, 0], [1, 0, 0]]
+    assert chain.lower[3] == robot_spec.joints.knee.lower
+    assert chain.upper[1] == robot_spec.joints.hip_roll.upper
+    assert chain.hip_base.tolist() == [0.0, sign * ik.half_spacing, 0.0]
+    assert chain.ankle_sole.tolist() == [-ik.ankle_x, 0.0, ik.ankle_height]
+    assert chain.reach == ik.limit and chain.fold == ik.min_distance
+    assert chain.centred and is_kajita(chain)
+
+
+@pytest.mark.parametrize(
+    ("variant", "centred"), [(backwards, True), (pitch_roll_yaw, True), (offset_hip, False)]
+)
+def test_other_layouts_are_not_kajita(robot_spec, variant, centred):
+    """A base whose x points backwards with negated hip roll and knee axes, a pitch-roll-yaw hip,
+    and a hip whose axes do not meet are not the closed form's layout; only the last is not
+    centred. The reach is the same thigh + shank - margin on all three (the same links)."""
+    model = model_of(variant(robot_spec), robot_spec)
+    for side in ("l", "r"):
+        chain = _chain(model, robot_spec, side)
+        assert not is_kajita(chain)
+        assert chain.centred == centred
+        assert chain.reach == pytest.approx(LegIK(robot_spec).limit, abs=1e-15)
+
+
+def test_a_negative_axis_is_unaligned_and_kept_with_its_sign(robot_spec):
+    """Pinocchio reads a URDF axis "0 -1 0" as a RevoluteUnaligned joint: the chain keeps (0, -1, 0)."""
+    model = model_of(backwards(robot_spec), robot_spec)
+    assert model.joints[model.getJointId("l_knee")].shortname() == "JointModelRevoluteUnaligned"
+    assert _chain(model, robot_spec).axis[3].tolist() == [0.0, -1.0, 0.0]
+
+
+def test_offset_hip_distance_range_is_the_fk_range(robot_spec):
+    """On a hip whose axes do not meet, the hip-ankle distance (hip centre in the thigh, ankle
+    centre in the shank, by pinocchio FK) stays within [fold, reach + margin] over the knee's
+    range and touches both ends (full extension, full fold)."""
+    model = model_of(offset_hip(robot_spec, 0.02), robot_spec)
+    chain = _chain(model, robot_spec)
+    data = model.createData()
+    distances = []
+    rng = np.random.default_rng(1)
+    for knee in np.concatenate([np.linspace(-np.pi, np.pi, 721), [0.0, np.pi]]):
+        q = pin.neutral(model)
+        q[7:13] = rng.uniform(-0.5, 0.5, 6)
+        q[7 + 3] = knee
+        pin.forwardKinematics(model, data, q)
+        H = data.oMi[model.getJointId("l_hip_pitch")].act(chain.hip)
+        K = data.oMi[model.getJointId("l_ankle_pitch")].act(chain.ankle)
+        distances.append(np.linalg.norm(H - K))
+    assert max(distances) == pytest.approx(chain.reach + robot_spec.knee_margin, abs=1e-12)
+    assert min(distances) == pytest.approx(chain.fold - 1e-6, abs=1e-12)
+
+
+def test_sole_placement_is_the_models_frame(hsrix, robot_spec):
+    """The chain's sole placement is the sole frame's: the chain's own FK (placements, axes)
+    reproduces pinocchio's sole pose at random angles."""
+    chain = _chain(hsrix, robot_spec)
+    rng = np.random.default_rng(2)
+    for _ in range(20):
+        q = rng.uniform(-1, 1, 6)
+        R, p = np.eye(3), np.zeros(3)
+        for j in range(6):
+            p = p + R @ chain.place_p[j]
+            R = R @ chain.place_R[j] @ pin.exp3(chain.axis[j] * q[j])
+        p_fk, R_fk = sole_fk(hsrix, "l", q, np.zeros(3), np.eye(3))
+        assert np.max(np.abs(p + R @ chain.sole_p - p_fk)) < 1e-15
+        assert np.max(np.abs(R @ chain.sole_R - R_fk)) < 1e-15
+
+
+def _error(model, names, sole="l_sole"):
+    with pytest.raises(LegChainError) as info:
+        leg_chain(model, names, sole, 0.002)
+    assert isinstance(info.value, HsrwalkError)
+    return str(info.value)
+
+
+def test_errors_name_the_joint(hsrix, robot_spec):
+    """A leg of five joints, a joint named twice or missing, joints that are not a chain, a sole
+    frame missing or on another joint: one-line errors naming the joint or frame."""
+    leg = joints("l")
+    assert _error(hsrix, leg[:5]) == (
+        "leg chain: 5 joints (l_hip_yaw, l_hip_roll, l_hip_pitch, l_knee, l_ankle_pitch), "
+        "a 6-DoF leg needs 6"
+    )
+    assert _error(hsrix, [*leg[:3], "l_hip_roll", *leg[4:]]) == (
+        "leg chain: joint l_hip_roll named twice"
+    )
+    assert _error(hsrix, [*leg[:3], "l_kne", *leg[4:]]) == "leg chain: no joint l_kne in the model"
+    assert _error(hsrix, [*leg[:3], "r_knee", *leg[4:]]) == (
+        "leg chain: joint r_knee hangs on r_hip_pitch, not on l_hip_pitch"
+    )
+    assert _error(hsrix, leg, "l_sol") == "leg chain: no frame l_sol in the model"
+    assert _error(hsrix, leg, "l_ankle") == (
+        "leg chain: frame l_ankle hangs on joint l_ankle_pitch, not on the last joint l_ankle_roll"
+    )
+
+
+def test_errors_on_joint_kinds_and_parallel_axes(robot_spec):
+    """A prismatic joint, and three parallel hip axes (no hip centre): errors naming the joints."""
+    urdf = generate_urdf(robot_spec)
+    prismatic = urdf.replace(
+        '<joint name="l_knee" type="revolute">', '<joint name="l_knee" type="prismatic">'
+    )
+    model = model_of(prismatic, robot_spec)
+    assert (
+        _error(model, joints("l"))
+        == "leg chain: joint l_knee is a JointModelPY, not a revolute joint"
+    )
+    parallel = edit_joint(urdf, "l_hip_yaw", axis="0 1 0")
+    parallel = edit_joint(parallel, "l_hip_roll", axis="0 1 0", xyz="0.01 0 0")
+    assert _error(model_of(parallel, robot_spec), joints("l")) == (
+        "leg chain: the hip axes of l_hip_yaw, l_hip_roll, l_hip_pitch fix no hip centre (parallel)"
+    )
