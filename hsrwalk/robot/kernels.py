@@ -10,7 +10,9 @@ the pinocchio model (:meth:`hsrwalk.robot.model.RobotModel.chain`), and a test h
 Set ``NUMBA_DISABLE_JIT=1`` to run them as plain Python (for debugging; much slower).
 
 Status codes returned by :func:`leg_ik` and :func:`track_com`: :data:`OK`, :data:`STRETCHED` (the
-hip-ankle distance reached the knee-stretch limit) and :data:`FOLDED` (closer than |thigh - shank|).
+hip-ankle distance reached the knee-stretch limit) and :data:`FOLDED` (closer than |thigh - shank|);
+the numeric IK of any leg (:mod:`hsrwalk.robot.numeric_ik`) adds :data:`LIMITED` (no solution within
+the joint limits was reached) and :data:`UNCONVERGED` (none within its step budget).
 """
 
 from __future__ import annotations
@@ -23,6 +25,8 @@ from numba import njit
 OK = 0
 STRETCHED = 1
 FOLDED = 2
+LIMITED = 3
+UNCONVERGED = 4
 
 # Leg parameters, in this order, in the ``leg`` array the kernels take.
 LEG_A, LEG_B, LEG_HALF_SPACING, LEG_ANKLE_X, LEG_ANKLE_HEIGHT, LEG_LIMIT, LEG_MIN = range(7)

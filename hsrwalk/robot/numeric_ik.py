@@ -1,0 +1,258 @@
+"""Numeric IK of any 6-DoF leg (a :class:`~hsrwalk.robot.chain.LegChain`), compiled with numba.
+
+Levenberg-Marquardt on the sole's 6-D pose error, with Sugihara's damping (T. Sugihara, "Solvability-
+unconcerned inverse kinematics by the Levenberg-Marquardt method", IEEE T-RO 27(5), 2011): the step
+``dq`` solves ``(J^T J + lambda I) dq = J^T e`` with ``lambda = |e|^2 + LM_BIAS``, so that far from the
+target it is a short gradient step and near it a Newton step (quadratic convergence; the damped least
+squares of Buss 2004 with a vanishing damping). ``e`` is the position error [m] and the rotation
+error's log map [rad], both in the world frame; ``J`` is the chain's geometric Jacobian at the sole
+origin (world-aligned), formed in the kernel from the joints' axes and origins. Every iterate is
+clamped into the joint limits. Warm-started from the previous sample's angles, a walk needs one to
+three steps per sample.
+
+The knee-stretch check is the closed form's, on the chain's geometry: the hip-ankle distance C (hip
+centre to ankle centre, :mod:`hsrwalk.robot.chain`) of the target, against the chain's reach and fold
+limits, before any iteration. Where the hip axes meet and the ankle axes meet (HSR-IX, JVRC-1), C
+follows from the target alone, with the same arithmetic as :func:`hsrwalk.robot.kernels.leg_ik`, so
+both report STRETCHED and FOLDED at the same distances, to the bit. Where they do not, the hip centre
+is taken at the warm start's hip angles, and C is checked again on the solution.
+
+Plain IEEE double precision, no fastmath: deterministic.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from hsrwalk.robot.kernels import FOLDED, LIMITED, OK, STRETCHED, UNCONVERGED
+
+#: Convergence: every component of the pose error below this [m for positions, rad for angles].
+POSE_TOL = 1e-12
+#: Most Levenberg-Marquardt steps per solve.
+MAX_ITER = 60
+#: Sugihara's bias of the damping [m^2]: keeps the step finite at a singular Jacobian.
+LM_BIAS = 1e-14
+
+
+@njit(cache=True)
+def _axis_rotation(a, t, R):
+    """R <- the rotation by ``t`` [rad] about the unit axis ``a`` (Rodrigues' formula)."""
+    c, s = math.cos(t), math.sin(t)
+    v = 1.0 - c
+    x, y, z = a[0], a[1], a[2]
+    R[0, 0], R[0, 1], R[0, 2] = c + x * x * v, x * y * v - z * s, x * z * v + y * s
+    R[1, 0], R[1, 1], R[1, 2] = y * x * v + z * s, c + y * y * v, y * z * v - x * s
+    R[2, 0], R[2, 1], R[2, 2] = z * x * v - y * s, z * y * v + x * s, c + z * z * v
+
+
+@njit(cache=True)
+def _mat_mul(A, B, out):
+    """out <- A B, 3x3."""
+    for i in range(3):
+        for k in range(3):
+            out[i, k] = A[i, 0] * B[0, k] + A[i, 1] * B[1, k] + A[i, 2] * B[2, k]
+
+
+@njit(cache=True)
+def _compose(Ra, pa, Rb, pb, R_out, p_out):
+    """(R_out, p_out) <- (Ra, pa) * (Rb, pb), rigid transforms."""
+    for i in range(3):
+        p_out[i] = pa[i] + Ra[i, 0] * pb[0] + Ra[i, 1] * pb[1] + Ra[i, 2] * pb[2]
+        for k in range(3):
+            R_out[i, k] = Ra[i, 0] * Rb[0, k] + Ra[i, 1] * Rb[1, k] + Ra[i, 2] * Rb[2, k]
+
+
+@njit(cache=True)
+def leg_fk(chain, q, p_base, R_base, Rw, pw, p_sole, R_sole):
+    """Forward kinematics of ``chain`` at angles ``q`` [rad] under the base pose (p_base [m], R_base).
+
+    Writes the joint frames in the world (after their rotations) into ``Rw`` (6, 3, 3) and ``pw``
+    (6, 3) [m], and the sole frame into ``p_sole`` [m] and ``R_sole``.
+    """
+    Rq = np.empty((3, 3))
+    Rt = np.empty((3, 3))
+    for j in range(6):
+        if j == 0:
+            _compose(R_base, p_base, chain.place_R[0], chain.place_p[0], Rt, pw[0])
+        else:
+            _compose(Rw[j - 1], pw[j - 1], chain.place_R[j], chain.place_p[j], Rt, pw[j])
+        _axis_rotation(chain.axis[j], q[j], Rq)
+        _mat_mul(Rt, Rq, Rw[j])
+    _compose(Rw[5], pw[5], chain.sole_R, chain.sole_p, R_sole, p_sole)
+
+
+@njit(cache=True)
+def _pose_error(p_t, R_t, p, R, e):
+    """e <- (p_t - p [m], log(R_t R^T) [rad]), the rotation error as an angle-axis in the world."""
+    for i in range(3):
+        e[i] = p_t[i] - p[i]
+    E = np.empty((3, 3))
+    for i in range(3):
+        for k in range(3):
+            E[i, k] = R_t[i, 0] * R[k, 0] + R_t[i, 1] * R[k, 1] + R_t[i, 2] * R[k, 2]
+    w0, w1, w2 = E[2, 1] - E[1, 2], E[0, 2] - E[2, 0], E[1, 0] - E[0, 1]
+    s = 0.5 * math.sqrt(w0 * w0 + w1 * w1 + w2 * w2)  # sin(angle)
+    c = 0.5 * (E[0, 0] + E[1, 1] + E[2, 2] - 1.0)  # cos(angle)
+    angle = math.atan2(s, c)
+    # angle / (2 sin(angle)), by its series where sin(angle) is tiny
+    f = 0.5 + angle * angle / 12.0 if s < 1e-8 else 0.5 * angle / s
+    e[3], e[4], e[5] = f * w0, f * w1, f * w2
+
+
+@njit(cache=True)
+def _jacobian(chain, Rw, pw, p_sole, J):
+    """J <- the geometric Jacobian (6, 6) of the sole origin: rows linear [m/rad] then angular."""
+    for j in range(6):
+        x, y, z = chain.axis[j, 0], chain.axis[j, 1], chain.axis[j, 2]
+        a0 = Rw[j, 0, 0] * x + Rw[j, 0, 1] * y + Rw[j, 0, 2] * z
+        a1 = Rw[j, 1, 0] * x + Rw[j, 1, 1] * y + Rw[j, 1, 2] * z
+        a2 = Rw[j, 2, 0] * x + Rw[j, 2, 1] * y + Rw[j, 2, 2] * z
+        r0, r1, r2 = p_sole[0] - pw[j, 0], p_sole[1] - pw[j, 1], p_sole[2] - pw[j, 2]
+        J[0, j], J[1, j], J[2, j] = a1 * r2 - a2 * r1, a2 * r0 - a0 * r2, a0 * r1 - a1 * r0
+        J[3, j], J[4, j], J[5, j] = a0, a1, a2
+
+
+@njit(cache=True)
+def _lm_step(J, e, dq):
+    """dq <- (J^T J + lambda I)^-1 J^T e, lambda = |e|^2 + LM_BIAS (Cholesky, no pivoting needed)."""
+    lam = LM_BIAS
+    for i in range(6):
+        lam += e[i] * e[i]
+    A = np.empty((6, 6))
+    for i in range(6):
+        dq[i] = 0.0
+        for r in range(6):
+            dq[i] += J[r, i] * e[r]
+        for k in range(i + 1):
+            v = 0.0
+            for r in range(6):
+                v += J[r, i] * J[r, k]
+            A[i, k] = v + lam if i == k else v
+    for i in range(6):  # A = L L^T, L in the lower triangle
+        for k in range(i + 1):
+            v = A[i, k]
+            for m in range(k):
+                v -= A[i, m] * A[k, m]
+            A[i, k] = math.sqrt(v) if i == k else v / A[k, k]
+    for i in range(6):  # L y = b
+        for m in range(i):
+            dq[i] -= A[i, m] * dq[m]
+        dq[i] /= A[i, i]
+    for i in range(5, -1, -1):  # L^T x = y
+        for m in range(i + 1, 6):
+            dq[i] -= A[m, i] * dq[m]
+        dq[i] /= A[i, i]
+
+
+@njit(cache=True)
+def _distance(H, p_sole, R_sole, k):
+    """|H - K| [m] for K = ``k`` in the sole frame (p_sole [m], R_sole), the closed form's way."""
+    d0 = H[0] - (p_sole[0] + R_sole[0, 0] * k[0] + R_sole[0, 1] * k[1] + R_sole[0, 2] * k[2])
+    d1 = H[1] - (p_sole[1] + R_sole[1, 0] * k[0] + R_sole[1, 1] * k[1] + R_sole[1, 2] * k[2])
+    d2 = H[2] - (p_sole[2] + R_sole[2, 0] * k[0] + R_sole[2, 1] * k[1] + R_sole[2, 2] * k[2])
+    r0 = R_sole[0, 0] * d0 + R_sole[1, 0] * d1 + R_sole[2, 0] * d2
+    r1 = R_sole[0, 1] * d0 + R_sole[1, 1] * d1 + R_sole[2, 1] * d2
+    r2 = R_sole[0, 2] * d0 + R_sole[1, 2] * d1 + R_sole[2, 2] * d2
+    return math.sqrt(r0 * r0 + r1 * r1 + r2 * r2)
+
+
+@njit(cache=True)
+def _point(R, p, x, out):
+    """out <- p + R x."""
+    for i in range(3):
+        out[i] = p[i] + R[i, 0] * x[0] + R[i, 1] * x[1] + R[i, 2] * x[2]
+
+
+@njit(cache=True)
+def _hip_ankle_distance(chain, p_base, R_base, Rw, pw, p_sole, R_sole):
+    """The target's hip-ankle distance C [m]: H fixed in the base where the hip axes meet, else at
+    the hip angles of the frames ``Rw``, ``pw``; K where the sole target puts it."""
+    H = np.empty(3)
+    if chain.centred:
+        _point(R_base, p_base, chain.hip_base, H)
+    else:
+        _point(Rw[2], pw[2], chain.hip, H)
+    return _distance(H, p_sole, R_sole, chain.ankle_sole)
+
+
+@njit(cache=True)
+def _solution_distance(chain, Rw, pw):
+    """The hip-ankle distance of the joint frames ``Rw``, ``pw`` [m] (H in joint 2, K in joint 4)."""
+    H, K = np.empty(3), np.empty(3)
+    _point(Rw[2], pw[2], chain.hip, H)
+    _point(Rw[4], pw[4], chain.ankle, K)
+    return math.sqrt((H[0] - K[0]) ** 2 + (H[1] - K[1]) ** 2 + (H[2] - K[2]) ** 2)
+
+
+@njit(cache=True)
+def _at_limit(chain, q):
+    """Whether a joint angle of ``q`` is at one of its limits."""
+    at = False
+    for j in range(6):
+        at = at or q[j] <= chain.lower[j] or q[j] >= chain.upper[j]
+    return at
+
+
+@njit(cache=True)
+def _iterate(chain, p_base, R_base, p_target, R_target, q, Rw, pw):
+    """Levenberg-Marquardt steps from ``q`` (updated in place) until the pose error is below
+    :data:`POSE_TOL`; returns (converged, steps taken)."""
+    p, R = np.empty(3), np.empty((3, 3))
+    e, dq, J = np.empty(6), np.empty(6), np.empty((6, 6))
+    for it in range(MAX_ITER + 1):
+        leg_fk(chain, q, p_base, R_base, Rw, pw, p, R)
+        _pose_error(p_target, R_target, p, R, e)
+        worst = 0.0
+        for i in range(6):
+            worst = max(worst, abs(e[i]))
+        if worst < POSE_TOL:
+            return True, it
+        if it == MAX_ITER:
+            break
+        _jacobian(chain, Rw, pw, p, J)
+        _lm_step(J, e, dq)
+        for j in range(6):
+            q[j] = min(max(q[j] + dq[j], chain.lower[j]), chain.upper[j])
+    return False, MAX_ITER
+
+
+@njit(cache=True)
+def leg_ik_numeric(p_base, R_base, p_sole, R_sole, chain, q):
+    """Joint angles [rad] that put the chain's sole frame at (p_sole, R_sole), into ``q`` in place.
+
+    Args:
+        p_base: Base (torso) origin in the world [m], (3,).
+        R_base: Base orientation, (3, 3).
+        p_sole: Target sole origin in the world [m], (3,).
+        R_sole: Target sole orientation, (3, 3).
+        chain: The leg (:class:`~hsrwalk.robot.chain.LegChain`).
+        q: The warm start (e.g. the previous sample's solution) on entry, the solution on return
+            (unchanged when the target is beyond the reach or fold limit) [rad], (6,).
+
+    Returns:
+        (status, hip-ankle distance C [m], steps taken): :data:`~hsrwalk.robot.kernels.OK`,
+        ``STRETCHED`` (C >= the chain's reach), ``FOLDED`` (C <= its fold limit), ``LIMITED`` (no
+        convergence, a joint at its limit) or ``UNCONVERGED``.
+    """
+    Rw, pw = np.empty((6, 3, 3)), np.empty((6, 3))
+    if not chain.centred:
+        leg_fk(chain, q, p_base, R_base, Rw, pw, np.empty(3), np.empty((3, 3)))
+    C = _hip_ankle_distance(chain, p_base, R_base, Rw, pw, p_sole, R_sole)
+    if chain.reach <= C:
+        return STRETCHED, C, 0
+    if chain.fold >= C:
+        return FOLDED, C, 0
+    converged, steps = _iterate(chain, p_base, R_base, p_sole, R_sole, q, Rw, pw)
+    if not converged:
+        return (LIMITED if _at_limit(chain, q) else UNCONVERGED), C, steps
+    if chain.centred:
+        return OK, C, steps
+    C = _solution_distance(chain, Rw, pw)
+    if chain.reach <= C:
+        return STRETCHED, C, steps
+    if chain.fold >= C:
+        return FOLDED, C, steps
+    return OK, C, steps
