@@ -38,22 +38,19 @@ LM_BIAS = 1e-14
 
 
 @njit(cache=True)
-def _axis_rotation(a, t, R):
-    """R <- the rotation by ``t`` [rad] about the unit axis ``a`` (Rodrigues' formula)."""
+def _turn(R, a, t):
+    """R <- R @ (the rotation by ``t`` [rad] about the unit axis ``a``, Rodrigues' formula), in place."""
     c, s = math.cos(t), math.sin(t)
     v = 1.0 - c
     x, y, z = a[0], a[1], a[2]
-    R[0, 0], R[0, 1], R[0, 2] = c + x * x * v, x * y * v - z * s, x * z * v + y * s
-    R[1, 0], R[1, 1], R[1, 2] = y * x * v + z * s, c + y * y * v, y * z * v - x * s
-    R[2, 0], R[2, 1], R[2, 2] = z * x * v - y * s, z * y * v + x * s, c + z * z * v
-
-
-@njit(cache=True)
-def _mat_mul(A, B, out):
-    """out <- A B, 3x3."""
+    r00, r01, r02 = c + x * x * v, x * y * v - z * s, x * z * v + y * s
+    r10, r11, r12 = y * x * v + z * s, c + y * y * v, y * z * v - x * s
+    r20, r21, r22 = z * x * v - y * s, z * y * v + x * s, c + z * z * v
     for i in range(3):
-        for k in range(3):
-            out[i, k] = A[i, 0] * B[0, k] + A[i, 1] * B[1, k] + A[i, 2] * B[2, k]
+        m0, m1, m2 = R[i, 0], R[i, 1], R[i, 2]
+        R[i, 0] = m0 * r00 + m1 * r10 + m2 * r20
+        R[i, 1] = m0 * r01 + m1 * r11 + m2 * r21
+        R[i, 2] = m0 * r02 + m1 * r12 + m2 * r22
 
 
 @njit(cache=True)
@@ -72,16 +69,19 @@ def leg_fk(chain, q, p_base, R_base, Rw, pw, p_sole, R_sole):
     Writes the joint frames in the world (after their rotations) into ``Rw`` (6, 3, 3) and ``pw``
     (6, 3) [m], and the sole frame into ``p_sole`` [m] and ``R_sole``.
     """
-    Rq = np.empty((3, 3))
-    Rt = np.empty((3, 3))
     for j in range(6):
         if j == 0:
-            _compose(R_base, p_base, chain.place_R[0], chain.place_p[0], Rt, pw[0])
+            _compose(R_base, p_base, chain.place_R[0], chain.place_p[0], Rw[0], pw[0])
         else:
-            _compose(Rw[j - 1], pw[j - 1], chain.place_R[j], chain.place_p[j], Rt, pw[j])
-        _axis_rotation(chain.axis[j], q[j], Rq)
-        _mat_mul(Rt, Rq, Rw[j])
+            _compose(Rw[j - 1], pw[j - 1], chain.place_R[j], chain.place_p[j], Rw[j], pw[j])
+        _turn(Rw[j], chain.axis[j], q[j])
     _compose(Rw[5], pw[5], chain.sole_R, chain.sole_p, R_sole, p_sole)
+
+
+@njit(cache=True)
+def _row_dot(A, B, i, k):
+    """(A B^T)[i, k]."""
+    return A[i, 0] * B[k, 0] + A[i, 1] * B[k, 1] + A[i, 2] * B[k, 2]
 
 
 @njit(cache=True)
@@ -89,13 +89,12 @@ def _pose_error(p_t, R_t, p, R, e):
     """e <- (p_t - p [m], log(R_t R^T) [rad]), the rotation error as an angle-axis in the world."""
     for i in range(3):
         e[i] = p_t[i] - p[i]
-    E = np.empty((3, 3))
-    for i in range(3):
-        for k in range(3):
-            E[i, k] = R_t[i, 0] * R[k, 0] + R_t[i, 1] * R[k, 1] + R_t[i, 2] * R[k, 2]
-    w0, w1, w2 = E[2, 1] - E[1, 2], E[0, 2] - E[2, 0], E[1, 0] - E[0, 1]
+    w0 = _row_dot(R_t, R, 2, 1) - _row_dot(R_t, R, 1, 2)  # of E = R_t R^T
+    w1 = _row_dot(R_t, R, 0, 2) - _row_dot(R_t, R, 2, 0)
+    w2 = _row_dot(R_t, R, 1, 0) - _row_dot(R_t, R, 0, 1)
+    trace = _row_dot(R_t, R, 0, 0) + _row_dot(R_t, R, 1, 1) + _row_dot(R_t, R, 2, 2)
     s = 0.5 * math.sqrt(w0 * w0 + w1 * w1 + w2 * w2)  # sin(angle)
-    c = 0.5 * (E[0, 0] + E[1, 1] + E[2, 2] - 1.0)  # cos(angle)
+    c = 0.5 * (trace - 1.0)  # cos(angle)
     angle = math.atan2(s, c)
     # angle / (2 sin(angle)), by its series where sin(angle) is tiny
     f = 0.5 + angle * angle / 12.0 if s < 1e-8 else 0.5 * angle / s
@@ -116,12 +115,12 @@ def _jacobian(chain, Rw, pw, p_sole, J):
 
 
 @njit(cache=True)
-def _lm_step(J, e, dq):
-    """dq <- (J^T J + lambda I)^-1 J^T e, lambda = |e|^2 + LM_BIAS (Cholesky, no pivoting needed)."""
+def _lm_step(J, e, dq, A):
+    """dq <- (J^T J + lambda I)^-1 J^T e, lambda = |e|^2 + LM_BIAS (Cholesky, no pivoting needed);
+    ``A`` (6, 6) is work space."""
     lam = LM_BIAS
     for i in range(6):
         lam += e[i] * e[i]
-    A = np.empty((6, 6))
     for i in range(6):
         dq[i] = 0.0
         for r in range(6):
@@ -201,7 +200,7 @@ def _iterate(chain, p_base, R_base, p_target, R_target, q, Rw, pw):
     """Levenberg-Marquardt steps from ``q`` (updated in place) until the pose error is below
     :data:`POSE_TOL`; returns (converged, steps taken)."""
     p, R = np.empty(3), np.empty((3, 3))
-    e, dq, J = np.empty(6), np.empty(6), np.empty((6, 6))
+    e, dq, J, A = np.empty(6), np.empty(6), np.empty((6, 6)), np.empty((6, 6))
     for it in range(MAX_ITER + 1):
         leg_fk(chain, q, p_base, R_base, Rw, pw, p, R)
         _pose_error(p_target, R_target, p, R, e)
@@ -213,7 +212,7 @@ def _iterate(chain, p_base, R_base, p_target, R_target, q, Rw, pw):
         if it == MAX_ITER:
             break
         _jacobian(chain, Rw, pw, p, J)
-        _lm_step(J, e, dq)
+        _lm_step(J, e, dq, A)
         for j in range(6):
             q[j] = min(max(q[j] + dq[j], chain.lower[j]), chain.upper[j])
     return False, MAX_ITER

@@ -1,0 +1,129 @@
+"""Numeric leg IK against the closed form on HSR-IX: agreement, steps per sample, time per solve.
+
+Not a benchmark of the suite (no timed test): a measurement to report. Run from the repository:
+``python tools/numeric_ik_timing.py [robot.yaml]``.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+import numpy as np
+from numba import njit
+
+from hsrwalk.robot import kernels
+from hsrwalk.robot.chain import leg_chain
+from hsrwalk.robot.ik import LegIK
+from hsrwalk.robot.model import RobotModel
+from hsrwalk.robot.numeric_ik import leg_ik_numeric
+from hsrwalk.robot.rotations import rot_x, rot_y, rot_z
+from hsrwalk.spec import load_robot
+from hsrwalk.spec.robot import JOINT_ORDER
+
+N = 2000  # samples of the walk-like sequence (5 ms apart)
+
+
+def walk(n: int) -> tuple[np.ndarray, ...]:
+    """Torso and left-sole poses of a walk-like sequence, 5 ms apart (0.2 m/s swing, yawing)."""
+    pt, Rt, ps, Rs = np.empty((n, 3)), np.empty((n, 3, 3)), np.empty((n, 3)), np.empty((n, 3, 3))
+    for k in range(n):
+        s = k * 0.005
+        pt[k] = [0.1 * s, 0.01 * np.sin(3 * s), 0.2 + 0.005 * np.cos(5 * s)]
+        Rt[k] = rot_z(0.2 * np.sin(s))
+        ps[k] = [
+            0.1 * s - 0.05 * np.cos(2 * s),
+            0.035 + 0.005 * np.sin(s),
+            0.02 * np.sin(4 * s) ** 2,
+        ]
+        Rs[k] = rot_z(0.25 * np.sin(s)) @ rot_y(0.05 * np.sin(2 * s))
+    return pt, Rt, ps, Rs
+
+
+@njit(cache=True)
+def run_closed(pt, Rt, ps, Rs, leg, out):
+    for k in range(pt.shape[0]):
+        kernels.leg_ik(1.0, pt[k], Rt[k], ps[k], Rs[k], leg, out[k])
+
+
+@njit(cache=True)
+def run_numeric(pt, Rt, ps, Rs, chain, start, out, steps):
+    q = start.copy()
+    for k in range(pt.shape[0]):
+        steps[k] = leg_ik_numeric(pt[k], Rt[k], ps[k], Rs[k], chain, q)[2]
+        out[k] = q
+
+
+def best(f, repeat: int = 7) -> float:
+    """Best wall time of ``f()`` over ``repeat`` runs [s]."""
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        f()
+        times.append(time.perf_counter() - t)
+    return min(times)
+
+
+def random_agreement(spec, chain, n: int = 20000) -> tuple[float, int, int, np.ndarray]:
+    """Cold starts from a bent posture on random reachable targets: max |q - closed| [rad]."""
+    rng = np.random.default_rng(0)
+    ik = LegIK(spec)
+    worst, compared, failed, steps = 0.0, 0, 0, []
+    for _ in range(n):
+        pt = np.array([0.0, 0.0, rng.uniform(0.15, 0.197) + spec.legs.ankle_height])
+        Rt = rot_z(rng.uniform(-0.3, 0.3))
+        hip = pt + Rt @ [0.0, ik.half_spacing, 0.0]
+        ps = np.array([hip[0] + rng.uniform(-0.06, 0.06), hip[1] + rng.uniform(-0.03, 0.03), 0.0])
+        Rs = (
+            rot_z(rng.uniform(-0.4, 0.4))
+            @ rot_x(rng.uniform(-0.15, 0.15))
+            @ rot_y(rng.uniform(-0.15, 0.15))
+        )
+        qc = np.empty(6)
+        if kernels.leg_ik(1.0, pt, Rt, ps, Rs, ik.params, qc)[0] != kernels.OK:
+            continue
+        if not (np.all(qc > chain.lower) and np.all(qc < chain.upper)):
+            continue
+        q = np.array([0.0, 0.0, -0.4, 0.8, -0.4, 0.0])
+        status, _, s = leg_ik_numeric(pt, Rt, ps, Rs, chain, q)
+        compared += 1
+        if status != kernels.OK:
+            failed += 1
+            continue
+        steps.append(s)
+        worst = max(worst, float(np.max(np.abs(q - qc))))
+    return worst, compared, failed, np.bincount(steps)
+
+
+def main() -> None:
+    spec = load_robot(sys.argv[1] if len(sys.argv) > 1 else "data/robots/hsrix.yaml")
+    model = RobotModel(spec)
+    chain = leg_chain(model.model, [f"l_{j}" for j in JOINT_ORDER], "l_sole", spec.knee_margin)
+    leg = LegIK(spec).params
+    pt, Rt, ps, Rs = walk(N)
+    qc, qn, steps = np.empty((N, 6)), np.empty((N, 6)), np.empty(N, dtype=np.int64)
+    start = np.array([0.0, 0.0, -0.4, 0.8, -0.4, 0.0])
+    run_closed(pt, Rt, ps, Rs, leg, qc)
+    run_numeric(pt, Rt, ps, Rs, chain, start, qn, steps)
+    t_closed = best(lambda: run_closed(pt, Rt, ps, Rs, leg, qc)) / N
+    t_numeric = best(lambda: run_numeric(pt, Rt, ps, Rs, chain, start, qn, steps)) / N
+    print(f"walk-like sequence, {N} samples 5 ms apart (compiled loop):")
+    print(f"  closed form  {t_closed * 1e6:.3f} us/solve")
+    print(f"  numeric      {t_numeric * 1e6:.3f} us/solve  ({t_numeric / t_closed:.1f} x)")
+    print(
+        f"  steps/sample after the first: {np.bincount(steps[1:])} (index = steps), first {steps[0]}"
+    )
+    print(f"  max |q_numeric - q_closed| = {np.max(np.abs(qn - qc)):.3g} rad")
+    q = start.copy()
+    t = best(lambda: leg_ik_numeric(pt[5], Rt[5], ps[5], Rs[5], chain, q.copy()), 2000)
+    tc = best(lambda: kernels.leg_ik(1.0, pt[5], Rt[5], ps[5], Rs[5], leg, q), 2000)
+    print(
+        f"one call from Python: closed {tc * 1e6:.2f} us, numeric (cold, {steps[0]} steps) {t * 1e6:.2f} us"
+    )
+    worst, compared, failed, hist = random_agreement(spec, chain)
+    print(f"random targets, cold start from a bent posture: {compared} compared, {failed} not OK,")
+    print(f"  max |q - closed| = {worst:.3g} rad, steps histogram {hist}")
+
+
+if __name__ == "__main__":
+    main()
