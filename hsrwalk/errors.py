@@ -42,6 +42,14 @@ class LegChainError(HsrwalkError):
     joint or frame)."""
 
 
+class JointLimitError(HsrwalkError):
+    """The numeric leg IK reached no solution within the joint limits (the message names the leg)."""
+
+
+class IkConvergenceError(HsrwalkError):
+    """The numeric leg IK did not converge within its step budget (the message names the leg)."""
+
+
 class InfeasibleCommandError(HsrwalkError):
     """A command state cannot be realised even after replacing it by the nearest feasible one."""
 

@@ -3,6 +3,8 @@
 - :func:`backwards`: the base frame turned by 180 deg about z (x points backwards), the hip roll
   axis negated and the knee axis negated (the knee bends negative), limits mirrored with the axes.
   Physically the same legs: its angles are :data:`BACKWARDS_SIGNS` times HSR-IX's.
+- :func:`negated`: the same without turning the base.
+- :func:`tilted_axes`: hip roll and ankle roll axes that are no principal axis.
 - :func:`pitch_roll_yaw`: hip pitch-roll-yaw and ankle roll-pitch (JVRC-1's order): the first and
   third hip joints, and the two ankle joints, swap axes and limits.
 - :func:`offset_hip`: the hip roll axis 1 cm ahead of the hip yaw axis (the hip axes do not meet).
@@ -80,16 +82,35 @@ def _swap(urdf: str, a: str, b: str) -> str:
     return edit_joint(urdf, b, axis=axis[a], lower=lim[a][0], upper=lim[a][1])
 
 
-def backwards(spec: RobotSpec) -> str:
-    """HSR-IX's URDF with the base turned 180 deg about z, hip roll and knee axes negated."""
+def backwards(spec: RobotSpec, turn: bool = True) -> str:
+    """HSR-IX's URDF with the base turned 180 deg about z (unless not ``turn``), hip roll and knee
+    axes negated."""
     urdf = generate_urdf(spec)
     half = spec.legs.hip_spacing / 2
     for side, sign in (("l", 1.0), ("r", -1.0)):
-        urdf = edit_joint(
-            urdf, f"{side}_hip_yaw", xyz=f"0 {-sign * half!r} 0", rpy=f"0 0 {math.pi!r}"
-        )
+        if turn:
+            xyz, rpy = f"0 {-sign * half!r} 0", f"0 0 {math.pi!r}"
+            urdf = edit_joint(urdf, f"{side}_hip_yaw", xyz=xyz, rpy=rpy)
         urdf = _negate(urdf, f"{side}_hip_roll", "-1 0 0")
         urdf = _negate(urdf, f"{side}_knee", "0 -1 0")
+    return urdf
+
+
+def negated(spec: RobotSpec) -> str:
+    """HSR-IX's URDF with the hip roll and knee axes negated (the knee bends negative), the base
+    as it is."""
+    return backwards(spec, turn=False)
+
+
+def tilted_axes(spec: RobotSpec) -> str:
+    """HSR-IX's URDF with unit axes that are no principal axis: hip roll and ankle roll tilted."""
+    urdf = generate_urdf(spec)
+    a = np.array([0.96, 0.1, 0.26])
+    b = np.array([0.9, -0.2, -0.3])
+    a, b = a / np.linalg.norm(a), b / np.linalg.norm(b)
+    for side in ("l", "r"):
+        urdf = edit_joint(urdf, f"{side}_hip_roll", axis=" ".join(repr(float(x)) for x in a))
+        urdf = edit_joint(urdf, f"{side}_ankle_roll", axis=" ".join(repr(float(x)) for x in b))
     return urdf
 
 

@@ -29,8 +29,9 @@ def test_chain_com_equals_pinocchio(model, q):
 
 def test_chain_is_the_urdf_tree(model, robot_spec):
     """The chain has the URDF's 12 joints, a torso root, and the robot's total mass."""
-    parent, axis, place_R, place_p, mass, lever = model.chain()
+    parent, axis, axis_vec, place_R, place_p, mass, lever = model.chain()
     assert parent.shape == (12,) and axis.shape == (12,) and place_R.shape == (12, 3, 3)
+    assert axis_vec.shape == (12, 3) and np.array_equal(axis_vec, np.eye(3)[axis])
     assert place_p.shape == (12, 3) and mass.shape == (13,) and lever.shape == (13, 3)
     assert list(parent[:6]) == [0, 1, 2, 3, 4, 5] and list(parent[6:]) == [0, 7, 8, 9, 10, 11]
     assert list(axis[:6]) == [2, 0, 1, 1, 1, 0]  # hip yaw z, roll x, pitch y, knee y, ankle y, x

@@ -8,13 +8,14 @@ from __future__ import annotations
 
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 from numba import njit
 
 from hsrwalk.robot import kernels
 from hsrwalk.robot.chain import leg_chain
-from hsrwalk.robot.ik import LegIK
+from hsrwalk.robot.ik import ComTrackingIK, LegIK
 from hsrwalk.robot.model import RobotModel
 from hsrwalk.robot.numeric_ik import leg_ik_numeric
 from hsrwalk.robot.rotations import rot_x, rot_y, rot_z
@@ -95,6 +96,55 @@ def random_agreement(spec, chain, n: int = 20000) -> tuple[float, int, int, np.n
     return worst, compared, failed, np.bincount(steps)
 
 
+@njit(cache=True)
+def track_walk_compiled(args, coms, q, passes):
+    """:func:`track_walk` in one compiled loop (what the compiled walk does per sample)."""
+    R, p, c = np.eye(3), np.empty(3), np.empty(3)
+    pl, pr = np.array([0.0, 0.035, 0.0]), np.array([0.03, -0.035, 0.0])
+    p_start = np.array([0.0, 0.0, 0.22])
+    for k in range(coms.shape[0]):
+        a = args
+        out = kernels.track_com(
+            coms[k], R, pl, R, pr, R, p_start, a.gain, a.tol, a.max_iter, a.leg, a.parent, a.axis,
+            a.axis_vec, a.place_R, a.place_p, a.mass, a.lever, a.numeric, a.left, a.right, q, p, c,
+        )  # fmt: skip
+        passes[k] = out[1]
+        p_start[:] = p
+
+
+def track_walk(args, coms, q) -> list[int]:
+    """track_com along ``coms``, each sample warm-started from the last; the passes per sample."""
+    R, p, c = np.eye(3), np.empty(3), np.empty(3)
+    pl, pr = np.array([0.0, 0.035, 0.0]), np.array([0.03, -0.035, 0.0])
+    p_start, passes = np.array([0.0, 0.0, 0.22]), []
+    for com in coms:
+        out = kernels.track_com(com, R, pl, R, pr, R, p_start, *args, q, p, c)
+        passes.append(out[1])
+        p_start = p.copy()
+    return passes
+
+
+def tracking(spec) -> None:
+    """COM tracking along 400 COM targets 5 ms apart, warm-started: HSR-IX in closed form against
+    the same legs with the hip roll and knee axes negated (numeric)."""
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+    from tests.leg_variants import negated
+
+    coms = [np.array([0.015 * k / 400, 0.01 * np.sin(k / 15), 0.225]) for k in range(400)]
+    arr, counts = np.array(coms), np.empty(len(coms), dtype=np.int64)
+    for name, model in (("closed", RobotModel(spec)), ("numeric", RobotModel(spec, negated(spec)))):
+        ik = ComTrackingIK(spec, model)
+        q, args = ik.leg.start(), ik.args
+        passes = track_walk(args, coms, q)
+        t = best(lambda a=args, q=q: track_walk(a, coms, q)) / len(coms)
+        track_walk_compiled(args, arr, q, counts)
+        tc = best(lambda a=args, q=q: track_walk_compiled(a, arr, q, counts)) / len(coms)
+        print(
+            f"  {name:8s} {tc * 1e6:.2f} us/sample compiled loop, {t * 1e6:.2f} from Python; "
+            f"passes/sample {np.bincount(passes)}"
+        )
+
+
 def main() -> None:
     spec = load_robot(sys.argv[1] if len(sys.argv) > 1 else "data/robots/hsrix.yaml")
     model = RobotModel(spec)
@@ -123,6 +173,8 @@ def main() -> None:
     worst, compared, failed, hist = random_agreement(spec, chain)
     print(f"random targets, cold start from a bent posture: {compared} compared, {failed} not OK,")
     print(f"  max |q - closed| = {worst:.3g} rad, steps histogram {hist}")
+    print("COM tracking (track_com), 400 samples 5 ms apart:")
+    tracking(spec)
 
 
 if __name__ == "__main__":

@@ -62,6 +62,7 @@ class LegChain(NamedTuple):
         hip: H in joint 2's frame [m], (3,).
         ankle: Ankle centre K in joint 4's frame [m], (3,).
         ankle_sole: K in the sole frame, all joints at zero [m], (3,).
+        extension: The hip-ankle distance at full knee extension [m] (thigh + shank on HSR-IX).
         reach: The knee-stretch limit of the hip-ankle distance [m].
         fold: The fold limit of the hip-ankle distance [m].
         centred: The hip axes meet in H and the ankle axes in K: H is then fixed in the base and K
@@ -79,6 +80,7 @@ class LegChain(NamedTuple):
     hip: Vec
     ankle: Vec
     ankle_sole: Vec
+    extension: float
     reach: float
     fold: float
     centred: bool
@@ -112,17 +114,18 @@ def leg_chain(
     Rs, ps = R0[5] @ sole.rotation, p0[5] + R0[5] @ sole.translation
     longest, shortest = _distance_range(R0, p0, world_axis[KNEE], H, K)
     return LegChain(
-        place_R=np.array([m.rotation for m in place]),
-        place_p=np.array([m.translation for m in place]),
+        place_R=np.ascontiguousarray([m.rotation for m in place], dtype=np.float64),
+        place_p=np.ascontiguousarray([m.translation for m in place], dtype=np.float64),
         axis=axis,
         lower=np.array([model.lowerPositionLimit[model.joints[j].idx_q] for j in ids]),
         upper=np.array([model.upperPositionLimit[model.joints[j].idx_q] for j in ids]),
-        sole_R=np.array(sole.rotation),
-        sole_p=np.array(sole.translation),
+        sole_R=np.ascontiguousarray(sole.rotation, dtype=np.float64),
+        sole_p=np.ascontiguousarray(sole.translation, dtype=np.float64),
         hip_base=H,
         hip=R0[2].T @ (H - p0[2]),
         ankle=R0[4].T @ (K - p0[4]),
         ankle_sole=Rs.T @ (K - ps),
+        extension=longest,
         reach=longest - knee_margin,
         fold=shortest + FOLD_MARGIN,
         centred=centred,
@@ -234,6 +237,16 @@ def _distance_range(R0: Vec, p0: Vec, knee_axis: Vec, H: Vec, K: Vec) -> tuple[f
     v_perp = math.sqrt(float(np.sum((v - knee_axis * v_par) ** 2)))
     along = (w_par - v_par) ** 2
     return math.sqrt(along + (w_perp + v_perp) ** 2), math.sqrt(along + (w_perp - v_perp) ** 2)
+
+
+def rest_posture(chain: LegChain, bend: float = 0.5) -> Vec:
+    """A start for the numeric IK: all joints at zero but the knee, bent by ``bend`` [rad] the way
+    its limits let it bend most (negative where its lower limit is the larger in magnitude), within
+    its limits. A straight knee is singular: the first step would not know which way to bend."""
+    lower, upper = chain.lower[KNEE], chain.upper[KNEE]
+    q = np.zeros(6)
+    q[KNEE] = min(max(bend if upper >= -lower else -bend, lower), upper)
+    return q
 
 
 #: The closed form's axes, in the base frame with all joints at zero (hip yaw, roll, pitch, knee,

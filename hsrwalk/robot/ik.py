@@ -1,4 +1,5 @@
-"""Closed-form 6-DoF leg inverse kinematics and whole-body COM tracking.
+"""6-DoF leg inverse kinematics (closed form where it applies, numeric elsewhere) and whole-body COM
+tracking.
 
 The joint layout per leg is hip yaw (z), hip roll (x), hip pitch (y), knee (y), ankle pitch (y),
 ankle roll (x), with the three hip axes meeting in one point and the two ankle axes in another. For
@@ -9,6 +10,11 @@ hip position seen from the foot, the hip angles from the remaining rotation.
 The workspace boundary is the knee-stretch singularity, hip-ankle distance = thigh + shank. A target
 whose distance is within ``knee_margin`` of it raises :class:`~hsrwalk.errors.WorkspaceBoundaryError`:
 the paper's maximum step length is defined by exactly this event.
+
+A leg of another layout (:func:`hsrwalk.robot.chain.is_kajita` false: other axes, signs, offsets, a
+base whose x points backwards) is solved by the numeric IK (:mod:`hsrwalk.robot.numeric_ik`) on its
+chain, with the same singularity found from the chain's geometry; the choice is made once, at
+construction, for both legs. HSR-IX's legs keep the closed form, to the bit.
 """
 
 from __future__ import annotations
@@ -18,8 +24,16 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from hsrwalk.errors import FoldLimitError, HsrwalkError, WorkspaceBoundaryError
+from hsrwalk.errors import (
+    FoldLimitError,
+    HsrwalkError,
+    IkConvergenceError,
+    JointLimitError,
+    WorkspaceBoundaryError,
+)
 from hsrwalk.robot import kernels
+from hsrwalk.robot.chain import LegChain, is_kajita, rest_posture
+from hsrwalk.robot.numeric_ik import MAX_ITER, leg_ik_numeric
 from hsrwalk.robot.rotations import Mat3
 from hsrwalk.robot.sides import SIDES, Side, lateral_sign
 from hsrwalk.scalar import mat_vec
@@ -43,13 +57,19 @@ class LegSolution(NamedTuple):
 
 
 class LegIK:
-    """Closed-form IK of one leg.
+    """IK of one leg: the closed form, or the numeric IK where the legs' chains are not its layout.
 
     Args:
         spec: The robot spec (lengths, hip spacing, knee margin).
+        chains: The legs' chains (:meth:`hsrwalk.robot.model.RobotModel.leg_chains`); without
+            them, the closed form on the spec's lengths.
+
+    Attributes:
+        numeric: Whether the legs are solved numerically (a chain is not :func:`is_kajita`).
+        chains: The legs' chains, or None.
     """
 
-    def __init__(self, spec: RobotSpec) -> None:
+    def __init__(self, spec: RobotSpec, chains: dict[Side, LegChain] | None = None) -> None:
         self.A = spec.legs.thigh_length
         self.B = spec.legs.shank_length
         self.ankle_height = spec.legs.ankle_height
@@ -68,12 +88,36 @@ class LegIK:
                 self.min_distance,
             ]
         )
+        self.chains = chains
+        self.numeric = chains is not None and not all(is_kajita(c) for c in chains.values())
+        self._last = {} if chains is None else {s: rest_posture(c) for s, c in chains.items()}
 
     def error(self, status: int, side: Side, distance: float) -> HsrwalkError:
-        """The exception for a failing :func:`~hsrwalk.robot.kernels.leg_ik` status."""
+        """The exception for a failing leg IK status (:mod:`hsrwalk.robot.status`)."""
         if status == kernels.STRETCHED:
-            return WorkspaceBoundaryError(side, distance, self.limit)
+            limit = self.chains[side].reach if self.numeric and self.chains else self.limit
+            return WorkspaceBoundaryError(side, distance, limit)
+        if status == kernels.LIMITED:
+            return JointLimitError(
+                f"{side} leg: no solution within the joint limits (hip-ankle distance "
+                f"{distance:.6f} m)"
+            )
+        if status == kernels.UNCONVERGED:
+            return IkConvergenceError(
+                f"{side} leg: the numeric IK did not converge in {MAX_ITER} steps (hip-ankle "
+                f"distance {distance:.6f} m)"
+            )
         return FoldLimitError(f"{side} leg: target too close to the hip ({distance:.6f} m)")
+
+    def extension(self, side: Side) -> float:
+        """The leg's hip-ankle distance at full knee extension [m] (thigh + shank on HSR-IX)."""
+        return self.chains[side].extension if self.numeric and self.chains else self.A + self.B
+
+    def start(self) -> Vec:
+        """A start for the numeric IK of both legs, left then right [rad] (zeros: closed form)."""
+        if not self.numeric or self.chains is None:
+            return np.zeros(12)
+        return np.concatenate([rest_posture(self.chains[side]) for side in SIDES])
 
     def hip_offset(self, side: Side) -> Vec:
         """The hip joint in the torso frame [m]."""
@@ -95,23 +139,27 @@ class LegIK:
             p_sole: Sole frame origin in the world [m].
             R_sole: Sole frame orientation in the world.
 
+        The numeric IK starts from this side's last solution (at first, the chain's rest posture).
+
         Raises:
-            WorkspaceBoundaryError: The hip-ankle distance is >= thigh + shank - knee_margin.
+            WorkspaceBoundaryError: The hip-ankle distance is >= thigh + shank - knee_margin (the
+                chain's reach).
             FoldLimitError: The target is closer than |thigh - shank| (the leg cannot fold that far).
+            JointLimitError: The numeric IK found no solution within the joint limits.
+            IkConvergenceError: The numeric IK did not converge.
         """
-        q = np.empty(6)
-        status, C = kernels.leg_ik(
-            lateral_sign(side),
-            _f64(p_torso),
-            _f64(R_torso),
-            _f64(p_sole),
-            _f64(R_sole),
-            self.params,
-            q,
-        )
+        args = (_f64(p_torso), _f64(R_torso), _f64(p_sole), _f64(R_sole))
+        if self.numeric and self.chains is not None:
+            q = self._last[side].copy()
+            status, C, _ = leg_ik_numeric(*args, self.chains[side], q)
+        else:
+            q = np.empty(6)
+            status, C = kernels.leg_ik(lateral_sign(side), *args, self.params, q)
         if status != kernels.OK:
             raise self.error(status, side, C)
-        return LegSolution(q, C / (self.A + self.B), C)
+        if self.numeric:
+            self._last[side] = q.copy()
+        return LegSolution(q, C / self.extension(side), C)
 
 
 class BodySolution(NamedTuple):
@@ -140,8 +188,10 @@ class IkArgs(NamedTuple):
         tol: COM error at which the passes stop [m].
         max_iter: Most passes.
         leg: The legs' closed-form parameters (:attr:`LegIK.params`).
-        parent, axis, place_R, place_p, mass, lever: The kinematic tree
+        parent, axis, axis_vec, place_R, place_p, mass, lever: The kinematic tree
             (:meth:`~hsrwalk.robot.model.RobotModel.chain`).
+        numeric: Solve the legs numerically, on ``left`` and ``right`` (:attr:`LegIK.numeric`).
+        left, right: The legs' chains (:class:`~hsrwalk.robot.chain.LegChain`).
     """
 
     gain: Vec
@@ -150,10 +200,14 @@ class IkArgs(NamedTuple):
     leg: Vec
     parent: NDArray[np.int64]
     axis: NDArray[np.int64]
+    axis_vec: Vec
     place_R: Vec  # noqa: N815 (the kernel's name)
     place_p: Vec
     mass: Vec
     lever: Vec
+    numeric: bool
+    left: LegChain
+    right: LegChain
 
 
 class ComTrackingIK:
@@ -180,7 +234,8 @@ class ComTrackingIK:
         assert isinstance(model, RobotModel)
         self.spec = spec
         self.model = model
-        self.leg = LegIK(spec)
+        self._legs_chains = model.leg_chains()
+        self.leg = LegIK(spec, self._legs_chains)
         self.tol = tol
         self.max_iter = max_iter
         self._chain = model.chain()
@@ -190,7 +245,11 @@ class ComTrackingIK:
     @property
     def args(self) -> IkArgs:
         """What the compiled COM tracking reads (:class:`IkArgs`)."""
-        return IkArgs(self._gain, self.tol, self.max_iter, self.leg.params, *self._chain)
+        legs = self._legs_chains
+        return IkArgs(
+            self._gain, self.tol, self.max_iter, self.leg.params, *self._chain, self.leg.numeric,
+            legs["left"], legs["right"],
+        )  # fmt: skip
 
     def _legs(
         self, p_torso: Vec, R_torso: Mat3, feet: dict[Side, tuple[Vec, Mat3]]
@@ -243,7 +302,7 @@ class ComTrackingIK:
             p0 = com - mat_vec(R_torso, self.model.com_local(np.zeros(12)))
         else:
             p0 = _f64(p_torso_guess)
-        q, p, c = np.empty(12), np.empty(3), np.empty(3)
+        q, p, c = self.leg.start(), np.empty(3), np.empty(3)
         (pl, Rl), (pr, Rr) = feet["left"], feet["right"]
         status, it, side, distance, stretch = kernels.track_com(
             _f64(com), _f64(R_torso), _f64(pl), _f64(Rl), _f64(pr), _f64(Rr), p0, *self.args,

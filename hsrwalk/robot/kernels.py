@@ -9,10 +9,10 @@ the pinocchio model (:meth:`hsrwalk.robot.model.RobotModel.chain`), and a test h
 
 Set ``NUMBA_DISABLE_JIT=1`` to run them as plain Python (for debugging; much slower).
 
-Status codes returned by :func:`leg_ik` and :func:`track_com`: :data:`OK`, :data:`STRETCHED` (the
-hip-ankle distance reached the knee-stretch limit) and :data:`FOLDED` (closer than |thigh - shank|);
-the numeric IK of any leg (:mod:`hsrwalk.robot.numeric_ik`) adds :data:`LIMITED` (no solution within
-the joint limits was reached) and :data:`UNCONVERGED` (none within its step budget).
+Status codes returned by :func:`leg_ik` and :func:`track_com` (:mod:`hsrwalk.robot.status`, here
+too): :data:`OK`, :data:`STRETCHED` (the hip-ankle distance reached the knee-stretch limit) and
+:data:`FOLDED` (closer than |thigh - shank|); the numeric IK of any leg adds :data:`LIMITED` and
+:data:`UNCONVERGED`.
 """
 
 from __future__ import annotations
@@ -22,11 +22,9 @@ import math
 import numpy as np
 from numba import njit
 
-OK = 0
-STRETCHED = 1
-FOLDED = 2
-LIMITED = 3
-UNCONVERGED = 4
+from hsrwalk.robot.numeric_ik import leg_ik_numeric
+from hsrwalk.robot.rotations import turn_about
+from hsrwalk.robot.status import FOLDED, LIMITED, OK, STRETCHED, UNCONVERGED  # noqa: F401 (here too)
 
 # Leg parameters, in this order, in the ``leg`` array the kernels take.
 LEG_A, LEG_B, LEG_HALF_SPACING, LEG_ANKLE_X, LEG_ANKLE_HEIGHT, LEG_LIMIT, LEG_MIN = range(7)
@@ -122,7 +120,7 @@ def leg_ik(sign, p_torso, R_torso, p_sole, R_sole, leg, q_out):
 
 
 @njit(cache=True)
-def chain_com(q, parent, axis, place_R, place_p, mass, lever, Rw, pw, out):
+def chain_com(q, parent, axis, axis_vec, place_R, place_p, mass, lever, Rw, pw, out):
     """Whole-body COM in the root (torso) frame of a tree of revolute joints, into ``out`` [m].
 
     Body 0 is the root, fixed at the identity; body ``j >= 1`` hangs on revolute joint ``j - 1`` with
@@ -131,7 +129,9 @@ def chain_com(q, parent, axis, place_R, place_p, mass, lever, Rw, pw, out):
     Args:
         q: Joint angles [rad], (n,).
         parent: Parent body of each joint's body (0 is the root), (n,), parents before children.
-        axis: Joint axis, 0/1/2 for x/y/z, (n,).
+        axis: Joint axis, 0/1/2 for x/y/z (turned by :func:`_rotate_columns`), 3 for any other
+            (``axis_vec``, turned by Rodrigues' formula), (n,).
+        axis_vec: Joint axes as unit vectors in their joint frames, (n, 3).
         place_R: Joint placement rotations in the parent frame, (n, 3, 3).
         place_p: Joint placement translations in the parent frame [m], (n, 3).
         mass: Body masses, root first [kg], (n + 1,).
@@ -163,7 +163,10 @@ def chain_com(q, parent, axis, place_R, place_p, mass, lever, Rw, pw, out):
                     + Rw[a, i, 1] * place_R[j, 1, k]
                     + Rw[a, i, 2] * place_R[j, 2, k]
                 )
-        _rotate_columns(Rw[b], axis[j], q[j])
+        if axis[j] < 3:
+            _rotate_columns(Rw[b], axis[j], q[j])
+        else:
+            turn_about(Rw[b], axis_vec[j], q[j])
         m = mass[b]
         total += m
         for i in range(3):
@@ -193,40 +196,54 @@ def track_com(
     leg,
     parent,
     axis,
+    axis_vec,
     place_R,
     place_p,
     mass,
     lever,
+    numeric,
+    left,
+    right,
     q_out,
     p_out,
     c_out,
 ):
-    """Fixed-point COM tracking: legs in closed form, torso moved by ``gain * COM error``.
+    """Fixed-point COM tracking: legs in closed form or numerically, torso moved by ``gain * COM error``.
 
     Each pass solves both legs (left into ``q_out[0:6]``, right into ``q_out[6:12]``) for the torso at
     ``p_out``, computes the world COM ``p + R_torso @ com_local(q)`` into ``c_out`` and stops once every
     component of the error is below ``tol`` [m]; after ``max_iter`` passes the last torso correction
-    is applied and the legs solved once more.
+    is applied and the legs solved once more. With ``numeric``, the legs are the chains ``left`` and
+    ``right`` (:class:`~hsrwalk.robot.chain.LegChain`) solved by
+    :func:`~hsrwalk.robot.numeric_ik.leg_ik_numeric`, warm-started from ``q_out`` as it comes in;
+    without, :func:`leg_ik` with ``leg`` (and ``q_out`` is only written).
 
     Returns:
         (status, passes, side of a failing leg (0 left, 1 right), its hip-ankle distance [m],
-        largest stretch ratio C / (A + B) [1]).
+        largest stretch ratio C / (A + B) [1], A + B the leg's full extension).
     """
     local = np.empty(3)
     n = q_out.shape[0]
     Rw = np.empty((n + 1, 3, 3))
     pw = np.empty((n + 1, 3))
-    reach = leg[LEG_A] + leg[LEG_B]
+    reach_l = left.extension if numeric else leg[LEG_A] + leg[LEG_B]
+    reach_r = right.extension if numeric else reach_l
     for i in range(3):
         p_out[i] = p_start[i]
     for it in range(1, max_iter + 2):
-        status, c_l = leg_ik(1.0, p_out, R_torso, p_left, R_left, leg, q_out[0:6])
+        if numeric:
+            status, c_l, _ = leg_ik_numeric(p_out, R_torso, p_left, R_left, left, q_out[0:6])
+        else:
+            status, c_l = leg_ik(1.0, p_out, R_torso, p_left, R_left, leg, q_out[0:6])
         if status != OK:
-            return status, it, 0, c_l, c_l / reach
-        status, c_r = leg_ik(-1.0, p_out, R_torso, p_right, R_right, leg, q_out[6:12])
+            return status, it, 0, c_l, c_l / reach_l
+        if numeric:
+            status, c_r, _ = leg_ik_numeric(p_out, R_torso, p_right, R_right, right, q_out[6:12])
+        else:
+            status, c_r = leg_ik(-1.0, p_out, R_torso, p_right, R_right, leg, q_out[6:12])
         if status != OK:
-            return status, it, 1, c_r, c_r / reach
-        chain_com(q_out, parent, axis, place_R, place_p, mass, lever, Rw, pw, local)
+            return status, it, 1, c_r, c_r / reach_r
+        chain_com(q_out, parent, axis, axis_vec, place_R, place_p, mass, lever, Rw, pw, local)
         worst = 0.0
         for i in range(3):
             c_out[i] = (
@@ -236,7 +253,7 @@ def track_com(
                 + R_torso[i, 2] * local[2]
             )
             worst = max(worst, abs(com[i] - c_out[i]))
-        stretch = max(c_l, c_r) / reach
+        stretch = max(c_l / reach_l, c_r / reach_r)
         if worst < tol or it > max_iter:
             return OK, min(it, max_iter), 0, 0.0, stretch
         for i in range(3):

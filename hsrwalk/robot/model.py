@@ -12,9 +12,10 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
+from hsrwalk.robot.chain import LegChain, leg_chain
 from hsrwalk.robot.sides import SIDES, Side, prefix
 from hsrwalk.robot.urdf import generate_urdf, joint_names
-from hsrwalk.spec.robot import RobotSpec
+from hsrwalk.spec.robot import JOINT_ORDER, RobotSpec
 
 Vec = NDArray[np.float64]
 
@@ -24,15 +25,18 @@ class RobotModel:
 
     Args:
         spec: The robot spec; the URDF is generated from it.
+        urdf: A URDF text to use instead, with the generated one's joint, link and frame names
+            (e.g. the generated one edited: other axes, a turned base).
 
     Attributes:
         model: The pinocchio model (free-flyer root at the identity).
         sole_frames: Pinocchio frame ids of the left and right sole frames (sole centre, bottom face).
     """
 
-    def __init__(self, spec: RobotSpec) -> None:
+    def __init__(self, spec: RobotSpec, urdf: str | None = None) -> None:
         self.spec = spec
-        self.model = pin.buildModelFromXML(generate_urdf(spec), pin.JointModelFreeFlyer())
+        text = generate_urdf(spec) if urdf is None else urdf
+        self.model = pin.buildModelFromXML(text, pin.JointModelFreeFlyer())
         self.data = self.model.createData()
         names = joint_names()
         # pinocchio's q index of each of our joints
@@ -53,12 +57,14 @@ class RobotModel:
         self.data = self.model.createData()
         self.mass = float(sum(inertia.mass for inertia in self.model.inertias))
 
-    def chain(self) -> tuple[NDArray[np.int64], NDArray[np.int64], Vec, Vec, Vec, Vec]:
+    def chain(self) -> tuple[NDArray[np.int64], NDArray[np.int64], Vec, Vec, Vec, Vec, Vec]:
         """The kinematic tree as arrays for :func:`hsrwalk.robot.kernels.chain_com`.
 
         Returns:
-            (parent, axis, place_R, place_p, mass, lever): body 0 is the torso (the free flyer's
-            body), body ``j + 1`` hangs on our joint ``j``; see the kernel for the shapes.
+            (parent, axis, axis_vec, place_R, place_p, mass, lever): body 0 is the torso (the free
+            flyer's body), body ``j + 1`` hangs on our joint ``j``; ``axis`` is 0/1/2 for
+            pinocchio's RX/RY/RZ joints, 3 for a RevoluteUnaligned one (any axis, any sign); see the
+            kernel for the shapes.
         """
         m = self.model
         ours = [m.getJointId(n) for n in joint_names()]
@@ -67,12 +73,27 @@ class RobotModel:
         body = {1: 0, **{j: k + 1 for k, j in enumerate(ours)}}
         axes = {"JointModelRX": 0, "JointModelRY": 1, "JointModelRZ": 2}
         parent = np.array([body[m.parents[j]] for j in ours], dtype=np.int64)
-        axis = np.array([axes[m.joints[j].shortname()] for j in ours], dtype=np.int64)
+        axis = np.array([axes.get(m.joints[j].shortname(), 3) for j in ours], dtype=np.int64)
+        legs = self.leg_chains()
+        axis_vec = np.concatenate([legs[side].axis for side in SIDES])
         place_R = np.array([m.jointPlacements[j].rotation for j in ours])
         place_p = np.array([m.jointPlacements[j].translation for j in ours])
         mass = np.array([m.inertias[j].mass for j in (1, *ours)])
         lever = np.array([m.inertias[j].lever for j in (1, *ours)])
-        return parent, axis, place_R, place_p, mass, lever
+        return parent, axis, axis_vec, place_R, place_p, mass, lever
+
+    def leg_chains(self) -> dict[Side, LegChain]:
+        """Each leg's chain (:func:`hsrwalk.robot.chain.leg_chain`), hip yaw to the sole frame.
+
+        Raises:
+            LegChainError: A leg is not a 6-DoF revolute chain to its sole frame.
+        """
+        out: dict[Side, LegChain] = {}
+        for side in SIDES:
+            p = prefix(side)
+            names = [f"{p}_{j}" for j in JOINT_ORDER]
+            out[side] = leg_chain(self.model, names, f"{p}_sole", self.spec.knee_margin)
+        return out
 
     def to_pin(self, q: Vec) -> Vec:
         """Our joint order to pinocchio's configuration vector."""

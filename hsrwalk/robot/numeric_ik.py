@@ -27,7 +27,8 @@ import math
 import numpy as np
 from numba import njit
 
-from hsrwalk.robot.kernels import FOLDED, LIMITED, OK, STRETCHED, UNCONVERGED
+from hsrwalk.robot.rotations import turn_about
+from hsrwalk.robot.status import FOLDED, LIMITED, OK, STRETCHED, UNCONVERGED
 
 #: Convergence: every component of the pose error below this [m for positions, rad for angles].
 POSE_TOL = 1e-12
@@ -35,22 +36,6 @@ POSE_TOL = 1e-12
 MAX_ITER = 60
 #: Sugihara's bias of the damping [m^2]: keeps the step finite at a singular Jacobian.
 LM_BIAS = 1e-14
-
-
-@njit(cache=True)
-def _turn(R, a, t):
-    """R <- R @ (the rotation by ``t`` [rad] about the unit axis ``a``, Rodrigues' formula), in place."""
-    c, s = math.cos(t), math.sin(t)
-    v = 1.0 - c
-    x, y, z = a[0], a[1], a[2]
-    r00, r01, r02 = c + x * x * v, x * y * v - z * s, x * z * v + y * s
-    r10, r11, r12 = y * x * v + z * s, c + y * y * v, y * z * v - x * s
-    r20, r21, r22 = z * x * v - y * s, z * y * v + x * s, c + z * z * v
-    for i in range(3):
-        m0, m1, m2 = R[i, 0], R[i, 1], R[i, 2]
-        R[i, 0] = m0 * r00 + m1 * r10 + m2 * r20
-        R[i, 1] = m0 * r01 + m1 * r11 + m2 * r21
-        R[i, 2] = m0 * r02 + m1 * r12 + m2 * r22
 
 
 @njit(cache=True)
@@ -74,7 +59,7 @@ def leg_fk(chain, q, p_base, R_base, Rw, pw, p_sole, R_sole):
             _compose(R_base, p_base, chain.place_R[0], chain.place_p[0], Rw[0], pw[0])
         else:
             _compose(Rw[j - 1], pw[j - 1], chain.place_R[j], chain.place_p[j], Rw[j], pw[j])
-        _turn(Rw[j], chain.axis[j], q[j])
+        turn_about(Rw[j], chain.axis[j], q[j])
     _compose(Rw[5], pw[5], chain.sole_R, chain.sole_p, R_sole, p_sole)
 
 

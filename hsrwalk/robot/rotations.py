@@ -32,6 +32,23 @@ def rot_z_into(a: float, R: Mat3) -> None:
     R[2, 0], R[2, 1], R[2, 2] = 0.0, 0.0, 1.0
 
 
+@njit(cache=True)
+def turn_about(R: Mat3, a: NDArray[np.float64], t: float) -> None:
+    """R <- R @ (the rotation by ``t`` [rad] about the unit axis ``a``), in place (Rodrigues'
+    formula: I + sin(t) [a]x + (1 - cos(t)) [a]x^2)."""
+    c, s = math.cos(t), math.sin(t)
+    v = 1.0 - c
+    x, y, z = a[0], a[1], a[2]
+    r00, r01, r02 = c + x * x * v, x * y * v - z * s, x * z * v + y * s
+    r10, r11, r12 = y * x * v + z * s, c + y * y * v, y * z * v - x * s
+    r20, r21, r22 = z * x * v - y * s, z * y * v + x * s, c + z * z * v
+    for i in range(3):
+        m0, m1, m2 = R[i, 0], R[i, 1], R[i, 2]
+        R[i, 0] = m0 * r00 + m1 * r10 + m2 * r20
+        R[i, 1] = m0 * r01 + m1 * r11 + m2 * r21
+        R[i, 2] = m0 * r02 + m1 * r12 + m2 * r22
+
+
 def rot_z(a: float) -> Mat3:
     """Rotation by ``a`` [rad] about z (:func:`rot_z_into`)."""
     R = np.empty((3, 3))

@@ -43,16 +43,19 @@ class IkBuffers(NamedTuple):
     q: Vec
 
 
-def ik_buffers() -> IkBuffers:
-    """Fresh :class:`IkBuffers`."""
+def ik_buffers(q: Vec | None = None) -> IkBuffers:
+    """Fresh :class:`IkBuffers`, the joint angles at ``q`` [rad] (e.g. the nominal posture's, where
+    a numeric leg IK starts; default zeros)."""
     v, m = (lambda: np.zeros(3)), (lambda: np.zeros((3, 3)))
-    return IkBuffers(v(), v(), m(), m(), m(), v(), v(), v(), np.zeros(12))
+    angles = np.zeros(12) if q is None else np.array(q, dtype=np.float64)
+    return IkBuffers(v(), v(), m(), m(), m(), v(), v(), v(), angles)
 
 
 @njit(cache=True)
 def track_sample(row, com: Vec, ik, tracker, b) -> tuple[int, int, float, int, float]:
     """Joint angles that put the COM at ``com`` [m] with the soles of the pattern's ``row`` (a
-    :data:`~hsrwalk.gait.kernels.SAMPLE` record, the swing sole lifted), into ``b.q``.
+    :data:`~hsrwalk.gait.kernels.SAMPLE` record, the swing sole lifted), into ``b.q`` (where a
+    numeric leg IK starts from: the last sample's angles).
 
     Args:
         row: The sample.
@@ -74,8 +77,8 @@ def track_sample(row, com: Vec, ik, tracker, b) -> tuple[int, int, float, int, f
         b.guess[i] = tracker.p_torso[i] + (com[i] - tracker.com_prev[i])
     status, it, side, distance, stretch = kernels.track_com(
         com, b.R_torso, b.p_left, b.R_left, b.p_right, b.R_right, b.guess, ik.gain, ik.tol,
-        ik.max_iter, ik.leg, ik.parent, ik.axis, ik.place_R, ik.place_p, ik.mass, ik.lever, b.q,
-        b.p_torso, b.com,
+        ik.max_iter, ik.leg, ik.parent, ik.axis, ik.axis_vec, ik.place_R, ik.place_p, ik.mass,
+        ik.lever, ik.numeric, ik.left, ik.right, b.q, b.p_torso, b.com,
     )  # fmt: skip
     if status == kernels.OK:
         tracker.p_torso[:], tracker.com_prev[:] = b.p_torso, com
@@ -94,7 +97,7 @@ class BodyTracker:
         self.args: IkArgs = world.ik.args
         self.state = np.zeros(1, TRACKER)[0]
         self.state["p_torso"], self.state["com_prev"] = world.nominal.p_torso, world.nominal.com
-        self.buffers = ik_buffers()
+        self.buffers = ik_buffers(world.nominal.q)
 
     def solve(self, row: np.void, com: Vec) -> BodySolution:
         """Joint angles that put the COM at ``com`` [m] with the soles where ``row`` plans them.

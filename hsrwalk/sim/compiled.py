@@ -226,7 +226,7 @@ class _Walk:
         self.ik: IkArgs = world.ik.args
         self.tracker = np.zeros(1, TRACKER)[0]
         self.tracker["p_torso"], self.tracker["com_prev"] = world.nominal.p_torso, world.nominal.com
-        self.b: IkBuffers = ik_buffers()
+        self.b: IkBuffers = ik_buffers(world.nominal.q)
 
     def run(self) -> int:
         """The loop to its end, handing the pattern's chunks and the closing quintic to Python."""

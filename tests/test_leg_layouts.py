@@ -1,0 +1,139 @@
+"""The COM tracking and the chain COM on legs that are not HSR-IX's layout: the numeric IK chosen
+once at construction, pinocchio's COM on any axis, HSR-IX's solutions on a sign-flipped copy."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from hsrwalk.errors import IkConvergenceError, JointLimitError
+from hsrwalk.robot import kernels
+from hsrwalk.robot.ik import ComTrackingIK
+from hsrwalk.robot.model import RobotModel
+from hsrwalk.robot.rotations import rot_z
+from tests.leg_variants import BACKWARDS_SIGNS, backwards, negated, pitch_roll_yaw, tilted_axes
+
+SIGNS = np.concatenate([BACKWARDS_SIGNS, BACKWARDS_SIGNS])
+
+
+@pytest.fixture(scope="module")
+def models(robot_spec):
+    """HSR-IX's model and its variants' (:mod:`tests.leg_variants`), by name."""
+    variants = {"negated": negated, "backwards": backwards, "pitch_roll_yaw": pitch_roll_yaw}
+    variants["tilted_axes"] = tilted_axes
+    out = {name: RobotModel(robot_spec, f(robot_spec)) for name, f in variants.items()}
+    out["hsrix"] = RobotModel(robot_spec)
+    return out
+
+
+@pytest.fixture(scope="module")
+def iks(robot_spec, models):
+    """The COM tracking of HSR-IX and of the variants whose base faces forwards."""
+    names = ("hsrix", "negated", "pitch_roll_yaw", "tilted_axes")
+    return {name: ComTrackingIK(robot_spec, models[name]) for name in names}
+
+
+@pytest.mark.parametrize("name", ["backwards", "tilted_axes", "pitch_roll_yaw"])
+@given(q=st.lists(st.floats(-1.5, 1.5), min_size=12, max_size=12))
+def test_chain_com_equals_pinocchio_on_any_axis(models, name, q):
+    """chain_com over the tree of a model with negated, tilted or reordered axes and a turned base
+    equals pinocchio's centerOfMass to 1e-15 m for any posture."""
+    model = models[name]
+    q = np.array(q)
+    out = np.empty(3)
+    kernels.chain_com(q, *model.chain(), np.empty((13, 3, 3)), np.empty((13, 3)), out)
+    assert np.max(np.abs(out - model.com_local(q))) < 1e-15
+
+
+def test_the_ik_is_chosen_once_by_layout(iks):
+    """HSR-IX's legs are solved in closed form; a leg with a negated axis, tilted axes or a
+    pitch-roll-yaw hip numerically."""
+    assert not iks["hsrix"].leg.numeric and not iks["hsrix"].args.numeric
+    for name in ("negated", "pitch_roll_yaw", "tilted_axes"):
+        assert iks[name].leg.numeric and iks[name].args.numeric
+
+
+coms = st.tuples(st.floats(-0.02, 0.02), st.floats(-0.02, 0.02), st.floats(0.2, 0.235))
+
+
+@given(coms, st.floats(-0.3, 0.3))
+def test_negated_axes_track_hsrix_posture(iks, models, c, yaw):
+    """The variant with a negated hip roll axis and a negative-bending knee puts its COM on the
+    target (pinocchio, within the tolerance) with HSR-IX's closed-form posture, the hip roll and
+    knee signs flipped, to 1e-6 rad (the two trackings stop within 1e-7 m of the target)."""
+    R = rot_z(yaw)
+    feet = {"left": (R @ [0.01, 0.035, 0.0], R), "right": (R @ [-0.01, -0.035, 0.0], R)}
+    com = np.array(c)
+    ref = iks["hsrix"].solve(com, R, feet)
+    ik = iks["negated"]
+    sol = ik.solve(com, R, feet)
+    reached = sol.p_torso + R @ models["negated"].com_local(sol.q)
+    assert np.max(np.abs(reached - com)) < ik.tol
+    assert np.max(np.abs(sol.q - SIGNS * ref.q)) < 1e-6
+    assert np.all(sol.q[[3, 9]] < 0.0)
+    assert sol.stretch == pytest.approx(ref.stretch, abs=1e-6)
+
+
+@given(coms)
+def test_pitch_roll_yaw_tracks_the_com_with_the_soles_on_target(iks, models, c):
+    """A pitch-roll-yaw hip with roll-pitch ankles: the COM on the target within the tolerance and
+    both soles (pinocchio FK) on their targets to 1e-9 m."""
+    R = rot_z(0.1)
+    feet = {"left": (R @ [0.02, 0.035, 0.0], R), "right": (R @ [-0.02, -0.035, 0.0], R)}
+    ik, model = iks["pitch_roll_yaw"], models["pitch_roll_yaw"]
+    sol = ik.solve(np.array(c), R, feet)
+    assert np.max(np.abs(sol.p_torso + R @ model.com_local(sol.q) - np.array(c))) < ik.tol
+    for side in ("left", "right"):
+        p, Rs = model.sole_pose(sol.q, side)
+        assert np.max(np.abs(sol.p_torso + R @ p - feet[side][0])) < 1e-9
+        assert np.max(np.abs(R @ Rs - feet[side][1])) < 1e-9
+
+
+def test_tracking_along_a_walk_warm_starts(iks, robot_spec):
+    """track_com along COM targets 5 ms apart, each warm-started from the last sample's angles and
+    torso: the negated variant follows HSR-IX's closed form (signs flipped) to 1e-6 rad with at most
+    one pass more per sample."""
+    ik_ref, ik = iks["hsrix"], iks["negated"]
+    R = np.eye(3)
+    feet = {"left": (np.array([0.0, 0.035, 0.0]), R), "right": (np.array([0.03, -0.035, 0.0]), R)}
+    state = {}
+    for name, tracker in (("hsrix", ik_ref), ("negated", ik)):
+        q, p, c = tracker.leg.start(), np.empty(3), np.empty(3)
+        p_start = np.array([0.0, 0.0, 0.22])
+        rows = []
+        for k in range(100):
+            com = np.array([0.015 * k / 100, 0.01 * np.sin(k / 15), 0.225])
+            (pl, Rl), (pr, Rr) = feet["left"], feet["right"]
+            out = kernels.track_com(com, R, pl, Rl, pr, Rr, p_start, *tracker.args, q, p, c)
+            assert out[0] == kernels.OK
+            rows.append((q.copy(), out[1]))
+            p_start = p.copy()
+        state[name] = rows
+    for (q_ref, it_ref), (q, it) in zip(state["hsrix"], state["negated"], strict=True):
+        assert np.max(np.abs(q - SIGNS * q_ref)) < 1e-6
+        assert it <= it_ref + 1
+
+
+def test_numeric_failures_are_one_line_errors(iks, robot_spec):
+    """The numeric IK's LIMITED and UNCONVERGED statuses raise errors naming the leg."""
+    leg = iks["negated"].leg
+    limited = leg.error(kernels.LIMITED, "left", 0.15)
+    assert isinstance(limited, JointLimitError)
+    assert str(limited) == (
+        "left leg: no solution within the joint limits (hip-ankle distance 0.150000 m)"
+    )
+    unconverged = leg.error(kernels.UNCONVERGED, "right", 0.1)
+    assert isinstance(unconverged, IkConvergenceError)
+    assert str(unconverged) == (
+        "right leg: the numeric IK did not converge in 60 steps (hip-ankle distance 0.100000 m)"
+    )
+
+
+def test_a_sole_beyond_the_hip_yaw_limit_raises(iks):
+    """A sole yawed 1.2 rad from the torso (hip yaw limit 0.8 rad): JointLimitError on the left."""
+    leg = iks["negated"].leg
+    p_torso = np.array([0.0, 0.0, 0.2])
+    with pytest.raises(JointLimitError, match=r"^left leg: no solution within the joint limits"):
+        leg.solve("left", p_torso, np.eye(3), np.array([0.0, 0.035, 0.0]), rot_z(1.2))
