@@ -3,6 +3,8 @@ detected only where it holds, the reach found from any leg's geometry, one-line 
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -46,6 +48,18 @@ def test_hsrix_chain_is_the_urdf_geometry(hsrix, robot_spec, side):
     assert chain.ankle_sole.tolist() == [-ik.ankle_x, 0.0, ik.ankle_height]
     assert chain.reach == ik.limit and chain.fold == ik.min_distance
     assert chain.centred and is_kajita(chain)
+
+
+def test_calibrated_hsrix_is_kajita_with_the_closed_forms_reach():
+    """The shipped calibrated robot (thigh and shank scaled): Kajita's layout, and the chain's
+    reach and fold limits are the closed form's to the bit on both legs."""
+    from hsrwalk.spec import load_robot
+
+    spec = load_robot(Path(__file__).resolve().parents[1] / "data/robots/hsrix-calibrated.yaml")
+    model, ik = RobotModel(spec).model, LegIK(spec)
+    for side in ("l", "r"):
+        chain = _chain(model, spec, side)
+        assert is_kajita(chain) and chain.reach == ik.limit and chain.fold == ik.min_distance
 
 
 @pytest.mark.parametrize(

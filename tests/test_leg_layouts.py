@@ -3,19 +3,27 @@ once at construction, pinocchio's COM on any axis, HSR-IX's solutions on a sign-
 
 from __future__ import annotations
 
+from pathlib import Path
+from types import SimpleNamespace
+
 import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from hsrwalk.errors import IkConvergenceError, JointLimitError
+from hsrwalk.errors import IkConvergenceError, JointLimitError, WorkspaceBoundaryError
 from hsrwalk.robot import kernels
 from hsrwalk.robot.ik import ComTrackingIK
 from hsrwalk.robot.model import RobotModel
 from hsrwalk.robot.rotations import rot_z
+from hsrwalk.sim.body import BodyTracker
+from hsrwalk.sim.engine import nominal_posture
+from hsrwalk.sim.setup import make_pattern
+from hsrwalk.spec.walk import load_walk
 from tests.leg_variants import BACKWARDS_SIGNS, backwards, negated, pitch_roll_yaw, tilted_axes
 
 SIGNS = np.concatenate([BACKWARDS_SIGNS, BACKWARDS_SIGNS])
+ROOT = Path(__file__).resolve().parents[1]
 
 
 @pytest.fixture(scope="module")
@@ -137,3 +145,35 @@ def test_a_sole_beyond_the_hip_yaw_limit_raises(iks):
     p_torso = np.array([0.0, 0.0, 0.2])
     with pytest.raises(JointLimitError, match=r"^left leg: no solution within the joint limits"):
         leg.solve("left", p_torso, np.eye(3), np.array([0.0, 0.035, 0.0]), rot_z(1.2))
+
+
+def _planned_walk(robot, ik, step_length):
+    """The COM-tracking IK along the planned walk at constant COM height (no physics): the angles of
+    each sample, and (time [s], leg) of the knee-stretch singularity if the walk meets it."""
+    spec = load_walk(
+        ROOT / "experiments" / "walk.yaml", {"gait": {"command": {"step_length": step_length}}}
+    )
+    pattern = make_pattern(spec.model_copy(update={"robot": robot}))
+    world = SimpleNamespace(ik=ik, nominal=nominal_posture(robot, ik))
+    body, angles = BodyTracker(world), []
+    while not pattern.done:
+        smp = pattern.next()
+        com = np.array([smp.com[0], smp.com[1], robot.nominal.com_height])
+        try:
+            angles.append(body.solve(pattern.row, com).q)
+        except WorkspaceBoundaryError as exc:
+            return np.array(angles), (smp.t, exc.leg)
+    return np.array(angles), None
+
+
+@pytest.mark.parametrize("step_length", [0.086, 0.09])
+def test_the_planned_walk_meets_the_singularity_at_the_same_sample(robot_spec, iks, step_length):
+    """Along a whole planned walk (constant COM height), the numeric IK on the negated variant gives
+    HSR-IX's closed-form angles (signs flipped) to 1e-9 rad at every sample, and meets the
+    knee-stretch singularity at the same sample and leg (S = 9 cm) or not at all (8.6 cm): the
+    maximum-step search ends at the same place with either IK."""
+    ref, ref_end = _planned_walk(robot_spec, iks["hsrix"], step_length)
+    got, got_end = _planned_walk(robot_spec, iks["negated"], step_length)
+    assert got_end == ref_end and (ref_end is None) == (step_length < 0.088)
+    assert got.shape == ref.shape
+    assert np.max(np.abs(got - SIGNS * ref)) < 1e-9
