@@ -7,6 +7,8 @@
 - :func:`tilted_axes`: hip roll and ankle roll axes that are no principal axis.
 - :func:`pitch_roll_yaw`: hip pitch-roll-yaw and ankle roll-pitch (JVRC-1's order): the first and
   third hip joints, and the two ankle joints, swap axes and limits.
+- :func:`jvrc_like`: that with JVRC-1's bent thigh and shank.
+- :func:`knee_stop`: bent links whose full extension is beyond the knee's stop.
 - :func:`offset_hip`: the hip roll axis 1 cm ahead of the hip yaw axis (the hip axes do not meet).
 """
 
@@ -123,6 +125,29 @@ def pitch_roll_yaw(spec: RobotSpec) -> str:
     return urdf
 
 
+def jvrc_like(spec: RobotSpec) -> str:
+    """:func:`pitch_roll_yaw` with JVRC-1's bent links, scaled to HSR-IX: the knee 5 mm behind the
+    hip and the ankle 1 cm ahead of the knee (JVRC-1: 2 and 4 cm), the knee's lower limit 0 (as
+    JVRC-1's). Full extension is at a knee angle of about +0.15 rad, inside the knee's range."""
+    return _bent(pitch_roll_yaw(spec), spec, -0.005, 0.01)
+
+
+def knee_stop(spec: RobotSpec) -> str:
+    """HSR-IX's URDF with the knee 5 mm ahead of the hip and the ankle 1 cm behind the knee, the
+    knee's lower limit 0: full extension (about -0.15 rad) is beyond the knee's stop."""
+    return _bent(generate_urdf(spec), spec, 0.005, -0.01)
+
+
+def _bent(urdf: str, spec: RobotSpec, knee_x: float, ankle_x: float) -> str:
+    legs = spec.legs
+    for side in ("l", "r"):
+        urdf = edit_joint(
+            urdf, f"{side}_knee", xyz=f"{knee_x!r} 0 {-legs.thigh_length!r}", lower="0"
+        )
+        urdf = edit_joint(urdf, f"{side}_ankle_pitch", xyz=f"{ankle_x!r} 0 {-legs.shank_length!r}")
+    return urdf
+
+
 def offset_hip(spec: RobotSpec, dx: float = 0.01) -> str:
     """HSR-IX's URDF with each hip roll joint ``dx`` [m] ahead of its hip yaw joint."""
     urdf = generate_urdf(spec)
@@ -155,3 +180,17 @@ def sole_fk(model: pin.Model, side: str, q6: np.ndarray, p_base: np.ndarray, R_b
     pin.framesForwardKinematics(model, data, q)
     placement = data.oMf[model.getFrameId(f"{side}_sole")]
     return p_base + R_base @ placement.translation, R_base @ placement.rotation
+
+
+def hip_ankle_distance(model: pin.Model, chain, side: str, q6: np.ndarray) -> float:
+    """|H - K| [m] by pinocchio's FK at leg ``side``'s angles ``q6`` [rad]: the chain's hip centre
+    in joint 2 (hip's last), its ankle centre in joint 4 (ankle's first)."""
+    data = model.createData()
+    q = pin.neutral(model)
+    for name, angle in zip(joints(side), q6, strict=True):
+        q[model.joints[model.getJointId(name)].idx_q] = angle
+    pin.forwardKinematics(model, data, q)
+    names = joints(side)
+    H = data.oMi[model.getJointId(names[2])].act(chain.hip)
+    K = data.oMi[model.getJointId(names[4])].act(chain.ankle)
+    return float(np.linalg.norm(H - K))

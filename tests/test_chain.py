@@ -17,7 +17,10 @@ from hsrwalk.robot.urdf import generate_urdf
 from tests.leg_variants import (
     backwards,
     edit_joint,
+    hip_ankle_distance,
     joints,
+    jvrc_like,
+    knee_stop,
     model_of,
     offset_hip,
     pitch_roll_yaw,
@@ -63,18 +66,20 @@ def test_calibrated_hsrix_is_kajita_with_the_closed_forms_reach():
 
 
 @pytest.mark.parametrize(
-    ("variant", "centred"), [(backwards, True), (pitch_roll_yaw, True), (offset_hip, False)]
+    ("variant", "centred"),
+    [(backwards, True), (pitch_roll_yaw, True), (jvrc_like, True), (offset_hip, False)],
 )
 def test_other_layouts_are_not_kajita(robot_spec, variant, centred):
-    """A base whose x points backwards with negated hip roll and knee axes, a pitch-roll-yaw hip,
-    and a hip whose axes do not meet are not the closed form's layout; only the last is not
-    centred. The reach is the same thigh + shank - margin on all three (the same links)."""
+    """A base whose x points backwards with negated hip roll and knee axes, a pitch-roll-yaw hip
+    (straight or bent links), and a hip whose axes do not meet are not the closed form's layout;
+    only the last is not centred. The reach is thigh + shank - margin on the straight links."""
     model = model_of(variant(robot_spec), robot_spec)
     for side in ("l", "r"):
         chain = _chain(model, robot_spec, side)
         assert not is_kajita(chain)
         assert chain.centred == centred
-        assert chain.reach == pytest.approx(LegIK(robot_spec).limit, abs=1e-15)
+        if variant is not jvrc_like:
+            assert chain.reach == pytest.approx(LegIK(robot_spec).limit, abs=1e-15)
 
 
 def test_a_negative_axis_is_unaligned_and_kept_with_its_sign(robot_spec):
@@ -84,25 +89,39 @@ def test_a_negative_axis_is_unaligned_and_kept_with_its_sign(robot_spec):
     assert _chain(model, robot_spec).axis[3].tolist() == [0.0, -1.0, 0.0]
 
 
-def test_offset_hip_distance_range_is_the_fk_range(robot_spec):
-    """On a hip whose axes do not meet, the hip-ankle distance (hip centre in the thigh, ankle
-    centre in the shank, by pinocchio FK) stays within [fold, reach + margin] over the knee's
-    range and touches both ends (full extension, full fold)."""
-    model = model_of(offset_hip(robot_spec, 0.02), robot_spec)
+@pytest.mark.parametrize(
+    ("variant", "stopped"),
+    [(lambda s: offset_hip(s, 0.02), False), (jvrc_like, False), (knee_stop, True)],
+    ids=["offset_hip", "jvrc_like", "knee_stop"],
+)
+def test_reach_is_the_fk_distance_range(robot_spec, variant, stopped):
+    """The hip-ankle distance (hip centre in the thigh, ankle centre in the shank, by pinocchio FK,
+    whatever the other angles) is largest over the knee's range at the chain's extension (at the
+    knee's stop where full extension lies beyond it) and smallest over any knee angle at its fold
+    limit, to 1e-12 m: on a hip whose axes do not meet and on bent thighs and shanks."""
+    from scipy.optimize import minimize_scalar
+
+    model = model_of(variant(robot_spec), robot_spec)
     chain = _chain(model, robot_spec)
-    data = model.createData()
-    distances = []
     rng = np.random.default_rng(1)
-    for knee in np.concatenate([np.linspace(-np.pi, np.pi, 721), [0.0, np.pi]]):
-        q = pin.neutral(model)
-        q[7:13] = rng.uniform(-0.5, 0.5, 6)
-        q[7 + 3] = knee
-        pin.forwardKinematics(model, data, q)
-        H = data.oMi[model.getJointId("l_hip_pitch")].act(chain.hip)
-        K = data.oMi[model.getJointId("l_ankle_pitch")].act(chain.ankle)
-        distances.append(np.linalg.norm(H - K))
-    assert max(distances) == pytest.approx(chain.reach + robot_spec.knee_margin, abs=1e-12)
-    assert min(distances) == pytest.approx(chain.fold - 1e-6, abs=1e-12)
+    others = rng.uniform(-0.5, 0.5, 6)
+
+    def distance(knee):
+        return hip_ankle_distance(
+            model, chain, "l", np.concatenate([others[:3], [knee], others[4:]])
+        )
+
+    lower, upper = chain.lower[3], chain.upper[3]
+    opts = {"xatol": 1e-12}
+    far = minimize_scalar(
+        lambda k: -distance(k), bounds=(lower, upper), method="bounded", options=opts
+    )
+    longest = max(-far.fun, distance(lower), distance(upper))
+    near = minimize_scalar(distance, bounds=(1.0, 2 * np.pi - 1.0), method="bounded", options=opts)
+    assert longest == pytest.approx(chain.extension, abs=1e-12)
+    assert chain.reach == pytest.approx(chain.extension - robot_spec.knee_margin, abs=1e-15)
+    assert near.fun == pytest.approx(chain.fold - 1e-6, abs=1e-12)
+    assert (longest == pytest.approx(distance(lower), abs=1e-12)) == stopped
 
 
 def test_sole_placement_is_the_models_frame(hsrix, robot_spec):

@@ -18,7 +18,10 @@ from hsrwalk.robot.rotations import rot_x, rot_y, rot_z
 from tests.leg_variants import (
     BACKWARDS_SIGNS,
     backwards,
+    hip_ankle_distance,
     joints,
+    jvrc_like,
+    knee_stop,
     model_of,
     offset_hip,
     pitch_roll_yaw,
@@ -178,20 +181,24 @@ angles = st.tuples(
 )
 
 
-@pytest.mark.parametrize("variant", [pitch_roll_yaw, offset_hip])
+@pytest.mark.parametrize("variant", [pitch_roll_yaw, offset_hip, jvrc_like, knee_stop])
 @given(
     angles, st.lists(st.floats(-0.15, 0.15), min_size=6, max_size=6), st.sampled_from(["l", "r"])
 )
 def test_non_kajita_legs_solve(robot_spec, variant, q_true, start, side):
-    """A pitch-roll-yaw hip with roll-pitch ankles (JVRC-1's order), and a hip whose axes do not
-    meet: a sole pose reached by pinocchio's FK at some angles is solved from angles up to 0.15 rad
-    away, the solution's FK within 1e-9 m (rad) of it."""
+    """A pitch-roll-yaw hip with roll-pitch ankles (JVRC-1's order), with straight or bent links, a
+    hip whose axes do not meet, bent links with a knee stop: a sole pose reached by pinocchio's FK
+    at some angles is solved from angles up to 0.15 rad away, the solution's FK within 1e-9 m (rad)
+    of it; STRETCHED exactly where those angles' hip-ankle distance is at the reach."""
     model = _variant_model(robot_spec, variant)
     chain = leg_chain(model, joints(side), f"{side}_sole", robot_spec.knee_margin)
     p_base, R_base = np.array([0.0, 0.0, 0.25]), rot_z(0.1)
     p_sole, R_sole = sole_fk(model, side, np.array(q_true), p_base, R_base)
     q = np.array(q_true) + np.array(start)
     status, _, steps = leg_ik_numeric(p_base, R_base, p_sole, R_sole, chain, q)
+    if hip_ankle_distance(model, chain, side, np.array(q_true)) >= chain.reach - 1e-12:
+        assert status == kernels.STRETCHED
+        return
     assert status == kernels.OK and steps <= 12
     assert _fk_error(model, side, q, p_base, R_base, p_sole, R_sole) < 1e-9
 
@@ -205,12 +212,13 @@ def _variant_model(spec, variant):
     return _MODELS[variant]
 
 
-def test_offset_hip_stretched_at_its_reach(robot_spec):
-    """On the hip whose axes do not meet, a sole target of straight-knee angles is STRETCHED, and
-    one at a 0.4 rad knee is not."""
-    model = _variant_model(robot_spec, offset_hip)
+@pytest.mark.parametrize("variant", [offset_hip, jvrc_like, knee_stop])
+def test_other_legs_stretched_at_their_reach(robot_spec, variant):
+    """On the hip whose axes do not meet and on bent links (full extension inside or beyond the
+    knee's range), a sole target of a zero knee angle is STRETCHED, and one at 0.6 rad is not."""
+    model = _variant_model(robot_spec, variant)
     chain = leg_chain(model, joints("l"), "l_sole", robot_spec.knee_margin)
-    for knee, expected in ((0.0, kernels.STRETCHED), (0.4, kernels.OK)):
+    for knee, expected in ((0.0, kernels.STRETCHED), (0.6, kernels.OK)):
         q_true = np.array([0.1, 0.05, -0.2, knee, -0.1, 0.0])
         p_sole, R_sole = sole_fk(model, "l", q_true, np.zeros(3), np.eye(3))
         q = BENT.copy()

@@ -9,9 +9,10 @@ RevoluteUnaligned, any direction and sign), its limits; and the sole's placement
 The chain's reach is found the same way on any leg. The hip centre H is the point of the hip's last
 axis nearest to the three hip axes, the ankle centre K the point of the ankle's first axis nearest to
 the two ankle axes (where the axes meet: their common point). H is fixed in the thigh and K in the
-shank, so their distance depends on the knee angle alone; its largest value, at full knee extension,
-less the spec's knee margin, is the reach (the knee-stretch limit), its smallest plus
-:data:`FOLD_MARGIN` the fold limit. On HSR-IX these are thigh + shank - margin and
+shank, so their distance depends on the knee angle alone; its largest value, at full knee extension
+(or, where the knee's range stops it before, at that end of the range), less the spec's knee
+margin, is the reach (the knee-stretch limit), its smallest plus :data:`FOLD_MARGIN` the fold
+limit. On HSR-IX these are thigh + shank - margin and
 |thigh - shank| + 1 um, the closed form's :attr:`~hsrwalk.robot.ik.LegIK.limit` and
 :attr:`~hsrwalk.robot.ik.LegIK.min_distance`, to the bit.
 
@@ -62,7 +63,8 @@ class LegChain(NamedTuple):
         hip: H in joint 2's frame [m], (3,).
         ankle: Ankle centre K in joint 4's frame [m], (3,).
         ankle_sole: K in the sole frame, all joints at zero [m], (3,).
-        extension: The hip-ankle distance at full knee extension [m] (thigh + shank on HSR-IX).
+        extension: The largest hip-ankle distance in the knee's range [m] (at full extension where
+            the range admits it: thigh + shank on HSR-IX).
         reach: The knee-stretch limit of the hip-ankle distance [m].
         fold: The fold limit of the hip-ankle distance [m].
         centred: The hip axes meet in H and the ankle axes in K: H is then fixed in the base and K
@@ -112,13 +114,16 @@ def leg_chain(
     K = _centre(world_axis[4:6], p0[4:6], names[4:6], "ankle")
     centred = _meet(world_axis[0:3], p0[0:3], H) and _meet(world_axis[4:6], p0[4:6], K)
     Rs, ps = R0[5] @ sole.rotation, p0[5] + R0[5] @ sole.translation
-    longest, shortest = _distance_range(R0, p0, world_axis[KNEE], H, K)
+    lower = np.array([model.lowerPositionLimit[model.joints[j].idx_q] for j in ids])
+    upper = np.array([model.upperPositionLimit[model.joints[j].idx_q] for j in ids])
+    knee = (p0[KNEE], world_axis[KNEE], H, K, float(lower[KNEE]), float(upper[KNEE]))
+    longest, shortest = _distance_range(*knee)
     return LegChain(
         place_R=np.ascontiguousarray([m.rotation for m in place], dtype=np.float64),
         place_p=np.ascontiguousarray([m.translation for m in place], dtype=np.float64),
         axis=axis,
-        lower=np.array([model.lowerPositionLimit[model.joints[j].idx_q] for j in ids]),
-        upper=np.array([model.upperPositionLimit[model.joints[j].idx_q] for j in ids]),
+        lower=lower,
+        upper=upper,
         sole_R=np.ascontiguousarray(sole.rotation, dtype=np.float64),
         sole_p=np.ascontiguousarray(sole.translation, dtype=np.float64),
         hip_base=H,
@@ -224,19 +229,32 @@ def _meet(axes: Vec, points: Vec, x: Vec) -> bool:
     return True
 
 
-def _distance_range(R0: Vec, p0: Vec, knee_axis: Vec, H: Vec, K: Vec) -> tuple[float, float]:
-    """The largest and smallest hip-ankle distance |H - K| over the knee angle [m].
+def _distance_range(
+    o: Vec, a: Vec, H: Vec, K: Vec, lower: float, upper: float
+) -> tuple[float, float]:
+    """The largest hip-ankle distance |H - K| over the knee's range [lower, upper] [rad], and the
+    smallest over any knee angle [m] (the closed form's fold limit ignores the knee's range).
 
-    H is fixed in the thigh and K in the shank, so K turns about the knee axis relative to H: the
-    distance is largest (smallest) when the components normal to the axis are opposed (aligned).
+    H is fixed in the thigh and K in the shank, so K turns about the knee axis (``a`` through
+    ``o``) relative to H: the distance is largest at full extension, where the components normal
+    to the axis are opposed (smallest where they are aligned). Where the knee's range excludes full
+    extension (a knee whose links are not straight at zero, stopped before), the largest is at the
+    end of the range nearer to it.
     """
-    o = p0[KNEE]
     w, v = H - o, K - o
-    w_par, v_par = float(knee_axis @ w), float(knee_axis @ v)
-    w_perp = math.sqrt(float(np.sum((w - knee_axis * w_par) ** 2)))
-    v_perp = math.sqrt(float(np.sum((v - knee_axis * v_par) ** 2)))
+    w_par, v_par = float(a @ w), float(a @ v)
+    w_perp = math.sqrt(float(np.sum((w - a * w_par) ** 2)))
+    v_perp = math.sqrt(float(np.sum((v - a * v_par) ** 2)))
     along = (w_par - v_par) ** 2
-    return math.sqrt(along + (w_perp + v_perp) ** 2), math.sqrt(along + (w_perp - v_perp) ** 2)
+    longest = math.sqrt(along + (w_perp + v_perp) ** 2)
+    shortest = math.sqrt(along + (w_perp - v_perp) ** 2)
+    # w . Rot(a, q) v = w_par v_par + rho cos(q - phi): full extension at q = phi + pi
+    phi = math.atan2(float(w @ np.cross(a, v)), float((w - a * w_par) @ (v - a * v_par)))
+    extended = lower + (phi + math.pi - lower) % (2 * math.pi)
+    if extended <= upper or not upper - lower < 2 * math.pi:
+        return longest, shortest
+    ends = (float(np.linalg.norm(pin.exp3(a * q) @ v - w)) for q in (lower, upper))
+    return max(ends), shortest
 
 
 def rest_posture(chain: LegChain, bend: float = 0.5) -> Vec:
