@@ -10,7 +10,7 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from hsrwalk.robot import kernels
-from hsrwalk.robot.chain import leg_chain
+from hsrwalk.robot.chain import leg_chain, pack
 from hsrwalk.robot.ik import LegIK
 from hsrwalk.robot.model import RobotModel
 from hsrwalk.robot.numeric_ik import MAX_ITER, leg_ik_numeric
@@ -98,7 +98,7 @@ def test_numeric_equals_closed_form_on_hsrix(robot_spec, hsrix, chains, t, cold)
     chain = chains[side][0]
     assume(status == kernels.OK and _within(chain, closed))
     q = BENT.copy() if cold else closed + 0.1 * np.sin(np.arange(6.0) + 10 * t[1])
-    status_n, C_n, steps = leg_ik_numeric(p_torso, R_torso, p_sole, R_sole, chain, q)
+    status_n, C_n, steps = leg_ik_numeric(p_torso, R_torso, p_sole, R_sole, pack(chain), q)
     assert (status_n, C_n) == (kernels.OK, C) and steps <= 12
     assert np.max(np.abs(q - closed)) < 1e-9
     assert _fk_error(hsrix, side, q, p_torso, R_torso, p_sole, R_sole) < 1e-9
@@ -125,7 +125,7 @@ def test_stretched_at_the_same_distance_as_the_closed_form(
     p_sole = hip + down - R_sole @ chain.ankle_sole
     status, C, _ = _closed(robot_spec, sign, np.zeros(3), np.eye(3), p_sole, R_sole)
     q = BENT.copy()
-    status_n, C_n, _ = leg_ik_numeric(np.zeros(3), np.eye(3), p_sole, R_sole, chain, q)
+    status_n, C_n, _ = leg_ik_numeric(np.zeros(3), np.eye(3), p_sole, R_sole, pack(chain), q)
     assert (status_n, C_n) == (status, C)
     assert status == (kernels.STRETCHED if chain.reach <= C else kernels.OK)
 
@@ -144,7 +144,7 @@ def test_status_codes_at_the_closed_forms_distances(robot_spec, chains):
     ):
         sole = chain.hip_base - np.array([0.0, 0.0, drop + ik.ankle_height])
         closed = _closed(robot_spec, 1.0, np.zeros(3), np.eye(3), sole, np.eye(3))[:2]
-        numeric = leg_ik_numeric(np.zeros(3), np.eye(3), sole, np.eye(3), chain, BENT.copy())
+        numeric = leg_ik_numeric(np.zeros(3), np.eye(3), sole, np.eye(3), pack(chain), BENT.copy())
         assert closed == numeric[:2] and closed[0] == expected
 
 
@@ -166,7 +166,7 @@ def test_backwards_base_and_negated_axes_solve_the_same_legs(robot_spec, hsrix, 
     )
     q = BACKWARDS_SIGNS * BENT
     status_n, _, _ = leg_ik_numeric(
-        base.translation, base.rotation, p_sole, R_sole, turned_chain, q
+        base.translation, base.rotation, p_sole, R_sole, pack(turned_chain), q
     )
     assert status_n == kernels.OK
     assert np.max(np.abs(q - BACKWARDS_SIGNS * closed)) < 1e-9
@@ -195,7 +195,7 @@ def test_non_kajita_legs_solve(robot_spec, variant, q_true, start, side):
     p_base, R_base = np.array([0.0, 0.0, 0.25]), rot_z(0.1)
     p_sole, R_sole = sole_fk(model, side, np.array(q_true), p_base, R_base)
     q = np.array(q_true) + np.array(start)
-    status, _, steps = leg_ik_numeric(p_base, R_base, p_sole, R_sole, chain, q)
+    status, _, steps = leg_ik_numeric(p_base, R_base, p_sole, R_sole, pack(chain), q)
     if hip_ankle_distance(model, chain, side, np.array(q_true)) >= chain.reach - 1e-12:
         assert status == kernels.STRETCHED
         return
@@ -222,7 +222,7 @@ def test_other_legs_stretched_at_their_reach(robot_spec, variant):
         q_true = np.array([0.1, 0.05, -0.2, knee, -0.1, 0.0])
         p_sole, R_sole = sole_fk(model, "l", q_true, np.zeros(3), np.eye(3))
         q = BENT.copy()
-        assert leg_ik_numeric(np.zeros(3), np.eye(3), p_sole, R_sole, chain, q)[0] == expected
+        assert leg_ik_numeric(np.zeros(3), np.eye(3), p_sole, R_sole, pack(chain), q)[0] == expected
 
 
 def test_a_target_beyond_a_joint_limit_is_limited(robot_spec, hsrix, chains):
@@ -232,7 +232,7 @@ def test_a_target_beyond_a_joint_limit_is_limited(robot_spec, hsrix, chains):
     q_true = np.array([1.0, 0.0, -0.4, 0.8, -0.4, 0.0])
     p_sole, R_sole = sole_fk(hsrix, "l", q_true, np.zeros(3), np.eye(3))
     q = BENT.copy()
-    status, _, steps = leg_ik_numeric(np.zeros(3), np.eye(3), p_sole, R_sole, chain, q)
+    status, _, steps = leg_ik_numeric(np.zeros(3), np.eye(3), p_sole, R_sole, pack(chain), q)
     assert status == kernels.LIMITED and steps == MAX_ITER
     assert q[0] == chain.upper[0]
 
@@ -248,7 +248,7 @@ def test_a_walk_needs_few_steps_per_sample(robot_spec, chains):
         R_torso = rot_z(0.2 * s)
         p_sole = np.array([0.2 * s - 0.05, 0.035 + 0.005 * s, 0.02 * np.sin(4 * s) ** 2])
         R_sole = rot_z(0.25 * s) @ rot_y(0.05 * np.sin(2 * s))
-        status, _, steps = leg_ik_numeric(p_torso, R_torso, p_sole, R_sole, chain, q)
+        status, _, steps = leg_ik_numeric(p_torso, R_torso, p_sole, R_sole, pack(chain), q)
         closed = _closed(robot_spec, 1.0, p_torso, R_torso, p_sole, R_sole)[2]
         assert status == kernels.OK and np.max(np.abs(q - closed)) < 1e-9
         assert 1 <= steps <= 3 or k == 0
@@ -261,8 +261,10 @@ def test_deterministic(robot_spec, chains, t):
     chain = chains[side][1]
     start = BACKWARDS_SIGNS * BENT
     q1, q2 = start.copy(), start.copy()
-    out1 = leg_ik_numeric(p_torso, R_torso, p_sole, R_sole, chain, q1)
-    leg_ik_numeric(p_torso, R_torso, p_sole + 0.01, R_sole, chain, start.copy())
-    out2 = leg_ik_numeric(p_torso.copy(), R_torso.copy(), p_sole.copy(), R_sole.copy(), chain, q2)
+    out1 = leg_ik_numeric(p_torso, R_torso, p_sole, R_sole, pack(chain), q1)
+    leg_ik_numeric(p_torso, R_torso, p_sole + 0.01, R_sole, pack(chain), start.copy())
+    out2 = leg_ik_numeric(
+        p_torso.copy(), R_torso.copy(), p_sole.copy(), R_sole.copy(), pack(chain), q2
+    )
     assert out1 == out2
     assert q1.tobytes() == q2.tobytes()

@@ -14,7 +14,7 @@ import numpy as np
 from numba import njit
 
 from hsrwalk.robot import kernels
-from hsrwalk.robot.chain import leg_chain
+from hsrwalk.robot.chain import leg_chain, pack
 from hsrwalk.robot.ik import ComTrackingIK, LegIK
 from hsrwalk.robot.model import RobotModel
 from hsrwalk.robot.numeric_ik import leg_ik_numeric
@@ -70,6 +70,7 @@ def random_agreement(spec, chain, n: int = 20000) -> tuple[float, int, int, np.n
     rng = np.random.default_rng(0)
     ik = LegIK(spec)
     worst, compared, failed, steps = 0.0, 0, 0, []
+    packed = pack(chain)
     for _ in range(n):
         pt = np.array([0.0, 0.0, rng.uniform(0.15, 0.197) + spec.legs.ankle_height])
         Rt = rot_z(rng.uniform(-0.3, 0.3))
@@ -86,7 +87,7 @@ def random_agreement(spec, chain, n: int = 20000) -> tuple[float, int, int, np.n
         if not (np.all(qc > chain.lower) and np.all(qc < chain.upper)):
             continue
         q = np.array([0.0, 0.0, -0.4, 0.8, -0.4, 0.0])
-        status, _, s = leg_ik_numeric(pt, Rt, ps, Rs, chain, q)
+        status, _, s = leg_ik_numeric(pt, Rt, ps, Rs, packed, q)
         compared += 1
         if status != kernels.OK:
             failed += 1
@@ -106,7 +107,7 @@ def track_walk_compiled(args, coms, q, passes):
         a = args
         out = kernels.track_com(
             coms[k], R, pl, R, pr, R, p_start, a.gain, a.tol, a.max_iter, a.leg, a.parent, a.axis,
-            a.axis_vec, a.place_R, a.place_p, a.mass, a.lever, a.numeric, a.left, a.right, q, p, c,
+            a.axis_vec, a.place_R, a.place_p, a.mass, a.lever, a.numeric, a.legs, q, p, c,
         )  # fmt: skip
         passes[k] = out[1]
         p_start[:] = p
@@ -148,7 +149,8 @@ def tracking(spec) -> None:
 def main() -> None:
     spec = load_robot(sys.argv[1] if len(sys.argv) > 1 else "data/robots/hsrix.yaml")
     model = RobotModel(spec)
-    chain = leg_chain(model.model, [f"l_{j}" for j in JOINT_ORDER], "l_sole", spec.knee_margin)
+    described = leg_chain(model.model, [f"l_{j}" for j in JOINT_ORDER], "l_sole", spec.knee_margin)
+    chain = pack(described)
     leg = LegIK(spec).params
     pt, Rt, ps, Rs = walk(N)
     qc, qn, steps = np.empty((N, 6)), np.empty((N, 6)), np.empty(N, dtype=np.int64)
@@ -170,7 +172,7 @@ def main() -> None:
     print(
         f"one call from Python: closed {tc * 1e6:.2f} us, numeric (cold, {steps[0]} steps) {t * 1e6:.2f} us"
     )
-    worst, compared, failed, hist = random_agreement(spec, chain)
+    worst, compared, failed, hist = random_agreement(spec, described)
     print(f"random targets, cold start from a bent posture: {compared} compared, {failed} not OK,")
     print(f"  max |q - closed| = {worst:.3g} rad, steps histogram {hist}")
     print("COM tracking (track_com), 400 samples 5 ms apart:")

@@ -46,9 +46,17 @@ _PRINCIPAL = {
 #: Index of the knee in the chain (three hip joints before it, two ankle joints after).
 KNEE = 3
 
+# Rows of a packed chain (:func:`pack`), a (CHAIN_ROWS, 3) array: joint j's placement rotation in
+# rows PLACE_R + 3j .. + 2, its translation in row PLACE_P + j, its axis in AXIS + j; the sole's
+# placement; the centres; joint j's limits at [LOWER + j // 3, j % 3] and [UPPER + j // 3, j % 3];
+# (extension, reach, fold) in SIZES; (centred, 0, 0) in FLAGS.
+PLACE_R, PLACE_P, AXIS, SOLE_R, SOLE_P = 0, 18, 24, 30, 33
+HIP_BASE, HIP, ANKLE, ANKLE_SOLE, LOWER, UPPER, SIZES, FLAGS = 34, 35, 36, 37, 38, 40, 42, 43
+CHAIN_ROWS = 44
+
 
 class LegChain(NamedTuple):
-    """One leg as arrays (what :func:`hsrwalk.robot.numeric_ik.leg_ik_numeric` reads).
+    """One leg as arrays (:func:`pack` them for :func:`hsrwalk.robot.numeric_ik.leg_ik_numeric`).
 
     Attributes:
         place_R: Joint placement rotations, each in the previous joint's frame (joint 0's in the
@@ -86,6 +94,25 @@ class LegChain(NamedTuple):
     reach: float
     fold: float
     centred: bool
+
+
+def pack(chain: LegChain) -> Vec:
+    """The chain as one (CHAIN_ROWS, 3) float64 array, rows as the ``PLACE_R`` ... ``FLAGS``
+    constants say: what the compiled kernels read (one array to pass, not fourteen)."""
+    out = np.zeros((CHAIN_ROWS, 3))
+    out[PLACE_R : PLACE_R + 18] = chain.place_R.reshape(18, 3)
+    out[PLACE_P : PLACE_P + 6] = chain.place_p
+    out[AXIS : AXIS + 6] = chain.axis
+    out[SOLE_R : SOLE_R + 3], out[SOLE_P] = chain.sole_R, chain.sole_p
+    out[HIP_BASE], out[HIP], out[ANKLE] = chain.hip_base, chain.hip, chain.ankle
+    out[ANKLE_SOLE] = chain.ankle_sole
+    out[LOWER : LOWER + 2], out[UPPER : UPPER + 2] = (
+        chain.lower.reshape(2, 3),
+        chain.upper.reshape(2, 3),
+    )
+    out[SIZES] = chain.extension, chain.reach, chain.fold
+    out[FLAGS, 0] = 1.0 if chain.centred else 0.0
+    return out
 
 
 def leg_chain(

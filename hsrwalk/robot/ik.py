@@ -32,7 +32,7 @@ from hsrwalk.errors import (
     WorkspaceBoundaryError,
 )
 from hsrwalk.robot import kernels
-from hsrwalk.robot.chain import LegChain, is_kajita, rest_posture
+from hsrwalk.robot.chain import LegChain, is_kajita, pack, rest_posture
 from hsrwalk.robot.numeric_ik import MAX_ITER, leg_ik_numeric
 from hsrwalk.robot.rotations import Mat3
 from hsrwalk.robot.sides import SIDES, Side, lateral_sign
@@ -91,6 +91,7 @@ class LegIK:
         self.chains = chains
         self.numeric = chains is not None and not all(is_kajita(c) for c in chains.values())
         self._last = {} if chains is None else {s: rest_posture(c) for s, c in chains.items()}
+        self._packed = {} if chains is None else {s: pack(c) for s, c in chains.items()}
 
     def error(self, status: int, side: Side, distance: float) -> HsrwalkError:
         """The exception for a failing leg IK status (:mod:`hsrwalk.robot.status`)."""
@@ -151,7 +152,7 @@ class LegIK:
         args = (_f64(p_torso), _f64(R_torso), _f64(p_sole), _f64(R_sole))
         if self.numeric and self.chains is not None:
             q = self._last[side].copy()
-            status, C, _ = leg_ik_numeric(*args, self.chains[side], q)
+            status, C, _ = leg_ik_numeric(*args, self._packed[side], q)
         else:
             q = np.empty(6)
             status, C = kernels.leg_ik(lateral_sign(side), *args, self.params, q)
@@ -190,8 +191,9 @@ class IkArgs(NamedTuple):
         leg: The legs' closed-form parameters (:attr:`LegIK.params`).
         parent, axis, axis_vec, place_R, place_p, mass, lever: The kinematic tree
             (:meth:`~hsrwalk.robot.model.RobotModel.chain`).
-        numeric: Solve the legs numerically, on ``left`` and ``right`` (:attr:`LegIK.numeric`).
-        left, right: The legs' chains (:class:`~hsrwalk.robot.chain.LegChain`).
+        numeric: Solve the legs numerically, on ``legs`` (:attr:`LegIK.numeric`).
+        legs: The left and right legs' chains, packed (:func:`~hsrwalk.robot.chain.pack`),
+            (2, CHAIN_ROWS, 3).
     """
 
     gain: Vec
@@ -206,8 +208,7 @@ class IkArgs(NamedTuple):
     mass: Vec
     lever: Vec
     numeric: bool
-    left: LegChain
-    right: LegChain
+    legs: Vec
 
 
 class ComTrackingIK:
@@ -234,8 +235,9 @@ class ComTrackingIK:
         assert isinstance(model, RobotModel)
         self.spec = spec
         self.model = model
-        self._legs_chains = model.leg_chains()
-        self.leg = LegIK(spec, self._legs_chains)
+        chains = model.leg_chains()
+        self.leg = LegIK(spec, chains)
+        self._packed = np.stack([pack(chains[side]) for side in SIDES])
         self.tol = tol
         self.max_iter = max_iter
         self._chain = model.chain()
@@ -245,10 +247,9 @@ class ComTrackingIK:
     @property
     def args(self) -> IkArgs:
         """What the compiled COM tracking reads (:class:`IkArgs`)."""
-        legs = self._legs_chains
         return IkArgs(
             self._gain, self.tol, self.max_iter, self.leg.params, *self._chain, self.leg.numeric,
-            legs["left"], legs["right"],
+            self._packed,
         )  # fmt: skip
 
     def _legs(

@@ -22,6 +22,7 @@ import math
 import numpy as np
 from numba import njit
 
+from hsrwalk.robot.chain import SIZES
 from hsrwalk.robot.numeric_ik import leg_ik_numeric
 from hsrwalk.robot.rotations import turn_about
 from hsrwalk.robot.status import FOLDED, LIMITED, OK, STRETCHED, UNCONVERGED  # noqa: F401 (here too)
@@ -202,8 +203,7 @@ def track_com(
     mass,
     lever,
     numeric,
-    left,
-    right,
+    legs,
     q_out,
     p_out,
     c_out,
@@ -213,8 +213,8 @@ def track_com(
     Each pass solves both legs (left into ``q_out[0:6]``, right into ``q_out[6:12]``) for the torso at
     ``p_out``, computes the world COM ``p + R_torso @ com_local(q)`` into ``c_out`` and stops once every
     component of the error is below ``tol`` [m]; after ``max_iter`` passes the last torso correction
-    is applied and the legs solved once more. With ``numeric``, the legs are the chains ``left`` and
-    ``right`` (:class:`~hsrwalk.robot.chain.LegChain`) solved by
+    is applied and the legs solved once more. With ``numeric``, the legs are the packed chains
+    ``legs[0]`` (left) and ``legs[1]`` (:func:`~hsrwalk.robot.chain.pack`) solved by
     :func:`~hsrwalk.robot.numeric_ik.leg_ik_numeric`, warm-started from ``q_out`` as it comes in;
     without, :func:`leg_ik` with ``leg`` (and ``q_out`` is only written).
 
@@ -226,19 +226,19 @@ def track_com(
     n = q_out.shape[0]
     Rw = np.empty((n + 1, 3, 3))
     pw = np.empty((n + 1, 3))
-    reach_l = left.extension if numeric else leg[LEG_A] + leg[LEG_B]
-    reach_r = right.extension if numeric else reach_l
+    reach_l = legs[0, SIZES, 0] if numeric else leg[LEG_A] + leg[LEG_B]
+    reach_r = legs[1, SIZES, 0] if numeric else reach_l
     for i in range(3):
         p_out[i] = p_start[i]
     for it in range(1, max_iter + 2):
         if numeric:
-            status, c_l, _ = leg_ik_numeric(p_out, R_torso, p_left, R_left, left, q_out[0:6])
+            status, c_l, _ = leg_ik_numeric(p_out, R_torso, p_left, R_left, legs[0], q_out[0:6])
         else:
             status, c_l = leg_ik(1.0, p_out, R_torso, p_left, R_left, leg, q_out[0:6])
         if status != OK:
             return status, it, 0, c_l, c_l / reach_l
         if numeric:
-            status, c_r, _ = leg_ik_numeric(p_out, R_torso, p_right, R_right, right, q_out[6:12])
+            status, c_r, _ = leg_ik_numeric(p_out, R_torso, p_right, R_right, legs[1], q_out[6:12])
         else:
             status, c_r = leg_ik(-1.0, p_out, R_torso, p_right, R_right, leg, q_out[6:12])
         if status != OK:

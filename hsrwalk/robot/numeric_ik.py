@@ -1,4 +1,5 @@
-"""Numeric IK of any 6-DoF leg (a :class:`~hsrwalk.robot.chain.LegChain`), compiled with numba.
+"""Numeric IK of any 6-DoF leg (a :class:`~hsrwalk.robot.chain.LegChain`, packed by
+:func:`~hsrwalk.robot.chain.pack`), compiled with numba.
 
 Levenberg-Marquardt on the sole's 6-D pose error, with Sugihara's damping (T. Sugihara, "Solvability-
 unconcerned inverse kinematics by the Levenberg-Marquardt method", IEEE T-RO 27(5), 2011): the step
@@ -27,6 +28,21 @@ import math
 import numpy as np
 from numba import njit
 
+from hsrwalk.robot.chain import (
+    ANKLE,
+    ANKLE_SOLE,
+    AXIS,
+    FLAGS,
+    HIP,
+    HIP_BASE,
+    LOWER,
+    PLACE_P,
+    PLACE_R,
+    SIZES,
+    SOLE_P,
+    SOLE_R,
+    UPPER,
+)
 from hsrwalk.robot.rotations import turn_about
 from hsrwalk.robot.status import FOLDED, LIMITED, OK, STRETCHED, UNCONVERGED
 
@@ -49,18 +65,20 @@ def _compose(Ra, pa, Rb, pb, R_out, p_out):
 
 @njit(cache=True)
 def leg_fk(chain, q, p_base, R_base, Rw, pw, p_sole, R_sole):
-    """Forward kinematics of ``chain`` at angles ``q`` [rad] under the base pose (p_base [m], R_base).
+    """Forward kinematics of the packed ``chain`` at angles ``q`` [rad] under the base pose (p_base
+    [m], R_base).
 
     Writes the joint frames in the world (after their rotations) into ``Rw`` (6, 3, 3) and ``pw``
     (6, 3) [m], and the sole frame into ``p_sole`` [m] and ``R_sole``.
     """
     for j in range(6):
+        R, p = chain[PLACE_R + 3 * j : PLACE_R + 3 * j + 3], chain[PLACE_P + j]
         if j == 0:
-            _compose(R_base, p_base, chain.place_R[0], chain.place_p[0], Rw[0], pw[0])
+            _compose(R_base, p_base, R, p, Rw[0], pw[0])
         else:
-            _compose(Rw[j - 1], pw[j - 1], chain.place_R[j], chain.place_p[j], Rw[j], pw[j])
-        turn_about(Rw[j], chain.axis[j], q[j])
-    _compose(Rw[5], pw[5], chain.sole_R, chain.sole_p, R_sole, p_sole)
+            _compose(Rw[j - 1], pw[j - 1], R, p, Rw[j], pw[j])
+        turn_about(Rw[j], chain[AXIS + j], q[j])
+    _compose(Rw[5], pw[5], chain[SOLE_R : SOLE_R + 3], chain[SOLE_P], R_sole, p_sole)
 
 
 @njit(cache=True)
@@ -90,7 +108,7 @@ def _pose_error(p_t, R_t, p, R, e):
 def _jacobian(chain, Rw, pw, p_sole, J):
     """J <- the geometric Jacobian (6, 6) of the sole origin: rows linear [m/rad] then angular."""
     for j in range(6):
-        x, y, z = chain.axis[j, 0], chain.axis[j, 1], chain.axis[j, 2]
+        x, y, z = chain[AXIS + j, 0], chain[AXIS + j, 1], chain[AXIS + j, 2]
         a0 = Rw[j, 0, 0] * x + Rw[j, 0, 1] * y + Rw[j, 0, 2] * z
         a1 = Rw[j, 1, 0] * x + Rw[j, 1, 1] * y + Rw[j, 1, 2] * z
         a2 = Rw[j, 2, 0] * x + Rw[j, 2, 1] * y + Rw[j, 2, 2] * z
@@ -151,23 +169,41 @@ def _point(R, p, x, out):
 
 
 @njit(cache=True)
+def _centred(chain):
+    """Whether the chain's hip axes meet and its ankle axes meet (LegChain.centred)."""
+    return chain[FLAGS, 0] != 0.0
+
+
+@njit(cache=True)
+def _lower(chain, j):
+    """Joint ``j``'s lower limit [rad]."""
+    return chain[LOWER + j // 3, j % 3]
+
+
+@njit(cache=True)
+def _upper(chain, j):
+    """Joint ``j``'s upper limit [rad]."""
+    return chain[UPPER + j // 3, j % 3]
+
+
+@njit(cache=True)
 def _hip_ankle_distance(chain, p_base, R_base, Rw, pw, p_sole, R_sole):
     """The target's hip-ankle distance C [m]: H fixed in the base where the hip axes meet, else at
     the hip angles of the frames ``Rw``, ``pw``; K where the sole target puts it."""
     H = np.empty(3)
-    if chain.centred:
-        _point(R_base, p_base, chain.hip_base, H)
+    if _centred(chain):
+        _point(R_base, p_base, chain[HIP_BASE], H)
     else:
-        _point(Rw[2], pw[2], chain.hip, H)
-    return _distance(H, p_sole, R_sole, chain.ankle_sole)
+        _point(Rw[2], pw[2], chain[HIP], H)
+    return _distance(H, p_sole, R_sole, chain[ANKLE_SOLE])
 
 
 @njit(cache=True)
 def _solution_distance(chain, Rw, pw):
     """The hip-ankle distance of the joint frames ``Rw``, ``pw`` [m] (H in joint 2, K in joint 4)."""
     H, K = np.empty(3), np.empty(3)
-    _point(Rw[2], pw[2], chain.hip, H)
-    _point(Rw[4], pw[4], chain.ankle, K)
+    _point(Rw[2], pw[2], chain[HIP], H)
+    _point(Rw[4], pw[4], chain[ANKLE], K)
     return math.sqrt((H[0] - K[0]) ** 2 + (H[1] - K[1]) ** 2 + (H[2] - K[2]) ** 2)
 
 
@@ -176,7 +212,7 @@ def _at_limit(chain, q):
     """Whether a joint angle of ``q`` is at one of its limits."""
     at = False
     for j in range(6):
-        at = at or q[j] <= chain.lower[j] or q[j] >= chain.upper[j]
+        at = at or q[j] <= _lower(chain, j) or q[j] >= _upper(chain, j)
     return at
 
 
@@ -199,7 +235,7 @@ def _iterate(chain, p_base, R_base, p_target, R_target, q, Rw, pw):
         _jacobian(chain, Rw, pw, p, J)
         _lm_step(J, e, dq, A)
         for j in range(6):
-            q[j] = min(max(q[j] + dq[j], chain.lower[j]), chain.upper[j])
+            q[j] = min(max(q[j] + dq[j], _lower(chain, j)), _upper(chain, j))
     return False, MAX_ITER
 
 
@@ -212,7 +248,7 @@ def leg_ik_numeric(p_base, R_base, p_sole, R_sole, chain, q):
         R_base: Base orientation, (3, 3).
         p_sole: Target sole origin in the world [m], (3,).
         R_sole: Target sole orientation, (3, 3).
-        chain: The leg (:class:`~hsrwalk.robot.chain.LegChain`).
+        chain: The leg, packed (:func:`~hsrwalk.robot.chain.pack`), (CHAIN_ROWS, 3).
         q: The warm start (e.g. the previous sample's solution) on entry, the solution on return
             (unchanged when the target is beyond the reach or fold limit) [rad], (6,).
 
@@ -222,21 +258,22 @@ def leg_ik_numeric(p_base, R_base, p_sole, R_sole, chain, q):
         convergence, a joint at its limit) or ``UNCONVERGED``.
     """
     Rw, pw = np.empty((6, 3, 3)), np.empty((6, 3))
-    if not chain.centred:
+    centred, reach, fold = _centred(chain), chain[SIZES, 1], chain[SIZES, 2]
+    if not centred:
         leg_fk(chain, q, p_base, R_base, Rw, pw, np.empty(3), np.empty((3, 3)))
     C = _hip_ankle_distance(chain, p_base, R_base, Rw, pw, p_sole, R_sole)
-    if chain.reach <= C:
+    if reach <= C:
         return STRETCHED, C, 0
-    if chain.fold >= C:
+    if fold >= C:
         return FOLDED, C, 0
     converged, steps = _iterate(chain, p_base, R_base, p_sole, R_sole, q, Rw, pw)
     if not converged:
         return (LIMITED if _at_limit(chain, q) else UNCONVERGED), C, steps
-    if chain.centred:
+    if centred:
         return OK, C, steps
     C = _solution_distance(chain, Rw, pw)
-    if chain.reach <= C:
+    if reach <= C:
         return STRETCHED, C, steps
-    if chain.fold >= C:
+    if fold >= C:
         return FOLDED, C, steps
     return OK, C, steps

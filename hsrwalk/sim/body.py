@@ -78,7 +78,7 @@ def track_sample(row, com: Vec, ik, tracker, b) -> tuple[int, int, float, int, f
     status, it, side, distance, stretch = kernels.track_com(
         com, b.R_torso, b.p_left, b.R_left, b.p_right, b.R_right, b.guess, ik.gain, ik.tol,
         ik.max_iter, ik.leg, ik.parent, ik.axis, ik.axis_vec, ik.place_R, ik.place_p, ik.mass,
-        ik.lever, ik.numeric, ik.left, ik.right, b.q, b.p_torso, b.com,
+        ik.lever, ik.numeric, ik.legs, b.q, b.p_torso, b.com,
     )  # fmt: skip
     if status == kernels.OK:
         tracker.p_torso[:], tracker.com_prev[:] = b.p_torso, com
