@@ -140,6 +140,29 @@ def test_sole_placement_is_the_models_frame(hsrix, robot_spec):
         assert np.max(np.abs(R @ chain.sole_R - R_fk)) < 1e-15
 
 
+def test_pack_puts_each_field_at_its_rows(robot_spec):
+    """The packed chain (what the kernels read) holds each field of the chain at the rows its
+    constants name, limits row-major, the centred flag as 1.0."""
+    from hsrwalk.robot import chain as c
+
+    chain = _chain(model_of(offset_hip(robot_spec), robot_spec), robot_spec)
+    packed = c.pack(chain)
+    assert packed.shape == (c.CHAIN_ROWS, 3) and packed.flags.c_contiguous
+    assert np.array_equal(packed[c.PLACE_R + 3 : c.PLACE_R + 6], chain.place_R[1])
+    assert np.array_equal(packed[c.PLACE_P + 1], chain.place_p[1])
+    assert np.array_equal(packed[c.AXIS : c.AXIS + 6], chain.axis)
+    assert np.array_equal(packed[c.SOLE_R : c.SOLE_R + 3], chain.sole_R)
+    assert np.array_equal(packed[c.SOLE_P], chain.sole_p)
+    assert np.array_equal(packed[c.HIP_BASE], chain.hip_base)
+    assert np.array_equal(packed[c.ANKLE_SOLE], chain.ankle_sole)
+    assert packed[c.LOWER + 1, 0] == chain.lower[3] and packed[c.UPPER + 1, 2] == chain.upper[5]
+    assert packed[c.SIZES].tolist() == [chain.extension, chain.reach, chain.fold]
+    assert (
+        packed[c.FLAGS, 0] == 0.0
+        and c.pack(_chain(RobotModel(robot_spec).model, robot_spec))[c.FLAGS, 0] == 1.0
+    )
+
+
 def _error(model, names, sole="l_sole"):
     with pytest.raises(LegChainError) as info:
         leg_chain(model, names, sole, 0.002)
