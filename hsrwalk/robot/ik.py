@@ -32,7 +32,7 @@ from hsrwalk.errors import (
     WorkspaceBoundaryError,
 )
 from hsrwalk.robot import kernels
-from hsrwalk.robot.chain import LegChain, is_kajita, pack, rest_posture
+from hsrwalk.robot.chain import FOLD_MARGIN, LegChain, is_kajita, pack, rest_posture
 from hsrwalk.robot.numeric_ik import MAX_ITER, leg_ik_numeric
 from hsrwalk.robot.rotations import Mat3
 from hsrwalk.robot.sides import SIDES, Side, lateral_sign
@@ -76,7 +76,7 @@ class LegIK:
         self.ankle_x = spec.legs.foot.ankle_x_offset
         self.half_spacing = spec.legs.hip_spacing / 2
         self.limit = self.A + self.B - spec.knee_margin
-        self.min_distance = abs(self.A - self.B) + 1e-6
+        self.min_distance = abs(self.A - self.B) + FOLD_MARGIN
         self.params = np.array(
             [
                 self.A,
@@ -214,17 +214,21 @@ class IkArgs(NamedTuple):
 class ComTrackingIK:
     """Puts the whole-body COM on a target by correcting the torso position.
 
-        The walking pattern gives a COM trajectory, not a torso trajectory. Each pass solves both legs in
-        closed form for the current torso position, computes the whole-body COM, and moves the torso by
-        the COM error divided by the COM's sensitivity to the torso position (estimated once, by finite
-        differences, at the nominal posture). The torso is kept upright with the given yaw. The passes run in
+    The walking pattern gives a COM trajectory, not a torso trajectory. Each pass solves both legs
+    (in closed form, or numerically where the legs are not its layout: :attr:`LegIK.numeric`) for
+    the current torso position, computes the whole-body COM, and moves the torso by the COM error
+    divided by the COM's sensitivity to the torso position (estimated once, by finite differences,
+    at the nominal posture). The torso is kept upright with the given yaw. The passes run in
     :func:`hsrwalk.robot.kernels.track_com`, with the COM of pinocchio's kinematic tree.
 
-        Args:
-            spec: Robot spec.
-            model: Its pinocchio model (:class:`hsrwalk.robot.model.RobotModel`).
-            tol: COM error at which the passes stop [m].
-            max_iter: Most passes.
+    Args:
+        spec: Robot spec.
+        model: Its pinocchio model (:class:`hsrwalk.robot.model.RobotModel`).
+        tol: COM error at which the passes stop [m].
+        max_iter: Most passes.
+
+    Raises:
+        LegChainError: A leg of the model is not a 6-DoF revolute chain to its sole frame.
     """
 
     def __init__(

@@ -50,7 +50,8 @@ from hsrwalk.robot.status import FOLDED, LIMITED, OK, STRETCHED, UNCONVERGED
 POSE_TOL = 1e-12
 #: Most Levenberg-Marquardt steps per solve.
 MAX_ITER = 60
-#: Sugihara's bias of the damping [m^2]: keeps the step finite at a singular Jacobian.
+#: Sugihara's bias of the damping [m^2, the unit of J^T J's position rows]: keeps the step finite
+#: at a singular Jacobian.
 LM_BIAS = 1e-14
 
 
@@ -89,7 +90,11 @@ def _row_dot(A, B, i, k):
 
 @njit(cache=True)
 def _pose_error(p_t, R_t, p, R, e):
-    """e <- (p_t - p [m], log(R_t R^T) [rad]), the rotation error as an angle-axis in the world."""
+    """e <- (p_t - p [m], log(R_t R^T) [rad]), the rotation error as an angle-axis in the world.
+
+    The angle is atan2(sin, cos) of the skew and trace parts, well conditioned at any angle; only at
+    exactly 180 deg (never between samples of a walk) is the axis undetermined.
+    """
     for i in range(3):
         e[i] = p_t[i] - p[i]
     w0 = _row_dot(R_t, R, 2, 1) - _row_dot(R_t, R, 1, 2)  # of E = R_t R^T
