@@ -9,6 +9,7 @@
   third hip joints, and the two ankle joints, swap axes and limits.
 - :func:`jvrc_like`: that with JVRC-1's bent thigh and shank.
 - :func:`knee_stop`: bent links whose full extension is beyond the knee's stop.
+- :func:`longer_thigh`: the closed form's layout, but not the spec's thigh length.
 - :func:`offset_hip`: the hip roll axis 1 cm ahead of the hip yaw axis (the hip axes do not meet).
 """
 
@@ -145,6 +146,14 @@ def _bent(urdf: str, spec: RobotSpec, knee_x: float, ankle_x: float) -> str:
             urdf, f"{side}_knee", xyz=f"{knee_x!r} 0 {-legs.thigh_length!r}", lower="0"
         )
         urdf = edit_joint(urdf, f"{side}_ankle_pitch", xyz=f"{ankle_x!r} 0 {-legs.shank_length!r}")
+    return urdf
+
+
+def longer_thigh(spec: RobotSpec, dz: float = 0.01) -> str:
+    """HSR-IX's URDF (the closed form's layout) with each thigh ``dz`` [m] longer than the spec's."""
+    urdf = generate_urdf(spec)
+    for side in ("l", "r"):
+        urdf = edit_joint(urdf, f"{side}_knee", xyz=f"0 0 {-(spec.legs.thigh_length + dz)!r}")
     return urdf
 
 

@@ -10,7 +10,7 @@ import pinocchio as pin
 import pytest
 
 from hsrwalk.errors import HsrwalkError, LegChainError
-from hsrwalk.robot.chain import is_kajita, leg_chain
+from hsrwalk.robot.chain import is_kajita, kajita_params, leg_chain
 from hsrwalk.robot.ik import LegIK
 from hsrwalk.robot.model import RobotModel
 from hsrwalk.robot.urdf import generate_urdf
@@ -138,6 +138,18 @@ def test_sole_placement_is_the_models_frame(hsrix, robot_spec):
         p_fk, R_fk = sole_fk(hsrix, "l", q, np.zeros(3), np.eye(3))
         assert np.max(np.abs(p + R @ chain.sole_p - p_fk)) < 1e-15
         assert np.max(np.abs(R @ chain.sole_R - R_fk)) < 1e-15
+
+
+def test_kajita_params_are_the_closed_forms(hsrix, robot_spec):
+    """On HSR-IX the chain's closed-form parameters are LegIK's from the spec (thigh, shank, hip y
+    with the side's sign, ankle x, ankle height) to 1e-15 m; on other layouts there are none."""
+    ik = LegIK(robot_spec)
+    for side, sign in (("l", 1.0), ("r", -1.0)):
+        found = kajita_params(_chain(hsrix, robot_spec, side))
+        mine = [ik.A, ik.B, sign * ik.half_spacing, ik.ankle_x, ik.ankle_height]
+        assert found is not None and np.max(np.abs(found - mine)) < 1e-15
+    for variant in (backwards, pitch_roll_yaw, jvrc_like):
+        assert kajita_params(_chain(model_of(variant(robot_spec), robot_spec), robot_spec)) is None
 
 
 def test_pack_puts_each_field_at_its_rows(robot_spec):

@@ -20,7 +20,14 @@ from hsrwalk.sim.body import BodyTracker
 from hsrwalk.sim.engine import nominal_posture
 from hsrwalk.sim.setup import make_pattern
 from hsrwalk.spec.walk import load_walk
-from tests.leg_variants import BACKWARDS_SIGNS, backwards, negated, pitch_roll_yaw, tilted_axes
+from tests.leg_variants import (
+    BACKWARDS_SIGNS,
+    backwards,
+    longer_thigh,
+    negated,
+    pitch_roll_yaw,
+    tilted_axes,
+)
 
 SIGNS = np.concatenate([BACKWARDS_SIGNS, BACKWARDS_SIGNS])
 ROOT = Path(__file__).resolve().parents[1]
@@ -31,6 +38,7 @@ def models(robot_spec):
     """HSR-IX's model and its variants' (:mod:`tests.leg_variants`), by name."""
     variants = {"negated": negated, "backwards": backwards, "pitch_roll_yaw": pitch_roll_yaw}
     variants["tilted_axes"] = tilted_axes
+    variants["longer_thigh"] = longer_thigh
     out = {name: RobotModel(robot_spec, f(robot_spec)) for name, f in variants.items()}
     out["hsrix"] = RobotModel(robot_spec)
     return out
@@ -39,7 +47,7 @@ def models(robot_spec):
 @pytest.fixture(scope="module")
 def iks(robot_spec, models):
     """The COM tracking of HSR-IX and of the variants whose base faces forwards."""
-    names = ("hsrix", "negated", "pitch_roll_yaw", "tilted_axes")
+    names = ("hsrix", "negated", "pitch_roll_yaw", "tilted_axes", "longer_thigh")
     return {name: ComTrackingIK(robot_spec, models[name]) for name in names}
 
 
@@ -57,9 +65,10 @@ def test_chain_com_equals_pinocchio_on_any_axis(models, name, q):
 
 def test_the_ik_is_chosen_once_by_layout(iks):
     """HSR-IX's legs are solved in closed form; a leg with a negated axis, tilted axes or a
-    pitch-roll-yaw hip numerically."""
+    pitch-roll-yaw hip numerically, and so is one of the closed form's layout whose thigh is not
+    the spec's (the closed form would take the spec's)."""
     assert not iks["hsrix"].leg.numeric and not iks["hsrix"].args.numeric
-    for name in ("negated", "pitch_roll_yaw", "tilted_axes"):
+    for name in ("negated", "pitch_roll_yaw", "tilted_axes", "longer_thigh"):
         assert iks[name].leg.numeric and iks[name].args.numeric
 
 
@@ -84,13 +93,15 @@ def test_negated_axes_track_hsrix_posture(iks, models, c, yaw):
     assert sol.stretch == pytest.approx(ref.stretch, abs=1e-6)
 
 
-@given(coms)
-def test_pitch_roll_yaw_tracks_the_com_with_the_soles_on_target(iks, models, c):
-    """A pitch-roll-yaw hip with roll-pitch ankles: the COM on the target within the tolerance and
-    both soles (pinocchio FK) on their targets to 1e-9 m."""
+@pytest.mark.parametrize("name", ["pitch_roll_yaw", "tilted_axes", "longer_thigh"])
+@given(c=coms)
+def test_other_legs_track_the_com_with_the_soles_on_target(iks, models, name, c):
+    """A pitch-roll-yaw hip with roll-pitch ankles, tilted roll axes, a longer thigh than the
+    spec's: the COM on the target within the tolerance and both soles (pinocchio FK) on their
+    targets to 1e-9 m."""
     R = rot_z(0.1)
     feet = {"left": (R @ [0.02, 0.035, 0.0], R), "right": (R @ [-0.02, -0.035, 0.0], R)}
-    ik, model = iks["pitch_roll_yaw"], models["pitch_roll_yaw"]
+    ik, model = iks[name], models[name]
     sol = ik.solve(np.array(c), R, feet)
     assert np.max(np.abs(sol.p_torso + R @ model.com_local(sol.q) - np.array(c))) < ik.tol
     for side in ("left", "right"):

@@ -334,3 +334,23 @@ def is_kajita(chain: LegChain) -> bool:
         straight < GEOMETRY_TOL and below and aligned and sole_y < GEOMETRY_TOL
         and abs(H[1]) > GEOMETRY_TOL and chain.upper[KNEE] > 0.0
     )  # fmt: skip
+
+
+def kajita_params(chain: LegChain) -> Vec | None:
+    """The closed form's parameters of a chain of its layout (:func:`is_kajita`), else None.
+
+    Returns:
+        (thigh A, shank B, hip centre y (+-hip_spacing/2), ankle x offset of the sole centre,
+        ankle height over the sole) [m], as :class:`hsrwalk.robot.ik.LegIK` derives them from
+        the spec.
+    """
+    if not is_kajita(chain):
+        return None
+    R0, p0 = _zero_frames(
+        [pin.SE3(R, p) for R, p in zip(chain.place_R, chain.place_p, strict=True)]
+    )
+    H, knee, ankle = chain.hip_base, p0[KNEE], p0[4]
+    sole = p0[5] + R0[5] @ chain.sole_p
+    return np.array(
+        [H[2] - knee[2], knee[2] - ankle[2], H[1], sole[0] - ankle[0], ankle[2] - sole[2]]
+    )

@@ -32,7 +32,14 @@ from hsrwalk.errors import (
     WorkspaceBoundaryError,
 )
 from hsrwalk.robot import kernels
-from hsrwalk.robot.chain import FOLD_MARGIN, LegChain, is_kajita, pack, rest_posture
+from hsrwalk.robot.chain import (
+    FOLD_MARGIN,
+    GEOMETRY_TOL,
+    LegChain,
+    kajita_params,
+    pack,
+    rest_posture,
+)
 from hsrwalk.robot.numeric_ik import MAX_ITER, leg_ik_numeric
 from hsrwalk.robot.rotations import Mat3
 from hsrwalk.robot.sides import SIDES, Side, lateral_sign
@@ -65,7 +72,8 @@ class LegIK:
             them, the closed form on the spec's lengths.
 
     Attributes:
-        numeric: Whether the legs are solved numerically (a chain is not :func:`is_kajita`).
+        numeric: Whether the legs are solved numerically: a chain is not the closed form's layout
+            (:func:`~hsrwalk.robot.chain.is_kajita`) or not the spec's lengths.
         chains: The legs' chains, or None.
     """
 
@@ -89,9 +97,19 @@ class LegIK:
             ]
         )
         self.chains = chains
-        self.numeric = chains is not None and not all(is_kajita(c) for c in chains.values())
+        self.numeric = chains is not None and not all(self._fits(s, c) for s, c in chains.items())
         self._last = {} if chains is None else {s: rest_posture(c) for s, c in chains.items()}
         self._packed = {} if chains is None else {s: pack(c) for s, c in chains.items()}
+
+    def _fits(self, side: Side, chain: LegChain) -> bool:
+        """Whether the closed form on the spec's lengths solves ``chain``: its layout, and its
+        lengths and hip side the spec's (a URDF may differ from the spec it comes with)."""
+        found = kajita_params(chain)
+        if found is None:
+            return False
+        y = lateral_sign(side) * self.half_spacing
+        mine = np.array([self.A, self.B, y, self.ankle_x, self.ankle_height])
+        return bool(np.max(np.abs(found - mine)) < GEOMETRY_TOL)
 
     def error(self, status: int, side: Side, distance: float) -> HsrwalkError:
         """The exception for a failing leg IK status (:mod:`hsrwalk.robot.status`)."""
