@@ -12,9 +12,10 @@ whose distance is within ``knee_margin`` of it raises :class:`~hsrwalk.errors.Wo
 the paper's maximum step length is defined by exactly this event.
 
 A leg of another layout (:func:`hsrwalk.robot.chain.is_kajita` false: other axes, signs, offsets, a
-base whose x points backwards) is solved by the numeric IK (:mod:`hsrwalk.robot.numeric_ik`) on its
-chain, with the same singularity found from the chain's geometry; the choice is made once, at
-construction, for both legs. HSR-IX's legs keep the closed form, to the bit.
+base whose x points backwards), or of this layout with other lengths than the spec's, is solved by
+the numeric IK (:mod:`hsrwalk.robot.numeric_ik`) on its chain, with the same singularity found from
+the chain's geometry; the choice is made once, at construction, for both legs. HSR-IX's legs keep
+the closed form, to the bit.
 """
 
 from __future__ import annotations
@@ -129,7 +130,7 @@ class LegIK:
         return FoldLimitError(f"{side} leg: target too close to the hip ({distance:.6f} m)")
 
     def extension(self, side: Side) -> float:
-        """The leg's hip-ankle distance at full knee extension [m] (thigh + shank on HSR-IX)."""
+        """The leg's largest hip-ankle distance [m] (full knee extension: thigh + shank on HSR-IX)."""
         return self.chains[side].extension if self.numeric and self.chains else self.A + self.B
 
     def start(self) -> Vec:
@@ -151,14 +152,14 @@ class LegIK:
     ) -> LegSolution:
         """Joint angles that put the sole frame of leg ``side`` at (p_sole, R_sole).
 
+        The numeric IK starts from this side's last solution (at first, the chain's rest posture).
+
         Args:
             side: ``"left"`` or ``"right"``.
             p_torso: Torso origin in the world [m].
             R_torso: Torso orientation in the world.
             p_sole: Sole frame origin in the world [m].
             R_sole: Sole frame orientation in the world.
-
-        The numeric IK starts from this side's last solution (at first, the chain's rest posture).
 
         Raises:
             WorkspaceBoundaryError: The hip-ankle distance is >= thigh + shank - knee_margin (the
