@@ -214,6 +214,9 @@ def format_validation_error(exc: ValidationError, model: type[BaseModel], prefix
         msg = f"must be a mapping{got}"
     elif kind in ("list_type", "tuple_type"):
         msg = f"must be a list{got}"
+    elif kind == "robot_kind" and isinstance(value, dict):  # spec.imported's discriminator
+        path += ".kind"
+        msg = f"{err['msg']}, got {_fmt_value(value.get('kind'))}"
     elif kind == "value_error":
         msg = str(ctx.get("error", err["msg"])).removeprefix("Value error, ")
         if "got" not in msg:

@@ -138,6 +138,11 @@ class NominalPosture(SpecModel):
 class RobotSpec(SpecModel):
     """A small humanoid with 12 revolute leg joints and a lumped upper body."""
 
+    kind: Literal["parametric"] = field(
+        "Spec kind: a robot generated from these parameters (left out of dumps: the default)",
+        default="parametric",
+        exclude=True,
+    )
     name: str = field("Robot name, used for the URDF's robot element", default="hsrix")
     height: float = field("Total height standing with straight legs (sole to torso top)", "m", gt=0)
     mass: float = field("Total mass", "kg", gt=0)

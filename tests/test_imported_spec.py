@@ -1,0 +1,127 @@
+"""The imported robot spec (``kind: imported``): discriminated against the parametric one, exact
+one-line errors naming the field and the value."""
+
+from __future__ import annotations
+
+import copy
+
+import pytest
+import yaml
+
+from hsrwalk.errors import SpecError
+from hsrwalk.spec import RobotSpec, load_robot, validate
+from hsrwalk.spec.imported import ImportedRobotSpec, load_any_robot
+
+SHIPPED = "data/robots/hsrix.yaml"
+BASE = {
+    "kind": "imported",
+    "description": "robot.urdf",
+    "base_link": "torso",
+    "legs": {
+        "left": {"sole": {"frame": "l_sole", "length": 0.1, "width": 0.06}},
+        "right": {"sole": {"parent": "r_foot", "xyz": [0, 0, -0.03], "length": 0.1, "width": 0.06}},
+    },
+}
+
+
+def _err(data) -> str:
+    with pytest.raises(SpecError) as info:
+        validate(ImportedRobotSpec, data, "robot")
+    return str(info.value)
+
+
+def _with(path: list[str], value) -> dict:
+    data = copy.deepcopy(BASE)
+    node = data
+    for key in path[:-1]:
+        node = node[key]
+    node[path[-1]] = value
+    return data
+
+
+def test_parametric_yaml_loads_unchanged_and_dumps_without_kind():
+    """A shipped parametric YAML (no ``kind``) loads as the parametric spec through either loader,
+    the same model; its dump has no ``kind`` (resolved specs and their hashes unchanged)."""
+    spec = load_robot(SHIPPED)
+    assert spec.kind == "parametric"
+    assert load_any_robot(SHIPPED) == spec
+    assert "kind" not in spec.model_dump()
+
+
+def test_imported_spec_loads_with_paths_relative_to_the_file(tmp_path):
+    """``kind: imported`` gives the imported spec, its description, package dirs and SRDF made
+    absolute against the YAML's directory."""
+    data = _with(["package_dirs"], ["pkgs"])
+    data["posture"] = {"srdf": "srdf/r.srdf", "state": "half_sitting"}
+    (tmp_path / "r.yaml").write_text(yaml.safe_dump(data))
+    spec = load_any_robot(tmp_path / "r.yaml")
+    assert isinstance(spec, ImportedRobotSpec)
+    assert spec.description == str(tmp_path / "robot.urdf")
+    assert spec.package_dirs == (str(tmp_path / "pkgs"),)
+    assert spec.posture.srdf == str(tmp_path / "srdf" / "r.srdf")
+
+
+def test_unknown_kind_is_named(tmp_path):
+    """A kind that is neither is named with its value."""
+    (tmp_path / "r.yaml").write_text(yaml.safe_dump(_with(["kind"], "scanned")))
+    with pytest.raises(SpecError) as info:
+        load_any_robot(tmp_path / "r.yaml")
+    assert str(info.value) == "robot.kind: must be parametric or imported, got 'scanned'"
+
+
+def test_parametric_kind_refused_on_an_imported_mapping():
+    """The parametric model refuses ``kind: imported`` (it does not silently ignore it)."""
+    with pytest.raises(SpecError) as info:
+        validate(RobotSpec, {"kind": "imported"}, "robot")
+    assert str(info.value).startswith("robot.kind: input should be 'parametric', got 'imported'")
+
+
+def test_five_joints_named():
+    """A leg of five joints: the field, the count and the joints."""
+    data = _with(["legs", "left", "joints"], ["a", "b", "c", "d", "e"])
+    assert _err(data) == (
+        "robot.legs.left.joints: 5 joints, a 6-DoF leg needs 6, got [a, b, c, d, e]"
+    )
+
+
+def test_joint_named_twice():
+    """A joint twice in one leg is named."""
+    data = _with(["legs", "right", "joints"], ["a", "b", "c", "b", "e", "f"])
+    assert _err(data) == "robot.legs.right.joints: joint b named twice, got [a, b, c, b, e, f]"
+
+
+def test_joint_in_both_legs():
+    """A joint in both legs is named."""
+    data = _with(["legs", "left", "joints"], ["a", "b", "c", "d", "e", "f"])
+    data["legs"]["right"]["joints"] = ["g", "h", "c", "i", "j", "k"]
+    assert _err(data) == "robot.legs: joint c is in both legs, got legs.left, legs.right"
+
+
+def test_sole_needs_frame_or_parent():
+    """A sole with both a frame and a parent (or neither) is refused, naming both."""
+    data = _with(["legs", "left", "sole", "parent"], "l_foot")
+    assert _err(data) == (
+        "robot.legs.left.sole: give either frame or parent, got frame=l_sole, parent=l_foot"
+    )
+
+
+def test_sole_size_has_its_unit():
+    """A negative sole width names the unit."""
+    data = _with(["legs", "left", "sole", "width"], -0.06)
+    assert _err(data) == "robot.legs.left.sole.width: must be > 0 m, got -0.06"
+
+
+def test_srdf_without_state():
+    """An SRDF file without a state name is refused."""
+    data = _with(["posture"], {"srdf": "r.srdf"})
+    assert _err(data) == ("robot.posture: srdf and state go together, got srdf=r.srdf, state=None")
+
+
+def test_every_field_has_a_description():
+    """Every field of the imported spec is described (units in the text where it has one)."""
+    from hsrwalk.spec.imported import ImportedLeg, ImportedLegs, PostureSpec, SoleSpec
+
+    for model in (ImportedRobotSpec, ImportedLegs, ImportedLeg, PostureSpec, SoleSpec):
+        for name, info in model.model_fields.items():
+            assert info.description, (model.__name__, name)
+    assert SoleSpec.model_fields["length"].description.endswith("[m].")
