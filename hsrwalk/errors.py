@@ -42,6 +42,11 @@ class LegChainError(HsrwalkError):
     joint or frame)."""
 
 
+class RobotImportError(HsrwalkError):
+    """An imported robot's file, legs, sole frames or posture are unusable (the message names the
+    spec field and the joint, link or frame)."""
+
+
 class JointLimitError(HsrwalkError):
     """The numeric leg IK reached no solution within the joint limits (the message names the leg)."""
 
