@@ -109,7 +109,7 @@ def schema(
     kind: Annotated[
         str | None,
         typer.Argument(
-            help="Spec family: one of robot, sim, walk, cpg, experiment, optimize, sweep."
+            help="Spec family: one of robot, sim, walk, cpg, experiment, optimize, sweep, imported (a robot read from a URDF or MJCF)."
         ),
     ] = None,
     all_: Annotated[
@@ -145,16 +145,22 @@ def urdf(
         typer.Option("--out", "-o", help="Write here (default: beside the spec, .urdf)."),
     ] = None,
 ) -> None:
-    """Generate the robot's URDF from its spec (never edit the URDF by hand).
+    """Generate the robot's URDF from its spec (never edit the URDF by hand); for an imported robot
+    (kind: imported), its cleaned 12-joint URDF. Nothing is written on an error.
 
     Example: hsrwalk urdf data/robots/hsrix.yaml
     """
+    from hsrwalk.robot.cleaned import write_cleaned_urdf
+    from hsrwalk.robot.imported import import_robot
     from hsrwalk.robot.urdf import write_urdf
-    from hsrwalk.spec import load_robot
+    from hsrwalk.spec.imported import ImportedRobotSpec, load_any_robot
 
-    spec = load_robot(robot_file)
+    spec = load_any_robot(robot_file)
     target = out if out is not None else robot_file.with_suffix(".urdf")
-    write_urdf(spec, target)
+    if isinstance(spec, ImportedRobotSpec):
+        write_cleaned_urdf(import_robot(spec), target)
+    else:
+        write_urdf(spec, target)
     typer.echo(f"wrote {target}")
 
 

@@ -69,7 +69,7 @@ def test_unknown_schema_family():
     assert result.exit_code == 2
     assert (
         "error: schema: unknown spec family 'nope' (choose from robot, sim, walk, cpg, experiment, "
-        "optimize, sweep)" in result.output
+        "optimize, sweep, imported)" in result.output
     )
 
 

@@ -14,6 +14,7 @@ from hsrwalk.errors import ArgumentError
 from hsrwalk.spec import load_robot, load_yaml, validate
 from hsrwalk.spec.cpg import CpgParams
 from hsrwalk.spec.experiment import load_experiment
+from hsrwalk.spec.imported import load_any_robot
 from hsrwalk.spec.optimize import load_optimize
 from hsrwalk.spec.schema import FAMILIES, SCHEMA_DIR, schema, schema_comment, schema_text
 from hsrwalk.spec.sweep import load_sweep
@@ -30,6 +31,7 @@ SHIPPED = sorted(
 SHIPPED = [p for p in SHIPPED if "runs" not in p.relative_to(ROOT).parts]
 LOADERS = {
     "robot": load_robot,
+    "imported": load_any_robot,
     "cpg": lambda p: validate(CpgParams, load_yaml(p), prefix="cpg"),
     "walk": load_walk,
     "experiment": load_experiment,

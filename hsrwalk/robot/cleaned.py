@@ -20,6 +20,7 @@ its loader adds a free joint to body ``torso``.
 from __future__ import annotations
 
 from itertools import permutations
+from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
 import numpy as np
@@ -156,6 +157,13 @@ def _sole_box(robot: ImportedRobot, side: Side) -> str:
     frame = pin.SE3(robot.chains[side].sole_R, robot.chains[side].sole_p)
     centre = frame * pin.SE3(np.eye(3), np.array([0.0, 0.0, sole.thickness / 2]))
     return _box(centre, (sole.length, sole.width, sole.thickness))
+
+
+def write_cleaned_urdf(robot: ImportedRobot, path: str | Path) -> Path:
+    """Write the cleaned URDF of ``robot`` atomically to ``path`` and return it."""
+    from hsrwalk.io import atomic_write_text
+
+    return atomic_write_text(Path(path), cleaned_urdf(robot))
 
 
 def sole_placement(robot: ImportedRobot, side: Side) -> pin.SE3:

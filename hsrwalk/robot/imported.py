@@ -14,6 +14,7 @@ reduced model as the cleaned 12-joint URDF that both engines load.
 
 from __future__ import annotations
 
+import importlib.util
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -26,7 +27,7 @@ from hsrwalk.errors import LegChainError, RobotImportError
 from hsrwalk.geometry import convex_hull, distance_outside
 from hsrwalk.robot.chain import LegChain, leg_chain
 from hsrwalk.robot.sides import SIDES, Side, prefix
-from hsrwalk.spec.imported import ImportedLeg, ImportedRobotSpec
+from hsrwalk.spec.imported import PACKAGE_URL, ImportedLeg, ImportedRobotSpec
 
 Vec = NDArray[np.float64]
 
@@ -115,7 +116,7 @@ def load_description(spec: ImportedRobotSpec) -> pin.Model:
     Raises:
         RobotImportError: The file is missing or does not parse.
     """
-    path = Path(spec.description)
+    path = locate(spec.description, spec.package_dirs, "robot.description")
     what = "MJCF" if spec.is_mjcf else "URDF"
     if not path.is_file():
         raise RobotImportError(f"robot.description: no such file {path}")
@@ -131,6 +132,32 @@ def load_description(spec: ImportedRobotSpec) -> pin.Model:
         raise RobotImportError(
             f"robot.description: {path} does not parse as {what}: {first}"
         ) from None
+
+
+def locate(path: str, package_dirs: tuple[str, ...], field: str) -> Path:
+    """The file of ``path``: itself, or for ``package://<pkg>/<rest>`` the first of
+    ``<dir>/<pkg>/<rest>`` (or ``<dir>/<rest>`` where the directory is named ``<pkg>``) over
+    ``package_dirs``, else ``<rest>`` in the installed Python package ``<pkg>``.
+
+    Raises:
+        RobotImportError: The package is nowhere (naming ``field``).
+    """
+    if not path.startswith(PACKAGE_URL):
+        return Path(path)
+    package, _, rest = path.removeprefix(PACKAGE_URL).partition("/")
+    for d in map(Path, package_dirs):
+        for candidate in (d / package / rest, d / rest if d.name == package else None):
+            if candidate is not None and candidate.exists():
+                return candidate
+    try:
+        found = importlib.util.find_spec(package)
+    except (ImportError, ValueError):
+        found = None
+    if found is not None and found.submodule_search_locations:
+        return Path(next(iter(found.submodule_search_locations))) / rest
+    raise RobotImportError(
+        f"{field}: package {package} is neither in package_dirs nor an installed Python package"
+    )
 
 
 def _base_placement(model: pin.Model, name: str) -> pin.SE3:
@@ -219,7 +246,8 @@ def posture(model: pin.Model, spec: ImportedRobotSpec) -> Vec:
     q = np.asarray(pin.neutral(model), dtype=np.float64).copy()
     p = spec.posture
     if p.srdf is not None:
-        q = _srdf_state(model, p.srdf, str(p.state))
+        srdf = locate(p.srdf, spec.package_dirs, "robot.posture.srdf")
+        q = _srdf_state(model, str(srdf), str(p.state))
     for name, angle in p.joints.items():
         if not model.existJointName(name) or model.getJointId(name) < 2:
             raise RobotImportError(f"robot.posture.joints: no joint {name} in the file")

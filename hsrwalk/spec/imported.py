@@ -24,6 +24,9 @@ from hsrwalk.spec.robot import RobotSpec
 #: The pydantic error type of an unknown ``kind`` (:func:`~hsrwalk.spec.base.format_validation_error`
 #: names the key and its value).
 KIND_ERROR = "robot_kind"
+#: The prefix of a path inside a package (``package://<package>/<path>``): found in ``package_dirs``
+#: or as an installed Python package (:func:`hsrwalk.robot.imported.locate`).
+PACKAGE_URL = "package://"
 #: File suffixes read as MJCF (any other is read as URDF).
 MJCF_SUFFIXES = (".xml", ".mjcf")
 
@@ -99,7 +102,8 @@ class PostureSpec(SpecModel):
     Joints named nowhere stand at zero."""
 
     srdf: str | None = field(
-        "An SRDF file (relative to the spec file) holding the state", default=None
+        "An SRDF file (relative to the spec file, or package://<pkg>/<path>) holding the state",
+        default=None,
     )
     state: str | None = field("The SRDF group_state (e.g. half_sitting)", default=None)
     joints: dict[str, float] = field("Joint name -> angle", "rad", default_factory=dict)
@@ -121,7 +125,9 @@ class ImportedRobotSpec(SpecModel):
 
     kind: Literal["imported"] = field("Spec kind: a robot read from a description file")
     name: str = field("Robot name, used for the cleaned URDF's robot element", default="imported")
-    description: str = field("The URDF (or MJCF: .xml, .mjcf) file, relative to the spec file")
+    description: str = field(
+        "The URDF (or MJCF: .xml, .mjcf) file, relative to the spec file, or package://<pkg>/<path>"
+    )
     package_dirs: tuple[str, ...] = field(
         "Directories that hold the packages of package:// paths, relative to the spec file",
         default=(),
@@ -145,6 +151,8 @@ class ImportedRobotSpec(SpecModel):
         """The spec with its file paths made absolute against the directory ``base``."""
 
         def absolute(p: str) -> str:
+            if p.startswith(PACKAGE_URL):
+                return p
             return str((Path(base) / Path(p).expanduser()).resolve())
 
         posture = self.posture

@@ -18,6 +18,7 @@ from hsrwalk.io import atomic_write_text
 from hsrwalk.spec.base import INCLUDES
 from hsrwalk.spec.cpg import CpgParams
 from hsrwalk.spec.experiment import ExperimentSpec
+from hsrwalk.spec.imported import ImportedRobotSpec
 from hsrwalk.spec.optimize import OptimizeSpec
 from hsrwalk.spec.robot import RobotSpec
 from hsrwalk.spec.sim import SimSpec
@@ -33,6 +34,7 @@ FAMILIES: dict[str, type[BaseModel]] = {
     "experiment": ExperimentSpec,
     "optimize": OptimizeSpec,
     "sweep": SweepSpec,
+    "imported": ImportedRobotSpec,
 }
 #: Per family, the top-level keys that may be a path to another YAML file instead (see
 #: :func:`~hsrwalk.spec.base.load_spec` and :func:`~hsrwalk.spec.sweep.load_sweep`).
