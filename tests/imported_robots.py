@@ -100,3 +100,33 @@ def talos() -> ImportedRobotSpec:
             "posture": {"srdf": str(root / "srdf" / "talos.srdf"), "state": "half_sitting"},
         }
     )
+
+
+def hsrix_mjcf(tmp: Path) -> ImportedRobotSpec:
+    """HSR-IX as MJCF (MuJoCo's own conversion of the generated URDF, a free joint on the torso and
+    the posture as keyframe ``stand``), imported: joints found, soles on the feet."""
+    import mujoco
+    import numpy as np
+
+    from hsrwalk.robot.urdf import generate_urdf
+
+    urdf_spec = hsrix(tmp)
+    model_spec = mujoco.MjSpec.from_string(generate_urdf(load_robot(HSRIX)))
+    model_spec.body("torso").add_freejoint(name="root")
+    model = model_spec.compile()
+    key = model_spec.add_key()
+    key.name = "stand"
+    qpos = np.zeros(model.nq)
+    qpos[3] = 1.0
+    for name, angle in urdf_spec.posture.joints.items():
+        qpos[model.joint(name).qposadr[0]] = angle
+    key.qpos = qpos
+    path = tmp / "hsrix.xml"
+    path.write_text(model_spec.to_xml())
+    legs = {
+        side: {"sole": getattr(urdf_spec.legs, side).sole.model_dump()}
+        for side in ("left", "right")
+    }
+    data = urdf_spec.model_dump(mode="json")
+    data |= {"description": str(path), "legs": legs, "posture": {"keyframe": "stand"}}
+    return ImportedRobotSpec.model_validate(data)

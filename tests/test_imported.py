@@ -142,15 +142,12 @@ def _worst(ref: list[Body], got: list[Body]) -> dict[str, float]:
     }
 
 
-@pytest.fixture(scope="module", params=["hsrix", "jvrc", "talos"])
+@pytest.fixture(scope="module", params=["hsrix", "hsrix_mjcf", "jvrc", "talos"])
 def imported(request, tmp_path_factory) -> tuple[ImportedRobot, str, Path]:
     """(the imported robot, its cleaned URDF text, the text's file)."""
     tmp = tmp_path_factory.mktemp(request.param)
-    spec = (
-        imported_robots.hsrix(tmp)
-        if request.param == "hsrix"
-        else getattr(imported_robots, request.param)()
-    )
+    make = getattr(imported_robots, request.param)
+    spec = make(tmp) if request.param.startswith("hsrix") else make()
     robot = import_robot(spec)
     urdf = cleaned_urdf(robot)
     path = tmp / "cleaned.urdf"
@@ -219,3 +216,16 @@ def test_the_comparison_sees_pybullets_default_mass(imported, tmp_path):
     path.write_text(head + '<link name="l_hip_roll_link">\n' + tail)
     worst = _worst(_reference(robot, robot.q_stand), _pybullet(robot, path, robot.q_stand))
     assert max(worst["mass"], worst["inertia"]) > 1e-3
+
+
+def test_mjcf_and_urdf_of_one_robot_import_alike(tmp_path):
+    """HSR-IX's MJCF (MuJoCo's conversion, keyframe posture) and its URDF import to the same
+    bodies at the posture, to MuJoCo's XML writer's six significant digits (1e-5 relative)."""
+    from_urdf = import_robot(imported_robots.hsrix(tmp_path))
+    from_mjcf = import_robot(imported_robots.hsrix_mjcf(tmp_path))
+    assert from_mjcf.joints == from_urdf.joints
+    np.testing.assert_array_equal(from_mjcf.q_stand, from_urdf.q_stand)
+    worst = _worst(
+        _reference(from_urdf, from_urdf.q_stand), _reference(from_mjcf, from_mjcf.q_stand)
+    )
+    assert max(worst.values()) < 1e-5, worst

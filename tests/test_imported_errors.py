@@ -203,3 +203,22 @@ def test_unknown_package(hsrix):
         "robot.description: package no_such_robot is neither in package_dirs nor an installed "
         "Python package"
     )
+
+
+def test_missing_keyframe(tmp_path):
+    """An MJCF keyframe the file does not have."""
+    spec = imported_robots.hsrix_mjcf(tmp_path)
+    posture = spec.posture.model_copy(update={"keyframe": "crouch"})
+    assert _err(spec.model_copy(update={"posture": posture})) == (
+        "robot.posture.keyframe: no keyframe crouch in the file"
+    )
+
+
+def test_mjcf_that_does_not_parse(tmp_path):
+    """A truncated MJCF names the format."""
+    spec = imported_robots.hsrix_mjcf(tmp_path)
+    bad = tmp_path / "bad.xml"
+    bad.write_text(Path(spec.description).read_text()[:400])
+    assert _err(spec.model_copy(update={"description": str(bad)})).startswith(
+        f"robot.description: {bad} does not parse as MJCF: "
+    )

@@ -125,3 +125,11 @@ def test_every_field_has_a_description():
         for name, info in model.model_fields.items():
             assert info.description, (model.__name__, name)
     assert SoleSpec.model_fields["length"].description.endswith("[m].")
+
+
+def test_srdf_and_keyframe_exclusive():
+    """An SRDF state and a keyframe at once is refused, naming both."""
+    data = _with(["posture"], {"srdf": "r.srdf", "state": "s", "keyframe": "k"})
+    assert (
+        _err(data) == "robot.posture: give an SRDF state or a keyframe, got srdf=r.srdf, keyframe=k"
+    )

@@ -6,7 +6,7 @@ named as :func:`hsrwalk.robot.urdf.joint_names` names their joints (``l_hip_yaw`
 left leg first, by position in the chain whatever the axes), each with its pinocchio inertia, the
 joint placements, unit axes and limits of the file; a box collision on each foot (the spec's sole
 rectangle, its bottom face on the sole frame) and one on the torso (the box of the torso's inertia
-at its COM); no meshes, no visuals.
+at its COM); no meshes, no visuals. A torque or velocity limit the file does not give is written 0.
 
 The engines' traps are closed in the text itself: every link has an explicit ``<inertial>``
 (PyBullet gives a link without one 1 kg), written in its principal axes (``origin rpy``, diagonal
@@ -19,6 +19,7 @@ its loader adds a free joint to body ``torso``.
 
 from __future__ import annotations
 
+import math
 from itertools import permutations
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
@@ -72,6 +73,13 @@ def principal(inertia: pin.Inertia) -> tuple[Vec, Vec, Vec]:
         axes[:, weakest] = -axes[:, weakest]
     rpy = np.asarray(pin.rpy.matrixToRpy(axes), dtype=np.float64)
     return np.asarray(inertia.lever, dtype=np.float64), rpy, moments
+
+
+def _given(limit: float) -> str:
+    """A torque or velocity limit as URDF writes it: 0 where the file gives none (infinite: an MJCF
+    without ``actuatorfrcrange``; URDF requires the attribute and refuses infinity)."""
+    value = float(limit)
+    return repr(value) if math.isfinite(value) else "0"
 
 
 def _inertial(inertia: pin.Inertia) -> str:
@@ -139,8 +147,8 @@ def _leg(robot: ImportedRobot, side: Side) -> list[str]:
             f'<child link="{child}"/><origin xyz="{_v(place.translation)}" '
             f'rpy="{_v(pin.rpy.matrixToRpy(place.rotation))}"/><axis xyz="{_v(chain.axis[k])}"/>'
             f'<limit lower="{float(chain.lower[k])!r}" upper="{float(chain.upper[k])!r}" '
-            f'effort="{float(model.effortLimit[iv])!r}" '
-            f'velocity="{float(model.velocityLimit[iv])!r}"/></joint>\n'
+            f'effort="{_given(model.effortLimit[iv])}" '
+            f'velocity="{_given(model.velocityLimit[iv])}"/></joint>\n'
         )
         out.append(f'  <link name="{child}">\n')
         out.append(_inertial(model.inertias[j]))

@@ -236,19 +236,15 @@ def _chain(
 
 
 def posture(model: pin.Model, spec: ImportedRobotSpec) -> Vec:
-    """The standing configuration of ``model``: neutral, then the SRDF state, then the spec's angles
-    (free flyer at the identity); every single-coordinate joint within its limits.
+    """The standing configuration of ``model``: the spec's angles (:func:`_named_start` for the
+    others), the free flyer at the identity; every single-coordinate joint within its limits.
 
     Raises:
-        RobotImportError: The SRDF state or a named joint is missing, or an angle is outside its
-            joint's limits.
+        RobotImportError: The SRDF state, the keyframe or a named joint is missing, or an angle is
+            outside its joint's limits.
     """
-    q = np.asarray(pin.neutral(model), dtype=np.float64).copy()
-    p = spec.posture
-    if p.srdf is not None:
-        srdf = locate(p.srdf, spec.package_dirs, "robot.posture.srdf")
-        q = _srdf_state(model, str(srdf), str(p.state))
-    for name, angle in p.joints.items():
+    q = _named_start(model, spec)
+    for name, angle in spec.posture.joints.items():
         if not model.existJointName(name) or model.getJointId(name) < 2:
             raise RobotImportError(f"robot.posture.joints: no joint {name} in the file")
         joint = model.joints[model.getJointId(name)]
@@ -260,6 +256,20 @@ def posture(model: pin.Model, spec: ImportedRobotSpec) -> Vec:
     q[:7] = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0)
     _check_limits(model, q)
     return q
+
+
+def _named_start(model: pin.Model, spec: ImportedRobotSpec) -> Vec:
+    """The SRDF state or the MJCF keyframe (pinocchio's MJCF parser reads keyframes into
+    ``referenceConfigurations``) the posture names, else the neutral configuration."""
+    p = spec.posture
+    if p.srdf is not None:
+        srdf = locate(p.srdf, spec.package_dirs, "robot.posture.srdf")
+        return _srdf_state(model, str(srdf), str(p.state))
+    if p.keyframe is not None:
+        if p.keyframe not in model.referenceConfigurations:
+            raise RobotImportError(f"robot.posture.keyframe: no keyframe {p.keyframe} in the file")
+        return np.asarray(model.referenceConfigurations[p.keyframe], dtype=np.float64).copy()
+    return np.asarray(pin.neutral(model), dtype=np.float64).copy()
 
 
 def _srdf_state(model: pin.Model, srdf: str, state: str) -> Vec:

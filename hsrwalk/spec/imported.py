@@ -98,14 +98,15 @@ class ImportedLegs(SpecModel):
 
 
 class PostureSpec(SpecModel):
-    """The standing posture: joint angles, from an SRDF group state and/or given here (these win).
-    Joints named nowhere stand at zero."""
+    """The standing posture: joint angles, from an SRDF group state or an MJCF keyframe and/or
+    given here (these win). Joints named nowhere stand at zero."""
 
     srdf: str | None = field(
         "An SRDF file (relative to the spec file, or package://<pkg>/<path>) holding the state",
         default=None,
     )
     state: str | None = field("The SRDF group_state (e.g. half_sitting)", default=None)
+    keyframe: str | None = field("An MJCF description's keyframe (key name)", default=None)
     joints: dict[str, float] = field("Joint name -> angle", "rad", default_factory=dict)
     com_height: float | None = field(
         "Nominal walking COM height above the ground; none: the posture's", "m", default=None, gt=0
@@ -116,6 +117,10 @@ class PostureSpec(SpecModel):
         if (self.srdf is None) != (self.state is None):
             raise ValueError(
                 f"srdf and state go together, got srdf={self.srdf}, state={self.state}"
+            )
+        if self.srdf is not None and self.keyframe is not None:
+            raise ValueError(
+                f"give an SRDF state or a keyframe, got srdf={self.srdf}, keyframe={self.keyframe}"
             )
         return self
 
