@@ -169,19 +169,29 @@ def urdf(
 def robot(
     robot_file: Annotated[Path, typer.Argument(help="Robot spec YAML.")],
     seconds: Annotated[float, typer.Option(help="Standing time to simulate [s].", min=0.1)] = 3.0,
+    engine: EngineOpt = None,
 ) -> None:
-    """Check a robot spec: mass, height, nominal posture, and a standing test in PyBullet.
+    """Check a robot spec: mass, height, nominal posture, and a standing test (an imported robot
+    (kind: imported): on its cleaned URDF).
 
-    Example: hsrwalk robot data/robots/hsrix.yaml --seconds 10
+    Example: hsrwalk robot data/robots/hsrix.yaml --seconds 10 --engine mujoco
     """
     from hsrwalk.report.tables import print_tables, robot_table
+    from hsrwalk.robot.equivalent import engine_inputs
+    from hsrwalk.robot.imported import import_robot
     from hsrwalk.robot.model import RobotModel
     from hsrwalk.sim.stand import stand
-    from hsrwalk.spec import SimSpec, load_robot
+    from hsrwalk.spec import SimSpec, validate
+    from hsrwalk.spec.imported import ImportedRobotSpec, load_any_robot
 
-    spec = load_robot(robot_file)
-    report = stand(spec, SimSpec(), duration=seconds, settle=min(1.0, seconds / 2))
-    print_tables([robot_table(spec.name, RobotModel(spec), spec.nominal.com_height, report)])
+    loaded = load_any_robot(robot_file)
+    if isinstance(loaded, ImportedRobotSpec):
+        spec, model = engine_inputs(import_robot(loaded))
+    else:
+        spec, model = loaded, RobotModel(loaded)
+    sim = validate(SimSpec, _engine_override({}, engine, "engine"), prefix="sim")
+    report = stand(spec, sim, duration=seconds, settle=min(1.0, seconds / 2), model=model)
+    print_tables([robot_table(spec.name, model, spec.nominal.com_height, report)])
 
 
 @app.command()

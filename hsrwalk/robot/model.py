@@ -29,6 +29,8 @@ class RobotModel:
             (e.g. the generated one edited: other axes, a turned base).
 
     Attributes:
+        urdf: The URDF text (what the engines load).
+        generated: Whether it is the spec's generated URDF (else the torso's COM is the URDF's).
         model: The pinocchio model (free-flyer root at the identity).
         sole_frames: Pinocchio frame ids of the left and right sole frames (sole centre, bottom face).
     """
@@ -36,6 +38,8 @@ class RobotModel:
     def __init__(self, spec: RobotSpec, urdf: str | None = None) -> None:
         self.spec = spec
         text = generate_urdf(spec) if urdf is None else urdf
+        self.urdf = text
+        self.generated = urdf is None
         self.model = pin.buildModelFromXML(text, pin.JointModelFreeFlyer())
         self.data = self.model.createData()
         names = joint_names()

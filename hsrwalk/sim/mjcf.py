@@ -120,13 +120,16 @@ class MjRobot:
     free: bool
 
 
-def build_model(robot: RobotSpec, sim: SimSpec, free: bool = True) -> MjRobot:
+def build_model(
+    robot: RobotSpec, sim: SimSpec, free: bool = True, urdf: str | None = None
+) -> MjRobot:
     """The MuJoCo model of ``robot`` on a floor, with servos and pads from ``sim``.
 
     Args:
         robot: Robot spec.
         sim: Simulation spec.
         free: Give the torso a free joint (False: the torso is bolted to the world).
+        urdf: The URDF text (default: generated from ``robot``; an imported robot's cleaned one).
 
     Raises:
         SpecError: ``sim.contact.restitution`` is not 0 (MuJoCo contacts are inelastic).
@@ -136,7 +139,7 @@ def build_model(robot: RobotSpec, sim: SimSpec, free: bool = True) -> MjRobot:
             f"sim.contact.restitution: the mujoco engine has inelastic contacts only, got "
             f"{sim.contact.restitution}"
         )
-    spec = mujoco.MjSpec.from_string(generate_urdf(robot))
+    spec = mujoco.MjSpec.from_string(generate_urdf(robot) if urdf is None else urdf)
     _options(spec, sim)
     if free:
         spec.body("torso").add_freejoint()

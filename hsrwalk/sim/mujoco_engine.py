@@ -234,7 +234,7 @@ class MujocoEngine(Engine):
                 "sim.gui: the mujoco engine has no GUI (use engine: pybullet), got true"
             )
         super().__init__(robot, sim, model)
-        self.mj = build_model(robot, sim, free)
+        self.mj = build_model(robot, sim, free, self.model.urdf)
         m = self.mj.model
         self.mjmodel = m
         self.data = mujoco.MjData(m)

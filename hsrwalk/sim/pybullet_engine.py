@@ -23,7 +23,7 @@ with quiet_stdout():
 
 from hsrwalk.robot.model import RobotModel
 from hsrwalk.robot.sides import SIDES, prefix
-from hsrwalk.robot.urdf import generate_urdf, joint_names
+from hsrwalk.robot.urdf import joint_names
 from hsrwalk.sim.engine import Engine, Sensing
 from hsrwalk.sim.sensors import FootReading
 from hsrwalk.spec.robot import JOINT_ORDER, RobotSpec
@@ -48,7 +48,9 @@ class PybulletEngine(Engine):
         # PyBullet places a base by its inertial frame, not its link frame
         t = robot.torso
         self._com_offset = np.array([t.com_x, t.com_y, t.com_height])
-        self._com_offset_list = [t.com_x, t.com_y, t.com_height]
+        if not self.model.generated:  # another URDF (an imported robot's): its torso's COM
+            self._com_offset = np.array(self.model.model.inertias[1].lever, dtype=np.float64)
+        self._com_offset_list = [float(v) for v in self._com_offset]
         mode = pybullet.GUI if sim.gui else pybullet.DIRECT
         with quiet_stdout():
             self.client = bullet_client.BulletClient(connection_mode=mode)
@@ -66,7 +68,7 @@ class PybulletEngine(Engine):
         self.plane = c.createMultiBody(0, plane)
         with tempfile.TemporaryDirectory(prefix="hsrwalk-") as tmp:
             urdf = Path(tmp) / f"{robot.name}.urdf"
-            urdf.write_text(generate_urdf(robot), encoding="utf-8")
+            urdf.write_text(self.model.urdf, encoding="utf-8")
             self.body = c.loadURDF(
                 str(urdf),
                 basePosition=(self.nominal.p_torso + self._com_offset).tolist(),
@@ -76,6 +78,11 @@ class PybulletEngine(Engine):
             c.getJointInfo(self.body, j)[1].decode(): j for j in range(c.getNumJoints(self.body))
         }
         self.joints = [names[n] for n in joint_names()]
+        turn = tuple(c.getDynamicsInfo(self.body, -1)[4])
+        #: The base's inertial frame's turn in its link, inverted (an imported robot's principal
+        #: axes: PyBullet reports and resets a base by its inertial frame); None: not turned.
+        self._turn = None if turn == (0.0, 0.0, 0.0, 1.0) else c.invertTransform((0, 0, 0), turn)[1]
+        self._upright = [0.0, 0.0, 0.0, 1.0] if self._turn is None else list(turn)
         self.feet = {side: names[f"{prefix(side)}_ankle_roll"] for side in SIDES}
         self.torques = [robot.joints.of(j).torque for _ in SIDES for j in JOINT_ORDER]
         #: Advances the physics one step (given ``physicsClientId``); a benchmark may wrap it to time it.
@@ -131,7 +138,7 @@ class PybulletEngine(Engine):
         p = self.nominal.p_torso if p_torso is None else p_torso
         c = self.client
         c.resetBasePositionAndOrientation(
-            self.body, (p + self._com_offset).tolist(), [0.0, 0.0, 0.0, 1.0]
+            self.body, (p + self._com_offset).tolist(), self._upright
         )
         c.resetBaseVelocity(self.body, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
         for j, angle in zip(self.joints, q, strict=True):
@@ -207,6 +214,8 @@ class PybulletEngine(Engine):
         left, right, total_zmp = self._soles()
         states = pybullet.getJointStates(body, self.joints, physicsClientId=cid)
         pos, quat = pybullet.getBasePositionAndOrientation(body, physicsClientId=cid)
+        if self._turn is not None:  # the inertial frame's orientation to the link's
+            quat = pybullet.multiplyTransforms((0, 0, 0), quat, (0, 0, 0), self._turn)[1]
         lin, ang = pybullet.getBaseVelocity(body, physicsClientId=cid)
         R = pybullet.getMatrixFromQuaternion(quat, physicsClientId=cid)  # row-major 3x3
         ox, oy, oz = self._com_offset_list

@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hsrwalk.robot.model import RobotModel
 from hsrwalk.sim.world import make_world
 from hsrwalk.spec.robot import RobotSpec
 from hsrwalk.spec.sim import SimSpec
@@ -37,7 +38,11 @@ class StandReport:
 
 
 def stand(
-    robot: RobotSpec, sim: SimSpec, duration: float = 10.0, settle: float = 1.0
+    robot: RobotSpec,
+    sim: SimSpec,
+    duration: float = 10.0,
+    settle: float = 1.0,
+    model: RobotModel | None = None,
 ) -> StandReport:
     """Hold the nominal posture for ``duration`` seconds and report the GRF error and ZMP.
 
@@ -46,8 +51,10 @@ def stand(
         sim: Simulation spec.
         duration: Simulated standing time [s].
         settle: Initial time not scored [s].
+        model: The robot's model (default: built from ``robot``; an imported robot's:
+            :func:`hsrwalk.robot.equivalent.engine_inputs`).
     """
-    with make_world(robot, sim) as world:
+    with make_world(robot, sim, model) as world:
         mg = world.mass * sim.gravity
         n = round(duration / sim.control_period)
         skip = round(settle / sim.control_period)
