@@ -137,9 +137,7 @@ class PybulletEngine(Engine):
         q = self.nominal.q if q is None else q
         p = self.nominal.p_torso if p_torso is None else p_torso
         c = self.client
-        c.resetBasePositionAndOrientation(
-            self.body, (p + self._com_offset).tolist(), self._upright
-        )
+        c.resetBasePositionAndOrientation(self.body, (p + self._com_offset).tolist(), self._upright)
         c.resetBaseVelocity(self.body, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
         for j, angle in zip(self.joints, q, strict=True):
             c.resetJointState(self.body, j, float(angle), 0.0)
