@@ -229,3 +229,40 @@ def test_mjcf_and_urdf_of_one_robot_import_alike(tmp_path):
         _reference(from_urdf, from_urdf.q_stand), _reference(from_mjcf, from_mjcf.q_stand)
     )
     assert max(worst.values()) < 1e-5, worst
+
+
+def test_cleaned_legs_are_the_files_chains(imported):
+    """Each leg of the cleaned URDF is the file's chain, renamed: the same joint placements, unit
+    axes (any direction and sign) and limits, to 1e-12, and torque limits as the file gives them."""
+    from hsrwalk.robot.chain import leg_chain
+    from hsrwalk.robot.cleaned import sole_placement
+
+    robot, urdf, _ = imported
+    model = pin.buildModelFromXML(urdf, pin.JointModelFreeFlyer())
+    for side in SIDES:
+        frame = pin.Frame(
+            f"{side}_sole", model.getJointId(f"{side[0]}_ankle_roll"), 0,
+            sole_placement(robot, side), pin.FrameType.OP_FRAME,
+        )  # fmt: skip
+        model.addFrame(frame)
+        names = [f"{side[0]}_{j}" for j in JOINT_ORDER]
+        got, want = leg_chain(model, names, f"{side}_sole", 0.0), robot.chains[side]
+        base = robot.base.inverse()
+        hip = base * pin.SE3(want.place_R[0], want.place_p[0])
+        np.testing.assert_allclose(got.place_R[0], hip.rotation, atol=1e-12)
+        np.testing.assert_allclose(got.place_p[0], hip.translation, atol=1e-12)
+        for field in ("place_R", "place_p", "axis", "lower", "upper", "sole_R", "sole_p"):
+            a, b = getattr(got, field), getattr(want, field)
+            rows = slice(1, None) if field.startswith("place") else slice(None)
+            np.testing.assert_allclose(a[rows], b[rows], atol=1e-12, err_msg=field)
+        for ours, theirs in zip(names, robot.joints[side], strict=True):
+            v_ours = model.joints[model.getJointId(ours)].idx_v
+            v_file = robot.reduced.joints[robot.reduced.getJointId(theirs)].idx_v
+            limit = robot.reduced.effortLimit[v_file]
+            assert model.effortLimit[v_ours] == (limit if np.isfinite(limit) else 0.0)
+
+
+def test_cleaned_urdf_is_deterministic(imported):
+    """The same import gives the same text, byte for byte."""
+    robot, urdf, _ = imported
+    assert cleaned_urdf(robot) == urdf

@@ -103,3 +103,23 @@ def test_cli_robot_check_on_the_shipped_jvrc():
     assert proc.returncode == 0, proc.stderr
     mass = import_robot(imported_robots.jvrc()).mass
     assert f"{mass:.4f}" in proc.stdout and "stood" in proc.stdout
+
+
+def test_nominal_com_height_is_the_posture_or_the_spec(tmp_path):
+    """Without ``posture.com_height`` the engines' Zc is the posture's COM height above the soles;
+    with it, that value."""
+    from hsrwalk.robot.equivalent import equivalent_data
+
+    spec = imported_robots.hsrix(tmp_path)
+    robot = import_robot(spec)
+    model, data = robot.reduced, robot.reduced.createData()
+    q = robot.q_reduced(robot.q_stand)
+    com = pin.centerOfMass(model, data, q)
+    pin.framesForwardKinematics(model, data, q)
+    sole = data.oMf[model.getFrameId(robot.soles["left"])]
+    assert equivalent_data(robot)["nominal"]["com_height"] == pytest.approx(
+        float(sole.actInv(com)[2]), abs=1e-12
+    )
+    posture = spec.posture.model_copy(update={"com_height": 0.2})
+    fixed = import_robot(spec.model_copy(update={"posture": posture}))
+    assert equivalent_data(fixed)["nominal"]["com_height"] == 0.2

@@ -222,3 +222,17 @@ def test_mjcf_that_does_not_parse(tmp_path):
     assert _err(spec.model_copy(update={"description": str(bad)})).startswith(
         f"robot.description: {bad} does not parse as MJCF: "
     )
+
+
+def test_package_dirs_find_a_package(hsrix, tmp_path):
+    """A package:// description is found in package_dirs (``<dir>/<pkg>/<path>``)."""
+    target = tmp_path / "pkgs" / "my_robot" / "urdf"
+    target.mkdir(parents=True)
+    (target / "r.urdf").write_text(Path(hsrix.description).read_text())
+    spec = hsrix.model_copy(
+        update={
+            "description": "package://my_robot/urdf/r.urdf",
+            "package_dirs": (str(tmp_path / "pkgs"),),
+        }
+    )
+    assert import_robot(spec).mass == import_robot(hsrix).mass
