@@ -236,3 +236,14 @@ def test_package_dirs_find_a_package(hsrix, tmp_path):
         }
     )
     assert import_robot(spec).mass == import_robot(hsrix).mass
+
+
+def test_shipped_talos_finds_its_cmeel_package():
+    """data/robots/talos.yaml names its files as package://example-robot-data/...: they are found
+    in the cmeel wheel's share directory, and import to the robot of the files named directly."""
+    direct = import_robot(imported_robots.talos())
+    spec = load_any_robot(imported_robots.HSRIX.parent / "talos.yaml")
+    assert isinstance(spec, ImportedRobotSpec)
+    shipped = import_robot(spec)
+    assert shipped.joints == direct.joints and shipped.mass == direct.mass
+    assert (shipped.q_full == direct.q_full).all()

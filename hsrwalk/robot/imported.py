@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import importlib.util
 import math
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -137,7 +138,8 @@ def load_description(spec: ImportedRobotSpec) -> pin.Model:
 def locate(path: str, package_dirs: tuple[str, ...], field: str) -> Path:
     """The file of ``path``: itself, or for ``package://<pkg>/<rest>`` the first of
     ``<dir>/<pkg>/<rest>`` (or ``<dir>/<rest>`` where the directory is named ``<pkg>``) over
-    ``package_dirs``, else ``<rest>`` in the installed Python package ``<pkg>``.
+    ``package_dirs``, else ``<rest>`` in the installed Python package ``<pkg>``, else in the share
+    directory ``cmeel.prefix/share/<pkg>`` of a cmeel wheel (e.g. example-robot-data).
 
     Raises:
         RobotImportError: The package is nowhere (naming ``field``).
@@ -155,6 +157,10 @@ def locate(path: str, package_dirs: tuple[str, ...], field: str) -> Path:
         found = None
     if found is not None and found.submodule_search_locations:
         return Path(next(iter(found.submodule_search_locations))) / rest
+    for site in map(Path, sys.path):
+        shared = site / "cmeel.prefix" / "share" / package
+        if shared.is_dir():
+            return shared / rest
     raise RobotImportError(
         f"{field}: package {package} is neither in package_dirs nor an installed Python package"
     )
