@@ -109,7 +109,7 @@ def schema(
     kind: Annotated[
         str | None,
         typer.Argument(
-            help="Spec family: one of robot, sim, walk, cpg, experiment, optimize, sweep."
+            help="Spec family: one of robot, sim, walk, cpg, experiment, optimize, sweep, imported (a robot read from a URDF or MJCF)."
         ),
     ] = None,
     all_: Annotated[
@@ -145,16 +145,22 @@ def urdf(
         typer.Option("--out", "-o", help="Write here (default: beside the spec, .urdf)."),
     ] = None,
 ) -> None:
-    """Generate the robot's URDF from its spec (never edit the URDF by hand).
+    """Generate the robot's URDF from its spec (never edit the URDF by hand); for an imported robot
+    (kind: imported), its cleaned 12-joint URDF. Nothing is written on an error.
 
     Example: hsrwalk urdf data/robots/hsrix.yaml
     """
+    from hsrwalk.robot.cleaned import write_cleaned_urdf
+    from hsrwalk.robot.imported import import_robot
     from hsrwalk.robot.urdf import write_urdf
-    from hsrwalk.spec import load_robot
+    from hsrwalk.spec.imported import ImportedRobotSpec, load_any_robot
 
-    spec = load_robot(robot_file)
+    spec = load_any_robot(robot_file)
     target = out if out is not None else robot_file.with_suffix(".urdf")
-    write_urdf(spec, target)
+    if isinstance(spec, ImportedRobotSpec):
+        write_cleaned_urdf(import_robot(spec), target)
+    else:
+        write_urdf(spec, target)
     typer.echo(f"wrote {target}")
 
 
@@ -163,19 +169,29 @@ def urdf(
 def robot(
     robot_file: Annotated[Path, typer.Argument(help="Robot spec YAML.")],
     seconds: Annotated[float, typer.Option(help="Standing time to simulate [s].", min=0.1)] = 3.0,
+    engine: EngineOpt = None,
 ) -> None:
-    """Check a robot spec: mass, height, nominal posture, and a standing test in PyBullet.
+    """Check a robot spec: mass, height, nominal posture, and a standing test (an imported robot
+    (kind: imported): on its cleaned URDF).
 
-    Example: hsrwalk robot data/robots/hsrix.yaml --seconds 10
+    Example: hsrwalk robot data/robots/hsrix.yaml --seconds 10 --engine mujoco
     """
     from hsrwalk.report.tables import print_tables, robot_table
+    from hsrwalk.robot.equivalent import engine_inputs
+    from hsrwalk.robot.imported import import_robot
     from hsrwalk.robot.model import RobotModel
     from hsrwalk.sim.stand import stand
-    from hsrwalk.spec import SimSpec, load_robot
+    from hsrwalk.spec import SimSpec, validate
+    from hsrwalk.spec.imported import ImportedRobotSpec, load_any_robot
 
-    spec = load_robot(robot_file)
-    report = stand(spec, SimSpec(), duration=seconds, settle=min(1.0, seconds / 2))
-    print_tables([robot_table(spec.name, RobotModel(spec), spec.nominal.com_height, report)])
+    loaded = load_any_robot(robot_file)
+    if isinstance(loaded, ImportedRobotSpec):
+        spec, model = engine_inputs(import_robot(loaded))
+    else:
+        spec, model = loaded, RobotModel(loaded)
+    sim = validate(SimSpec, _engine_override({}, engine, "engine"), prefix="sim")
+    report = stand(spec, sim, duration=seconds, settle=min(1.0, seconds / 2), model=model)
+    print_tables([robot_table(spec.name, model, spec.nominal.com_height, report)])
 
 
 @app.command()

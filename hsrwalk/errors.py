@@ -37,6 +37,24 @@ class FoldLimitError(HsrwalkError):
     """A leg target lies closer to the hip than the leg can fold (|thigh - shank|)."""
 
 
+class LegChainError(HsrwalkError):
+    """A leg's joints do not form a 6-DoF revolute chain to its sole frame (the message names the
+    joint or frame)."""
+
+
+class RobotImportError(HsrwalkError):
+    """An imported robot's file, legs, sole frames or posture are unusable (the message names the
+    spec field and the joint, link or frame)."""
+
+
+class JointLimitError(HsrwalkError):
+    """The numeric leg IK reached no solution within the joint limits (the message names the leg)."""
+
+
+class IkConvergenceError(HsrwalkError):
+    """The numeric leg IK did not converge within its step budget (the message names the leg)."""
+
+
 class InfeasibleCommandError(HsrwalkError):
     """A command state cannot be realised even after replacing it by the nearest feasible one."""
 
