@@ -16,8 +16,10 @@ from hsrwalk.spec.walk import WalkSpec
 
 
 def walk_key(spec: WalkSpec, kind: str) -> str:
-    """A stable key of a walk (spec JSON plus ``kind``)."""
-    payload = spec.model_dump_json() + "|" + kind
+    """A stable key of a walk (spec JSON plus ``kind``); an undisturbed walk's leaves out its
+    ``disturbances`` (its key is what it was before walks could be disturbed)."""
+    plain = {"disturbances"} if spec.disturbances.none else None
+    payload = spec.model_dump_json(exclude=plain) + "|" + kind
     return hashlib.sha256(payload.encode()).hexdigest()[:20]
 
 

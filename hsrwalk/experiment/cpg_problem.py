@@ -29,6 +29,7 @@ def walk_of(spec: OptimizeSpec, params: CpgParams) -> WalkSpec:
         condition="cpg-feedback",
         cpg=params,
         cpg_warmup=spec.cpg_warmup,
+        disturbances=spec.disturbances,
         seed=spec.seed,
     )
 

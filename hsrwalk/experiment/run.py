@@ -79,6 +79,7 @@ def walk_spec(
         cpg=None if condition == "constant" else spec.cpg,
         cpg_warmup=spec.cpg_warmup,
         metrics=spec.metrics,
+        disturbances=spec.disturbances,
         seed=pert.seed,
     )
     return walk if rep is None else perturbed(walk, rep)

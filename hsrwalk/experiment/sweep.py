@@ -77,6 +77,8 @@ def point_spec(sweep: SweepSpec, values: dict[str, Any]) -> ExperimentSpec:
     case = values.get("case")
     own = set(sweep.cases[case]) if case is not None else set()
     data = copy.deepcopy(sweep.experiment)
+    if sweep.disturbances is not None:
+        data["disturbances"] = sweep.disturbances.model_dump(mode="json")
     for key, value in values.items():
         if key not in (*WALK_AXES, "case"):
             _set(data, key, value, f"cases.{case}" if key in own else "grid")

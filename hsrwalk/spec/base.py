@@ -150,20 +150,69 @@ def _next_type(annotation: Any) -> Any:
     return annotation
 
 
+def _tagged(annotation: Any, tag: Any) -> Any:
+    """The member of a union of models whose ``kind`` is ``tag`` (a discriminated union's
+    member, which pydantic names in an error's location), else None."""
+    if typing.get_origin(annotation) is typing.Annotated:
+        return _tagged(typing.get_args(annotation)[0], tag)
+    if typing.get_origin(annotation) not in (typing.Union, types.UnionType):
+        return None
+    for arg in typing.get_args(annotation):
+        kind = arg.model_fields.get("kind") if _is_model(arg) else None
+        if kind is not None and tag in typing.get_args(kind.annotation):
+            return arg
+    return None
+
+
+def _tags(annotation: Any) -> list[str]:
+    """The ``kind`` tags of a discriminated union of models, in order."""
+    if typing.get_origin(annotation) is typing.Annotated:
+        return _tags(typing.get_args(annotation)[0])
+    out: list[str] = []
+    for arg in typing.get_args(annotation):
+        kind = arg.model_fields.get("kind") if _is_model(arg) else None
+        out += [str(t) for t in typing.get_args(kind.annotation)] if kind is not None else []
+    return out
+
+
 def _walk(model: type[BaseModel], loc: tuple[Any, ...]) -> tuple[Any, Any]:
     """Follow ``loc`` through ``model``: (the type reached, the FieldInfo of the last key or None)."""
     cur: Any = model
     info = None
+    raw: Any = None
     for key in loc:
+        member = _tagged(raw, key)
+        if member is not None:
+            cur, raw = member, None
+            continue
         if typing.get_origin(cur) in (list, tuple, dict):
-            args = typing.get_args(cur)
-            cur = _next_type(args[-1]) if args else None
+            args = [a for a in typing.get_args(cur) if a is not Ellipsis]
+            raw = args[-1] if args else None
+            cur = _next_type(raw) if args else None
             continue
         if not _is_model(cur) or not isinstance(key, str) or key not in cur.model_fields:
             return None, None
         info = cur.model_fields[key]
-        cur = _next_type(info.annotation)
+        raw = info.annotation
+        cur = _next_type(raw)
     return cur, info
+
+
+def _untagged(model: type[BaseModel], loc: tuple[Any, ...]) -> tuple[Any, ...]:
+    """``loc`` without the discriminated unions' tags (``terrain.rough.amplitude`` is the YAML's
+    ``terrain.amplitude``)."""
+    out: list[Any] = []
+    for i, key in enumerate(loc):
+        if i and _tagged(_raw_at(model, loc[:i]), key) is not None:
+            continue
+        out.append(key)
+    return tuple(out)
+
+
+def _raw_at(model: type[BaseModel], loc: tuple[Any, ...]) -> Any:
+    """The annotation of the field at ``loc`` (None where it is no field)."""
+    _, info = _walk(model, loc)
+    return None if info is None or not loc or not isinstance(loc[-1], str) else info.annotation
 
 
 def _unit_of(model: type[BaseModel], loc: tuple[Any, ...]) -> str:
@@ -185,7 +234,8 @@ def format_validation_error(exc: ValidationError, model: type[BaseModel], prefix
     errors = exc.errors(include_url=False)
     err = errors[0]
     loc = tuple(err["loc"])
-    path = ".".join(str(p) for p in ((prefix,) if prefix else ()) + loc) or "<root>"
+    shown = _untagged(model, loc)
+    path = ".".join(str(p) for p in ((prefix,) if prefix else ()) + shown) or "<root>"
     kind = err["type"]
     ctx = err.get("ctx", {}) or {}
     value = err.get("input")
@@ -214,6 +264,11 @@ def format_validation_error(exc: ValidationError, model: type[BaseModel], prefix
         msg = f"must be a mapping{got}"
     elif kind in ("list_type", "tuple_type"):
         msg = f"must be a list{got}"
+    elif kind in ("union_tag_invalid", "union_tag_not_found"):
+        tags = ", ".join(_tags(_raw_at(model, loc)))
+        path += "." + str(ctx.get("discriminator", "kind")).strip("'")
+        tag = ctx.get("tag")
+        msg = f"must be one of {tags}" + (f", got {_fmt_value(tag)}" if tag is not None else "")
     elif kind == "value_error":
         msg = str(ctx.get("error", err["msg"])).removeprefix("Value error, ")
         if "got" not in msg:

@@ -9,6 +9,7 @@ from pydantic import model_validator
 
 from hsrwalk.spec.base import SpecModel, check_order, field, load_spec
 from hsrwalk.spec.cpg import CpgParams
+from hsrwalk.spec.disturbance import DisturbanceSpec, check_disturbances
 from hsrwalk.spec.gait import GaitSpec
 from hsrwalk.spec.replicate import ReplicateSpec
 from hsrwalk.spec.robot import RobotSpec
@@ -99,6 +100,10 @@ class ExperimentSpec(SpecModel):
         default_factory=ReplicateSpec,
     )
     metrics: MetricsSpec = field("Scoring", default_factory=MetricsSpec)
+    disturbances: DisturbanceSpec = field(
+        "Terrain and pushes that disturb every walk (default: flat ground, no push)",
+        default_factory=DisturbanceSpec,
+    )
     backend: Literal["serial", "pool", "ray"] = field("Where walks are simulated", default="pool")
     workers: int | None = field("Workers; default one per core", "1", default=None, ge=1)
     ray_address: str | None = field("Existing Ray cluster; none starts a local one", default=None)
@@ -111,6 +116,7 @@ class ExperimentSpec(SpecModel):
             raise ValueError(f"perturbation names must be unique, got {names}")
         if len(set(self.conditions)) != len(self.conditions):
             raise ValueError(f"conditions must be unique, got {list(self.conditions)}")
+        check_disturbances(self.disturbances, self.robot, self.sim, self.gait)
         return self
 
 

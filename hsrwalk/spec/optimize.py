@@ -9,6 +9,7 @@ from pydantic import model_validator
 
 from hsrwalk.spec.base import SpecModel, check_order, field, load_spec
 from hsrwalk.spec.cpg import CpgParams
+from hsrwalk.spec.disturbance import DisturbanceSpec, check_disturbances
 from hsrwalk.spec.gait import GaitSpec
 from hsrwalk.spec.replicate import ReplicateSpec
 from hsrwalk.spec.robot import RobotSpec
@@ -146,6 +147,10 @@ class OptimizeSpec(SpecModel):
         ge=0,
     )
     cpg_warmup: float = field("Open-loop CPG time before each walk", "s", default=3.6, ge=0)
+    disturbances: DisturbanceSpec = field(
+        "Terrain and pushes that disturb every walk (default: flat ground, no push)",
+        default_factory=DisturbanceSpec,
+    )
     replicates: ReplicateSpec = field(
         "K paired replicates: every candidate walks the same K micro-perturbed copies and is scored"
         " by their mean f (also a bare count); each evaluation then costs K walks",
@@ -174,6 +179,11 @@ class OptimizeSpec(SpecModel):
     ray_address: str | None = field(
         "Address of an existing Ray cluster; none starts a local one", default=None
     )
+
+    @model_validator(mode="after")
+    def _disturbed(self) -> OptimizeSpec:
+        check_disturbances(self.disturbances, self.robot, self.sim, self.gait)
+        return self
 
 
 def load_optimize(path: str | Path, overrides: dict[str, Any] | None = None) -> OptimizeSpec:

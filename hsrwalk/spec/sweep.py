@@ -23,6 +23,7 @@ from typing import Any, Literal
 from pydantic import model_validator
 
 from hsrwalk.spec.base import SpecModel, field, load_yaml, validate
+from hsrwalk.spec.disturbance import DisturbanceSpec
 from hsrwalk.spec.replicate import ReplicateSpec
 from hsrwalk.spec.walk import CONDITIONS
 
@@ -49,6 +50,10 @@ class SweepSpec(SpecModel):
         "Step length of every walk, or per condition, unless 'step_length' is swept", "m",
         default=0.04,
     )  # fmt: skip
+    disturbances: DisturbanceSpec | None = field(
+        "Terrain and pushes of every point, replacing the experiment's; none keeps the experiment's",
+        default=None,
+    )
     max_step: bool = field(
         "Also search every point's maximum step over the replicates (costs a search per point)",
         default=False,

@@ -9,6 +9,7 @@ from pydantic import model_validator
 
 from hsrwalk.spec.base import SpecModel, field, load_spec
 from hsrwalk.spec.cpg import CpgParams
+from hsrwalk.spec.disturbance import DisturbanceSpec, check_disturbances
 from hsrwalk.spec.gait import GaitSpec
 from hsrwalk.spec.robot import RobotSpec
 from hsrwalk.spec.sim import SimSpec
@@ -63,6 +64,10 @@ class WalkSpec(SpecModel):
         ge=0,
     )
     metrics: MetricsSpec = field("Scoring", default_factory=MetricsSpec)
+    disturbances: DisturbanceSpec = field(
+        "Terrain and pushes that disturb every walk (default: flat ground, no push)",
+        default_factory=DisturbanceSpec,
+    )
     posture_offsets: tuple[float, ...] = field(
         "Offsets added to the nominal joint angles at the start, joint order of the URDF (a"
         " replicate's micro-perturbation); empty for none, else 12 values",
@@ -87,6 +92,7 @@ class WalkSpec(SpecModel):
             raise ValueError(
                 f"posture_offsets must hold 0 or 12 joint offsets, got {len(self.posture_offsets)}"
             )
+        check_disturbances(self.disturbances, self.robot, self.sim, self.gait)
         return self
 
 
