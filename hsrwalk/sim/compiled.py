@@ -41,6 +41,7 @@ from hsrwalk.sim.body import TRACKER, IkBuffers, ik_buffers, track_sample
 from hsrwalk.sim.engine import BLOWUP, FALL, Engine, FallConstants, fall_test
 from hsrwalk.sim.mjnative import native_step
 from hsrwalk.sim.mujoco_engine import MujocoEngine, NativeHandle, read_state
+from hsrwalk.sim.pushes import PushSchedule, no_pushes, push_force
 from hsrwalk.sim.scoring import ScoreConstants, WalkEnd, WalkScorer, score_sample
 from hsrwalk.sim.setup import make_pattern, max_samples, settle
 from hsrwalk.sim.vertical import (
@@ -108,6 +109,16 @@ class ScoreArrays(NamedTuple):
     phase: NDArray[np.int64]
 
 
+class PushArgs(NamedTuple):
+    """The walk's pushes (:class:`~hsrwalk.sim.pushes.PushSchedule`), the ``xfrc_applied`` view
+    they are written into, the torso's body id, and the force of the sample (3,) [N]."""
+
+    schedule: PushSchedule
+    xfrc: Vec
+    torso: int
+    force: Vec
+
+
 class PatternEnd(NamedTuple):
     """The pattern's phase and step after the walk's last sample (what completed_steps reads)."""
 
@@ -125,9 +136,22 @@ def _cpg_step(k, before, c, cpg, h, loop) -> None:
 
 
 @njit(cache=True)
-def _move(row, z, c, h, ik, tracker, b, native, loop) -> bool:
-    """The COM at height ``z``, the swing sole lifted, the IK and the physics of ``row``; False
-    on an IK failure (kept in ``loop``)."""
+def _physics(k, b, native, push, loop) -> None:
+    """Sample ``k``'s physics, pushed (``xfrc_applied`` on the torso) if a push acts on it."""
+    pushed = push.schedule.start.shape[0] > 0 and push_force(
+        k, push.schedule, native.sense.quat, push.force
+    )
+    if pushed:
+        push.xfrc[push.torso, 0:3] = push.force
+    loop.limited = native_step(native.step, b.q)
+    if pushed:
+        push.xfrc[push.torso, 0:3] = 0.0
+
+
+@njit(cache=True)
+def _move(k, row, z, c, h, ik, tracker, b, native, push, loop) -> bool:
+    """The COM at height ``z``, the swing sole lifted, the IK and the physics of sample ``k``'s
+    ``row``; False on an IK failure (kept in ``loop``)."""
     if row.swing < 2:
         row.feet[row.swing].pos[2] = swing_lift(c.height, row.progress, h)
     com = np.array([row.com[0], row.com[1], z])
@@ -135,7 +159,7 @@ def _move(row, z, c, h, ik, tracker, b, native, loop) -> bool:
     if status != kernels.OK:
         loop.ik_status, loop.ik_side, loop.ik_distance = status, side, distance
         return False
-    loop.limited = native_step(native.step, b.q)
+    _physics(k, b, native, push, loop)
     return True
 
 
@@ -155,7 +179,7 @@ def _sense(k, row, c, native, score, loop) -> int:
 
 
 @njit(cache=True)
-def walk_loop(tape, c, cpg, h, loop, ik, tracker, b, native, score) -> int:
+def walk_loop(tape, c, cpg, h, loop, ik, tracker, b, native, push, score) -> int:
     """Samples ``loop.sample`` on until the tape ends or Python is needed; returns why it stopped.
 
     Args:
@@ -168,6 +192,7 @@ def walk_loop(tape, c, cpg, h, loop, ik, tracker, b, native, score) -> int:
         tracker: The :data:`~hsrwalk.sim.body.TRACKER` record.
         b: :class:`~hsrwalk.sim.body.IkBuffers`.
         native: The engine's :class:`~hsrwalk.sim.mujoco_engine.NativeHandle`.
+        push: :class:`PushArgs`.
         score: :class:`ScoreArrays`.
     """
     before, samples = tape
@@ -186,7 +211,7 @@ def walk_loop(tape, c, cpg, h, loop, ik, tracker, b, native, score) -> int:
             z = height_at(c.height, row.phase, row.t, h, cpg.z_init, cpg.z_final)
             if math.isnan(z):
                 return CLOSING
-            if not _move(row, z, c, h, ik, tracker, b, native, loop):
+            if not _move(k, row, z, c, h, ik, tracker, b, native, push, loop):
                 return IK_FAILED
             loop.resume = SENSE
         why = _sense(k, row, c, native, score, loop)
@@ -210,9 +235,16 @@ class _Walk:
     """The records :func:`walk_loop` works on, and the Python it hands back to."""
 
     def __init__(
-        self, spec: WalkSpec, world: MujocoEngine, handle: NativeHandle, tape: PatternRecorder
+        self,
+        spec: WalkSpec,
+        world: MujocoEngine,
+        handle: NativeHandle,
+        tape: PatternRecorder,
+        pushes: PushSchedule,
     ) -> None:
         self.spec, self.world, self.handle, self.tape = spec, world, handle, tape
+        xfrc = world.data.xfrc_applied
+        self.push = PushArgs(pushes, xfrc, world.mj.torso, np.zeros(3))
         height = vertical_schedule(spec)
         mg = world.mass * spec.sim.gravity
         self.scorer = WalkScorer(spec, tape.n_max, mg)
@@ -223,6 +255,7 @@ class _Walk:
         self.loop = np.zeros(1, LOOP)[0]
         s = world.sense()
         self.loop["force"] = s.left.force + s.right.force
+        handle.sense.quat[:] = s.base_quat  # what a push of sample 0 turns with
         self.ik: IkArgs = world.ik.args
         self.tracker = np.zeros(1, TRACKER)[0]
         self.tracker["p_torso"], self.tracker["com_prev"] = world.nominal.p_torso, world.nominal.com
@@ -233,7 +266,8 @@ class _Walk:
         while True:
             why = walk_loop(
                 (self.tape.before, self.tape.samples), self.c, self.cpg, self.h, self.loop,
-                self.ik, self.tracker, self.b, self.handle, ScoreArrays(*self.scorer.arrays),
+                self.ik, self.tracker, self.b, self.handle, self.push,
+                ScoreArrays(*self.scorer.arrays),
             )  # fmt: skip
             if why == CLOSING:
                 t = float(self.tape.samples[self.loop["sample"]]["t"])
@@ -281,9 +315,10 @@ class _Walk:
 
 
 def walk_compiled(
-    spec: WalkSpec, world: MujocoEngine, handle: NativeHandle
+    spec: WalkSpec, world: MujocoEngine, handle: NativeHandle, pushes: PushSchedule | None = None
 ) -> tuple[WalkScorer, WalkEnd, PatternEnd, Vec]:
-    """Settle, then walk ``spec`` in the compiled loop (``handle``: :func:`compiled_handle`).
+    """Settle, then walk ``spec`` in the compiled loop (``handle``: :func:`compiled_handle`),
+    pushed by ``pushes`` (:func:`~hsrwalk.sim.pushes.resolve_pushes`; None: no push).
 
     Returns:
         The scorer (its metrics are the walk's), how it ended, the pattern's state at the end, and
@@ -291,5 +326,6 @@ def walk_compiled(
     """
     settle(spec, world)
     pattern = make_pattern(spec, lambda s: 0.0)
-    walk = _Walk(spec, world, handle, PatternRecorder(pattern, max_samples(spec, pattern)))
+    tape = PatternRecorder(pattern, max_samples(spec, pattern))
+    walk = _Walk(spec, world, handle, tape, pushes if pushes is not None else no_pushes())
     return walk.finish(walk.run())

@@ -22,6 +22,7 @@ from hsrwalk.robot.ik import BodySolution, ComTrackingIK, standing_feet
 from hsrwalk.robot.model import RobotModel
 from hsrwalk.sim.fsr import FsrModel
 from hsrwalk.sim.sensors import Floats, FootReading, sole_readings
+from hsrwalk.sim.terrain import HeightGrid
 from hsrwalk.spec.robot import RobotSpec
 from hsrwalk.spec.sim import SimSpec
 
@@ -69,6 +70,19 @@ def nominal_posture(spec: RobotSpec, ik: ComTrackingIK) -> BodySolution:
         ) from None
 
 
+def standing_lift(robot: RobotSpec, terrain: HeightGrid) -> float:
+    """The highest ground under the nominal stance's soles (one grid cell around them) [m], at
+    least 0: the robot is put down that much higher, so that it starts on, not in, the ground."""
+    foot = robot.legs.foot
+    r = terrain.resolution
+    xs = np.arange(
+        foot.ankle_x_offset - foot.length / 2 - r, foot.ankle_x_offset + foot.length / 2 + 2 * r, r
+    )
+    half = (robot.foot_spacing + foot.width) / 2 + r
+    ys = np.arange(-half, half + r, r)
+    return max(0.0, max(terrain.height_at(float(x), float(y)) for x in xs for y in ys))
+
+
 class FallConstants(NamedTuple):
     """The fall and blow-up thresholds (``sim.fall``) as :func:`fall_test` reads them.
 
@@ -107,9 +121,13 @@ class Engine(abc.ABC):
         robot: Robot spec.
         sim: Simulation spec.
         model: Its pinocchio model (built from ``robot`` if not given).
+        terrain: The ground's heights (:mod:`hsrwalk.sim.terrain`); None for the flat plane.
 
     Attributes:
         robot_spec: The robot spec.
+        terrain: The ground's heights, or None (flat).
+        lift: How far :meth:`reset` raises the torso above the nominal posture: the highest
+            ground under the standing soles [m] (0 on flat ground).
         sim: The simulation spec.
         model: The pinocchio model (COM, inertias, kinematics).
         ik: The COM-tracking IK of the model.
@@ -119,8 +137,16 @@ class Engine(abc.ABC):
         time: Simulated time since the last reset [s].
     """
 
-    def __init__(self, robot: RobotSpec, sim: SimSpec, model: RobotModel | None = None) -> None:
+    def __init__(
+        self,
+        robot: RobotSpec,
+        sim: SimSpec,
+        model: RobotModel | None = None,
+        terrain: HeightGrid | None = None,
+    ) -> None:
         self.robot_spec = robot
+        self.terrain = terrain
+        self.lift = 0.0 if terrain is None else standing_lift(robot, terrain)
         self.sim = sim
         self.model = model or RobotModel(robot)
         self.ik = ComTrackingIK(robot, self.model)
@@ -164,6 +190,15 @@ class Engine(abc.ABC):
     @abc.abstractmethod
     def close(self) -> None:
         """Release the engine's resources."""
+
+    @abc.abstractmethod
+    def push(self, force: Vec | None) -> None:
+        """Apply ``force`` [N] (world frame) at the torso's COM on every physics step of the next
+        :meth:`step` (None: no force; the default after every step).
+
+        Args:
+            force: The force (3,) [N], or None.
+        """
 
     @property
     @abc.abstractmethod

@@ -65,6 +65,7 @@ from numpy.typing import NDArray
 from hsrwalk.errors import SpecError
 from hsrwalk.robot.sides import SIDES, prefix
 from hsrwalk.robot.urdf import generate_urdf, joint_names
+from hsrwalk.sim.terrain import HeightGrid
 from hsrwalk.spec.robot import RobotSpec
 from hsrwalk.spec.sim import SimSpec
 
@@ -76,6 +77,8 @@ IMPRATIO = 1000.0
 SERVO_IMPEDANCE = 0.9999
 #: The rigid contact's impedance (MuJoCo's default solimp is 0.9 to 0.95: harder here).
 RIGID_IMPEDANCE = 0.99
+#: Thickness of the height field's base below its lowest point [m].
+HFIELD_BASE = 0.01
 #: Impedance bounds MuJoCo accepts (mjMINIMP, mjMAXIMP).
 MIN_IMPEDANCE, MAX_IMPEDANCE = 1e-4, 0.9999
 
@@ -120,13 +123,16 @@ class MjRobot:
     free: bool
 
 
-def build_model(robot: RobotSpec, sim: SimSpec, free: bool = True) -> MjRobot:
+def build_model(
+    robot: RobotSpec, sim: SimSpec, free: bool = True, terrain: HeightGrid | None = None
+) -> MjRobot:
     """The MuJoCo model of ``robot`` on a floor, with servos and pads from ``sim``.
 
     Args:
         robot: Robot spec.
         sim: Simulation spec.
         free: Give the torso a free joint (False: the torso is bolted to the world).
+        terrain: The ground's heights (an ``hfield`` floor); None for the plane.
 
     Raises:
         SpecError: ``sim.contact.restitution`` is not 0 (MuJoCo contacts are inelastic).
@@ -140,7 +146,7 @@ def build_model(robot: RobotSpec, sim: SimSpec, free: bool = True) -> MjRobot:
     _options(spec, sim)
     if free:
         spec.body("torso").add_freejoint()
-    _add_floor(spec, sim)
+    _add_floor(spec, sim, terrain)
     pads = _add_pads(spec, robot, sim)
     _add_servos(spec, sim)
     model = spec.compile()
@@ -184,8 +190,9 @@ def _condim(sim: SimSpec) -> int:
     return 6 if k.rolling_friction > 0 else 4 if k.spinning_friction > 0 else 3
 
 
-def _add_floor(spec: mujoco.MjSpec, sim: SimSpec) -> None:
-    """The floor plane; only robot-floor contacts exist (PyBullet has no self-collision either)."""
+def _add_floor(spec: mujoco.MjSpec, sim: SimSpec, terrain: HeightGrid | None = None) -> None:
+    """The floor (a plane, or the terrain's height field); only robot-floor contacts exist
+    (PyBullet has no self-collision either)."""
     k = sim.contact
     friction = [k.lateral_friction, k.spinning_friction, k.rolling_friction]
     for geom in spec.geoms:  # the URDF's collision boxes: the torso collides, the soles do not
@@ -194,10 +201,35 @@ def _add_floor(spec: mujoco.MjSpec, sim: SimSpec) -> None:
     for side in SIDES:
         for geom in spec.body(f"{prefix(side)}_foot").geoms:
             geom.contype = 0
-    floor = spec.worldbody.add_geom(
-        name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0.0, 0.0, 1.0]
-    )
+    if terrain is None:
+        floor = spec.worldbody.add_geom(
+            name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0.0, 0.0, 1.0]
+        )
+    else:
+        floor = _add_hfield(spec, terrain)
     floor.contype, floor.conaffinity, floor.friction = 0, 1, friction
+
+
+def _add_hfield(spec: mujoco.MjSpec, grid: HeightGrid) -> mujoco.MjsGeom:
+    """The terrain as an ``hfield`` geom named ``floor``. MuJoCo's field spans +-size[0] in x and
+    +-size[1] in y about the geom, row r at y = -size[1] + r dy (the data row-major, y the row),
+    and its heights are the data (normalised to [0, 1]) times size[2] above the geom."""
+    h = grid.heights
+    nx, ny = grid.shape
+    low, top = float(h.min()), float(h.max())
+    rise = top - low
+    rx, ry = grid.half_extent
+    spec.add_hfield(
+        name="terrain",
+        size=[rx, ry, rise, HFIELD_BASE],
+        nrow=ny,
+        ncol=nx,
+        userdata=((h.T - low) / rise).ravel().tolist(),
+    )
+    cx, cy = grid.centre
+    return spec.worldbody.add_geom(
+        name="floor", type=mujoco.mjtGeom.mjGEOM_HFIELD, hfieldname="terrain", pos=[cx, cy, low]
+    )
 
 
 def _add_pads(spec: mujoco.MjSpec, robot: RobotSpec, sim: SimSpec) -> list[list[str]]:

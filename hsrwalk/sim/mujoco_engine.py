@@ -63,6 +63,7 @@ from hsrwalk.sim.mjnative import (
     native_step,
 )
 from hsrwalk.sim.sensors import soles_kernel, soles_of
+from hsrwalk.sim.terrain import HeightGrid
 from hsrwalk.spec.robot import JOINT_ORDER, RobotSpec
 from hsrwalk.spec.sim import SimSpec
 
@@ -221,20 +222,26 @@ class MujocoEngine(Engine):
         model: Its pinocchio model (built from ``robot`` if not given).
         free: Give the torso a free joint (False: bolted to the world where :meth:`reset` puts it
             at construction, for tests).
+        terrain: The ground's heights (an ``hfield``); None for the plane.
 
     Raises:
         SpecError: ``sim.gui`` is set (MuJoCo runs headless here).
     """
 
     def __init__(
-        self, robot: RobotSpec, sim: SimSpec, model: RobotModel | None = None, free: bool = True
+        self,
+        robot: RobotSpec,
+        sim: SimSpec,
+        model: RobotModel | None = None,
+        free: bool = True,
+        terrain: HeightGrid | None = None,
     ) -> None:
         if sim.gui:
             raise SpecError(
                 "sim.gui: the mujoco engine has no GUI (use engine: pybullet), got true"
             )
-        super().__init__(robot, sim, model)
-        self.mj = build_model(robot, sim, free)
+        super().__init__(robot, sim, model, terrain)
+        self.mj = build_model(robot, sim, free, terrain)
         m = self.mj.model
         self.mjmodel = m
         self.data = mujoco.MjData(m)
@@ -256,6 +263,7 @@ class MujocoEngine(Engine):
             else np.empty(0)
         )
         self._limited: tuple[float, Vec] | None = None  # (time, servo torques) of a limited step
+        self._pushed = False  # whether xfrc_applied holds a push
         if not free:
             # where reset() will hold it: the nominal torso pose
             m.body_pos[self.mj.torso] = self.nominal.p_torso
@@ -299,9 +307,12 @@ class MujocoEngine(Engine):
         q = self.nominal.q if q is None else q
         p = self.nominal.p_torso if p_torso is None else p_torso
         m, d = self.mjmodel, self.data
-        mujoco.mj_resetData(m, d)
+        mujoco.mj_resetData(m, d)  # xfrc_applied too
+        self._pushed = False
         if self.mj.free:
             d.qpos[0:3] = p
+            if self.terrain is not None:
+                d.qpos[2] += self.lift
             d.qpos[3:7] = (1.0, 0.0, 0.0, 0.0)
         d.qpos[self.mj.qpos] = q
         self._goal[:] = q
@@ -327,6 +338,19 @@ class MujocoEngine(Engine):
         if self._native is None or wrapped or self.fsr is not None or not self.mj.free:
             return None
         return NativeHandle(self._native, self._sense_args(np.empty((2, 8)), np.empty(3)))
+
+    def push(self, force: Vec | None) -> None:
+        """Apply ``force`` [N] at the torso's COM through the next :meth:`step` (``xfrc_applied``,
+        which MuJoCo applies at the body's COM; see :meth:`Engine.push`)."""
+        if force is not None:
+            self.data.xfrc_applied[self.mj.torso, 0:3] = force
+            self._pushed = True
+
+    def _unpush(self) -> None:
+        """Clear a push after the step it acted on."""
+        if self._pushed:
+            self.data.xfrc_applied[self.mj.torso, 0:3] = 0.0
+            self._pushed = False
 
     def advance_clock(self, samples: int, last_limited: int) -> None:
         """Account for ``samples`` control samples a compiled loop stepped through the handle:
@@ -356,6 +380,7 @@ class MujocoEngine(Engine):
             start = self._target if self.sim.interpolate_targets else end
             self._python_steps(start + self._fractions[:, None] * (end - start))
             self._target[:] = end
+        self._unpush()
         self._tick()
 
     def _limited_at(self, last: int) -> None:

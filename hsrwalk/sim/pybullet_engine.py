@@ -26,6 +26,7 @@ from hsrwalk.robot.sides import SIDES, prefix
 from hsrwalk.robot.urdf import generate_urdf, joint_names
 from hsrwalk.sim.engine import Engine, Sensing
 from hsrwalk.sim.sensors import FootReading
+from hsrwalk.sim.terrain import HeightGrid
 from hsrwalk.spec.robot import JOINT_ORDER, RobotSpec
 from hsrwalk.spec.sim import SimSpec
 
@@ -41,10 +42,17 @@ class PybulletEngine(Engine):
         robot: Robot spec.
         sim: Simulation spec.
         model: Its pinocchio model (built from ``robot`` if not given).
+        terrain: The ground's heights (a height field); None for the plane.
     """
 
-    def __init__(self, robot: RobotSpec, sim: SimSpec, model: RobotModel | None = None) -> None:
-        super().__init__(robot, sim, model)
+    def __init__(
+        self,
+        robot: RobotSpec,
+        sim: SimSpec,
+        model: RobotModel | None = None,
+        terrain: HeightGrid | None = None,
+    ) -> None:
+        super().__init__(robot, sim, model, terrain)
         # PyBullet places a base by its inertial frame, not its link frame
         t = robot.torso
         self._com_offset = np.array([t.com_x, t.com_y, t.com_height])
@@ -62,8 +70,8 @@ class PybulletEngine(Engine):
             deterministicOverlappingPairs=1,
         )
         c.setGravity(0.0, 0.0, -sim.gravity)
-        plane = c.createCollisionShape(pybullet.GEOM_PLANE)
-        self.plane = c.createMultiBody(0, plane)
+        self.plane = self._ground() if terrain is not None else self._plane()
+        self._push: list[float] | None = None
         with tempfile.TemporaryDirectory(prefix="hsrwalk-") as tmp:
             urdf = Path(tmp) / f"{robot.name}.urdf"
             urdf.write_text(generate_urdf(robot), encoding="utf-8")
@@ -91,6 +99,30 @@ class PybulletEngine(Engine):
             self._set_contact(self.body, link, sole=True)
         self._set_contact(self.plane, -1, sole=False)
         self.reset()
+
+    def _plane(self) -> int:
+        """The flat floor (z = 0)."""
+        c = self.client
+        return int(c.createMultiBody(0, c.createCollisionShape(pybullet.GEOM_PLANE)))
+
+    def _ground(self) -> int:
+        """The terrain's height field. Bullet puts node (i, j) at ``data[i + j * nx]`` and centres
+        the field on its origin, heights too (on the mid-height of their min and max), so the body
+        goes to the grid's centre at that mid-height."""
+        grid, c = self.terrain, self.client
+        assert grid is not None
+        h = grid.heights
+        nx, ny = grid.shape
+        shape = c.createCollisionShape(
+            pybullet.GEOM_HEIGHTFIELD,
+            meshScale=[grid.resolution, grid.resolution, 1.0],
+            heightfieldData=h.ravel(order="F").tolist(),
+            numHeightfieldRows=nx,
+            numHeightfieldColumns=ny,
+        )
+        cx, cy = grid.centre
+        mid = (float(h.max()) + float(h.min())) / 2
+        return int(c.createMultiBody(0, shape, basePosition=[cx, cy, mid]))
 
     def _set_contact(self, body: int, link: int, sole: bool) -> None:
         """Friction on soles and ground; in the compliant model the pads on the soles.
@@ -129,6 +161,8 @@ class PybulletEngine(Engine):
             self.fsr.reset(fsr_seed)
         q = self.nominal.q if q is None else q
         p = self.nominal.p_torso if p_torso is None else p_torso
+        if self.terrain is not None:
+            p = p + np.array([0.0, 0.0, self.lift])
         c = self.client
         c.resetBasePositionAndOrientation(
             self.body, (p + self._com_offset).tolist(), [0.0, 0.0, 0.0, 1.0]
@@ -138,6 +172,19 @@ class PybulletEngine(Engine):
             c.resetJointState(self.body, j, float(angle), 0.0)
         self._target = [float(v) for v in q]
         self.time = 0.0
+
+    def push(self, force: Vec | None) -> None:
+        """Apply ``force`` [N] at the torso's COM through the next :meth:`step` (see
+        :meth:`Engine.push`); Bullet clears external forces after every physics step, so the step
+        applies it again before each."""
+        self._push = None if force is None else [float(v) for v in force]
+
+    def _apply_push(self) -> None:
+        """The push at the torso's COM (the base's inertial frame, in the world frame)."""
+        pos, _ = pybullet.getBasePositionAndOrientation(self.body, physicsClientId=self.cid)
+        pybullet.applyExternalForce(
+            self.body, -1, self._push, pos, pybullet.WORLD_FRAME, physicsClientId=self.cid
+        )
 
     @property
     def q_target(self) -> Vec:
@@ -179,7 +226,10 @@ class PybulletEngine(Engine):
                     velocityGains=kd,
                     physicsClientId=cid,
                 )
+            if self._push is not None:
+                self._apply_push()
             step(physicsClientId=cid)
+        self._push = None
         self._target = end
         self.time += n * self.sim.time_step
 

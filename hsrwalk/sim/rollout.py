@@ -27,9 +27,11 @@ from hsrwalk.errors import HsrwalkError, InfeasibleCommandError, WorkspaceBounda
 from hsrwalk.gait.mwpg import CommandEvent, Mwpg
 from hsrwalk.sim import compiled
 from hsrwalk.sim.body import BodyTracker
-from hsrwalk.sim.engine import Engine
+from hsrwalk.sim.engine import Engine, Sensing
+from hsrwalk.sim.pushes import PushSchedule, push_force, resolve_pushes
 from hsrwalk.sim.scoring import WalkEnd, WalkMetrics, WalkScorer
 from hsrwalk.sim.setup import make_pattern, max_samples, settle
+from hsrwalk.sim.terrain import height_grid
 from hsrwalk.sim.tracing import TraceWriter
 from hsrwalk.sim.vertical import vertical_schedule
 from hsrwalk.sim.world import make_world
@@ -83,20 +85,37 @@ def rollout(spec: WalkSpec, keep_trace: bool = True, world: Engine | None = None
         The metrics, trace and command events.
     """
     own = world is None
-    w = world or make_world(spec.robot, spec.sim)
+    w = world or make_world(spec.robot, spec.sim, terrain=height_grid(spec.disturbances))
+    pushes = resolve_pushes(spec)
     try:
         handle = compiled.compiled_handle(spec, w, keep_trace)
         if handle is not None:
             assert isinstance(w, compiled.MujocoEngine)
-            scorer, end, pattern, rows = compiled.walk_compiled(spec, w, handle)
+            scorer, end, pattern, rows = compiled.walk_compiled(spec, w, handle, pushes)
             return Rollout(scorer.metrics(pattern, end, rows), None, [], rows)
-        return _walk(spec, w, keep_trace)
+        return _walk(spec, w, keep_trace, pushes)
     finally:
         if own:
             w.close()
 
 
-def _walk(spec: WalkSpec, world: Engine, keep_trace: bool) -> Rollout:
+class Pusher:
+    """The pushes of a walk, handed to the engine before each control sample they act on."""
+
+    def __init__(self, schedule: PushSchedule) -> None:
+        self.schedule, self.force = schedule, np.zeros(3)
+
+    def apply(self, k: int, world: Engine, sensed: Sensing) -> Vec | None:
+        """Push ``world`` through sample ``k`` if a push acts on it; returns the force [N]."""
+        if self.schedule.empty or not push_force(k, self.schedule, sensed.base_quat, self.force):
+            return None
+        world.push(self.force.copy())
+        return self.force
+
+
+def _walk(
+    spec: WalkSpec, world: Engine, keep_trace: bool, pushes: PushSchedule | None = None
+) -> Rollout:
     settle(spec, world)
     mg = world.mass * spec.sim.gravity
     height = vertical_schedule(spec)
@@ -106,6 +125,7 @@ def _walk(spec: WalkSpec, world: Engine, keep_trace: bool) -> Rollout:
     scorer = WalkScorer(spec, n_max, mg)
     trace = TraceWriter(n_max) if keep_trace else None
     body = BodyTracker(world)
+    pusher = Pusher(resolve_pushes(spec) if pushes is None else pushes)
     sensed = world.sense()
     end = WalkEnd()
     while not pattern.done and scorer.k < n_max:
@@ -124,6 +144,7 @@ def _walk(spec: WalkSpec, world: Engine, keep_trace: bool) -> Rollout:
         except HsrwalkError as exc:
             end.error = str(exc)
             break
+        pusher.apply(scorer.k, world, sensed)
         world.step(sol.q)
         sensed = world.sense()
         grf_error = scorer.add(pattern.row, sensed)

@@ -37,8 +37,9 @@ MAX_TERRAIN_HEIGHT = 0.05
 class GridSpec(SpecModel):
     """The rectangle of ground a non-flat terrain covers, and its grid's spacing.
 
-    The grid spans x in [x_min, x_min + length] and y in [-width / 2, width / 2]; beyond it the
-    ground continues at the grid's edge height (a flat margin in both engines).
+    The grid spans x in [x_min, x_min + length] and y in [-width / 2, width / 2]; there is no
+    ground beyond it, so it must hold the whole walk (the default 2 m ahead holds seven 16 cm
+    steps with room to spare).
     """
 
     resolution: float = field("Spacing of the grid's heights in x and y", "m", default=0.005,
