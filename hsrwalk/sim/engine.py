@@ -11,6 +11,7 @@ the fall and blow-up tests (:func:`fall_test`, which the compiled walk loop call
 from __future__ import annotations
 
 import abc
+import math
 from typing import NamedTuple
 
 import numpy as np
@@ -22,7 +23,7 @@ from hsrwalk.robot.ik import BodySolution, ComTrackingIK, standing_feet
 from hsrwalk.robot.model import RobotModel
 from hsrwalk.sim.fsr import FsrModel
 from hsrwalk.sim.sensors import Floats, FootReading, sole_readings
-from hsrwalk.sim.terrain import HeightGrid
+from hsrwalk.sim.terrain import HeightGrid, ground_plane
 from hsrwalk.spec.robot import RobotSpec
 from hsrwalk.spec.sim import SimSpec
 
@@ -70,17 +71,45 @@ def nominal_posture(spec: RobotSpec, ik: ComTrackingIK) -> BodySolution:
         ) from None
 
 
-def standing_lift(robot: RobotSpec, terrain: HeightGrid) -> float:
-    """The highest ground under the nominal stance's soles (one grid cell around them) [m], at
-    least 0: the robot is put down that much higher, so that it starts on, not in, the ground."""
-    foot = robot.legs.foot
-    r = terrain.resolution
-    xs = np.arange(
-        foot.ankle_x_offset - foot.length / 2 - r, foot.ankle_x_offset + foot.length / 2 + 2 * r, r
-    )
-    half = (robot.foot_spacing + foot.width) / 2 + r
-    ys = np.arange(-half, half + r, r)
-    return max(0.0, max(terrain.height_at(float(x), float(y)) for x in xs for y in ys))
+class StartPose(NamedTuple):
+    """Where the robot stands at rest on a terrain: the nominal posture turned by ``rotation``
+    about ``pivot`` (on the sole plane, under the stance's centre) and raised by ``rise``, so that
+    its soles lie on the ground's best-fit plane under them.
+
+    Attributes:
+        rotation: Rotation taking the vertical to the plane's normal (3, 3).
+        quat: The same rotation (x, y, z, w).
+        pivot: The point it turns about [m].
+        rise: The plane's height at the pivot [m].
+    """
+
+    rotation: Vec
+    quat: Vec
+    pivot: Vec
+    rise: float
+
+    def place(self, p_torso: Vec) -> Vec:
+        """The torso origin [m] of a nominal torso origin ``p_torso`` [m]."""
+        return self.rotation @ (p_torso - self.pivot) + self.pivot + np.array([0, 0, self.rise])
+
+
+def start_pose(robot: RobotSpec, terrain: HeightGrid) -> StartPose:
+    """The pose in which the nominal stance's soles lie on the terrain's plane under them (its
+    least-squares fit over the soles' rectangle, one grid cell around)."""
+    foot, r = robot.legs.foot, terrain.resolution
+    xc = foot.ankle_x_offset
+    half_y = (robot.foot_spacing + foot.width) / 2 + r
+    x = (xc - foot.length / 2 - r, xc + foot.length / 2 + r)
+    h0, gx, gy = ground_plane(terrain, x, (-half_y, half_y))
+    n = np.array([-gx, -gy, 1.0]) / math.sqrt(gx * gx + gy * gy + 1.0)
+    axis = np.cross([0.0, 0.0, 1.0], n)
+    sin, cos = float(np.linalg.norm(axis)), float(n[2])
+    angle = math.atan2(sin, cos)
+    u = axis / sin if sin > 0 else np.zeros(3)
+    K = np.array([[0, -u[2], u[1]], [u[2], 0, -u[0]], [-u[1], u[0], 0]])
+    R = np.eye(3) + math.sin(angle) * K + (1 - math.cos(angle)) * K @ K
+    quat = np.array([*(u * math.sin(angle / 2)), math.cos(angle / 2)])
+    return StartPose(R, quat, np.array([xc, 0.0, 0.0]), h0 + gx * xc)
 
 
 class FallConstants(NamedTuple):
@@ -126,8 +155,8 @@ class Engine(abc.ABC):
     Attributes:
         robot_spec: The robot spec.
         terrain: The ground's heights, or None (flat).
-        lift: How far :meth:`reset` raises the torso above the nominal posture: the highest
-            ground under the standing soles [m] (0 on flat ground).
+        start: Where :meth:`reset` puts the robot on the terrain (None on flat ground: the
+            nominal posture).
         sim: The simulation spec.
         model: The pinocchio model (COM, inertias, kinematics).
         ik: The COM-tracking IK of the model.
@@ -146,7 +175,7 @@ class Engine(abc.ABC):
     ) -> None:
         self.robot_spec = robot
         self.terrain = terrain
-        self.lift = 0.0 if terrain is None else standing_lift(robot, terrain)
+        self.start = None if terrain is None else start_pose(robot, terrain)
         self.sim = sim
         self.model = model or RobotModel(robot)
         self.ik = ComTrackingIK(robot, self.model)

@@ -205,9 +205,24 @@ def _add_floor(spec: mujoco.MjSpec, sim: SimSpec, terrain: HeightGrid | None = N
         floor = spec.worldbody.add_geom(
             name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0.0, 0.0, 1.0]
         )
+    elif terrain.plane is not None:
+        floor = _add_incline(spec, terrain.plane)
     else:
         floor = _add_hfield(spec, terrain)
     floor.contype, floor.conaffinity, floor.friction = 0, 1, friction
+
+
+def _add_incline(spec: mujoco.MjSpec, plane: tuple[float, float, float]) -> mujoco.MjsGeom:
+    """An inclined plane ``h = h0 + gx x + gy y`` as a plane geom named ``floor`` (its normal
+    turned from the vertical to (-gx, -gy, 1))."""
+    h0, gx, gy = plane
+    n = np.array([-gx, -gy, 1.0]) / np.sqrt(gx * gx + gy * gy + 1.0)
+    quat = np.zeros(4)
+    mujoco.mju_quatZ2Vec(quat, n)
+    return spec.worldbody.add_geom(
+        name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0.0, 0.0, 1.0],
+        pos=[0.0, 0.0, h0], quat=quat.tolist(),
+    )  # fmt: skip
 
 
 def _add_hfield(spec: mujoco.MjSpec, grid: HeightGrid) -> mujoco.MjsGeom:

@@ -311,9 +311,11 @@ class MujocoEngine(Engine):
         self._pushed = False
         if self.mj.free:
             d.qpos[0:3] = p
-            if self.terrain is not None:
-                d.qpos[2] += self.lift
             d.qpos[3:7] = (1.0, 0.0, 0.0, 0.0)
+            if self.start is not None:  # on the terrain's plane
+                d.qpos[0:3] = self.start.place(p)
+                x, y, z, w = self.start.quat
+                d.qpos[3:7] = (w, x, y, z)
         d.qpos[self.mj.qpos] = q
         self._goal[:] = q
         self._target[:] = q

@@ -161,12 +161,14 @@ class PybulletEngine(Engine):
             self.fsr.reset(fsr_seed)
         q = self.nominal.q if q is None else q
         p = self.nominal.p_torso if p_torso is None else p_torso
-        if self.terrain is not None:
-            p = p + np.array([0.0, 0.0, self.lift])
         c = self.client
-        c.resetBasePositionAndOrientation(
-            self.body, (p + self._com_offset).tolist(), [0.0, 0.0, 0.0, 1.0]
-        )
+        if self.start is None:
+            c.resetBasePositionAndOrientation(
+                self.body, (p + self._com_offset).tolist(), [0.0, 0.0, 0.0, 1.0]
+            )
+        else:  # on the terrain's plane; PyBullet places the base by its COM
+            at = self.start.place(p) + self.start.rotation @ self._com_offset
+            c.resetBasePositionAndOrientation(self.body, at.tolist(), self.start.quat.tolist())
         c.resetBaseVelocity(self.body, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
         for j, angle in zip(self.joints, q, strict=True):
             c.resetJointState(self.body, j, float(angle), 0.0)

@@ -10,7 +10,11 @@ grid: the engines keep their plane, so that such a walk is bit for bit a flat on
 - ``rough``: white noise (seeded) smoothed by a Gaussian of ``correlation_length``, scaled so that
   the largest height magnitude is ``amplitude``, and faded in along x from 0 where the robot stands
   (x < :data:`CLEAR_START`) over one correlation length, so that it starts on level ground;
-- ``slope``: ``x tan(theta)`` (``sagittal``) or ``y tan(theta)`` (``lateral``);
+- ``slope``: ``x tan(theta)`` (``sagittal``) or ``y tan(theta)`` (``lateral``); the grid keeps
+  the plane it samples (:attr:`HeightGrid.plane`), which MuJoCo builds as an inclined plane (its
+  ``hfield`` collides a pad sphere with each triangular prism the pad touches, so that a pad on a
+  shared edge gets two contacts and an edge's normal: the slope check's m g cos(theta) is then
+  1 % off at 12 degrees);
 - ``step``: 0 before ``distance`` along x and ``height`` from the first node at or past it on.
 """
 
@@ -45,12 +49,15 @@ class HeightGrid:
         x0: x of node (0, 0) [m].
         y0: y of node (0, 0) [m].
         resolution: Node spacing in x and y [m].
+        plane: (h0 [m], gx [1], gy [1]) when the heights are the plane ``h0 + gx x + gy y``
+            (a slope), else None.
     """
 
     heights: Vec
     x0: float
     y0: float
     resolution: float
+    plane: tuple[float, float, float] | None = None
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -130,4 +137,33 @@ def height_grid(d: DisturbanceSpec) -> HeightGrid | None:
     t = d.terrain
     if d.flat or not isinstance(t, GridSpec):
         return None
-    return HeightGrid(_heights(t), t.x_min, -t.width / 2, t.resolution)
+    plane = None
+    if isinstance(t, SlopeTerrain):
+        tan = math.tan(math.radians(t.angle_deg))
+        plane = (0.0, tan, 0.0) if t.axis == "sagittal" else (0.0, 0.0, tan)
+    return HeightGrid(_heights(t), t.x_min, -t.width / 2, t.resolution, plane)
+
+
+def ground_plane(
+    grid: HeightGrid, x: tuple[float, float], y: tuple[float, float]
+) -> tuple[float, float, float]:
+    """The least-squares plane ``h = h0 + gx x + gy y`` of the grid's nodes in a rectangle.
+
+    Args:
+        grid: The heights.
+        x: The rectangle's x range [m].
+        y: Its y range [m].
+
+    Returns:
+        (h0 [m], gx [1], gy [1]).
+    """
+    nx, ny = grid.shape
+    xs = grid.x0 + grid.resolution * np.arange(nx)
+    ys = grid.y0 + grid.resolution * np.arange(ny)
+    i = (xs >= x[0]) & (xs <= x[1])
+    j = (ys >= y[0]) & (ys <= y[1])
+    X, Y = np.meshgrid(xs[i], ys[j], indexing="ij")
+    H = grid.heights[np.ix_(i, j)]
+    A = np.column_stack([np.ones(X.size), X.ravel(), Y.ravel()])
+    (h0, gx, gy), *_ = np.linalg.lstsq(A, H.ravel(), rcond=None)
+    return float(h0), float(gx), float(gy)
