@@ -1,0 +1,166 @@
+"""Pushes and the disturbances' zero: a free body pushed by an impulse J changes its velocity by
+J / m (within 2 %) in both engines; a torso-frame push turns with the torso; a push anchored to a
+step starts on that step's phase; and a zero terrain or a zero-impulse push walks bit for bit like
+flat ground without a push (in both engines, and in MuJoCo's compiled loop as in its Python one)."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from hsrwalk.gait.kernels import DOUBLE_SUPPORT, SINGLE_SUPPORT
+from hsrwalk.sim.engine import Engine
+from hsrwalk.sim.mujoco_engine import MujocoEngine
+from hsrwalk.sim.pushes import PushSchedule, push_force, resolve_pushes
+from hsrwalk.sim.rollout import _walk, rollout
+from hsrwalk.sim.terrain import height_grid
+from hsrwalk.sim.world import make_world
+from hsrwalk.spec import SimSpec, validate
+from hsrwalk.spec.walk import WalkSpec, load_walk
+
+from .conftest import ROOT
+
+ENGINES = ["pybullet", "mujoco"]
+WALK = ROOT / "experiments" / "walk.yaml"
+PUSH = {"step": 1, "phase": 0.5, "direction": [0, 1, 0], "impulse": 0.4, "duration": 0.1}
+
+
+def _com(world: Engine) -> np.ndarray:
+    """The whole robot's COM [m]."""
+    if isinstance(world, MujocoEngine):
+        return np.array(world.data.subtree_com[world.mj.torso])
+    import pybullet
+
+    cid, body = world.cid, world.body  # type: ignore[attr-defined]
+    pos, _ = pybullet.getBasePositionAndOrientation(body, physicsClientId=cid)
+    total = np.array(pos) * pybullet.getDynamicsInfo(body, -1, physicsClientId=cid)[0]
+    for j in range(pybullet.getNumJoints(body, physicsClientId=cid)):
+        m = pybullet.getDynamicsInfo(body, j, physicsClientId=cid)[0]
+        total += m * np.array(pybullet.getLinkState(body, j, physicsClientId=cid)[0])
+    return total / world.mass
+
+
+def _com_speed(world: Engine, samples: int) -> np.ndarray:
+    """The COM's mean velocity over ``samples`` unpushed control samples [m/s]."""
+    before = _com(world)
+    for _ in range(samples):
+        world.step(world.nominal.q)
+    return (_com(world) - before) / (samples * world.sim.control_period)
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_free_body_takes_the_impulse(robot_spec, engine):
+    """Held in its posture 1 m above the ground, the robot falls freely; a horizontal push of
+    impulse J over 20 samples changes its COM's velocity by J / m (within 2 %), and nothing
+    along the other horizontal axis."""
+    sim = validate(SimSpec, {"engine": engine})
+    J, n = 0.5, 20
+    with make_world(robot_spec, sim) as w:
+        w.reset(p_torso=w.nominal.p_torso + np.array([0.0, 0.0, 1.0]))
+        v0 = _com_speed(w, 4)
+        force = np.array([0.0, J / (n * sim.control_period), 0.0])
+        for _ in range(n):
+            w.push(force)
+            w.step(w.nominal.q)
+        dv = _com_speed(w, 4) - v0
+        assert w.sense().base_pos[2] > 0.5  # still in the air
+    assert dv[1] == pytest.approx(J / w.mass, rel=0.02)
+    assert abs(dv[0]) < 0.02 * J / w.mass
+
+
+def test_torso_frame_push_turns_with_the_torso():
+    """A torso-frame push along x, the torso yawed 90 degrees, pushes along world y; a world-frame
+    push does not turn; the force acts on samples [start, start + span) only."""
+    s = PushSchedule(
+        np.array([3, 3]), np.array([2, 2]), np.array([[2.0, 0, 0], [0, 0, 1.0]]),
+        np.array([True, False]),
+    )  # fmt: skip
+    yaw = np.array([0.0, 0.0, math.sin(math.pi / 4), math.cos(math.pi / 4)])
+    out = np.zeros(3)
+    assert push_force(4, s, yaw, out)
+    assert out == pytest.approx([0.0, 2.0, 1.0], abs=1e-12)
+    assert not push_force(5, s, yaw, out) and not push_force(2, s, yaw, out)
+    assert np.all(out == 0.0)
+
+
+def _walk_spec(engine: str, disturbances: dict, **more: object) -> WalkSpec:
+    over = {"sim.engine": engine, "gait.n_steps": 3, "condition": "cpg-feedback", **more}
+    return load_walk(WALK, {**over, "disturbances": disturbances})
+
+
+def test_anchors_resolve_to_their_phase():
+    """A push anchored to step k's single (double) support at phase p starts on the first sample
+    of that phase with progress >= p; its span is duration / T samples and its force J / (n T);
+    the last single and double supports resolve."""
+    pushes = [
+        {**PUSH, "step": 2, "phase": 0.25},
+        {**PUSH, "step": 1, "support": "double", "phase": 0.5, "duration": 0.0124},
+        {**PUSH, "step": None, "time": 1.5},
+    ]
+    spec = _walk_spec("pybullet", {"pushes": pushes})
+    s = resolve_pushes(spec)
+    from hsrwalk.gait.tape import PatternRecorder
+    from hsrwalk.sim.setup import make_pattern, max_samples
+
+    pattern = make_pattern(spec, lambda x: 0.0)
+    tape = PatternRecorder(pattern, max_samples(spec, pattern))
+    tape.extend(tape.n_max)
+    rows = tape.samples
+    k = int(s.start[0])
+    assert (rows[k]["phase"], rows[k]["step"]) == (SINGLE_SUPPORT, 2)
+    assert rows[k]["progress"] >= 0.25 > rows[k - 1]["progress"]
+    k = int(s.start[1])
+    assert (rows[k]["phase"], rows[k]["step"]) == (DOUBLE_SUPPORT, 1)
+    assert rows[k]["progress"] >= 0.5 > rows[k - 1]["progress"]
+    assert rows[int(s.start[2])]["t"] >= 1.5 > rows[int(s.start[2]) - 1]["t"]
+    assert list(s.span) == [20, 2, 20]
+    assert s.force[1] == pytest.approx([0.0, 0.4 / 0.01, 0.0])
+
+
+def _fingerprint(spec: WalkSpec) -> str:
+    """The walk's metrics and (PyBullet) its trace, as text."""
+    r = rollout(spec, keep_trace=spec.sim.engine == "pybullet")
+    trace = "" if r.trace is None else r.trace.to_json()
+    return json.dumps(r.metrics.to_dict(), default=str) + trace
+
+
+ZEROS = {
+    "rough of amplitude 0": {
+        "terrain": {"kind": "rough", "amplitude": 0.0, "correlation_length": 0.05}
+    },
+    "slope of 0 deg": {"terrain": {"kind": "slope", "angle_deg": 0.0}},
+    "step of 0 m": {"terrain": {"kind": "step", "height": 0.0, "distance": 0.2}},
+    "push of 0 N s": {"pushes": [{**PUSH, "impulse": 0.0}]},
+}
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_zero_disturbances_walk_like_none(engine):
+    """Every zero disturbance gives the undisturbed walk, bit for bit; a real push changes it."""
+    plain = _fingerprint(_walk_spec(engine, {}))
+    for name, zero in ZEROS.items():
+        assert _fingerprint(_walk_spec(engine, zero)) == plain, name
+    assert _fingerprint(_walk_spec(engine, {"pushes": [PUSH]})) != plain
+
+
+@pytest.mark.parametrize(
+    "disturbances",
+    [
+        {"pushes": [{**PUSH, "frame": "torso"}]},
+        {"terrain": {"kind": "rough", "amplitude": 0.003, "correlation_length": 0.05}},
+    ],
+)
+def test_compiled_walk_is_pushed_like_the_python_one(disturbances):
+    """MuJoCo's compiled walk on a terrain and with a push is the Python loop's, bit for bit."""
+    spec = _walk_spec("mujoco", disturbances)
+    w = MujocoEngine(spec.robot, spec.sim, terrain=height_grid(spec.disturbances))
+    a = rollout(spec, keep_trace=False, world=w)
+    state = w.data.qpos.tobytes()
+    b = _walk(spec, w, False)
+    assert json.dumps(a.metrics.to_dict(), default=str) == json.dumps(
+        b.metrics.to_dict(), default=str
+    )
+    assert w.data.qpos.tobytes() == state
