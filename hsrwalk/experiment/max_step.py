@@ -187,3 +187,14 @@ class ReplicatedSearch:
             for k in sorted(self.completed)
             if len(self.completed[k]) == self.n
         }
+
+    def non_monotone(self) -> list[int]:
+        """The replicates whose outcomes are not monotone (one completed a grid step above one it
+        failed): the assumption of the search fails for them, and their maxima are suspect."""
+        out = []
+        for r in range(self.n):
+            walked = sorted((k, d[r]) for k, d in self.completed.items() if r in d)
+            failed = [k for k, ok in walked if not ok]
+            if failed and any(ok and k > failed[0] for k, ok in walked):
+                out.append(r)
+        return out

@@ -31,10 +31,12 @@ from hsrwalk.experiment.layout import walk_dir_name
 from hsrwalk.experiment.lock import claim_run_dir
 from hsrwalk.experiment.max_step import GridSearch, ReplicatedSearch, worked
 from hsrwalk.experiment.replicates import Replicate, draws_table, perturbed, replicates
+from hsrwalk.experiment.robustness import Key, robustness_table, search_robustness, write_robustness
 from hsrwalk.experiment.tasks import run_walks
 from hsrwalk.io import atomic_write, atomic_write_json
 from hsrwalk.optim.evaluators import Evaluator, make_evaluator
 from hsrwalk.spec.experiment import ExperimentSpec, MaxStepSpec, Perturbation
+from hsrwalk.spec.robustness import RobustnessTest
 from hsrwalk.spec.walk import WalkSpec
 
 #: f by gait phase (:mod:`hsrwalk.sim.phases`) and the CPG's lag behind the gait, per walk.
@@ -238,6 +240,43 @@ def _run(
     done, dirs = _walk_finals(spec, out, runner, plan, reps, progress)
     table = result_table(spec, plan, searches, done, dirs)
     write_results(out, spec, table, searches)
+    if spec.robustness is not None:
+        run_robustness(spec, out, runner, reps, progress)
+    return table
+
+
+def disturbed_walk(
+    spec: ExperimentSpec, key: Key, test: RobustnessTest, value: float, rep: Replicate
+) -> WalkSpec:
+    """The walk of a robustness search's key (perturbation, condition, test) and replicate under
+    ``test`` at magnitude ``value`` (N*s or m), at the robustness step length."""
+    rob = spec.robustness
+    assert rob is not None
+    step = rob.step_length if rob.step_length is not None else spec.gait.command.step_length
+    disturbed = spec.model_copy(update={"disturbances": test.disturbance(spec.disturbances, value)})
+    pert = next(p for p in spec.perturbations if p.name == key[0])
+    return walk_spec(disturbed, pert, key[1], step, rep)
+
+
+def run_robustness(
+    spec: ExperimentSpec,
+    out: Path,
+    runner: Runner,
+    reps: list[Replicate],
+    progress: Progress | None,
+) -> pd.DataFrame:
+    """The robustness protocol (:mod:`hsrwalk.experiment.robustness`) into ``out``; returns
+    ``robustness.csv``'s table."""
+    assert spec.robustness is not None
+    searches = search_robustness(
+        spec,
+        lambda specs: runner.walks(specs, [None] * len(specs)),
+        lambda key, test, value, r: disturbed_walk(spec, key, test, value, reps[r]),
+        len(reps),
+        progress,
+    )
+    table = robustness_table(spec.robustness, searches)
+    write_robustness(out, table, spec.replicates.seed)
     return table
 
 

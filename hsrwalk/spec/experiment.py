@@ -13,6 +13,7 @@ from hsrwalk.spec.disturbance import DisturbanceSpec, check_disturbances
 from hsrwalk.spec.gait import GaitSpec
 from hsrwalk.spec.replicate import ReplicateSpec
 from hsrwalk.spec.robot import RobotSpec
+from hsrwalk.spec.robustness import RobustnessSpec
 from hsrwalk.spec.sim import SimSpec
 from hsrwalk.spec.walk import Condition, MetricsSpec
 
@@ -104,6 +105,11 @@ class ExperimentSpec(SpecModel):
         "Terrain and pushes that disturb every walk (default: flat ground, no push)",
         default_factory=DisturbanceSpec,
     )
+    robustness: RobustnessSpec | None = field(
+        "The largest disturbances each condition survives (pushes, rough ground, a height step);"
+        " none: not searched",
+        default=None,
+    )
     backend: Literal["serial", "pool", "ray"] = field("Where walks are simulated", default="pool")
     workers: int | None = field("Workers; default one per core", "1", default=None, ge=1)
     ray_address: str | None = field("Existing Ray cluster; none starts a local one", default=None)
@@ -117,7 +123,18 @@ class ExperimentSpec(SpecModel):
         if len(set(self.conditions)) != len(self.conditions):
             raise ValueError(f"conditions must be unique, got {list(self.conditions)}")
         check_disturbances(self.disturbances, self.robot, self.sim, self.gait)
+        self._robustness_anchors()
         return self
+
+    def _robustness_anchors(self) -> None:
+        """A push test anchored past the walk's last step is refused, naming the test's field."""
+        for i, t in enumerate(self.robustness.tests if self.robustness else ()):
+            last = self.gait.n_steps - (1 if t.support == "single" else 2)
+            if t.kind == "push" and t.step > last:
+                raise ValueError(
+                    f"robustness.tests.{i}.step: past the walk's last {t.support} support "
+                    f"(gait.n_steps = {self.gait.n_steps}: at most {last}), got {t.step}"
+                )
 
 
 def load_experiment(path: str | Path, overrides: dict[str, Any] | None = None) -> ExperimentSpec:

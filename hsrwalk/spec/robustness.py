@@ -1,0 +1,118 @@
+"""The robustness spec: which largest survived disturbances ``run-experiment`` searches.
+
+Example::
+
+    robustness:
+      step_length: 0.04            # m, every robustness walk's
+      tests:
+        - {name: lateral-push, kind: push, direction: [0, 1, 0], step: 3, phase: 0.5,
+           low: 0, high: 2.0, resolution: 0.05}                 # impulse grid [N s]
+        - {name: rough, kind: rough, low: 0, high: 0.02, resolution: 0.0005}   # amplitude [m]
+        - {name: step-up, kind: step, distance: 0.2, low: 0, high: 0.03, resolution: 0.001}  # m
+
+Each test is a grid of disturbance magnitudes (a push's impulse [N s], a rough ground's amplitude
+[m] or a step's height [m]) searched, per condition and replicate, for the largest that the walk
+survives (:mod:`hsrwalk.experiment.robustness`).
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import model_validator
+
+from hsrwalk.spec.base import SpecModel, check_order, field
+from hsrwalk.spec.disturbance import (
+    MAX_TERRAIN_HEIGHT,
+    DisturbanceSpec,
+    PushSpec,
+    RoughTerrain,
+    StepTerrain,
+)
+
+#: The unit of each test kind's magnitude.
+UNITS = {"push": "N*s", "rough": "m", "step": "m"}
+
+
+class RobustnessTest(SpecModel):
+    """One disturbance searched over a grid of magnitudes ``low + k * resolution``."""
+
+    name: str = field("Label of the test in the outputs", min_length=1, pattern=r"^[a-z0-9-]+$")
+    kind: Literal["push", "rough", "step"] = field(
+        "'push' (the magnitude is the impulse [N*s]), 'rough' (the amplitude [m]) or 'step' (the"
+        " step's height [m])"
+    )
+    low: float = field("Smallest magnitude searched (N*s or m)", ge=0)
+    high: float = field("Largest magnitude searched (N*s or m)", gt=0)
+    resolution: float = field("Grid spacing of the magnitudes (N*s or m)", gt=0)
+    direction: tuple[float, float, float] = field(
+        "Push direction (push)", "1", default=(0.0, 1.0, 0.0)
+    )
+    frame: Literal["world", "torso"] = field("Frame of the push direction", default="world")
+    step: int = field("Step the push is anchored to (push)", "1", default=3, ge=0)
+    phase: float = field("Fraction of the support elapsed at the push (push)", "1", default=0.5,
+                         ge=0, lt=1)  # fmt: skip
+    support: Literal["single", "double"] = field("Support phase of the push", default="single")
+    duration: float = field("Push duration (push)", "s", default=0.1, gt=0, le=2)
+    correlation_length: float = field("Rough ground's correlation length (rough)", "m",
+                                      default=0.05, gt=0, le=1)  # fmt: skip
+    seed: int = field("Rough ground's seed (rough)", "1", default=0, ge=0)
+    distance: float = field("Where the height step is (step)", "m", default=0.2, gt=0)
+
+    @model_validator(mode="after")
+    def _grid(self) -> RobustnessTest:
+        check_order(self.low, self.high, ("low", "high"))
+        if self.resolution > self.high - self.low:
+            raise ValueError(f"resolution must be <= high - low, got {self.resolution}")
+        if self.kind != "push" and self.high > MAX_TERRAIN_HEIGHT:
+            raise ValueError(
+                f"high must be <= {MAX_TERRAIN_HEIGHT} m for a terrain, got {self.high}"
+            )
+        return self
+
+    @property
+    def unit(self) -> str:
+        """The magnitude's unit."""
+        return UNITS[self.kind]
+
+    def disturbance(self, base: DisturbanceSpec, value: float) -> DisturbanceSpec:
+        """``base`` disturbed by this test at magnitude ``value``: the push added, or the
+        terrain replaced."""
+        if self.kind == "push":
+            push = PushSpec(
+                step=self.step, phase=self.phase, support=self.support,
+                direction=self.direction, frame=self.frame, impulse=value, duration=self.duration,
+            )  # fmt: skip
+            return base.model_copy(update={"pushes": (*base.pushes, push)})
+        if self.kind == "rough":
+            terrain: RoughTerrain | StepTerrain = RoughTerrain(
+                kind="rough", amplitude=value, correlation_length=self.correlation_length,
+                seed=self.seed,
+            )  # fmt: skip
+        else:
+            terrain = StepTerrain(kind="step", height=value, distance=self.distance)
+        return base.model_copy(update={"terrain": terrain})
+
+
+class RobustnessSpec(SpecModel):
+    """The robustness protocol: per condition and replicate, each test's largest survived
+    magnitude (a walk survives when it completes all its steps: no fall, no singularity)."""
+
+    step_length: float | None = field(
+        "Step length of every robustness walk; None: the gait's", "m", default=None, gt=0
+    )
+    fraction: float = field(
+        "A magnitude passes for a condition when at least this fraction of the replicates survive",
+        "1",
+        default=0.9,
+        gt=0,
+        le=1,
+    )
+    tests: tuple[RobustnessTest, ...] = field("The disturbances searched", min_length=1)
+
+    @model_validator(mode="after")
+    def _unique(self) -> RobustnessSpec:
+        names = [t.name for t in self.tests]
+        if len(set(names)) != len(names):
+            raise ValueError(f"test names must be unique, got {names}")
+        return self
