@@ -32,6 +32,7 @@ SHIPPED: dict[str, tuple[str, bool]] = {
     "experiments/paper.yaml": ("run-experiment", True),
     "experiments/paper-uncalibrated.yaml": ("run-experiment", True),
     "experiments/paper-repeats.yaml": ("run-experiment", True),
+    "experiments/paper-robustness.yaml": ("run-experiment", True),
     "data/robots/hsrix.yaml": ("robot", False),
     "data/cpg/paper-table3.yaml": ("cpg", False),
 }
@@ -199,6 +200,7 @@ def _spec(rel: str, **changes: Any) -> dict[str, Any]:
     return data
 
 
+PUSH = {"step": 3, "phase": 0.5, "direction": [0, 1, 0], "impulse": 0.5, "duration": 0.1}
 VALUE_CASES = {
     "negative Tss": (
         "experiments/walk.yaml",
@@ -260,6 +262,53 @@ VALUE_CASES = {
         {"backend": "gpu"},
         "backend: input should be 'serial', 'pool' or 'ray', got 'gpu'",
     ),
+    "negative impulse": (
+        "experiments/walk.yaml",
+        {"disturbances": {"pushes": [{**PUSH, "impulse": -0.5}]}},
+        "disturbances.pushes.0.impulse: must be >= 0 N*s, got -0.5",
+    ),
+    "zero push duration": (
+        "experiments/paper.yaml",
+        {"disturbances": {"pushes": [{**PUSH, "duration": 0.0}]}},
+        "disturbances.pushes.0.duration: must be > 0 s, got 0.0",
+    ),
+    "push past the last step": (
+        "experiments/walk.yaml",
+        {"disturbances": {"pushes": [{**PUSH, "step": 9}]}},
+        "disturbances.pushes.0.step: past the walk's last single support (gait.n_steps = 7: at "
+        "most 6), got 9",
+    ),
+    "height field too large": (
+        "experiments/walk.yaml",
+        {
+            "disturbances": {
+                "terrain": {
+                    "kind": "rough",
+                    "amplitude": 0.004,
+                    "correlation_length": 0.05,
+                    "resolution": 0.0005,
+                }
+            }
+        },
+        "disturbances.terrain.resolution: a 2.0 m x 1.0 m grid at this resolution holds 8006001 "
+        "heights, more than the 1048576 allowed, got 0.0005",
+    ),  # fmt: skip
+    "slope too steep": (
+        "experiments/walk.yaml",
+        {"disturbances": {"terrain": {"kind": "slope", "angle_deg": 25, "axis": "lateral"}}},
+        "disturbances.terrain.angle_deg: the robot cannot stand on a lateral slope steeper than "
+        "15.2 deg, got 25.0",
+    ),
+    "robustness push past the last step": (
+        "experiments/paper-robustness.yaml",
+        {
+            "robustness.tests": [
+                {"name": "late", "kind": "push", "step": 7, "low": 0, "high": 1, "resolution": 0.1}
+            ]
+        },
+        "robustness.tests.0.step: past the walk's last single support (gait.n_steps = 7: at "
+        "most 6), got 7",
+    ),  # fmt: skip
 }
 
 
