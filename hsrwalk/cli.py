@@ -475,7 +475,21 @@ def run_experiment_cmd(
     seed = spec.replicates.seed
     sens = model_sensitivity(target, table)
     print_report(means(table, seed), findings(table, seed), sens, phase_means(table))
+    if (target / "robustness.csv").exists():
+        _print_robustness(target, seed)
     typer.echo(f"run directory: {target}   (next: hsrwalk report {target})")
+
+
+def _print_robustness(run_dir: Path, seed: int) -> None:
+    """Print the robustness protocol's tables (80 columns at most)."""
+    import pandas as pd
+
+    from hsrwalk.experiment.robustness import robustness_findings, robustness_summary
+    from hsrwalk.report.tables import print_tables, robustness_tables
+
+    table = pd.read_csv(run_dir / "robustness.csv")
+    found = robustness_findings(table, seed)
+    print_tables(robustness_tables(robustness_summary(table, seed), found), width=80)
 
 
 @app.command()

@@ -130,3 +130,20 @@ def test_small_run_writes_a_row_per_condition_test_and_replicate(tmp_path):
         assert (steps - steps.round()).abs().max() < 1e-6
         assert values.between(t["low"], t["high"]).all()
     assert len(pd.read_csv(tmp_path / "robustness_findings.csv")) == 2 * 2
+
+
+def test_survival_curves_and_tables(tmp_path):
+    """The survival curve falls by 1/n at each replicate's largest survived magnitude (a replicate
+    that survived nothing never counts); the figure is written; the tables fit 80 columns."""
+    from hsrwalk.report.figures import survival_curves, survival_figure
+    from hsrwalk.report.tables import print_tables, robustness_tables
+
+    table = _table({"cpg": [0.5, 0.2, math.nan, 0.9], "cpg-feedback": [1.0, 1.1, 0.9, 1.2]})
+    x, frac = survival_curves(table)["lateral-push"]["cpg"]
+    assert list(x) == [0.2, 0.5, 0.9] and list(frac) == [0.75, 0.5, 0.25]
+    assert survival_figure(table, tmp_path / "survival.png").stat().st_size > 0
+    text = print_tables(
+        robustness_tables(robustness_summary(table), robustness_findings(table)), width=80
+    )
+    assert "cpg-fb/cpg" in text and "lateral-push" in text
+    assert max(len(line) for line in text.splitlines()) <= 80

@@ -352,3 +352,40 @@ def f_phases_figure(table: pd.DataFrame, path: Path) -> Path:
     ax.set_title("f by gait phase (means over the replicates)", fontsize=10)
     fig.tight_layout()
     return _save(fig, path)
+
+
+def survival_curves(table: pd.DataFrame) -> dict[str, dict[str, tuple[np.ndarray, np.ndarray]]]:
+    """Per test and condition, the fraction of replicates surviving each magnitude: (the sorted
+    largest survived magnitudes, the fraction surviving at least each), from ``robustness.csv``'s
+    table (a replicate that survived nothing counts as surviving no magnitude)."""
+    out: dict[str, dict[str, tuple[np.ndarray, np.ndarray]]] = {}
+    for (test, cond), g in table.groupby(["test", "condition"], sort=False):
+        values = np.sort(g["max_survived"].to_numpy(float))
+        n = len(values)
+        finite = values[np.isfinite(values)]
+        fraction = (len(finite) - np.arange(len(finite))) / n
+        out.setdefault(str(test), {})[str(cond)] = (finite, fraction)
+    return out
+
+
+def survival_figure(table: pd.DataFrame, path: Path) -> Path:
+    """The fraction of replicates surviving a disturbance against its magnitude, one panel per
+    test and one line per condition (a step down at each replicate's largest survived value)."""
+    plt = _plt()
+    curves = survival_curves(table)
+    units = dict(zip(table["test"], table["unit"], strict=False))
+    fig, axes = plt.subplots(1, len(curves), figsize=(3.2 * len(curves), 3.2), squeeze=False)
+    for ax, (test, by_cond) in zip(axes[0], curves.items(), strict=True):
+        for cond, (x, frac) in by_cond.items():
+            xs = np.concatenate([[0.0], np.repeat(x, 2)])
+            ys = np.concatenate([[frac[0] if len(frac) else 0.0], *[[a, b] for a, b in
+                                 zip(frac, [*frac[1:], 0.0], strict=True)]])  # fmt: skip
+            ax.plot(xs, ys, label=SHORT.get(cond, cond))
+        ax.set_title(test, fontsize=9)
+        ax.set_xlabel(f"magnitude [{units.get(test, '')}]")
+        ax.set_ylabel("fraction surviving")
+        ax.set_ylim(-0.03, 1.03)
+        ax.legend(fontsize=7)
+    fig.suptitle("largest disturbance survived, over the replicates", fontsize=10)
+    fig.tight_layout()
+    return _save(fig, path)

@@ -10,6 +10,7 @@ import pandas as pd
 
 from hsrwalk.errors import RunDirError
 from hsrwalk.experiment.findings import findings, sensitivity, summary
+from hsrwalk.experiment.robustness import robustness_findings, robustness_summary
 from hsrwalk.experiment.run import PHASE_COLUMNS
 from hsrwalk.io import atomic_write, atomic_write_text
 from hsrwalk.paper import PAPER
@@ -127,8 +128,41 @@ def make_report(run_dir: Path, history: Path | None = None) -> dict[str, object]
         atomic_write(run_dir / "sensitivity.csv", lambda tmp: sens.to_csv(tmp, index=False))
     figs = _figures(run_dir, table, history)
     text = _markdown(run_dir, table, m, f, figs, sens)
+    robust = robustness_section(run_dir)
+    if robust:
+        figs.append(robust[1])
+        text += robust[0]
     atomic_write_text(run_dir / "report.md", text)
     return {"means": m, "findings": f, "figures": figs, "sensitivity": sens, "table": table}
+
+
+def robustness_section(run_dir: Path) -> tuple[str, Path] | None:
+    """The report's robustness section (markdown) and its survival-curve figure, when the run
+    has a ``robustness.csv``."""
+    path = run_dir / "robustness.csv"
+    if not path.exists():
+        return None
+    table = pd.read_csv(path)
+    seed = run_seed(run_dir)
+    fig = figures.survival_figure(table, run_dir / "figures" / "survival.png")
+    text = "\n".join(
+        [
+            "## Stability under disturbance",
+            "",
+            "Per test, condition and replicate, the largest disturbance the walk survives "
+            "(completes all its steps, no fall, no singularity); means with 95 % intervals, and "
+            "the paired ratios between conditions (`precise` when the interval's half-width is "
+            "within 10 % of the ratio, else the `reason`).",
+            "",
+            markdown_table(robustness_summary(table, seed), ".4f"),
+            "",
+            markdown_table(robustness_findings(table, seed)),
+            "",
+            f"![{fig.stem}](figures/{fig.name})",
+            "",
+        ]
+    )
+    return text, fig
 
 
 def _sensitivity_markdown(sens: pd.DataFrame | None) -> list[str]:

@@ -385,3 +385,21 @@ def compare_means_table(m: pd.DataFrame, labels: tuple[str, str]) -> Any:
         t.add_row(str(r["protocol"]), SHORT.get(str(r["condition"]), str(r["condition"])),
                   names[str(r["metric"])], *cells)  # fmt: skip
     return t
+
+
+def robustness_tables(summary: pd.DataFrame, found: pd.DataFrame) -> list[Any]:
+    """The robustness protocol's largest survived disturbances (means with 95 % intervals) and
+    its findings (paired ratios), as two tables that fit 80 columns."""
+    t1 = _table("largest disturbance survived (means over the replicates, +- 95 % interval)",
+                ["test", "cond", "unit", "n", "mean", "+-"], 3)  # fmt: skip
+    for _, r in summary.iterrows():
+        half = (r["ci_high"] - r["ci_low"]) / 2
+        t1.add_row(str(r["test"]), SHORT.get(str(r["condition"]), str(r["condition"])),
+                   str(r["unit"]), str(r["n"]), _fmt(r["mean"], 4), _fmt(half, 4))  # fmt: skip
+    t2 = _table("robustness findings (paired ratios of the largest survived)",
+                ["finding", "ratio", "95 % CI", "+-%", "verdict"], 1)  # fmt: skip
+    for _, r in found.iterrows():
+        ci = f"{_fmt(r['ci_low'], 3)}-{_fmt(r['ci_high'], 3)}"
+        half = _fmt(100 * r["half_width"], 0) if math.isfinite(r["half_width"]) else "-"
+        t2.add_row(short(str(r["finding"])), _fmt(r["ratio"], 3), ci, half, str(r["verdict"]))
+    return [t1, t2]
