@@ -15,6 +15,7 @@ from hsrwalk.robot.model import RobotModel
 from hsrwalk.robot.sides import Side
 from hsrwalk.sim.rollout import Rollout, rollout
 from hsrwalk.sim.setup import command_of
+from hsrwalk.sim.terrain import height_grid
 from hsrwalk.spec.walk import WalkSpec
 
 from .runs import init_run_dir
@@ -77,6 +78,7 @@ def run_walk(spec: WalkSpec, out: Path, record: bool = True) -> Rollout:
             name=out.name,
             cpg=spec.condition != "constant",
             mg=mg,
+            terrain=height_grid(spec.disturbances),
         )
     atomic_write_json(out / "metrics.json", metrics)
     return result

@@ -25,6 +25,7 @@ import pyarrow as pa
 from hsrwalk.geometry import convex_hull, sole_corners
 from hsrwalk.io import atomic_write
 from hsrwalk.robot.urdf import generate_urdf, joint_names
+from hsrwalk.sim.terrain import HeightGrid
 from hsrwalk.spec.robot import FootSpec, RobotSpec
 
 os.environ.setdefault("RERUN_ANALYTICS", "0")
@@ -147,6 +148,7 @@ def record_walk(
     name: str = "walk",
     cpg: bool = False,
     mg: float | None = None,
+    terrain: HeightGrid | None = None,
 ) -> Path:
     """Write a rerun recording of one walk to ``path`` (atomically).
 
@@ -157,6 +159,7 @@ def record_walk(
         name: Recording name shown in the viewer.
         cpg: Also record the CPG outputs and feedback signals.
         mg: Robot weight m g [N], drawn as a reference line on the GRF plot.
+        terrain: The ground's heights, drawn as a mesh (None: flat ground, not drawn).
     """
     path = Path(path)
 
@@ -167,6 +170,8 @@ def record_walk(
             rec = rr.RecordingStream(application_id="hsrwalk", recording_id=name)
             rec.save(tmp)
             _log(rec, trace, robot, urdf, cpg, mg)
+            if terrain is not None:
+                _log_terrain(rec, terrain)
             rec.flush()
             rec.disconnect()
 
@@ -201,6 +206,55 @@ def _log(
     _log_footprints(rec, c, robot.legs.foot)
     _log_support_polygon(rec, c, robot.legs.foot)
     _log_series(rec, c, idx, cpg, mg)
+    if "push_x" in c:
+        _log_pushes(rec, c)
+
+
+#: Length of a push's arrow per newton of force [m/N].
+ARROW_SCALE = 0.01
+#: The most grid nodes per axis the terrain mesh keeps (the grid is subsampled beyond).
+MESH_NODES = 200
+
+
+def _log_pushes(rec: rr.RecordingStream, c: Columns) -> None:
+    """Each push as an arrow on the torso (from its origin, along the force) while it acts,
+    cleared on the first sample without it."""
+    force = _cols(c, "push_x", "push_y", "push_z")
+    base = _cols(c, "base_x", "base_y", "base_z")
+    acting = np.any(force != 0.0, axis=1)
+    for k in np.flatnonzero(acting | np.r_[False, acting[:-1]]):
+        rec.set_time("time", duration=float(c["t"][k]))
+        if acting[k]:
+            arrow = rr.Arrows3D(origins=[base[k]], vectors=[ARROW_SCALE * force[k]],
+                                colors=[[220, 40, 200]], radii=[0.003])  # fmt: skip
+            rec.log(f"{WORLD}/push", arrow)
+        else:
+            rec.log(f"{WORLD}/push", rr.Clear(recursive=False))
+
+
+def terrain_mesh(grid: HeightGrid) -> tuple[np.ndarray, np.ndarray]:
+    """The grid's nodes (subsampled to at most :data:`MESH_NODES` per axis) as a triangle mesh:
+    (vertices (n, 3) [m], triangles (m, 3) vertex indices), two triangles per cell."""
+    nx, ny = grid.shape
+    sx, sy = max(1, -(-nx // MESH_NODES)), max(1, -(-ny // MESH_NODES))
+    i, j = np.arange(0, nx, sx), np.arange(0, ny, sy)
+    X, Y = np.meshgrid(grid.x0 + grid.resolution * i, grid.y0 + grid.resolution * j, indexing="ij")
+    verts = np.column_stack([X.ravel(), Y.ravel(), grid.heights[np.ix_(i, j)].ravel()])
+    a = (np.arange(len(i) - 1)[:, None] * len(j) + np.arange(len(j) - 1)[None, :]).ravel()
+    b, d = a + len(j), a + 1
+    tris = np.concatenate([np.column_stack([a, b, d]), np.column_stack([b, b + 1, d])])
+    return verts, tris
+
+
+def _log_terrain(rec: rr.RecordingStream, grid: HeightGrid) -> None:
+    """The terrain as a static grey mesh."""
+    verts, tris = terrain_mesh(grid)
+    rec.log(
+        f"{WORLD}/terrain",
+        rr.Mesh3D(vertex_positions=verts, triangle_indices=tris,
+                  vertex_colors=[[170, 170, 160]] * len(verts)),
+        static=True,
+    )  # fmt: skip
 
 
 def _log_motion(rec: rr.RecordingStream, c: Columns, idx: list, tree: UrdfTree) -> None:

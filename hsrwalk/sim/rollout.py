@@ -144,13 +144,13 @@ def _walk(
         except HsrwalkError as exc:
             end.error = str(exc)
             break
-        pusher.apply(scorer.k, world, sensed)
+        pushed = pusher.apply(scorer.k, world, sensed)
         world.step(sol.q)
         sensed = world.sense()
         grf_error = scorer.add(pattern.row, sensed)
         if trace is not None:
             lift = (float(com[2]), height.foot_lift(smp))
-            trace.add(smp, com, sensed, sol, height.outputs, lift, grf_error)
+            trace.add(smp, com, sensed, sol, height.outputs, lift, grf_error, pushed)
         end.outcome = world.outcome(sensed)
         if end.outcome is not None:
             break

@@ -33,7 +33,7 @@ _SCALARS = (
     "o1", "o2", "feed1", "feed2", "z_com_plan", "z_foot_plan",
     "foot_l_x", "foot_l_y", "foot_l_z", "foot_l_yaw", "foot_r_x", "foot_r_y", "foot_r_z", "foot_r_yaw",
     "base_x", "base_y", "base_z", "base_qx", "base_qy", "base_qz", "base_qw",
-    "stretch",
+    "stretch", "push_x", "push_y", "push_z",
 )  # fmt: skip
 _I_COM = _SCALARS.index("com_x")  # the measured COM's columns
 _I_REST = _SCALARS.index("zmp_plan_x")  # the scalars after it
@@ -69,6 +69,7 @@ class TraceWriter:
         cpg: CpgOutputs,
         lift: tuple[float, float],
         grf_error: float,
+        push: Vec | None = None,
     ) -> None:
         """One sample's row.
 
@@ -80,6 +81,7 @@ class TraceWriter:
             cpg: The CPG's outputs and feedback of this sample.
             lift: The planned COM height and swing-foot lift [m].
             grf_error: F_l + F_r - m g [N].
+            push: The push on the torso's COM through this sample (world frame) [N]; None: 0.
         """
         row = self.rows[self.k]
         # scalars up to the measured COM, which :meth:`frame` fills from the pose columns
@@ -90,7 +92,7 @@ class TraceWriter:
             s.left.force, s.right.force, grf_error,
             cpg.o1, cpg.o2, cpg.feed1, cpg.feed2, *lift,
             *smp.left.pos, smp.left.yaw, *smp.right.pos, smp.right.yaw,
-            *s.base_pos, *s.base_quat, sol.stretch,
+            *s.base_pos, *s.base_quat, sol.stretch, *(push if push is not None else (0.0,) * 3),
         )  # fmt: skip
         row[_I_ARRAYS : _I_ARRAYS + 4] = s.left.fsr
         row[_I_ARRAYS + 4 : _I_ARRAYS + 8] = s.right.fsr
