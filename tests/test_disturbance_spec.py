@@ -119,3 +119,19 @@ def test_disturbed_and_grid_shape():
     t = RoughTerrain(kind="rough", amplitude=0.004, correlation_length=0.05)
     assert t.shape == (401, 201)
     assert not DisturbanceSpec(terrain=t).none
+
+
+def test_sweep_disturbances_reach_every_point():
+    """A sweep's top-level disturbances replace the experiment's at every point, and a grid may
+    sweep a disturbance field by its dotted path."""
+    from hsrwalk.experiment.sweep import check
+    from hsrwalk.spec.sweep import load_sweep
+
+    overrides = {
+        "disturbances": {"pushes": [PUSH]},
+        "grid": {"disturbances.pushes": [[PUSH], [{**PUSH, "impulse": 1.0}]]},
+        "cases": {},
+    }
+    sweep = load_sweep(ROOT / "experiments" / "sweep-fsr-noise.yaml", overrides)
+    specs = check(sweep)
+    assert [s.disturbances.pushes[0].impulse for s in specs] == [0.5, 1.0]
