@@ -4,6 +4,8 @@
 #   lateral push, forward and backward (sagittal) pushes at mid single support of step 3,
 #   rough ground (its largest height), a single height step up.
 # A walk survives when it completes all seven steps without a fall and without the singularity.
+# The replicates are drawn robots (kind: model): micro-perturbed copies of one robot all survive
+# the same pushes to the grid's resolution, so their intervals would say nothing.
 # Run: hsrwalk run-experiment experiments/paper-robustness.yaml --out runs/robustness
 #      (--engine pybullet for PyBullet: about 15 times slower per walk)
 robot: ../data/robots/hsrix-calibrated.yaml
@@ -14,7 +16,7 @@ gait:
   n_steps: 7
 conditions: [constant, cpg, cpg-feedback]
 max_step: {low: 0.01, high: 0.12, resolution: 0.001, method: bisect}   # m
-replicates: 8
+replicates: {n: 8, kind: model}   # robots and worlds drawn from the model-error ranges (seed 0)
 robustness:
   step_length: 0.04              # m: a step every condition walks
   fraction: 0.9

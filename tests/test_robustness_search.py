@@ -91,6 +91,7 @@ def test_findings_are_paired_ratios_with_reasons():
     assert fb["ratio"] == pytest.approx(1.2)
     assert fb["ci_low"] == pytest.approx(1.2) and fb["verdict"] == "reproduced"
     assert bool(fb["precise"]) and fb["reason"] == "" and fb["n"] == 8
+    assert fb["monotone"] == 1.0
     cc = f.loc["max lateral-push cpg/constant > 1"]
     assert math.isnan(cc["ratio"]) and cc["verdict"] == "no data"
     assert cc["reason"] == "the ratio is 0 or undefined"

@@ -11,7 +11,8 @@ Outputs: ``robustness.csv`` (one row per perturbation, condition, test and repli
 survived magnitude), ``robustness_summary.csv`` (means with intervals) and
 ``robustness_findings.csv``: per test, the paired ratios of the largest survived magnitudes
 *cpg-feedback / cpg* (the paper's "feedback enhanced stability") and *cpg / constant*, with their
-interval, verdict and whether the interval's half-width is within :data:`PRECISION` of the ratio.
+interval, verdict, whether the interval's half-width is within :data:`PRECISION` of the ratio
+(else the reason), and the share of the replicates whose outcomes were monotone.
 """
 
 from __future__ import annotations
@@ -39,7 +40,7 @@ ROBUSTNESS_COLUMNS = (
 SUMMARY_COLUMNS = ("test", "condition", "unit", "n", "mean", "std", "ci_low", "ci_high")
 FINDING_COLUMNS = (
     "finding", "test", "ratio", "ci_low", "ci_high", "half_width", "verdict", "precise", "reason",
-    "n",
+    "monotone", "n",
 )  # fmt: skip
 #: A finding is precise when its interval's half-width is at most this fraction of its ratio.
 PRECISION = 0.10
@@ -146,6 +147,13 @@ def _reason(t: pd.DataFrame, n: int, half: float) -> str:
     return f"the replicates' spread gives a half-width of {100 * half:.0f} % (more replicates)"
 
 
+def _monotone_share(t: pd.DataFrame, conditions: tuple[str, str]) -> float:
+    """The share of the two conditions' replicates whose outcomes were monotone in the magnitude
+    (below 1: their largest survived magnitudes are the largest of a non-monotone set)."""
+    rows = t[t["condition"].isin(conditions)]
+    return float(rows["monotone"].mean()) if len(rows) else math.nan
+
+
 def robustness_findings(table: pd.DataFrame, seed: int = 0) -> pd.DataFrame:
     """Per test, the ratios of :data:`COMPARISONS` with paired intervals, verdicts (the claim:
     the ratio is above 1) and their precision."""
@@ -158,7 +166,8 @@ def robustness_findings(table: pd.DataFrame, seed: int = 0) -> pd.DataFrame:
                 {"finding": f"max {test} {num}/{den} > 1", "test": test, "ratio": iv.value,
                  "ci_low": iv.low, "ci_high": iv.high, "half_width": half,
                  "verdict": verdict(iv, ">"), "precise": bool(half <= PRECISION),
-                 "reason": _reason(t, iv.n, half), "n": iv.n}
+                 "reason": _reason(t, iv.n, half),
+                 "monotone": _monotone_share(t, (num, den)), "n": iv.n}
             )  # fmt: skip
     return pd.DataFrame(rows, columns=list(FINDING_COLUMNS))
 
