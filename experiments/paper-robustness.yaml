@@ -22,13 +22,13 @@ robustness:
   fraction: 0.9
   tests:
     - {name: lateral-push, kind: push, direction: [0, 1, 0], step: 3, phase: 0.5,
-       support: single, duration: 0.1, low: 0.0, high: 3.0, resolution: 0.01}       # N s
+       support: single, duration: 0.1, low: 0.0, high: 3.0, resolution: 0.02}       # N s
     - {name: forward-push, kind: push, direction: [1, 0, 0], step: 3, phase: 0.5,
-       support: single, duration: 0.1, low: 0.0, high: 4.0, resolution: 0.01}       # N s
+       support: single, duration: 0.1, low: 0.0, high: 4.0, resolution: 0.02}       # N s
     - {name: backward-push, kind: push, direction: [-1, 0, 0], step: 3, phase: 0.5,
-       support: single, duration: 0.1, low: 0.0, high: 4.0, resolution: 0.01}       # N s
+       support: single, duration: 0.1, low: 0.0, high: 4.0, resolution: 0.02}       # N s
     - {name: rough, kind: rough, correlation_length: 0.05, seed: 0,
-       low: 0.0, high: 0.03, resolution: 0.0002}                                     # m
-    - {name: step-up, kind: step, distance: 0.1, low: 0.0, high: 0.05, resolution: 0.0005}  # m
+       low: 0.0, high: 0.04, resolution: 0.0005}                                     # m
+    - {name: step-up, kind: step, distance: 0.1, low: 0.0, high: 0.08, resolution: 0.001}  # m
 record: false
 backend: pool

@@ -49,7 +49,7 @@ def _walk_error(overrides: dict) -> str:
         ({"terrain": {"kind": "rough", "amplitude": -0.001, "correlation_length": 0.05}},
          "disturbances.terrain.amplitude: must be >= 0 m, got -0.001"),
         ({"terrain": {"kind": "rough", "amplitude": 0.2, "correlation_length": 0.05}},
-         "disturbances.terrain.amplitude: must be <= 0.05 m, got 0.2"),
+         "disturbances.terrain.amplitude: must be <= 0.08 m, got 0.2"),
         ({"terrain": {"kind": "slope", "angle_deg": 3, "axis": "diagonal"}},
          "disturbances.terrain.axis: input should be 'sagittal' or 'lateral', got 'diagonal'"),
         ({"terrain": {"kind": "bumpy"}},

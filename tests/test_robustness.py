@@ -292,7 +292,7 @@ VALUE_CASES = {
         },
         "disturbances.terrain.resolution: a 2.0 m x 1.0 m grid at this resolution holds 8006001 "
         "heights, more than the 1048576 allowed, got 0.0005",
-    ),  # fmt: skip
+    ),
     "slope too steep": (
         "experiments/walk.yaml",
         {"disturbances": {"terrain": {"kind": "slope", "angle_deg": 25, "axis": "lateral"}}},
@@ -308,7 +308,7 @@ VALUE_CASES = {
         },
         "robustness.tests.0.step: past the walk's last single support (gait.n_steps = 7: at "
         "most 6), got 7",
-    ),  # fmt: skip
+    ),
 }
 
 

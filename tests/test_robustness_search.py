@@ -98,7 +98,7 @@ def test_findings_are_paired_ratios_with_reasons():
     noisy = _table({"cpg": [1, 3, 1, 3], "cpg-feedback": [3, 1, 3, 1]}, capped=True)
     g = robustness_findings(noisy).set_index("finding").loc["max lateral-push cpg-feedback/cpg > 1"]
     assert g["half_width"] > PRECISION and not bool(g["precise"])
-    assert g["reason"] == "a condition survives the largest magnitude searched (raise high)"
+    assert g["reason"] == "a replicate survives the largest magnitude searched (raise high)"
     s = robustness_summary(table).set_index("condition")
     assert s.loc["cpg", "mean"] == pytest.approx(sum(base) / 8) and s.loc["cpg", "n"] == 8
 

@@ -101,10 +101,12 @@ def robustness_table(rob: RobustnessSpec, searches: dict[Key, ReplicatedSearch])
     for (pert, cond, name), s in searches.items():
         t, odd = tests[name], set(s.non_monotone())
         for r, value in enumerate(s.per_replicate()):
+            top = s.nominal.point(s.nominal.n)
             rows.append(
                 {"perturbation": pert, "condition": cond, "test": name, "kind": t.kind,
                  "unit": t.unit, "replicate": r, "max_survived": value,
-                 "pooled_max_survived": s.result, "capped": s.capped, "monotone": r not in odd}
+                 "pooled_max_survived": s.result, "capped": bool(value >= top),
+                 "monotone": r not in odd}
             )  # fmt: skip
     return pd.DataFrame(rows, columns=list(ROBUSTNESS_COLUMNS))
 
@@ -133,15 +135,16 @@ def _pairs(t: pd.DataFrame, num: str, den: str) -> tuple[list[float], list[float
 
 
 def _reason(t: pd.DataFrame, n: int, half: float) -> str:
-    """Why a finding's interval is not within :data:`PRECISION` ('' when it is)."""
+    """Why a finding's interval is not a ratio within :data:`PRECISION` ('' when it is): a
+    replicate that survives the largest magnitude searched bounds the ratio, it does not give it."""
     if n == 0:
         return "no paired replicates survived the smallest magnitude"
+    if bool(t["capped"].any()):
+        return "a replicate survives the largest magnitude searched (raise high)"
     if not math.isfinite(half):
         return "the ratio is 0 or undefined"
     if half <= PRECISION:
         return ""
-    if bool(t["capped"].any()):
-        return "a condition survives the largest magnitude searched (raise high)"
     if not bool(t["monotone"].all()):
         return "some replicates' outcomes are not monotone in the magnitude"
     return f"the replicates' spread gives a half-width of {100 * half:.0f} % (more replicates)"
@@ -160,13 +163,14 @@ def robustness_findings(table: pd.DataFrame, seed: int = 0) -> pd.DataFrame:
     rows = []
     for test, t in table.groupby("test", sort=False):
         for num, den in COMPARISONS:
+            pair = t[t["condition"].isin((num, den))]
             iv = ratio_interval(*_pairs(t, num, den), seed=seed)
-            half = iv.half_width
+            half, why = iv.half_width, _reason(pair, iv.n, iv.half_width)
             rows.append(
                 {"finding": f"max {test} {num}/{den} > 1", "test": test, "ratio": iv.value,
                  "ci_low": iv.low, "ci_high": iv.high, "half_width": half,
-                 "verdict": verdict(iv, ">"), "precise": bool(half <= PRECISION),
-                 "reason": _reason(t, iv.n, half),
+                 "verdict": verdict(iv, ">"), "precise": why == "",
+                 "reason": why,
                  "monotone": _monotone_share(t, (num, den)), "n": iv.n}
             )  # fmt: skip
     return pd.DataFrame(rows, columns=list(FINDING_COLUMNS))

@@ -30,8 +30,8 @@ from hsrwalk.spec.sim import SimSpec
 
 #: The most heights a terrain grid may hold (PyBullet and MuJoCo both copy it per world).
 MAX_GRID_POINTS = 1 << 20
-#: The largest terrain height (rough amplitude, step height) [m]: a fifth of the COM height.
-MAX_TERRAIN_HEIGHT = 0.05
+#: The largest terrain height (rough amplitude, step height) [m]: a third of the COM height.
+MAX_TERRAIN_HEIGHT = 0.08
 
 
 class GridSpec(SpecModel):
