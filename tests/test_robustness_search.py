@@ -148,3 +148,15 @@ def test_survival_curves_and_tables(tmp_path):
     )
     assert "cpg-fb/cpg" in text and "lateral-push" in text
     assert max(len(line) for line in text.splitlines()) <= 80
+
+
+def test_survival_needs_the_advance():
+    """A walk survives when it completes and its torso gets at least half as far as planned: a
+    completed walk that marked time behind a step does not survive, nor a fall however far."""
+    from hsrwalk.experiment.robustness import ADVANCE_FRACTION, survives
+
+    assert ADVANCE_FRACTION == 0.5
+    assert survives({"outcome": "completed", "advance_m": 0.2}, 0.24)
+    assert not survives({"outcome": "completed", "advance_m": 0.04}, 0.24)
+    assert not survives({"outcome": "fall", "advance_m": 0.3}, 0.24)
+    assert not survives({"outcome": "completed"}, 0.24)

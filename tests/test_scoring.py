@@ -77,13 +77,13 @@ def test_outcome_precedence():
 
 
 def test_metrics_record_keeps_the_field_order():
-    """The metrics mapping lists f_N before the ZMP fields, the ZMP excursion next, and f by gait
-    phase and the CPG's lag last."""
+    """The metrics mapping lists f_N before the ZMP fields, the ZMP excursion next, f by gait
+    phase and the CPG's lag, and the torso's advance last."""
     scorer = WalkScorer(SPEC, 2, 0.0)
     keys = list(scorer.metrics(_Pattern(), WalkEnd()).to_dict())  # type: ignore[arg-type]
     assert keys[:6] == ["condition", "step_length_cm", "outcome", "fell", "fall_time_s", "f_N"]
-    assert keys[-10:-8] == ["zmp_outside_frac", "zmp_max_outside_cm"]
-    assert keys[-8:] == [
+    assert keys[-11:-9] == ["zmp_outside_frac", "zmp_max_outside_cm"]
+    assert keys[-9:] == [
         "f_touchdown_N", "f_liftoff_N", "f_single_N", "f_double_N", "f_other_N",
-        "cpg_lag_mean_ms", "cpg_lag_max_ms", "cpg_lag_drift_ms",
+        "cpg_lag_mean_ms", "cpg_lag_max_ms", "cpg_lag_drift_ms", "advance_m",
     ]  # fmt: skip

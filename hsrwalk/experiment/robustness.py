@@ -25,7 +25,9 @@ from typing import Any
 import pandas as pd
 
 from hsrwalk.experiment.max_step import GridSearch, ReplicatedSearch, worked
+from hsrwalk.gait.tape import PatternRecorder
 from hsrwalk.io import atomic_write
+from hsrwalk.sim.setup import make_pattern, max_samples
 from hsrwalk.spec.experiment import ExperimentSpec
 from hsrwalk.spec.robustness import RobustnessSpec, RobustnessTest
 from hsrwalk.spec.walk import WalkSpec
@@ -56,12 +58,35 @@ Walks = Callable[[list[WalkSpec]], list[dict[str, Any]]]
 Progress = Callable[[str, int, int], None]
 
 
+#: A walk survives when it completes and its torso advances at least this share of the plan's.
+ADVANCE_FRACTION = 0.5
+
+
+def planned_advance(walk: WalkSpec) -> float:
+    """How far the MWPG moves the COM along x over the walk [m] (it does not see the robot)."""
+    pattern = make_pattern(walk, lambda s: 0.0)
+    tape = PatternRecorder(pattern, max_samples(walk, pattern))
+    tape.extend(tape.n_max)
+    com = tape.samples["com"][: tape.n, 0]
+    return float(com[-1] - com[0])
+
+
+def survives(metrics: dict[str, Any], planned: float) -> bool:
+    """Whether a disturbed walk survived: it completed (no fall, no singularity) and its torso
+    advanced at least :data:`ADVANCE_FRACTION` of ``planned`` [m] (a walk blocked by a height
+    step completes its pattern marking time)."""
+    advance = metrics.get("advance_m", math.nan)
+    ok = isinstance(advance, float) and advance >= ADVANCE_FRACTION * planned
+    return worked(metrics) and ok
+
+
 def search_robustness(
     spec: ExperimentSpec,
     walks: Walks,
     make: DisturbedMaker,
     n: int,
     progress: Progress | None = None,
+    survived: Callable[[dict[str, Any]], bool] = worked,
 ) -> dict[Key, ReplicatedSearch]:
     """Every (perturbation, condition, test)'s search over ``n`` replicates, in lockstep rounds.
 
@@ -71,6 +96,7 @@ def search_robustness(
         make: The walk of a key, test, magnitude and replicate.
         n: Replicates.
         progress: Called with a status line per round.
+        survived: Whether a walk's metrics count as surviving (see :func:`survives`).
     """
     rob = spec.robustness
     assert rob is not None
@@ -90,7 +116,7 @@ def search_robustness(
             progress(f"robustness search, round {rounds} ({len(asks)} walks)", rounds, 0)
         metrics = walks([make(k, tests[k[2]], v, r) for k, v, r in asks])
         for (k, v, r), m in zip(asks, metrics, strict=True):
-            searches[k].tell(v, r, worked(m))
+            searches[k].tell(v, r, survived(m))
     return searches
 
 

@@ -31,7 +31,14 @@ from hsrwalk.experiment.layout import walk_dir_name
 from hsrwalk.experiment.lock import claim_run_dir
 from hsrwalk.experiment.max_step import GridSearch, ReplicatedSearch, worked
 from hsrwalk.experiment.replicates import Replicate, draws_table, perturbed, replicates
-from hsrwalk.experiment.robustness import Key, robustness_table, search_robustness, write_robustness
+from hsrwalk.experiment.robustness import (
+    Key,
+    planned_advance,
+    robustness_table,
+    search_robustness,
+    survives,
+    write_robustness,
+)
 from hsrwalk.experiment.tasks import run_walks
 from hsrwalk.io import atomic_write, atomic_write_json
 from hsrwalk.optim.evaluators import Evaluator, make_evaluator
@@ -267,15 +274,19 @@ def run_robustness(
 ) -> pd.DataFrame:
     """The robustness protocol (:mod:`hsrwalk.experiment.robustness`) into ``out``; returns
     ``robustness.csv``'s table."""
-    assert spec.robustness is not None
+    rob = spec.robustness
+    assert rob is not None
+    first = (spec.perturbations[0].name, spec.conditions[0], rob.tests[0].name)
+    planned = planned_advance(disturbed_walk(spec, first, rob.tests[0], 0.0, reps[0]))
     searches = search_robustness(
         spec,
         lambda specs: runner.walks(specs, [None] * len(specs)),
         lambda key, test, value, r: disturbed_walk(spec, key, test, value, reps[r]),
         len(reps),
         progress,
+        lambda m: survives(m, planned),
     )
-    table = robustness_table(spec.robustness, searches)
+    table = robustness_table(rob, searches)
     write_robustness(out, table, spec.replicates.seed)
     return table
 

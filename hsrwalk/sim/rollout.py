@@ -17,6 +17,7 @@ disturbance that the feedback compensates, and it is not hidden.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -92,11 +93,21 @@ def rollout(spec: WalkSpec, keep_trace: bool = True, world: Engine | None = None
         if handle is not None:
             assert isinstance(w, compiled.MujocoEngine)
             scorer, end, pattern, rows = compiled.walk_compiled(spec, w, handle, pushes)
-            return Rollout(scorer.metrics(pattern, end, rows), None, [], rows)
+            return _with_advance(Rollout(scorer.metrics(pattern, end, rows), None, [], rows), w)
         return _walk(spec, w, keep_trace, pushes)
     finally:
         if own:
             w.close()
+
+
+def _with_advance(result: Rollout, world: Engine) -> Rollout:
+    """``result`` with the torso's advance along x since it was put down [m]."""
+    start = (
+        world.nominal.p_torso if world.start is None else world.start.place(world.nominal.p_torso)
+    )
+    advance = float(world.sense().base_pos[0] - start[0])
+    result.metrics = dataclasses.replace(result.metrics, advance_m=advance)
+    return result
 
 
 class Pusher:
@@ -155,9 +166,10 @@ def _walk(
         if end.outcome is not None:
             break
     rows = height.trace()
-    return Rollout(
+    result = Rollout(
         scorer.metrics(pattern, end, rows),
         trace.frame(world.model) if trace is not None else None,
         list(pattern.events),
         rows,
     )
+    return _with_advance(result, world)

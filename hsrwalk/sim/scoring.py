@@ -84,6 +84,9 @@ class WalkMetrics:
             meet (NaN without a CPG) [ms].
         cpg_lag_max_ms: The largest |lag| [ms].
         cpg_lag_drift_ms: The lag's change per step (least-squares slope) [ms].
+        advance_m: How far the torso went along x, from where it was put down to the walk's end
+            [m] (NaN until the rollout sets it; a walk blocked by an obstacle completes its
+            pattern but does not advance).
     """
 
     condition: str
@@ -111,6 +114,7 @@ class WalkMetrics:
     cpg_lag_mean_ms: float
     cpg_lag_max_ms: float
     cpg_lag_drift_ms: float
+    advance_m: float = math.nan
 
     def to_dict(self) -> dict[str, Any]:
         """The metrics as a JSON-ready mapping, in field order."""
