@@ -41,7 +41,7 @@ def short(text: str) -> str:
         ("cpg-feedback", "cpg-fb"),
         ("constant", "const"),
         ("ZMP var", "var"),
-        ("max step", "max S"),
+        ("max step ", "max S "),
     ):
         text = text.replace(long, abbrev)
     return text
@@ -396,10 +396,11 @@ def robustness_tables(summary: pd.DataFrame, found: pd.DataFrame) -> list[Any]:
         half = (r["ci_high"] - r["ci_low"]) / 2
         t1.add_row(str(r["test"]), SHORT.get(str(r["condition"]), str(r["condition"])),
                    str(r["unit"]), str(r["n"]), _fmt(r["mean"], 4), _fmt(half, 4))  # fmt: skip
-    t2 = _table("robustness findings (paired ratios of the largest survived)",
-                ["finding", "ratio", "95 % CI", "+-%", "verdict"], 1)  # fmt: skip
+    t2 = _table("robustness findings: the largest survived, paired ratios (claim: > 1)",
+                ["test, ratio", "ratio", "95 % CI", "+-%", "verdict"], 1)  # fmt: skip
     for _, r in found.iterrows():
+        name = short(str(r["finding"])).removeprefix("max ").removesuffix(" > 1")
         ci = f"{_fmt(r['ci_low'], 3)}-{_fmt(r['ci_high'], 3)}"
         half = _fmt(100 * r["half_width"], 0) if math.isfinite(r["half_width"]) else "-"
-        t2.add_row(short(str(r["finding"])), _fmt(r["ratio"], 3), ci, half, str(r["verdict"]))
+        t2.add_row(name, _fmt(r["ratio"], 3), ci, half, str(r["verdict"]))
     return [t1, t2]
