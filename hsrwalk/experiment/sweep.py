@@ -27,7 +27,7 @@ from hsrwalk.spec.sweep import WALK_AXES, SweepSpec
 from hsrwalk.stats import mean_interval
 
 #: Experiment fields a sweep may change (what a walk is made of).
-SWEEPABLE = ("robot", "sim", "gait", "cpg", "cpg_warmup", "metrics")
+SWEEPABLE = ("robot", "sim", "gait", "cpg", "cpg_warmup", "metrics", "disturbances")
 METRICS = ("f_N", "zmp_var_x_cm2", "zmp_var_y_cm2")
 Progress = Callable[[int, int], None]
 
@@ -77,6 +77,8 @@ def point_spec(sweep: SweepSpec, values: dict[str, Any]) -> ExperimentSpec:
     case = values.get("case")
     own = set(sweep.cases[case]) if case is not None else set()
     data = copy.deepcopy(sweep.experiment)
+    if sweep.disturbances is not None:
+        data["disturbances"] = sweep.disturbances.model_dump(mode="json")
     for key, value in values.items():
         if key not in (*WALK_AXES, "case"):
             _set(data, key, value, f"cases.{case}" if key in own else "grid")
