@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any, TypeVar
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, Tag, ValidationError
 
 from hsrwalk.errors import SpecError
 
@@ -150,29 +150,36 @@ def _next_type(annotation: Any) -> Any:
     return annotation
 
 
-def _tagged(annotation: Any, tag: Any) -> Any:
-    """The member of a union of models whose ``kind`` is ``tag`` (a discriminated union's
-    member, which pydantic names in an error's location), else None."""
+def _members(annotation: Any) -> list[tuple[Any, list[Any]]]:
+    """The models of a discriminated union with their tags: a member's ``Tag`` (a callable
+    discriminator's) or else the values of its ``kind`` field; [] if ``annotation`` is no union."""
     if typing.get_origin(annotation) is typing.Annotated:
-        return _tagged(typing.get_args(annotation)[0], tag)
+        return _members(typing.get_args(annotation)[0])
     if typing.get_origin(annotation) not in (typing.Union, types.UnionType):
-        return None
+        return []
+    out: list[tuple[Any, list[Any]]] = []
     for arg in typing.get_args(annotation):
+        tags: list[Any] = []
+        if typing.get_origin(arg) is typing.Annotated:
+            arg, *meta = typing.get_args(arg)
+            tags = [m.tag for m in meta if isinstance(m, Tag)]
         kind = arg.model_fields.get("kind") if _is_model(arg) else None
-        if kind is not None and tag in typing.get_args(kind.annotation):
-            return arg
-    return None
+        if kind is not None and not tags:
+            tags = list(typing.get_args(kind.annotation))
+        if _is_model(arg):
+            out.append((arg, tags))
+    return out
+
+
+def _tagged(annotation: Any, tag: Any) -> Any:
+    """The member of a union of models whose tag is ``tag`` (a discriminated union's member,
+    which pydantic names in an error's location), else None."""
+    return next((arg for arg, tags in _members(annotation) if tag in tags), None)
 
 
 def _tags(annotation: Any) -> list[str]:
-    """The ``kind`` tags of a discriminated union of models, in order."""
-    if typing.get_origin(annotation) is typing.Annotated:
-        return _tags(typing.get_args(annotation)[0])
-    out: list[str] = []
-    for arg in typing.get_args(annotation):
-        kind = arg.model_fields.get("kind") if _is_model(arg) else None
-        out += [str(t) for t in typing.get_args(kind.annotation)] if kind is not None else []
-    return out
+    """The tags of a discriminated union of models, in order."""
+    return [str(t) for _, tags in _members(annotation) for t in tags]
 
 
 def _walk(model: type[BaseModel], loc: tuple[Any, ...]) -> tuple[Any, Any]:
