@@ -1,4 +1,3 @@
-# yaml-language-server: $schema=../../../docs/schemas/experiment.json
 robot:
   name: hsrix
   height: 0.528
@@ -117,8 +116,10 @@ cpg:
   tau: 0.31718173092540725
   tau_prime: 0.20653682271757043
   a: 0.4968996642116032
-  k_com: 0.0
-  k_foot: 0.0
+  k_com: -0.001959
+  k_foot: -0.000165
+  feedback:
+    law: absolute
   beta: 2.5
   w_fe: 2.0
   cross:
@@ -158,7 +159,7 @@ perturbations:
   torso_com_y: null
   torso_com_x: null
 replicates:
-  n: 16
+  n: 18
   kind: model
   com_offset: 1.0e-06
   posture_offset: 1.0e-06
@@ -174,7 +175,8 @@ replicates:
     fsr_noise: 0.0
 metrics:
   window: steps
+  transition_window: 0.05
 backend: pool
-workers: 2
+workers: null
 ray_address: null
 record: true
