@@ -65,8 +65,8 @@ def test_bad_values_are_one_line_errors(data, message):
 
 
 def test_whole_walk_checks():
-    """A push past the last step, a grid too large and a slope the robot cannot stand on are
-    refused by the walk spec, naming the field and the value."""
+    """A push past the last step, a grid too large, a step beyond the grid and a slope the robot
+    cannot stand on are refused by the walk spec, naming the field and the value."""
     assert _walk_error({"disturbances.pushes": [{**PUSH, "step": 7}]}) == (
         "disturbances.pushes.0.step: past the walk's last single support (gait.n_steps = 7: at "
         "most 6), got 7"
@@ -79,6 +79,11 @@ def test_whole_walk_checks():
     assert _walk_error({"disturbances.terrain": fine}) == (
         f"disturbances.terrain.resolution: a 2.0 m x 1.0 m grid at this resolution holds 2003001 "
         f"heights, more than the {MAX_GRID_POINTS} allowed, got 0.001"
+    )
+    beyond = {"kind": "step", "height": 0.01, "distance": 3.0}
+    assert _walk_error({"disturbances.terrain": beyond}) == (
+        "disturbances.terrain.distance: the step must lie on the grid, before x_min + length "
+        "= 1.5 m, got 3.0"
     )
     # foot 10 cm long, COM at 23.95 cm: atan(0.05 / 0.2395) = 11.8 deg
     assert _walk_error({"disturbances.terrain": {"kind": "slope", "angle_deg": -12}}) == (

@@ -1,7 +1,8 @@
 """The terrain's grid of heights and the ground both engines build from it: the rough field is
 seeded and bounded by its amplitude and level where the robot starts, a slope and a step are their
 formulas at the nodes, each engine's surface lies on the grid within a cell's spread, and a robot
-standing on a slope of theta presses on it with sum(F_normal) = m g cos(theta) within 1 %."""
+standing on a slope of theta presses on it with sum(F_normal) = m g cos(theta) within 1 %, and a
+robot standing still on a height field presses on it with a steady force."""
 
 from __future__ import annotations
 
@@ -124,3 +125,22 @@ def test_standing_on_a_slope(robot_spec, engine, axis, angle):
         assert len(points) >= 4
         for x, y, z in points:
             assert abs(z - g.height_at(x, y)) <= tol, (x, y, z)
+
+
+@pytest.mark.parametrize(("engine", "limit"), [("pybullet", 0.05), ("mujoco", 1e-6)])
+def test_standing_still_on_a_height_field_is_steady(robot_spec, engine, limit):
+    """Standing 5 s on a height field that is flat under the soles (a step 1 m ahead), the soles'
+    summed normal force over the last 2 s has a standard deviation within ``limit`` of m g: 0 in
+    MuJoCo, and in PyBullet within 5 % only with its terrain contact breaking threshold (Bullet's
+    default 2 cm gives 28 %)."""
+    g = _grid({"kind": "step", "height": 0.01, "distance": 1.0})
+    sim = validate(SimSpec, {"engine": engine})
+    with make_world(robot_spec, sim, terrain=g) as w:
+        total = []
+        for _ in range(1000):
+            w.step(w.nominal.q)
+            s = w.sense()
+            total.append(s.left.force + s.right.force)
+        mg = w.mass * sim.gravity
+        assert np.std(total[-400:]) <= limit * mg
+        assert np.mean(total[-400:]) == pytest.approx(mg, rel=0.01)

@@ -33,6 +33,13 @@ from hsrwalk.spec.sim import SimSpec
 Vec = NDArray[np.float64]
 #: Floor stiffness over the pad's in the compliant model (Bullet puts the two in series).
 FLOOR_STIFFNESS_RATIO = 1e6
+#: Bullet's contact breaking threshold on a height field [m] (its default is 0.02 m). A box sole on
+#: a height field collects one contact point per triangle into a manifold of four, and points kept
+#: until they part by 2 cm make a robot standing still on a field that is flat under it chatter:
+#: sum(F) swings with a standard deviation of 28 % of m g (peaks 117 %), against 0 on the plane.
+#: At 1 mm it is 2.4 % (peaks 10 %); 0.5 and 2 mm are no better, 5 mm is worse (13 %). The plane's
+#: walks keep Bullet's default, so flat-ground results are unchanged.
+TERRAIN_BREAKING_THRESHOLD = 0.001
 
 
 class PybulletEngine(Engine):
@@ -72,6 +79,8 @@ class PybulletEngine(Engine):
             deterministicOverlappingPairs=1,
         )
         c.setGravity(0.0, 0.0, -sim.gravity)
+        if terrain is not None:
+            c.setPhysicsEngineParameter(contactBreakingThreshold=TERRAIN_BREAKING_THRESHOLD)
         self.plane = self._ground() if terrain is not None else self._plane()
         self._push: list[float] | None = None
         with tempfile.TemporaryDirectory(prefix="hsrwalk-") as tmp:

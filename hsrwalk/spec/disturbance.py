@@ -174,13 +174,20 @@ class DisturbanceSpec(SpecModel):
 
 
 def check_grid(terrain: GridSpec) -> None:
-    """Raise the spec's one-line error if the grid holds more than :data:`MAX_GRID_POINTS`."""
+    """Raise the spec's one-line error if the grid holds more than :data:`MAX_GRID_POINTS`, or a
+    step lies beyond it (its grid would be flat)."""
     nx, ny = terrain.shape
     if nx * ny > MAX_GRID_POINTS:
         raise ValueError(
             f"disturbances.terrain.resolution: a {terrain.length} m x {terrain.width} m grid at "
             f"this resolution holds {nx * ny} heights, more than the {MAX_GRID_POINTS} allowed, "
             f"got {terrain.resolution}"
+        )
+    end = terrain.x_min + terrain.length
+    if isinstance(terrain, StepTerrain) and terrain.height != 0 and terrain.distance >= end:
+        raise ValueError(
+            f"disturbances.terrain.distance: the step must lie on the grid, before x_min + length "
+            f"= {end:g} m, got {terrain.distance}"
         )
 
 
