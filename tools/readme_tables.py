@@ -8,6 +8,8 @@ python tools/readme_tables.py gainmap SWEEP_DIR      # the best point of each ga
 python tools/readme_tables.py phases RUN_DIR         # f by gait phase and the CPG's lag, per condition
 python tools/readme_tables.py shares [LABEL=]RUN ...   # model runs: each finding's main factors
 python tools/readme_tables.py holds UM_RUN [LABEL=]MODEL_RUN ...  # um verdicts against model ones
+python tools/readme_tables.py robustness RUN_DIR     # largest survived disturbance, and the findings
+python tools/readme_tables.py robustness-engines [LABEL=]RUN ...  # robustness findings side by side
 """
 
 from __future__ import annotations
@@ -174,11 +176,57 @@ def shares(*runs: str) -> str:
     return _md(rows, ["finding", "protocol", *(label for label, _ in labelled)])
 
 
+#: Row labels of the robustness tests of experiments/paper-robustness.yaml, and their display scale.
+_TESTS = {"lateral-push": ("lateral push [N s]", 1.0, 3), "forward-push": ("forward push [N s]", 1.0, 3),
+          "backward-push": ("backward push [N s]", 1.0, 3), "rough": ("rough ground [mm]", 1e3, 1),
+          "step-up": ("step up at 10 cm [mm]", 1e3, 1)}  # fmt: skip
+
+
+def _ratio(r: pd.Series) -> str:
+    return f"{r.ratio:.3f} ({r.ci_low:.3f} to {r.ci_high:.3f}) **{r.verdict}**"
+
+
+def robustness(run: Path) -> str:
+    """Per test: each condition's mean largest survived magnitude (95 % interval) and the two
+    paired ratios with their verdicts."""
+    s = pd.read_csv(run / "robustness_summary.csv").set_index(["test", "condition"])
+    f = pd.read_csv(run / "robustness_findings.csv")
+    rows = []
+    for test, g in f.groupby("test", sort=False):
+        label, scale, nd = _TESTS.get(str(test), (str(test), 1.0, 3))
+        cells = []
+        for cond in ("constant", "cpg", "cpg-feedback"):
+            m = s.loc[(test, cond), ["mean", "ci_low", "ci_high"]].astype(float) * scale
+            cells.append(f"{m['mean']:.{nd}f} ({m.ci_low:.{nd}f} to {m.ci_high:.{nd}f})")
+        rows.append([label, *cells, *(_ratio(r) for _, r in g.iterrows())])
+    head = ["test", "constant", "cpg", "cpg-feedback", "feedback / no feedback", "CPG / constant"]
+    return _md(rows, head)
+
+
+def robustness_engines(*runs: str) -> str:
+    """Per robustness finding: each run's ratio (95 % interval) and verdict, and whether the
+    verdicts agree and the intervals overlap."""
+    labelled = _labelled(runs)
+    tables = [pd.read_csv(Path(d) / "robustness_findings.csv").set_index("finding")
+              for _, d in labelled]  # fmt: skip
+    rows = []
+    for finding in tables[0].index:
+        rs = [t.loc[finding] for t in tables]
+        same = len({r.verdict for r in rs}) == 1
+        overlap = max(r.ci_low for r in rs) <= min(r.ci_high for r in rs)
+        rows.append([str(finding), *(_ratio(r) for r in rs), "yes" if same else "no",
+                     "yes" if overlap else "no"])  # fmt: skip
+    head = ["finding", *(label for label, _ in labelled), "same verdict", "intervals overlap"]
+    return _md(rows, head)
+
+
 if __name__ == "__main__":
     kind = sys.argv[1]
-    if kind in ("engines", "shares", "holds"):
-        print({"engines": engines, "shares": shares, "holds": holds}[kind](*sys.argv[2:]))
+    if kind in ("engines", "shares", "holds", "robustness-engines"):
+        many = {"engines": engines, "shares": shares, "holds": holds,
+                "robustness-engines": robustness_engines}  # fmt: skip
+        print(many[kind](*sys.argv[2:]))
     else:
         tables = {"experiment": experiment, "fidelity": fidelity, "feedback": feedback,
-                  "gainmap": gainmap, "phases": phases}  # fmt: skip
+                  "gainmap": gainmap, "phases": phases, "robustness": robustness}  # fmt: skip
         print(tables[kind](Path(sys.argv[2])))
