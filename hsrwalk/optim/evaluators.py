@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import threading
+import time
 from collections.abc import Sequence
 from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
@@ -72,8 +74,26 @@ class SerialEvaluator:
         return None
 
 
+#: How often a pool worker checks that its parent lives [s].
+PARENT_POLL = 0.5
+
+
+def watch_parent(parent: int, poll: float = PARENT_POLL) -> None:
+    """Start a daemon thread that ends this process once ``parent`` (a pid) is no longer its
+    parent: a pool worker outlives a parent killed by a signal (SIGTERM, SIGKILL), which cannot
+    shut its pool down, and would go on walking with nobody to take its results."""
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(poll)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="hsrwalk-parent-watch", daemon=True).start()
+
+
 class PoolEvaluator:
-    """A local process pool (spawned workers: no state shared with the parent).
+    """A local process pool (spawned workers: no state shared with the parent; each ends when the
+    parent dies, :func:`watch_parent`).
 
     Args:
         workers: Worker processes; default one per core.
@@ -86,7 +106,10 @@ class PoolEvaluator:
     def _executor(self) -> ProcessPoolExecutor:
         if self._pool is None:
             self._pool = ProcessPoolExecutor(
-                self.workers, mp_context=multiprocessing.get_context("spawn")
+                self.workers,
+                mp_context=multiprocessing.get_context("spawn"),
+                initializer=watch_parent,
+                initargs=(os.getpid(),),
             )
         return self._pool
 
