@@ -91,7 +91,7 @@ def import_robot(spec: ImportedRobotSpec) -> ImportedRobot:
     """
     full = load_description(spec)
     base = _base_placement(full, spec.base_link)
-    soles = {side: _add_sole(full, side, _leg(spec, side)) for side in SIDES}
+    soles = {side: add_sole(full, side, _leg(spec, side)) for side in SIDES}
     joints = {side: _leg_joints(full, side, _leg(spec, side), soles[side]) for side in SIDES}
     q_full = posture(full, spec)
     legs = {name for side in SIDES for name in joints[side]}
@@ -179,7 +179,7 @@ def _base_placement(model: pin.Model, name: str) -> pin.SE3:
     return frame.placement.copy()
 
 
-def _add_sole(model: pin.Model, side: Side, leg: ImportedLeg) -> str:
+def add_sole(model: pin.Model, side: Side, leg: ImportedLeg) -> str:
     """The name of the leg's sole frame, added to ``model`` where given as a pose on a link."""
     sole, field = leg.sole, f"robot.legs.{side}.sole"
     if sole.frame is not None:
