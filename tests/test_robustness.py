@@ -39,7 +39,7 @@ SHIPPED: dict[str, tuple[str, bool]] = {
 
 
 def _invoke(command: str, path: Path, out: Path | None) -> Any:
-    args = [command, str(path)]
+    args = [*command.split(), str(path)]
     if out is not None:
         args += ["--out", str(out)]
     return runner.invoke(app, args)
@@ -146,7 +146,9 @@ FILE_CASES = {
 }
 
 
-@pytest.mark.parametrize("command", ["simulate", "optimize", "run-experiment", "cpg", "robot"])
+@pytest.mark.parametrize(
+    "command", ["simulate", "optimize", "run-experiment", "cpg", "robot check"]
+)
 @pytest.mark.parametrize("case", sorted(FILE_CASES))
 def test_bad_files(tmp_path, command, case):
     """Malformed files: one line naming the file."""
@@ -158,16 +160,21 @@ def test_bad_files(tmp_path, command, case):
 
 
 @pytest.mark.parametrize(
-    "command", ["simulate", "optimize", "run-experiment", "cpg", "robot", "report"]
+    "command", ["simulate", "optimize", "run-experiment", "cpg", "robot check", "report"]
 )
 def test_missing_file_and_directory(tmp_path, command):
     """A missing file and a directory are refused by name."""
-    r = runner.invoke(app, [command, str(tmp_path / "missing.yaml")])
+    r = runner.invoke(app, [*command.split(), str(tmp_path / "missing.yaml")])
     assert (
         r.exit_code == 2 and "missing.yaml" in r.output and len(r.output.strip().splitlines()) == 1
     )
     if command != "report":
-        _check(runner.invoke(app, [command, str(tmp_path)]), None, str(tmp_path), "is a directory")
+        _check(
+            runner.invoke(app, [*command.split(), str(tmp_path)]),
+            None,
+            str(tmp_path),
+            "is a directory",
+        )
 
 
 @pytest.mark.skipif(os.geteuid() == 0, reason="root reads files whatever their mode")
@@ -337,7 +344,7 @@ def test_absurd_robot(tmp_path, field, value, message):
     data[field] = value
     f = tmp_path / "r.yaml"
     f.write_text(yaml.safe_dump(data))
-    _check(runner.invoke(app, ["robot", str(f)]), None, message)
+    _check(runner.invoke(app, ["robot", "check", str(f)]), None, message)
 
 
 def test_report_on_corrupt_run_dir(tmp_path):
