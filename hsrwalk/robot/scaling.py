@@ -96,7 +96,7 @@ RULES: tuple[tuple[str, float, float], ...] = (
 )
 
 #: Significant digits of a scaled value.
-DIGITS = 6
+DIGITS = 9
 
 
 @dataclass(frozen=True)
