@@ -220,13 +220,17 @@ def robot_import(
     ] = None,
     forward: Annotated[
         str | None,
-        typer.Option(help="x | -x | y | -y: the walking direction in the file's frame (default: "
-                     "the sole frames' x, else the feet's longer axis toward the toes)."),
+        typer.Option(
+            help="x | -x | y | -y: the walking direction in the file's frame (default: "
+            "the sole frames' x, else the feet's longer axis toward the toes)."
+        ),
     ] = None,
     left_leg: Annotated[
         str | None, typer.Option(help="A joint or link of the left leg (default: left of forward).")
     ] = None,
-    srdf: Annotated[str | None, typer.Option(help="SRDF file holding the standing --state.")] = None,
+    srdf: Annotated[
+        str | None, typer.Option(help="SRDF file holding the standing --state.")
+    ] = None,
     state: Annotated[str | None, typer.Option(help="SRDF group state, e.g. half_sitting.")] = None,
     keyframe: Annotated[
         str | None, typer.Option(help="MJCF keyframe to stand in (default: the file's first).")
@@ -259,8 +263,11 @@ def robot_scale(
     out: Annotated[Path, typer.Option("--out", "-o", help="Directory to write the specs into.")],
     set_: Annotated[
         list[str] | None,
-        typer.Option("--set", help="KEY=VALUE override after scaling, e.g. gait.n_steps=5, "
-                     "prefixed walk., experiment. or optimize. for one file only (repeatable)."),
+        typer.Option(
+            "--set",
+            help="KEY=VALUE override after scaling, e.g. gait.n_steps=5, "
+            "prefixed walk., experiment. or optimize. for one file only (repeatable).",
+        ),
     ] = None,
 ) -> None:
     """Scale the paper's parameters to a robot by Froude similarity (lengths by lambda, times by

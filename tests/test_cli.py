@@ -56,7 +56,9 @@ def test_bad_spec_exits_2_with_one_line(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text(ROBOT_YAML.read_text().replace("thigh_length: 0.10", "thigh_length: -0.1"))
     proc = subprocess.run(
-        [sys.executable, "-m", "hsrwalk", "robot", "check", str(bad)], capture_output=True, text=True
+        [sys.executable, "-m", "hsrwalk", "robot", "check", str(bad)],
+        capture_output=True,
+        text=True,
     )
     assert proc.returncode == 2
     assert proc.stderr == "error: robot.legs.thigh_length: must be > 0 m, got -0.1\n"

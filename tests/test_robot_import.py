@@ -143,7 +143,8 @@ def test_an_mjcf_imports_and_stands(tmp_path):
     assert robot.joints["left"][0] == "L_HIP_P" and robot.joints["right"][3] == "R_KNEE"
     assert spec.legs.left.sole.xyz == pytest.approx(imported_robots.JVRC_SOLE, abs=1e-3)
     result = runner.invoke(
-        app, ["robot", "check", str(tmp_path / "jvrc1.yaml"), "--seconds", "2", "--engine", "mujoco"]
+        app,
+        ["robot", "check", str(tmp_path / "jvrc1.yaml"), "--seconds", "2", "--engine", "mujoco"],
     )
     assert result.exit_code == 0 and "stood" in result.output, result.output
 
@@ -206,6 +207,8 @@ def test_bad_options(tmp_path):
     imported_robots.jvrc()
     out = tmp_path / "r.yaml"
     _fails([JVRC_URL, "--forward", "z"], out, "--forward: must be one of x, -x, y, -y, got z")
-    _fails([JVRC_URL, "--left-leg", "NOPE"], out, "--left-leg: NOPE is no joint or link of either leg")
+    _fails(
+        [JVRC_URL, "--left-leg", "NOPE"], out, "--left-leg: NOPE is no joint or link of either leg"
+    )
     missing = tmp_path / "missing" / "r.yaml"
     _fails([JVRC_URL], missing, f"--out: no directory {missing.parent} for r.yaml")

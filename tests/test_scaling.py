@@ -137,7 +137,11 @@ def test_imported_robot_scaled_specs_load(tmp_path, name):
         app, ["robot", "scale", str(imported_robots.JVRC_YAML), "--out", str(tmp_path / "j")]
     )
     assert result.exit_code == 0, result.output
-    LOADERS[name](tmp_path / "j" / f"{name}.yaml")
+    try:
+        LOADERS[name](tmp_path / "j" / f"{name}.yaml")
+    except SpecError as exc:  # any other error than the robot's kind is a real failure
+        assert str(exc).startswith("robot.kind: input should be 'parametric'"), exc
+        raise
 
 
 def test_overrides_set_one_spec_or_all(tmp_path):
@@ -151,9 +155,10 @@ def test_overrides_set_one_spec_or_all(tmp_path):
     experiment = yaml.safe_load((out / "experiment.yaml").read_text())
     assert walk["gait"]["n_steps"] == experiment["gait"]["n_steps"] == 5
     assert walk["condition"] == "cpg" and "condition" not in experiment
-    assert "# Overridden after scaling: gait.n_steps=5, walk.condition=cpg" in (
-        out / "walk.yaml"
-    ).read_text()
+    assert (
+        "# Overridden after scaling: gait.n_steps=5, walk.condition=cpg"
+        in (out / "walk.yaml").read_text()
+    )
 
 
 def _fails(args: list[str], out: Path, message: str) -> None:
@@ -171,7 +176,10 @@ def test_scale_errors(tmp_path):
     file = tmp_path / "file"
     file.write_text("")
     result = runner.invoke(app, ["robot", "scale", str(HSRIX), "--out", str(file)])
-    assert result.exit_code == 2 and result.output == f"error: --out: {file} is a file, not a directory\n"
+    assert (
+        result.exit_code == 2
+        and result.output == f"error: --out: {file} is a file, not a directory\n"
+    )
     out = tmp_path / "o"
     _fails([str(HSRIX), "--set", "gait"], out, "--set: expected KEY=VALUE, got gait")
     _fails(

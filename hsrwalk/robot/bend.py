@@ -16,9 +16,9 @@ from numpy.typing import NDArray
 
 from hsrwalk.errors import RobotImportError
 from hsrwalk.robot.chain import LegChain, leg_chain, pack, rest_posture
-from hsrwalk.robot.status import OK
 from hsrwalk.robot.numeric_ik import leg_ik_numeric
 from hsrwalk.robot.sides import SIDES, Side
+from hsrwalk.robot.status import OK
 from hsrwalk.spec.imported import ImportedRobotSpec
 
 Vec = NDArray[np.float64]

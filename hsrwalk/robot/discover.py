@@ -156,7 +156,7 @@ def _leg_chains(model: pin.Model, description: str) -> list[list[int]]:
     for j in range(2, model.njoints):
         if j in children:
             continue
-        path = []
+        path: list[int] = []
         k = j
         while k > 1:
             path.insert(0, k)
@@ -228,7 +228,10 @@ def _find_leg(
     box = _foot_box(model, data, geometry, last)
     for side in SIDES:
         for candidate in SOLE_NAMES[side]:
-            if model.existFrame(candidate) and model.frames[model.getFrameId(candidate)].parentJoint == last:
+            if (
+                model.existFrame(candidate)
+                and model.frames[model.getFrameId(candidate)].parentJoint == last
+            ):
                 return _named_sole(model, data, candidate, side, box, joints)
     if box is None:
         raise RobotImportError(
@@ -244,7 +247,7 @@ def _find_leg(
     toward = np.zeros(3)
     toward[k] = 1.0 if centre[k] - ankle[k] >= 0 else -1.0
     link = _link(model, last)
-    sole = {"parent": link, "centre": centre, "extent": ext}
+    sole: dict[str, object] = {"parent": link, "centre": centre, "extent": ext}
     note = (
         f"the bottom face of {link}'s collision geometry's bounding box "
         f"({1e3 * ext[k]:.0f} x {1e3 * ext[1 - k]:.0f} mm footprint)"
@@ -314,7 +317,9 @@ def _foot_box(
 
 
 def _corners(lo: Vec, hi: Vec) -> list[Vec]:
-    return [np.array([x, y, z]) for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
+    return [
+        np.array([x, y, z]) for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])
+    ]
 
 
 def _forward(legs: list[_Leg], override: Forward | None) -> tuple[Vec, str]:

@@ -18,6 +18,9 @@ from hsrwalk.io import atomic_write_text
 from hsrwalk.robot.discover import Discovered, Forward, discover
 from hsrwalk.spec.imported import PACKAGE_URL, ImportedRobotSpec
 
+#: The imported spec's JSON Schema in the source tree (``hsrwalk schema imported``).
+SCHEMA = Path(__file__).resolve().parents[2] / "docs" / "schemas" / "imported.json"
+
 
 def import_file(
     description: str,
@@ -49,25 +52,26 @@ def import_file(
     out = Path(out)
     if not out.parent.is_dir():
         raise ArgumentError(f"--out: no directory {out.parent} for {out.name}")
-    rel = {"description": _relative(description, out), "srdf": srdf and _relative(srdf, out)}
+    written = _relative(description, out)
     dirs = tuple(_relative(d, out) for d in package_dirs)
     found = discover(
-        rel["description"] if description.startswith(PACKAGE_URL) else str(Path(description)),
+        description,
         package_dirs=tuple(package_dirs), forward=forward, left_leg=left_leg, srdf=srdf,
         state=state, keyframe=keyframe, name=name,
     )  # fmt: skip
-    data = dict(found.data) | {"description": rel["description"]}
+    data = dict(found.data) | {"description": written}
     if dirs:
         data["package_dirs"] = list(dirs)
     if srdf is not None:
-        data["posture"] = {"srdf": rel["srdf"], "state": state}
+        data["posture"] = {"srdf": _relative(srdf, out), "state": state}
     spec = ImportedRobotSpec.model_validate(data).resolved(out.resolve().parent)
     if not data["posture"]:
         angles = bent_posture(spec)
         data["posture"] = {"joints": angles}
         spec = ImportedRobotSpec.model_validate(data).resolved(out.resolve().parent)
     import_robot(spec)
-    atomic_write_text(out, render(Discovered(data, found.notes), description))
+    schema = os.path.relpath(SCHEMA, out.resolve().parent)
+    atomic_write_text(out, render(Discovered(data, found.notes), description, schema))
     return spec
 
 
@@ -78,11 +82,12 @@ def _relative(path: str, out: Path) -> str:
     return os.path.relpath(Path(path).resolve(), out.resolve().parent)
 
 
-def render(found: Discovered, source: str) -> str:
-    """The spec YAML: a header, then each top-level key, a comment on each guessed value."""
+def render(found: Discovered, source: str, schema: str) -> str:
+    """The spec YAML: a header (``schema``: the JSON Schema's path), then each top-level key, a
+    comment on each guessed value."""
     data, notes = found.data, found.notes
     lines = [
-        "# yaml-language-server: $schema=https://hsrwalk.invalid/schemas/imported.json",
+        f"# yaml-language-server: $schema={schema}",
         f"# Written by `hsrwalk robot import {source}`: every value the file does not state",
         "# is a guess, its comment says how it was guessed. Edit freely, then `hsrwalk robot check`.",
         f"# forward: {notes['forward']}.",

@@ -37,7 +37,6 @@ from __future__ import annotations
 import math
 from collections.abc import Iterator
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 #: The reference robot of the paper's numbers (its nominal COM height [m] and mass [kg] are read
@@ -134,7 +133,9 @@ class Similarity:
         )
 
 
-def similarity(com_height: float, mass: float, ref_com_height: float, ref_mass: float) -> Similarity:
+def similarity(
+    com_height: float, mass: float, ref_com_height: float, ref_mass: float
+) -> Similarity:
     """The similarity of a robot of nominal COM height ``com_height`` [m] and mass ``mass`` [kg]
     to the reference robot of ``ref_com_height`` [m] and ``ref_mass`` [kg]."""
     return Similarity(com_height / ref_com_height, mass / ref_mass)
@@ -210,4 +211,3 @@ def apply_overrides(
         for name in targets:
             set_path(out[name], (rest if name == first and rest else key).split("."), value)
     return out
-
