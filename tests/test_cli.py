@@ -35,6 +35,20 @@ def test_help_lists_commands_with_examples():
     assert "Example: hsrwalk urdf data/robots/hsrix.yaml" in sub.output
 
 
+def test_robot_is_a_group_of_check_import_scale():
+    """`hsrwalk robot` is a command group: check, import and scale, each --help with an
+    ``hsrwalk robot <sub>`` example; the old form `hsrwalk robot ROBOT` is a usage error (exit 2)
+    naming the file as an unknown command."""
+    group = typer.main.get_command(app).commands["robot"]
+    assert sorted(group.commands) == ["check", "import", "scale"]  # type: ignore[attr-defined]
+    for name in group.commands:  # type: ignore[attr-defined]
+        sub = runner.invoke(app, ["robot", name, "--help"], env={"COLUMNS": "200"})
+        assert sub.exit_code == 0, name
+        assert re.search(rf"Example:.*?hsrwalk robot {name}\b", sub.output, re.DOTALL), name
+    old = runner.invoke(app, ["robot", str(ROBOT_YAML)])
+    assert old.exit_code == 2 and "No such command" in old.output
+
+
 def test_version():
     """--version prints the package version."""
     result = runner.invoke(app, ["--version"])

@@ -33,7 +33,7 @@ SHIPPED: dict[str, tuple[str, bool]] = {
     "experiments/paper-uncalibrated.yaml": ("run-experiment", True),
     "experiments/paper-repeats.yaml": ("run-experiment", True),
     "experiments/paper-robustness.yaml": ("run-experiment", True),
-    "data/robots/hsrix.yaml": ("robot", False),
+    "data/robots/hsrix.yaml": ("robot check", False),
     "data/cpg/paper-table3.yaml": ("cpg", False),
 }
 
