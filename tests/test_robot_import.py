@@ -212,3 +212,24 @@ def test_bad_options(tmp_path):
     )
     missing = tmp_path / "missing" / "r.yaml"
     _fails([JVRC_URL], missing, f"--out: no directory {missing.parent} for r.yaml")
+
+
+@pytest.mark.parametrize("kind", ["urdf", "mjcf"])
+def test_hsrix_is_found_as_written(tmp_path, kind):
+    """HSR-IX's generated URDF, and its MJCF with keyframe ``stand``: the discovered legs, base
+    and soles are the hand-made imported spec's (tests/imported_robots.py) to 0.1 mm; the MJCF's
+    posture is its keyframe, the URDF's bent knees."""
+    spec = (
+        imported_robots.hsrix_mjcf(tmp_path) if kind == "mjcf" else imported_robots.hsrix(tmp_path)
+    )
+    found = discover(spec.description)
+    assert found.data["base_link"] == spec.base_link
+    for side in SIDES:
+        leg = found.data["legs"][side]  # type: ignore[index]
+        hand = getattr(spec.legs, side)
+        assert tuple(leg["joints"]) == (hand.joints or import_robot(spec).joints[side])
+        assert leg["sole"]["parent"] == hand.sole.parent
+        assert leg["sole"]["xyz"] == pytest.approx(hand.sole.xyz, abs=1e-4)
+        assert (leg["sole"]["length"], leg["sole"]["width"]) == (hand.sole.length, hand.sole.width)
+    posture = {"keyframe": "stand"} if kind == "mjcf" else {}
+    assert found.data["posture"] == posture

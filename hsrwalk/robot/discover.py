@@ -55,7 +55,9 @@ FORWARD_AXES: dict[str, tuple[float, float, float]] = {
 SIDE_TOL = 0.01
 #: COM-centring iterations of the bent-knee posture.
 CENTRE_ITERATIONS = 6
-#: Decimals of the written joint angles [rad] and lengths [m].
+#: How the legs' joints are found.
+JOINTS_NOTE = "the chain of six revolute joints from the root to a leaf joint, hip to ankle"
+#: Decimals of the written lengths [m] and angles [rad].
 DECIMALS = 4
 
 
@@ -109,14 +111,9 @@ def discover(
         RobotImportError: The file does not parse, two legs are not found, a foot has no sole
             frame and no collision geometry, left and right cannot be told apart.
     """
-    stem = Path(description.removeprefix(PACKAGE_URL)).stem
-    draft = ImportedRobotSpec.model_validate(
-        {"kind": "imported", "description": description, "package_dirs": package_dirs,
-         "base_link": "-", "legs": {s: {"sole": {"frame": "-", "length": 1, "width": 1}}
-                                    for s in SIDES}}
-    )  # fmt: skip
     from hsrwalk.robot.imported import load_description
 
+    draft = _draft(description, package_dirs)
     model = load_description(draft)
     chains = _leg_chains(model, description)
     data = model.createData()
@@ -125,11 +122,11 @@ def discover(
     legs = [_find_leg(model, data, geometry, chain) for chain in chains]
     axis, axis_note = _forward(legs, forward)
     left, side_note = _sides(model, legs, axis, left_leg)
-    notes = {"base_link": "the link both hips hang on", "legs.*.joints": _joints_note(),
+    notes = {"base_link": "the link both hips hang on", "legs.*.joints": JOINTS_NOTE,
              "forward": axis_note, "legs.left": side_note}  # fmt: skip
     out: dict[str, object] = {
         "kind": "imported",
-        "name": name or stem,
+        "name": name or Path(description.removeprefix(PACKAGE_URL)).stem,
         "description": description,
         "base_link": _base_link(model, chains),
         "legs": {},
@@ -140,13 +137,17 @@ def discover(
         sole = leg.sole if leg.named else _oriented(leg.sole, model, axis)
         out["legs"][side] = {"joints": list(leg.joints), "sole": sole}  # type: ignore[index]
         notes[f"legs.{side}.sole"] = leg.note
-    posture, notes["posture"] = _posture_source(draft, model, srdf, state, keyframe)
-    out["posture"] = posture
+    out["posture"], notes["posture"] = _posture_source(draft, srdf, state, keyframe)
     return Discovered(out, notes)
 
 
-def _joints_note() -> str:
-    return "the chain of six revolute joints from the root to a leaf joint, hip to ankle"
+def _draft(description: str, package_dirs: tuple[str, ...]) -> ImportedRobotSpec:
+    """A spec that only names the file (what loading it needs); its other fields placeholders."""
+    sole = {"frame": "-", "length": 1.0, "width": 1.0}
+    return ImportedRobotSpec.model_validate(
+        {"kind": "imported", "description": description, "package_dirs": package_dirs,
+         "base_link": "-", "legs": {s: {"sole": sole} for s in SIDES}}
+    )  # fmt: skip
 
 
 def _leg_chains(model: pin.Model, description: str) -> list[list[int]]:
@@ -390,7 +391,6 @@ def _oriented(sole: dict[str, object], model: pin.Model, forward: Vec) -> dict[s
 
 def _posture_source(
     spec: ImportedRobotSpec,
-    model: pin.Model,
     srdf: str | None,
     state: str | None,
     keyframe: str | None,
