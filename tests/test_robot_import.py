@@ -4,12 +4,14 @@ specs of JVRC-1 and TALOS."""
 
 from __future__ import annotations
 
+import os
 import re
 from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 import pytest
+import yaml
 from typer.testing import CliRunner
 
 from hsrwalk.cli import app
@@ -233,3 +235,15 @@ def test_hsrix_is_found_as_written(tmp_path, kind):
         assert (leg["sole"]["length"], leg["sole"]["width"]) == (hand.sole.length, hand.sole.width)
     posture = {"keyframe": "stand"} if kind == "mjcf" else {}
     assert found.data["posture"] == posture
+
+
+def test_package_dirs_are_written_relative_to_the_spec(tmp_path):
+    """--package-dir DIR resolves package:// and is written relative to the spec's directory, so
+    the spec loads (and imports) from where it was written."""
+    pkg = Path(imported_robots.jvrc().description).parents[2]
+    out = tmp_path / "specs" / "jvrc1.yaml"
+    out.parent.mkdir()
+    spec = import_file(JVRC_URL, out, package_dirs=(str(pkg),))
+    written = yaml.safe_load(out.read_text())
+    assert written["package_dirs"] == [os.path.relpath(pkg, out.parent)]
+    assert load_any_robot(out).package_dirs == spec.package_dirs == (str(pkg.resolve()),)

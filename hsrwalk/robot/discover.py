@@ -238,7 +238,7 @@ def _find_leg(
         raise RobotImportError(
             f"robot.legs: the foot of joint {joints[-1]} has no sole frame "
             f"({', '.join(SOLE_NAMES['left'][:1] + SOLE_NAMES['right'][:1])}) and no collision "
-            "geometry to find its sole from"
+            "geometry hsrwalk can read to find its sole from"
         )
     lo, hi = box
     centre = np.array([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, lo[2]])
@@ -268,8 +268,8 @@ def _named_sole(
     placement = data.oMf[model.getFrameId(frame)]
     if box is None:
         raise RobotImportError(
-            f"robot.legs.{side}.sole: frame {frame} found, but its foot has no collision geometry "
-            "to size the sole from"
+            f"robot.legs.{side}.sole: frame {frame} found, but its foot has no collision geometry hsrwalk "
+            "can read to size the sole from"
         )
     corners = _corners(*box)
     local = np.array([placement.actInv(c) for c in corners])
