@@ -35,6 +35,20 @@ def test_help_lists_commands_with_examples():
     assert "Example: hsrwalk urdf data/robots/hsrix.yaml" in sub.output
 
 
+def test_robot_is_a_group_of_check_import_scale():
+    """`hsrwalk robot` is a command group: check, import and scale, each --help with an
+    ``hsrwalk robot <sub>`` example; the old form `hsrwalk robot ROBOT` is a usage error (exit 2)
+    naming the file as an unknown command."""
+    group = typer.main.get_command(app).commands["robot"]
+    assert sorted(group.commands) == ["check", "import", "scale"]  # type: ignore[attr-defined]
+    for name in group.commands:  # type: ignore[attr-defined]
+        sub = runner.invoke(app, ["robot", name, "--help"], env={"COLUMNS": "200"})
+        assert sub.exit_code == 0, name
+        assert re.search(rf"Example:.*?hsrwalk robot {name}\b", sub.output, re.DOTALL), name
+    old = runner.invoke(app, ["robot", str(ROBOT_YAML)])
+    assert old.exit_code == 2 and "No such command" in old.output
+
+
 def test_version():
     """--version prints the package version."""
     result = runner.invoke(app, ["--version"])
@@ -56,7 +70,9 @@ def test_bad_spec_exits_2_with_one_line(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text(ROBOT_YAML.read_text().replace("thigh_length: 0.10", "thigh_length: -0.1"))
     proc = subprocess.run(
-        [sys.executable, "-m", "hsrwalk", "robot", str(bad)], capture_output=True, text=True
+        [sys.executable, "-m", "hsrwalk", "robot", "check", str(bad)],
+        capture_output=True,
+        text=True,
     )
     assert proc.returncode == 2
     assert proc.stderr == "error: robot.legs.thigh_length: must be > 0 m, got -0.1\n"
