@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from hsrwalk.errors import CalibrationError
+from hsrwalk.errors import CalibrationError, SpecError
 from hsrwalk.experiment.cache import RolloutCache
 from hsrwalk.experiment.lock import claim_run_dir
 from hsrwalk.experiment.replicates import replicates
@@ -73,7 +73,14 @@ def calibrate_legs(
 
     Raises:
         CalibrationError: The target lies outside what the scale bracket can reach.
+        SpecError: The robot is imported (its legs are its file's, not scaled here).
     """
+    if not isinstance(spec.robot, RobotSpec):
+        raise SpecError(
+            "robot.kind: calibrate-legs scales a parametric robot's legs, not an imported "
+            "robot's, got 'imported'"
+        )
+    robot = spec.robot
     pert = spec.perturbations[0]
     reps = replicates(spec.replicates)
     trials: list[tuple[float, float]] = []
@@ -81,7 +88,7 @@ def calibrate_legs(
     def measure(scales: list[float]) -> list[float]:
         makers: dict[Any, Maker] = {}
         for s in scales:
-            sub = spec.model_copy(update={"robot": scaled_robot(spec.robot, s)})
+            sub = spec.model_copy(update={"robot": scaled_robot(robot, s)})
             makers[s] = replicate_maker(sub, pert, "constant", reps)
         found = search_max_steps(runner, makers, spec.max_step, len(reps), progress)
         # a robot that cannot walk even the shortest step has a maximum step of 0
@@ -109,7 +116,7 @@ def calibrate_legs(
             break
     # the scale tried whose maximum step is closest to the target (ties: the smaller scale)
     scale, step = min(trials, key=lambda t: (abs(t[1] - target), t[0]))
-    return Calibration(scale, scaled_robot(spec.robot, scale), step, trials)
+    return Calibration(scale, scaled_robot(robot, scale), step, trials)
 
 
 @dataclass

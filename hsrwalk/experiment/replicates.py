@@ -14,6 +14,7 @@ import numpy as np
 import pandas as pd
 from scipy import special
 
+from hsrwalk.spec.imported import ImportedRobotSpec
 from hsrwalk.spec.replicate import ModelSpread, ReplicateSpec
 from hsrwalk.spec.robot import LegLinkMasses, RobotSpec
 from hsrwalk.spec.sim import SimSpec
@@ -120,16 +121,30 @@ def perturbed(walk: WalkSpec, r: Replicate) -> WalkSpec:
     replicate's drawn robot and world (:func:`drawn_robot`, :func:`drawn_sim`)."""
     if r.number == 0:
         return walk
-    robot = walk.robot if r.model is None else drawn_robot(walk.robot, r.model)
-    torso = robot.torso
-    torso = torso.model_copy(
-        update={"com_x": torso.com_x + r.com_dx, "com_y": torso.com_y + r.com_dy}
-    )
-    robot = robot.model_copy(update={"torso": torso})
+    robot = walk.robot
+    if (
+        r.model is not None
+    ):  # a parametric robot's (the spec refuses model draws of an imported one)
+        assert isinstance(robot, RobotSpec)
+        robot = drawn_robot(robot, r.model)
+    robot = shifted(robot, r.com_dx, r.com_dy)
     sim = walk.sim if r.model is None else drawn_sim(walk, r.model)
     return walk.model_copy(
         update={"robot": robot, "sim": sim, "posture_offsets": r.posture, "replicate": r.number}
     )
+
+
+def shifted(
+    robot: RobotSpec | ImportedRobotSpec, dx: float, dy: float
+) -> RobotSpec | ImportedRobotSpec:
+    """``robot`` with its torso COM moved by ``dx``, ``dy`` [m] (an imported robot's base COM:
+    :attr:`~hsrwalk.spec.imported.ImportedRobotSpec.base_com_offset`)."""
+    if isinstance(robot, RobotSpec):
+        torso = robot.torso
+        torso = torso.model_copy(update={"com_x": torso.com_x + dx, "com_y": torso.com_y + dy})
+        return robot.model_copy(update={"torso": torso})
+    x, y = robot.base_com_offset
+    return robot.model_copy(update={"base_com_offset": (x + dx, y + dy)})
 
 
 def link_masses(robot: RobotSpec) -> tuple[float, ...]:

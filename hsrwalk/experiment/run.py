@@ -42,7 +42,9 @@ from hsrwalk.experiment.robustness import (
 from hsrwalk.experiment.tasks import run_walks
 from hsrwalk.io import atomic_write, atomic_write_json
 from hsrwalk.optim.evaluators import Evaluator, make_evaluator
+from hsrwalk.robot.inputs import robot_spec
 from hsrwalk.spec.experiment import ExperimentSpec, MaxStepSpec, Perturbation
+from hsrwalk.spec.robot import RobotSpec
 from hsrwalk.spec.robustness import RobustnessTest
 from hsrwalk.spec.walk import WalkSpec
 
@@ -70,14 +72,16 @@ def walk_spec(
     rep: Replicate | None = None,
 ) -> WalkSpec:
     """The walk of one condition, named perturbation and replicate at step length ``step`` [m]."""
-    torso = spec.robot.torso.model_copy(
-        update={
-            k: v
-            for k, v in (("com_y", pert.torso_com_y), ("com_x", pert.torso_com_x))
-            if v is not None
-        }
-    )
-    robot = spec.robot.model_copy(update={"torso": torso})
+    robot = spec.robot  # an imported robot's perturbations set no torso COM (the spec refuses it)
+    if isinstance(robot, RobotSpec):
+        torso = robot.torso.model_copy(
+            update={
+                k: v
+                for k, v in (("com_y", pert.torso_com_y), ("com_x", pert.torso_com_x))
+                if v is not None
+            }
+        )
+        robot = robot.model_copy(update={"torso": torso})
     command = spec.gait.command.model_copy(update={"step_length": step})
     gait = spec.gait.model_copy(update={"command": command})
     walk = WalkSpec(
@@ -426,7 +430,7 @@ def write_results(
     s, f = summary(table, seed), findings(table, seed)
     atomic_write(out / "summary.csv", lambda tmp: s.to_csv(tmp, index=False))
     atomic_write(out / "findings.csv", lambda tmp: f.to_csv(tmp, index=False))
-    draws = draws_table(replicates(spec.replicates), spec.robot)
+    draws = draws_table(replicates(spec.replicates), robot_spec(spec.robot))
     atomic_write(out / "replicates.csv", lambda tmp: draws.to_csv(tmp, index=False))
     if spec.replicates.kind == "model":
         sens = sensitivity(table, draws)

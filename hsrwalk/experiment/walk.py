@@ -11,11 +11,13 @@ from hsrwalk.io import atomic_write_json
 from hsrwalk.record.rerun import record_walk
 from hsrwalk.record.trace import write_trace
 from hsrwalk.robot.ik import ComTrackingIK
-from hsrwalk.robot.model import RobotModel
+from hsrwalk.robot.inputs import robot_inputs
 from hsrwalk.robot.sides import Side
 from hsrwalk.sim.rollout import Rollout, rollout
 from hsrwalk.sim.setup import command_of
 from hsrwalk.sim.terrain import height_grid
+from hsrwalk.spec.disturbance import check_disturbances
+from hsrwalk.spec.robot import RobotSpec
 from hsrwalk.spec.walk import WalkSpec
 
 from .runs import init_run_dir
@@ -33,11 +35,12 @@ def check_reachable(spec: WalkSpec) -> None:
         SpecError: Naming ``gait.command.step_length``.
     """
     cmd = command_of(spec)
-    robot = spec.robot
+    robot, model = robot_inputs(spec.robot)
+    check_slope_of(spec)
     z = robot.nominal.com_height
     if spec.condition != "constant" and spec.cpg is not None:
         z -= spec.cpg.a_com * (2.0 if spec.cpg.com_reading == "dip" else 1.0)
-    ik = ComTrackingIK(robot, RobotModel(robot))
+    ik = ComTrackingIK(robot, model)
     half = cmd.lateral_step / 2
     feet: dict[Side, tuple[np.ndarray, np.ndarray]] = {
         "left": (np.array([0.0, half, 0.0]), np.eye(3)),
@@ -50,6 +53,21 @@ def check_reachable(spec: WalkSpec) -> None:
             f"gait.command.step_length: the legs cannot reach a {100 * cmd.step_length:g} cm step "
             f"with the COM at {100 * z:g} cm ({exc}), got {cmd.step_length}"
         ) from None
+
+
+def check_slope_of(spec: WalkSpec) -> None:
+    """Refuse a slope an imported robot cannot stand on (a parametric one's is refused by the spec:
+    :func:`~hsrwalk.spec.disturbance.check_disturbances`).
+
+    Raises:
+        SpecError: Naming ``disturbances.terrain.angle_deg``.
+    """
+    if isinstance(spec.robot, RobotSpec):
+        return
+    try:
+        check_disturbances(spec.disturbances, robot_inputs(spec.robot)[0], spec.sim, spec.gait)
+    except ValueError as exc:
+        raise SpecError(str(exc)) from None
 
 
 def run_walk(spec: WalkSpec, out: Path, record: bool = True) -> Rollout:
@@ -70,14 +88,15 @@ def run_walk(spec: WalkSpec, out: Path, record: bool = True) -> Rollout:
     assert result.trace is not None
     write_trace(result.trace, out / "trace.parquet")
     if record:
-        mg = spec.robot.mass * spec.sim.gravity
+        robot, model = robot_inputs(spec.robot)
         record_walk(
             result.trace,
-            spec.robot,
+            robot,
             out / "run.rrd",
+            urdf=model.urdf,
             name=out.name,
             cpg=spec.condition != "constant",
-            mg=mg,
+            mg=robot.mass * spec.sim.gravity,
             terrain=height_grid(spec.disturbances),
         )
     atomic_write_json(out / "metrics.json", metrics)

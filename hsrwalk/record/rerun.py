@@ -149,6 +149,7 @@ def record_walk(
     cpg: bool = False,
     mg: float | None = None,
     terrain: HeightGrid | None = None,
+    urdf: str | None = None,
 ) -> Path:
     """Write a rerun recording of one walk to ``path`` (atomically).
 
@@ -160,16 +161,17 @@ def record_walk(
         cpg: Also record the CPG outputs and feedback signals.
         mg: Robot weight m g [N], drawn as a reference line on the GRF plot.
         terrain: The ground's heights, drawn as a mesh (None: flat ground, not drawn).
+        urdf: The URDF text drawn (an imported robot's cleaned URDF); None: ``robot``'s generated.
     """
     path = Path(path)
 
     def write(tmp: Path) -> None:
         with tempfile.TemporaryDirectory(prefix="hsrwalk-rrd-") as d:
-            urdf = Path(d) / f"{robot.name}.urdf"
-            urdf.write_text(generate_urdf(robot), encoding="utf-8")
+            urdf_file = Path(d) / f"{robot.name}.urdf"
+            urdf_file.write_text(generate_urdf(robot) if urdf is None else urdf, encoding="utf-8")
             rec = rr.RecordingStream(application_id="hsrwalk", recording_id=name)
             rec.save(tmp)
-            _log(rec, trace, robot, urdf, cpg, mg)
+            _log(rec, trace, robot, urdf_file, cpg, mg)
             if terrain is not None:
                 _log_terrain(rec, terrain)
             rec.flush()

@@ -17,6 +17,7 @@ from hsrwalk.paper import PAPER
 from hsrwalk.record.trace import read_trace
 from hsrwalk.report import figures
 from hsrwalk.report.tables import main_factors, sensitivity_wide
+from hsrwalk.robot.inputs import robot_spec
 from hsrwalk.spec.base import load_yaml, validate
 from hsrwalk.spec.experiment import ExperimentSpec
 
@@ -249,8 +250,9 @@ def _figures(run_dir: Path, table: pd.DataFrame, history: Path | None) -> list[P
     every = _traces(run_dir, paper)
     nominal = {c: trs[0] for c, trs in _traces(run_dir, paper[paper["replicate"] == 0]).items()}
     if nominal and spec is not None:
-        foot = (spec.robot.legs.foot.length, spec.robot.legs.foot.width)
-        mg = spec.robot.mass * spec.sim.gravity
+        robot = robot_spec(spec.robot)
+        foot = (robot.legs.foot.length, robot.legs.foot.width)
+        mg = robot.mass * spec.sim.gravity
         made.append(figures.zmp_figure(nominal, foot, out / "fig07_10_12_zmp.png"))
         made.append(figures.grf_figure(nominal, mg, out / "fig08_11_13_grf.png"))
         made.append(figures.grf_band_figure(every, out / "grf_band.png"))

@@ -52,8 +52,19 @@ MUJOCO_EXTENSION = (
 )
 
 
+#: Significant digits written of every number: the file's own values come back exactly (a number
+#: a file writes with up to 12 digits), the arithmetic's last-bit noise of the reduction does not.
+DIGITS = 12
+
+
+def _n(x: float) -> str:
+    """``x`` as the cleaned URDF writes it (:data:`DIGITS` significant digits, no signed zero)."""
+    value = float(x)
+    return "0" if value == 0.0 else format(value, f".{DIGITS}g")
+
+
 def _v(values: Vec | tuple[float, ...]) -> str:
-    return " ".join(repr(float(x)) for x in values)
+    return " ".join(_n(x) for x in values)
 
 
 def principal(inertia: pin.Inertia) -> tuple[Vec, Vec, Vec]:
@@ -79,15 +90,15 @@ def _given(limit: float) -> str:
     """A torque or velocity limit as URDF writes it: 0 where the file gives none (infinite: an MJCF
     without ``actuatorfrcrange``; URDF requires the attribute and refuses infinity)."""
     value = float(limit)
-    return repr(value) if math.isfinite(value) else "0"
+    return _n(value) if math.isfinite(value) else "0"
 
 
 def _inertial(inertia: pin.Inertia) -> str:
     com, rpy, (ixx, iyy, izz) = principal(inertia)
     return (
         f'    <inertial><origin xyz="{_v(com)}" rpy="{_v(rpy)}"/>'
-        f'<mass value="{float(inertia.mass)!r}"/><inertia ixx="{float(ixx)!r}" ixy="0" ixz="0" '
-        f'iyy="{float(iyy)!r}" iyz="0" izz="{float(izz)!r}"/></inertial>\n'
+        f'<mass value="{_n(inertia.mass)}"/><inertia ixx="{_n(ixx)}" ixy="0" ixz="0" '
+        f'iyy="{_n(iyy)}" iyz="0" izz="{_n(izz)}"/></inertial>\n'
     )
 
 
@@ -146,7 +157,7 @@ def _leg(robot: ImportedRobot, side: Side) -> list[str]:
             f'  <joint name="{p}_{role}" type="revolute"><parent link="{parent}"/>'
             f'<child link="{child}"/><origin xyz="{_v(place.translation)}" '
             f'rpy="{_v(pin.rpy.matrixToRpy(place.rotation))}"/><axis xyz="{_v(chain.axis[k])}"/>'
-            f'<limit lower="{float(chain.lower[k])!r}" upper="{float(chain.upper[k])!r}" '
+            f'<limit lower="{_n(chain.lower[k])}" upper="{_n(chain.upper[k])}" '
             f'effort="{_given(model.effortLimit[iv])}" '
             f'velocity="{_given(model.velocityLimit[iv])}"/></joint>\n'
         )

@@ -97,6 +97,7 @@ def import_robot(spec: ImportedRobotSpec) -> ImportedRobot:
     legs = {name for side in SIDES for name in joints[side]}
     locked = [j for j in range(2, full.njoints) if full.names[j] not in legs]
     reduced = pin.buildReducedModel(full, locked, q_full)
+    _shift_base_com(reduced, base, spec.base_com_offset)
     chains = {side: _chain(reduced, side, joints[side], soles[side], spec) for side in SIDES}
     q_stand = np.array(
         [q_full[full.joints[full.getJointId(n)].idx_q] for side in SIDES for n in joints[side]]
@@ -104,6 +105,16 @@ def import_robot(spec: ImportedRobotSpec) -> ImportedRobot:
     robot = ImportedRobot(spec, full, reduced, joints, soles, q_full, q_stand, base, chains)
     check_stands(robot)
     return robot
+
+
+def _shift_base_com(reduced: pin.Model, base: pin.SE3, offset: tuple[float, float]) -> None:
+    """Move the COM of the base body (the base and all locked to it) by ``offset`` [m] along the
+    base link's x and y."""
+    if not any(offset):
+        return
+    body = reduced.inertias[1]
+    lever = body.lever + base.rotation @ np.array([offset[0], offset[1], 0.0])
+    reduced.inertias[1] = pin.Inertia(body.mass, lever, body.inertia)
 
 
 def _leg(spec: ImportedRobotSpec, side: Side) -> ImportedLeg:

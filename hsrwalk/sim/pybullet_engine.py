@@ -86,6 +86,9 @@ class PybulletEngine(Engine):
             c.getJointInfo(self.body, j)[1].decode(): j for j in range(c.getNumJoints(self.body))
         }
         self.joints = [names[n] for n in joint_names()]
+        if not self.model.generated:  # the COM as PyBullet read it from the URDF, to the bit
+            self._com_offset = np.array(c.getDynamicsInfo(self.body, -1)[3], dtype=np.float64)
+            self._com_offset_list = [float(v) for v in self._com_offset]
         turn = tuple(c.getDynamicsInfo(self.body, -1)[4])
         #: The base's inertial frame's turn in its link, inverted (an imported robot's principal
         #: axes: PyBullet reports and resets a base by its inertial frame); None: not turned.

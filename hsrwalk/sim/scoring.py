@@ -16,6 +16,7 @@ from numpy.typing import NDArray
 
 from hsrwalk.gait.kernels import DOUBLE_SUPPORT, FINAL, INIT, SINGLE_SUPPORT
 from hsrwalk.geometry import support_distance
+from hsrwalk.robot.inputs import robot_spec
 from hsrwalk.sim import phases as gait_phases
 from hsrwalk.sim.engine import Sensing
 from hsrwalk.spec.walk import WalkSpec
@@ -221,7 +222,7 @@ class WalkScorer:
         self.outside = np.zeros(self.n_max)
         self.scored = np.zeros(self.n_max, dtype=bool)
         self.phase = np.zeros(self.n_max, dtype=np.int64)
-        foot = self.spec.robot.legs.foot
+        foot = robot_spec(self.spec.robot).legs.foot
         self.constants = ScoreConstants(
             self.mg, self.spec.metrics.window == "walk", foot.length, foot.width
         )

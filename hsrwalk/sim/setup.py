@@ -9,6 +9,7 @@ import numpy as np
 
 from hsrwalk.gait.mwpg import Command, Mwpg
 from hsrwalk.gait.swing import Cycloid
+from hsrwalk.robot.inputs import robot_spec
 from hsrwalk.sim.engine import Engine
 from hsrwalk.spec.walk import WalkSpec
 
@@ -16,16 +17,16 @@ from hsrwalk.spec.walk import WalkSpec
 def command_of(spec: WalkSpec) -> Command:
     """The initial MWPG command from the gait spec (L defaults to the robot's foot spacing)."""
     c = spec.gait.command
-    return Command(c.step_length, spec.robot.foot_spacing, c.turn, 0.0, 0.0).updated(c)
+    return Command(c.step_length, robot_spec(spec.robot).foot_spacing, c.turn, 0.0, 0.0).updated(c)
 
 
 def make_pattern(spec: WalkSpec, vertical: Callable[[float], float] | None = None) -> Mwpg:
     """The MWPG for a walk spec (``vertical``: the swing lift, default the cycloid)."""
-    g = spec.gait
-    foot = spec.robot.legs.foot
+    g, robot = spec.gait, robot_spec(spec.robot)
+    foot = robot.legs.foot
     return Mwpg(
         command_of(spec),
-        spec.robot.nominal.com_height,
+        robot.nominal.com_height,
         foot.length,
         foot.width,
         n_steps=g.n_steps,

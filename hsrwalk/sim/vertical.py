@@ -33,6 +33,7 @@ from hsrwalk.cpg.matsuoka import MatsuokaCpg, com_of, cpg_step, foot_of
 from hsrwalk.gait.kernels import DOUBLE_SUPPORT, INIT, SINGLE_SUPPORT, cycloid, pymin, quintic_at
 from hsrwalk.gait.mwpg import PHASES, Mwpg, Sample
 from hsrwalk.gait.swing import quintic
+from hsrwalk.robot.inputs import robot_spec
 from hsrwalk.sim.engine import Sensing
 from hsrwalk.spec.cpg import CpgParams
 from hsrwalk.spec.walk import WalkSpec
@@ -96,7 +97,7 @@ def height_constants(spec: WalkSpec) -> HeightConstants:
     return HeightConstants(
         cpg=cpg,
         dt=spec.sim.control_period,
-        zc=spec.robot.nominal.com_height,
+        zc=robot_spec(spec.robot).nominal.com_height,
         start_time=g.start_time,
         stop_time=g.stop_time,
         touchdown_time=g.touchdown_time,

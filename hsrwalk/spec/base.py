@@ -346,7 +346,10 @@ def load_spec(
 
 def load_data(path: str | Path, includes: tuple[str, ...] = INCLUDES) -> dict[str, Any]:
     """A spec file's mapping with the ``includes`` keys that hold paths (relative to the file)
-    replaced by those files' mappings; not validated."""
+    replaced by those files' mappings; not validated. An imported robot's own paths are made
+    absolute, relative to the YAML that holds them (:func:`hsrwalk.spec.imported.resolved_data`)."""
+    from hsrwalk.spec.imported import resolved_data  # it builds on this module
+
     p = Path(path)
     data = load_yaml(p)
     base = p.resolve().parent
@@ -357,6 +360,9 @@ def load_data(path: str | Path, includes: tuple[str, ...] = INCLUDES) -> dict[st
                 data[key] = load_yaml((base / value).resolve())
             except SpecError as exc:
                 raise SpecError(f"{key}: {exc}") from None
+            data[key] = resolved_data(data[key], (base / value).resolve().parent)
+        elif key == "robot":
+            data[key] = resolved_data(value, base)
     return data
 
 

@@ -218,14 +218,18 @@ def check_slope(terrain: SlopeTerrain, com_height: float, half_support: float,
         )
 
 
-def check_disturbances(d: DisturbanceSpec, robot: RobotSpec, sim: SimSpec, gait: GaitSpec) -> None:
+def check_disturbances(d: DisturbanceSpec, robot: object, sim: SimSpec, gait: GaitSpec) -> None:
     """The whole-spec checks of ``d`` against the walk it disturbs (a ``ValueError`` naming the
-    field and the value): the grid's size, the pushes' anchors and the slope's steepness."""
+    field and the value): the grid's size, the pushes' anchors and the slope's steepness.
+
+    The slope is checked against a parametric ``robot`` only: an imported robot's numbers are known
+    once its file is read, and the walk checks it then
+    (:func:`hsrwalk.experiment.walk.check_reachable`)."""
     t = d.terrain
     if isinstance(t, GridSpec):
         check_grid(t)
     check_pushes(d.pushes, gait.n_steps)
-    if isinstance(t, SlopeTerrain):
+    if isinstance(t, SlopeTerrain) and isinstance(robot, RobotSpec):
         foot = robot.legs.foot
         spacing = robot.foot_spacing
         half = foot.length / 2 if t.axis == "sagittal" else (spacing + foot.width) / 2

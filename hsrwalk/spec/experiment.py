@@ -11,8 +11,8 @@ from hsrwalk.spec.base import SpecModel, check_order, field, load_spec
 from hsrwalk.spec.cpg import CpgParams
 from hsrwalk.spec.disturbance import DisturbanceSpec, check_disturbances
 from hsrwalk.spec.gait import GaitSpec
+from hsrwalk.spec.imported import AnyRobotSpec, ImportedRobotSpec, check_replicable
 from hsrwalk.spec.replicate import ReplicateSpec
-from hsrwalk.spec.robot import RobotSpec
 from hsrwalk.spec.robustness import RobustnessSpec
 from hsrwalk.spec.sim import SimSpec
 from hsrwalk.spec.walk import Condition, MetricsSpec
@@ -64,7 +64,10 @@ class Perturbation(SpecModel):
 class ExperimentSpec(SpecModel):
     """The paper's experiment: constant COM height, CPG without feedback, CPG with feedback."""
 
-    robot: RobotSpec = field("The robot (or a path to its YAML)")
+    robot: AnyRobotSpec = field(
+        "The robot, parametric or imported (kind: imported), or a path to its YAML (relative to this "
+        "file; an imported spec's own paths are relative to its YAML)"
+    )
     sim: SimSpec = field(
         "Physics settings (engine, time step, contact, FSRs)", default_factory=SimSpec
     )
@@ -123,8 +126,22 @@ class ExperimentSpec(SpecModel):
         if len(set(self.conditions)) != len(self.conditions):
             raise ValueError(f"conditions must be unique, got {list(self.conditions)}")
         check_disturbances(self.disturbances, self.robot, self.sim, self.gait)
+        check_replicable(self.robot, self.replicates.kind)
+        self._imported_perturbations()
         self._robustness_anchors()
         return self
+
+    def _imported_perturbations(self) -> None:
+        """An imported robot's torso COM is its file's: a perturbation that sets it is refused."""
+        if not isinstance(self.robot, ImportedRobotSpec):
+            return
+        for i, p in enumerate(self.perturbations):
+            for name in ("torso_com_y", "torso_com_x"):
+                if getattr(p, name) is not None:
+                    raise ValueError(
+                        f"perturbations.{i}.{name}: an imported robot's torso COM is its file's "
+                        f"(leave it out), got {getattr(p, name)}"
+                    )
 
     def _robustness_anchors(self) -> None:
         """A push test anchored past the walk's last step is refused, naming the test's field."""

@@ -146,6 +146,12 @@ class ImportedRobotSpec(SpecModel):
         default=0.002,
         ge=0,
     )
+    base_com_offset: tuple[float, float] = field(
+        "Offset added to the COM of the base and everything locked to it, along the base link's x "
+        "and y (a replicate's torso-COM perturbation)",
+        "m",
+        default=(0.0, 0.0),
+    )
 
     @property
     def is_mjcf(self) -> bool:
@@ -154,22 +160,40 @@ class ImportedRobotSpec(SpecModel):
 
     def resolved(self, base: str | Path) -> ImportedRobotSpec:
         """The spec with its file paths made absolute against the directory ``base``."""
-
-        def absolute(p: str) -> str:
-            if p.startswith(PACKAGE_URL):
-                return p
-            return str((Path(base) / Path(p).expanduser()).resolve())
-
         posture = self.posture
         if posture.srdf is not None:
-            posture = posture.model_copy(update={"srdf": absolute(posture.srdf)})
+            posture = posture.model_copy(update={"srdf": absolute(posture.srdf, base)})
         return self.model_copy(
             update={
-                "description": absolute(self.description),
-                "package_dirs": tuple(absolute(p) for p in self.package_dirs),
+                "description": absolute(self.description, base),
+                "package_dirs": tuple(absolute(p, base) for p in self.package_dirs),
                 "posture": posture,
             }
         )
+
+
+def absolute(path: str, base: str | Path) -> str:
+    """``path`` made absolute against the directory ``base`` (a ``package://`` path as it is)."""
+    if path.startswith(PACKAGE_URL):
+        return path
+    return str((Path(base) / Path(path).expanduser()).resolve())
+
+
+def resolved_data(data: Any, base: str | Path) -> Any:
+    """A robot mapping read from a file in ``base``, its paths made absolute if it is an imported
+    spec's (``kind: imported``); anything else as it is (validation names what is wrong)."""
+    if not isinstance(data, dict) or data.get("kind") != "imported":
+        return data
+    out = dict(data)
+    if isinstance(out.get("description"), str):
+        out["description"] = absolute(out["description"], base)
+    dirs = out.get("package_dirs")
+    if isinstance(dirs, list | tuple) and all(isinstance(d, str) for d in dirs):
+        out["package_dirs"] = [absolute(d, base) for d in dirs]
+    posture = out.get("posture")
+    if isinstance(posture, dict) and isinstance(posture.get("srdf"), str):
+        out["posture"] = {**posture, "srdf": absolute(posture["srdf"], base)}
+    return out
 
 
 def _kind(data: Any) -> str:
@@ -185,6 +209,16 @@ AnyRobotSpec = Annotated[
         _kind, custom_error_type=KIND_ERROR, custom_error_message="must be parametric or imported"
     ),
 ]
+
+
+def check_replicable(robot: RobotSpec | ImportedRobotSpec, replicate_kind: str) -> None:
+    """Refuse model replicates of an imported robot (a ``ValueError`` naming the field): they draw
+    a parametric robot's link masses, which an imported robot's file owns."""
+    if isinstance(robot, ImportedRobotSpec) and replicate_kind == "model":
+        raise ValueError(
+            "replicates.kind: model replicates draw a parametric robot's link masses, not an "
+            "imported robot's (use seeded or ladder), got 'model'"
+        )
 
 
 class _Robot(SpecModel):

@@ -11,8 +11,8 @@ from hsrwalk.spec.base import SpecModel, check_order, field, load_spec
 from hsrwalk.spec.cpg import CpgParams
 from hsrwalk.spec.disturbance import DisturbanceSpec, check_disturbances
 from hsrwalk.spec.gait import GaitSpec
+from hsrwalk.spec.imported import AnyRobotSpec, check_replicable
 from hsrwalk.spec.replicate import ReplicateSpec
-from hsrwalk.spec.robot import RobotSpec
 from hsrwalk.spec.sim import SimSpec
 
 #: The decision vector of eq. (8), in order.
@@ -131,7 +131,10 @@ class OptimizeSpec(SpecModel):
     """The CPG optimisation: minimise f = sum |F_l + F_r - m g| + P over a seven-step walk with
     feedback, subject to the twelve equality constraints c1..c12 (paper eq. 8)."""
 
-    robot: RobotSpec = field("The robot (or a path to its YAML)")
+    robot: AnyRobotSpec = field(
+        "The robot, parametric or imported (kind: imported), or a path to its YAML (relative to this "
+        "file; an imported spec's own paths are relative to its YAML)"
+    )
     sim: SimSpec = field(
         "Physics settings (engine, time step, contact, FSRs)", default_factory=SimSpec
     )
@@ -183,6 +186,7 @@ class OptimizeSpec(SpecModel):
     @model_validator(mode="after")
     def _disturbed(self) -> OptimizeSpec:
         check_disturbances(self.disturbances, self.robot, self.sim, self.gait)
+        check_replicable(self.robot, self.replicates.kind)
         return self
 
 

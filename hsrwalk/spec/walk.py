@@ -11,7 +11,7 @@ from hsrwalk.spec.base import SpecModel, field, load_spec
 from hsrwalk.spec.cpg import CpgParams
 from hsrwalk.spec.disturbance import DisturbanceSpec, check_disturbances
 from hsrwalk.spec.gait import GaitSpec
-from hsrwalk.spec.robot import RobotSpec
+from hsrwalk.spec.imported import AnyRobotSpec
 from hsrwalk.spec.sim import SimSpec
 
 Condition = Literal["constant", "cpg", "cpg-feedback"]
@@ -39,7 +39,10 @@ class MetricsSpec(SpecModel):
 class WalkSpec(SpecModel):
     """One walking run: the paper's three conditions differ only in ``condition``."""
 
-    robot: RobotSpec = field("The robot (or a path to its YAML, relative to this file)")
+    robot: AnyRobotSpec = field(
+        "The robot, parametric or imported (kind: imported), or a path to its YAML (relative to this "
+        "file; an imported spec's own paths are relative to its YAML)"
+    )
     sim: SimSpec = field(
         "Physics settings (engine, time step, contact, FSRs)", default_factory=SimSpec
     )
