@@ -46,8 +46,8 @@ sim:
   settle_time: 0.9565             # 0.5 s * sqrt(lambda)
   contact:
     pad:                          # the pads' sinkage in proportion: E * mu / lambda (same pad size)
-      youngs_modulus: 7.175e6     # 1.6e6 Pa * mu / lambda
-      viscosity: 3.432e4          # 4.0e3 Pa*s * mu / lambda * sqrt(lambda)
+      youngs_modulus: 7.175e+6     # 1.6e+6 Pa * mu / lambda
+      viscosity: 3.432e+4          # 4.0e+3 Pa*s * mu / lambda * sqrt(lambda)
 conditions: [constant, cpg, cpg-feedback]
 max_step: {low: 0.0366, high: 0.4392, resolution: 0.00366, method: bisect}   # 0.01, 0.12, 0.001 m * lambda
 feedback_step: same-as-cpg

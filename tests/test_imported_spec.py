@@ -133,3 +133,64 @@ def test_srdf_and_keyframe_exclusive():
     assert (
         _err(data) == "robot.posture: give an SRDF state or a keyframe, got srdf=r.srdf, keyframe=k"
     )
+
+
+def test_walk_spec_robot_path_resolves_imported_paths_against_the_robot_yaml(tmp_path):
+    """A walk spec naming an imported robot's YAML by path (relative to the walk) gets the robot's
+    description, package dirs and SRDF made absolute against the robot's YAML, not the walk's; an
+    imported robot inlined in the walk resolves against the walk's file."""
+    from hsrwalk.spec.walk import load_walk
+
+    sub = tmp_path / "robots"
+    sub.mkdir()
+    data = copy.deepcopy(BASE) | {"package_dirs": ["pkgs"]}
+    data["posture"] = {"srdf": "r.srdf", "state": "half_sitting"}
+    (sub / "r.yaml").write_text(yaml.safe_dump(data))
+    (tmp_path / "walk.yaml").write_text("robot: robots/r.yaml\n")
+    robot = load_walk(tmp_path / "walk.yaml").robot
+    assert isinstance(robot, ImportedRobotSpec)
+    assert robot.description == str((sub / "robot.urdf").resolve())
+    assert robot.package_dirs == (str((sub / "pkgs").resolve()),)
+    assert robot.posture.srdf == str((sub / "r.srdf").resolve())
+    (tmp_path / "inline.yaml").write_text(yaml.safe_dump({"robot": BASE}))
+    inline = load_walk(tmp_path / "inline.yaml").robot
+    assert inline.description == str((tmp_path / "robot.urdf").resolve())
+
+
+def test_walk_spec_parametric_robot_keeps_its_key():
+    """A parametric robot in a walk spec is a RobotSpec, dumped without ``kind``: the walk's cache
+    key is the one before walk specs took either kind (8390f4ff0fc020f89077, at 83a7231)."""
+    from hsrwalk.experiment.cache import walk_key
+    from hsrwalk.spec.walk import load_walk
+
+    spec = load_walk("experiments/walk.yaml")
+    assert isinstance(spec.robot, RobotSpec)
+    assert "kind" not in spec.model_dump()["robot"]
+    assert walk_key(spec, "walk") == "8390f4ff0fc020f89077"
+
+
+def test_model_replicates_of_an_imported_robot_refused():
+    """Model replicates draw a parametric robot's link masses: an imported robot's experiment with
+    ``replicates.kind: model`` is refused in one line naming the field and the value."""
+    from hsrwalk.spec.experiment import load_experiment
+
+    with pytest.raises(SpecError) as info:
+        load_experiment("experiments/jvrc1.yaml", {"replicates": {"kind": "model", "n": 2}})
+    assert str(info.value) == (
+        "replicates.kind: model replicates draw a parametric robot's link masses, not an imported "
+        "robot's (use seeded or ladder), got 'model'"
+    )
+
+
+def test_torso_com_perturbation_of_an_imported_robot_refused():
+    """An imported robot's torso COM is its file's: a perturbation setting ``torso_com_y`` is
+    refused in one line naming the perturbation's field and value."""
+    from hsrwalk.spec.experiment import load_experiment
+
+    pert = [{"name": "nominal"}, {"name": "heavy-left", "torso_com_y": 0.002}]
+    with pytest.raises(SpecError) as info:
+        load_experiment("experiments/talos.yaml", {"perturbations": pert})
+    assert str(info.value) == (
+        "perturbations.1.torso_com_y: an imported robot's torso COM is its file's (leave it out), "
+        "got 0.002"
+    )

@@ -88,3 +88,31 @@ def test_robot_inputs_cached_once():
     parametric = load_robot(HSRIX)
     assert robot_spec(parametric) is parametric
     assert robot_inputs(parametric)[1].spec is parametric
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_backwards_base_walks_forward(tmp_path, engine):
+    """HSR-IX with its base turned 180 deg about z (tests.leg_variants.backwards: x points
+    backwards, hip roll and knee axes negated), imported: the walking frame is taken from the soles,
+    so experiments/walk.yaml's constant walk advances the torso along the soles' x by the parametric
+    robot's advance (to 1 mm: 0.24 m), and in MuJoCo f is the parametric robot's to 1e-8."""
+    from tests.leg_variants import backwards
+
+    parametric = load_robot(HSRIX)
+    urdf = tmp_path / "backwards.urdf"
+    urdf.write_text(backwards(parametric))
+    spec = hsrix(tmp_path)
+    bend = {"hip_pitch": -0.3, "knee": -0.6, "ankle_pitch": -0.3}
+    posture = {"joints": {f"{s}_{j}": a for s in "lr" for j, a in bend.items()}}
+    posture["com_height"] = parametric.nominal.com_height
+    turned = spec.model_copy(
+        update={"description": str(urdf), "posture": spec.posture.model_validate(posture)}
+    )
+    walk = load_walk(ROOT / "experiments" / "walk.yaml", {"sim.engine": engine})
+    a = rollout(walk, keep_trace=False).metrics
+    b = rollout(walk.model_copy(update={"robot": turned}), keep_trace=False).metrics
+    assert a.outcome == b.outcome == "completed"
+    assert b.advance_m == pytest.approx(a.advance_m, abs=1e-3)
+    assert b.advance_m > 0.9 * 6 * walk.gait.command.step_length
+    if engine == "mujoco":
+        assert b.f_N == pytest.approx(a.f_N, rel=1e-8)

@@ -59,7 +59,7 @@ def equivalent_data(robot: ImportedRobot) -> dict[str, object]:
             "thigh_length": thigh,
             "shank_length": shank,
             "ankle_height": ankle_height,
-            "hip_spacing": 2.0 * abs(float(chain.hip_base[1])),
+            "hip_spacing": 2.0 * abs(float(robot.base.actInv(chain.hip_base)[1])),
             "masses": _masses(robot, "left"),
             "right_masses": _masses(robot, "right"),
             "foot": foot,

@@ -38,6 +38,8 @@ LIMIT_TOL = 1e-9
 PLANE_HEIGHT_TOL = 5e-3
 #: ... and their normals by less than this [rad].
 PLANE_ANGLE_TOL = 0.05
+#: The soles' forward axis within this of the base's x needs no walking turn [rad].
+TURN_TOL = 1e-9
 
 
 @dataclass(frozen=True)
@@ -52,7 +54,8 @@ class ImportedRobot:
         soles: Per leg, the pinocchio frame name of its sole frame (in both models).
         q_full: The posture as ``full``'s configuration (free flyer at the identity).
         q_stand: The leg joints' posture angles [rad], hsrwalk's order (left leg, then right).
-        base: The base link's frame in the root body's frame.
+        base: The walking frame in the root body's frame: the base link's frame turned about its z
+            so that x is the soles' forward direction (:func:`walking_turn`).
         chains: Per leg, its chain in ``reduced`` (:func:`~hsrwalk.robot.chain.leg_chain`).
     """
 
@@ -94,6 +97,7 @@ def import_robot(spec: ImportedRobotSpec) -> ImportedRobot:
     soles = {side: _add_sole(full, side, _leg(spec, side)) for side in SIDES}
     joints = {side: _leg_joints(full, side, _leg(spec, side), soles[side]) for side in SIDES}
     q_full = posture(full, spec)
+    base = base * walking_turn(full, q_full, soles, base)
     legs = {name for side in SIDES for name in joints[side]}
     locked = [j for j in range(2, full.njoints) if full.names[j] not in legs]
     reduced = pin.buildReducedModel(full, locked, q_full)
@@ -105,6 +109,24 @@ def import_robot(spec: ImportedRobotSpec) -> ImportedRobot:
     robot = ImportedRobot(spec, full, reduced, joints, soles, q_full, q_stand, base, chains)
     check_stands(robot)
     return robot
+
+
+def walking_turn(model: pin.Model, q: Vec, soles: dict[Side, str], base: pin.SE3) -> pin.SE3:
+    """The turn about the base link's z that takes its x to the walking direction: the soles' mean
+    forward axis (their frames' x) at the posture ``q``, projected on the base's x-y plane; the
+    identity where the base's x is that direction already (to :data:`TURN_TOL`).
+
+    A base whose x points backwards (or sideways) thus walks forward: the cleaned URDF and the
+    equivalent spec are written in the turned frame (:attr:`ImportedRobot.base`).
+    """
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, q)
+    forward = sum(data.oMf[model.getFrameId(soles[s])].rotation[:, 0] for s in SIDES)
+    x, y, _ = base.rotation.T @ forward
+    yaw = math.atan2(float(y), float(x))
+    if abs(yaw) <= TURN_TOL:
+        return pin.SE3.Identity()
+    return pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, yaw), np.zeros(3))
 
 
 def _shift_base_com(reduced: pin.Model, base: pin.SE3, offset: tuple[float, float]) -> None:
