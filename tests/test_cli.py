@@ -6,6 +6,7 @@ import json
 import re
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 import typer
@@ -199,3 +200,48 @@ def test_cpg_bad_params(tmp_path, text, message):
     proc = _run("cpg", str(f))
     assert proc.returncode == 2
     assert proc.stderr == message
+
+
+def test_simulate_walks_an_imported_robot(tmp_path):
+    """`simulate` on a walk spec whose robot is an imported robot's YAML (JVRC-1, by path, its
+    description a package:// path) walks it: exit 0, both steps done without a fall, the resolved
+    spec keeps ``kind: imported`` and reloads as the same walk."""
+    from hsrwalk.spec.walk import load_walk
+
+    spec = tmp_path / "walk.yaml"
+    robot = Path(__file__).resolve().parents[1] / "data" / "robots" / "jvrc1.yaml"
+    spec.write_text(
+        f"robot: {robot}\n"
+        "gait: {command: {step_length: 0.14, single_support: 1.5, double_support: 0.75},"
+        " n_steps: 2, foot_height: 0.036, start_time: 1.9, stop_time: 1.9}\n"
+        "sim: {engine: mujoco, contact: {pad: {youngs_modulus: 5.0e+6, viscosity: 2.4e+4}}}\n"
+    )
+    out = tmp_path / "run"
+    result = runner.invoke(app, ["simulate", str(spec), "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    m = json.loads((out / "metrics.json").read_text())
+    assert (m["outcome"], m["fell"], m["n_steps"]) == ("completed", False, 2)
+    resolved = load_walk(out / "spec.resolved.yaml")
+    assert resolved == load_walk(spec)
+    assert resolved.robot.kind == "imported"
+
+
+def test_imported_model_replicates_exit_2(tmp_path):
+    """`run-experiment` on an imported robot with model replicates: exit 2, one line naming
+    replicates.kind, no traceback."""
+    root = Path(__file__).resolve().parents[1]
+    text = (root / "experiments" / "jvrc1.yaml").read_text()
+    text = text.replace("robot: ../data/robots/jvrc1.yaml", f"robot: {root}/data/robots/jvrc1.yaml")
+    text = text.replace("replicates: 8 ", "replicates: {kind: model, n: 2} ")
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(text)
+    proc = subprocess.run(
+        [sys.executable, "-m", "hsrwalk", "run-experiment", str(bad), "--out", str(tmp_path / "o")],
+        capture_output=True,
+        text=True,
+    )
+    assert proc.returncode == 2
+    assert proc.stderr == (
+        "error: replicates.kind: model replicates draw a parametric robot's link masses, not an "
+        "imported robot's (use seeded or ladder), got 'model'\n"
+    )
