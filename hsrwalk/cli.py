@@ -177,18 +177,12 @@ def robot(
     Example: hsrwalk robot data/robots/hsrix.yaml --seconds 10 --engine mujoco
     """
     from hsrwalk.report.tables import print_tables, robot_table
-    from hsrwalk.robot.equivalent import engine_inputs
-    from hsrwalk.robot.imported import import_robot
-    from hsrwalk.robot.model import RobotModel
+    from hsrwalk.robot.inputs import robot_inputs
     from hsrwalk.sim.stand import stand
     from hsrwalk.spec import SimSpec, validate
-    from hsrwalk.spec.imported import ImportedRobotSpec, load_any_robot
+    from hsrwalk.spec.imported import load_any_robot
 
-    loaded = load_any_robot(robot_file)
-    if isinstance(loaded, ImportedRobotSpec):
-        spec, model = engine_inputs(import_robot(loaded))
-    else:
-        spec, model = loaded, RobotModel(loaded)
+    spec, model = robot_inputs(load_any_robot(robot_file))
     sim = validate(SimSpec, _engine_override({}, engine, "engine"), prefix="sim")
     report = stand(spec, sim, duration=seconds, settle=min(1.0, seconds / 2), model=model)
     print_tables([robot_table(spec.name, model, spec.nominal.com_height, report)])
