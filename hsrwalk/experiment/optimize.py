@@ -22,6 +22,7 @@ from hsrwalk.io import atomic_write, atomic_write_json, atomic_write_text
 from hsrwalk.optim.evaluators import make_evaluator
 from hsrwalk.optim.tpep import TpepResult, minimize_problem
 from hsrwalk.spec.base import load_spec, to_yaml
+from hsrwalk.spec.imported import ROBOT_PATHS
 from hsrwalk.spec.optimize import DECISION, OptimizeSpec
 
 CHECKPOINT = "tpep.ckpt"
@@ -42,7 +43,7 @@ def load_run_spec(run_dir: Path, overrides: dict[str, Any] | None = None) -> Opt
     f = run_dir / "spec.resolved.yaml"
     if not run_dir.is_dir() or not f.exists():
         raise RunDirError(f"{run_dir}: not an optimisation run directory (no spec.resolved.yaml)")
-    return load_spec(OptimizeSpec, f, overrides)
+    return load_spec(OptimizeSpec, f, overrides, resolve=ROBOT_PATHS)
 
 
 def run_optimize(

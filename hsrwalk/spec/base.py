@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 import types
 import typing
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -324,11 +325,17 @@ def set_path(data: dict[str, Any], path: list[str], value: object) -> None:
 INCLUDES = ("robot", "cpg")
 
 
+#: Per key of a spec file, what makes its value's paths absolute: a function of the value and the
+#: directory of the file that holds it (e.g. :data:`hsrwalk.spec.imported.ROBOT_PATHS`).
+Resolvers = Mapping[str, Callable[[Any, Path], Any]]
+
+
 def load_spec(
     model: type[M],
     path: str | Path,
     overrides: dict[str, Any] | None = None,
     includes: tuple[str, ...] = INCLUDES,
+    resolve: Resolvers | None = None,
 ) -> M:
     """Load a spec file: ``includes`` keys may hold paths (relative to the file) to other YAML files.
 
@@ -337,20 +344,21 @@ def load_spec(
         path: The YAML file.
         overrides: Values to set after loading, by dotted YAML path (``{"gait.n_steps": 2}``).
         includes: Keys whose string value is a path to inline.
+        resolve: Per key, the function that makes its value's own paths absolute (:func:`load_data`).
     """
-    data = load_data(path, includes)
+    data = load_data(path, includes, resolve)
     for key, value in (overrides or {}).items():
         set_path(data, key.split("."), value)
     return validate(model, data)
 
 
-def load_data(path: str | Path, includes: tuple[str, ...] = INCLUDES) -> dict[str, Any]:
+def load_data(
+    path: str | Path, includes: tuple[str, ...] = INCLUDES, resolve: Resolvers | None = None
+) -> dict[str, Any]:
     """A spec file's mapping with the ``includes`` keys that hold paths (relative to the file)
-    replaced by those files' mappings; not validated. An imported robot's own paths are made
-    absolute, relative to the YAML that holds them (:func:`hsrwalk.spec.imported.resolved_data`)."""
-    from hsrwalk.spec.imported import resolved_data  # it builds on this module
-
-    p = Path(path)
+    replaced by those files' mappings; not validated. The paths inside the value of a key of
+    ``resolve`` (an imported robot's) are made absolute against the YAML that holds them."""
+    p, resolvers = Path(path), resolve or {}
     data = load_yaml(p)
     base = p.resolve().parent
     for key in includes:
@@ -360,9 +368,10 @@ def load_data(path: str | Path, includes: tuple[str, ...] = INCLUDES) -> dict[st
                 data[key] = load_yaml((base / value).resolve())
             except SpecError as exc:
                 raise SpecError(f"{key}: {exc}") from None
-            data[key] = resolved_data(data[key], (base / value).resolve().parent)
-        elif key == "robot":
-            data[key] = resolved_data(value, base)
+            if key in resolvers:
+                data[key] = resolvers[key](data[key], (base / value).resolve().parent)
+        elif key in resolvers and key in data:
+            data[key] = resolvers[key](value, base)
     return data
 
 

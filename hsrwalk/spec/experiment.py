@@ -11,7 +11,7 @@ from hsrwalk.spec.base import SpecModel, check_order, field, load_spec
 from hsrwalk.spec.cpg import CpgParams
 from hsrwalk.spec.disturbance import DisturbanceSpec, check_disturbances
 from hsrwalk.spec.gait import GaitSpec
-from hsrwalk.spec.imported import AnyRobotSpec, ImportedRobotSpec, check_replicable
+from hsrwalk.spec.imported import ROBOT_PATHS, AnyRobotSpec, ImportedRobotSpec, check_replicable
 from hsrwalk.spec.replicate import ReplicateSpec
 from hsrwalk.spec.robustness import RobustnessSpec
 from hsrwalk.spec.sim import SimSpec
@@ -157,4 +157,4 @@ class ExperimentSpec(SpecModel):
 def load_experiment(path: str | Path, overrides: dict[str, Any] | None = None) -> ExperimentSpec:
     """Load a ExperimentSpec file; ``robot:`` and ``cpg:`` may be paths relative to it (see
     :func:`hsrwalk.spec.base.load_spec`)."""
-    return load_spec(ExperimentSpec, path, overrides)
+    return load_spec(ExperimentSpec, path, overrides, resolve=ROBOT_PATHS)

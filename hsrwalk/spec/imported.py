@@ -211,6 +211,10 @@ AnyRobotSpec = Annotated[
 ]
 
 
+#: The resolver of a spec file's ``robot`` key (:func:`hsrwalk.spec.base.load_spec`).
+ROBOT_PATHS = {"robot": resolved_data}
+
+
 def check_replicable(robot: RobotSpec | ImportedRobotSpec, replicate_kind: str) -> None:
     """Refuse model replicates of an imported robot (a ``ValueError`` naming the field): they draw
     a parametric robot's link masses, which an imported robot's file owns."""

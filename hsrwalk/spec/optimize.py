@@ -11,7 +11,7 @@ from hsrwalk.spec.base import SpecModel, check_order, field, load_spec
 from hsrwalk.spec.cpg import CpgParams
 from hsrwalk.spec.disturbance import DisturbanceSpec, check_disturbances
 from hsrwalk.spec.gait import GaitSpec
-from hsrwalk.spec.imported import AnyRobotSpec, check_replicable
+from hsrwalk.spec.imported import ROBOT_PATHS, AnyRobotSpec, check_replicable
 from hsrwalk.spec.replicate import ReplicateSpec
 from hsrwalk.spec.sim import SimSpec
 
@@ -193,4 +193,4 @@ class OptimizeSpec(SpecModel):
 def load_optimize(path: str | Path, overrides: dict[str, Any] | None = None) -> OptimizeSpec:
     """Load a OptimizeSpec file; ``robot:`` and ``cpg:`` may be paths relative to it (see
     :func:`hsrwalk.spec.base.load_spec`)."""
-    return load_spec(OptimizeSpec, path, overrides)
+    return load_spec(OptimizeSpec, path, overrides, resolve=ROBOT_PATHS)

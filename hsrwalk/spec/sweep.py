@@ -24,6 +24,7 @@ from pydantic import model_validator
 
 from hsrwalk.spec.base import SpecModel, field, load_yaml, validate
 from hsrwalk.spec.disturbance import DisturbanceSpec
+from hsrwalk.spec.imported import ROBOT_PATHS
 from hsrwalk.spec.replicate import ReplicateSpec
 from hsrwalk.spec.walk import CONDITIONS
 
@@ -103,7 +104,9 @@ def load_sweep(path: str | Path, overrides: dict[str, Any] | None = None) -> Swe
     exp = data.get("experiment")
     if isinstance(exp, str):
         try:
-            data["experiment"] = load_data((p.resolve().parent / exp).resolve())
+            data["experiment"] = load_data(
+                (p.resolve().parent / exp).resolve(), resolve=ROBOT_PATHS
+            )
         except SpecError as exc:
             raise SpecError(f"experiment: {exc}") from None
     for key, value in (overrides or {}).items():

@@ -11,7 +11,7 @@ from hsrwalk.spec.base import SpecModel, field, load_spec
 from hsrwalk.spec.cpg import CpgParams
 from hsrwalk.spec.disturbance import DisturbanceSpec, check_disturbances
 from hsrwalk.spec.gait import GaitSpec
-from hsrwalk.spec.imported import AnyRobotSpec
+from hsrwalk.spec.imported import ROBOT_PATHS, AnyRobotSpec
 from hsrwalk.spec.sim import SimSpec
 
 Condition = Literal["constant", "cpg", "cpg-feedback"]
@@ -102,4 +102,4 @@ class WalkSpec(SpecModel):
 def load_walk(path: str | Path, overrides: dict[str, Any] | None = None) -> WalkSpec:
     """Load a WalkSpec file; ``robot:`` and ``cpg:`` may be paths relative to it (see
     :func:`hsrwalk.spec.base.load_spec`)."""
-    return load_spec(WalkSpec, path, overrides)
+    return load_spec(WalkSpec, path, overrides, resolve=ROBOT_PATHS)
