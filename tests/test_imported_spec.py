@@ -194,3 +194,21 @@ def test_torso_com_perturbation_of_an_imported_robot_refused():
         "perturbations.1.torso_com_y: an imported robot's torso COM is its file's (leave it out), "
         "got 0.002"
     )
+
+
+def test_imported_robot_slope_checked_before_the_experiment(tmp_path):
+    """A slope an imported robot cannot stand on is refused before the experiment runs, as a
+    parametric robot's is by its spec: JVRC-1's half sole (0.125 m) over its Zc (0.8585 m) allows
+    atan(0.1456) = 8.3 deg, so 20 deg is refused in one line naming the field; nothing is written."""
+    from hsrwalk.experiment.run import run_experiment
+    from hsrwalk.spec.experiment import load_experiment
+
+    terrain = {"kind": "slope", "angle_deg": 20.0, "axis": "sagittal"}
+    spec = load_experiment("experiments/jvrc1.yaml", {"disturbances.terrain": terrain})
+    with pytest.raises(SpecError) as info:
+        run_experiment(spec, tmp_path / "run")
+    assert str(info.value) == (
+        "disturbances.terrain.angle_deg: the robot cannot stand on a sagittal slope steeper than "
+        "8.3 deg, got 20.0"
+    )
+    assert not (tmp_path / "run").exists()

@@ -40,6 +40,7 @@ from hsrwalk.experiment.robustness import (
     write_robustness,
 )
 from hsrwalk.experiment.tasks import run_walks
+from hsrwalk.experiment.walk import check_slope_of
 from hsrwalk.io import atomic_write, atomic_write_json
 from hsrwalk.optim.evaluators import Evaluator, make_evaluator
 from hsrwalk.robot.inputs import robot_spec
@@ -187,7 +188,12 @@ def run_experiment(
         The results table (one row per walk: perturbation, replicate, condition and protocol),
         also written as ``results.csv`` and ``results.parquet``, with ``summary.csv`` and
         ``findings.csv`` (see :mod:`hsrwalk.experiment.findings`) and ``max_step.json``.
+
+    Raises:
+        SpecError: The terrain's slope is one an imported robot cannot stand on
+            (:func:`~hsrwalk.experiment.walk.check_slope_of`).
     """
+    check_slope_of(walk_spec(spec, spec.perturbations[0], spec.conditions[0], 0.0))
     with claim_run_dir(out, spec, spec.perturbations[0].seed, force=force):
         own = evaluator is None
         ev = evaluator or make_evaluator(spec.backend, spec.workers, spec.ray_address)
