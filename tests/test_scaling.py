@@ -14,7 +14,6 @@ from hypothesis import strategies as st
 from typer.testing import CliRunner
 
 from hsrwalk.cli import app
-from hsrwalk.errors import SpecError
 from hsrwalk.robot.scale_files import ROOT, SOURCES, model_of, scaled_specs, target_robot
 from hsrwalk.robot.scaling import RULES, Similarity, froude, scale_mapping
 from hsrwalk.spec import load_robot
@@ -123,12 +122,6 @@ def test_jvrc_specs_validate_with_its_equivalent_robot(tmp_path):
         model_of(name).model_validate({**f.data, "robot": robot.model_dump(mode="json")})
 
 
-@pytest.mark.xfail(
-    strict=True,
-    raises=SpecError,
-    reason="WalkSpec.robot is still the parametric RobotSpec: an imported robot's scaled specs "
-    "load once branch issue-25-walk makes it AnyRobotSpec (then remove this mark)",
-)
 @pytest.mark.parametrize("name", sorted(SOURCES))
 def test_imported_robot_scaled_specs_load(tmp_path, name):
     """`hsrwalk robot scale data/robots/jvrc1.yaml` writes specs that load as they are."""
@@ -137,11 +130,8 @@ def test_imported_robot_scaled_specs_load(tmp_path, name):
         app, ["robot", "scale", str(imported_robots.JVRC_YAML), "--out", str(tmp_path / "j")]
     )
     assert result.exit_code == 0, result.output
-    try:
-        LOADERS[name](tmp_path / "j" / f"{name}.yaml")
-    except SpecError as exc:  # any other error than the robot's kind is a real failure
-        assert str(exc).startswith("robot.kind: input should be 'parametric'"), exc
-        raise
+    spec = LOADERS[name](tmp_path / "j" / f"{name}.yaml")
+    assert spec.robot.kind == "imported" and spec.robot.name == "jvrc1"
 
 
 def test_overrides_set_one_spec_or_all(tmp_path):
@@ -187,3 +177,28 @@ def test_scale_errors(tmp_path):
         out,
         "walk.gait.n_steps: must be >= 1, got 0",
     )
+
+
+def _leaves(data: object, path: str = "") -> dict[str, object]:
+    """A nested mapping's leaves by dotted path."""
+    if not isinstance(data, dict):
+        return {path: data}
+    out: dict[str, object] = {}
+    for k, v in data.items():
+        out.update(_leaves(v, f"{path}.{k}" if path else str(k)))
+    return out
+
+
+@pytest.mark.parametrize("robot", ["jvrc1", "talos"])
+def test_shipped_experiments_follow_the_rule(robot):
+    """Every number of the hand-written experiments/<robot>.yaml is the scaling rule's value for
+    that robot (rounded to 4 significant digits in the file), but the engine, which it sets."""
+    hand = _leaves(yaml.safe_load((ROOT / "experiments" / f"{robot}.yaml").read_text()))
+    rule = {
+        f.name: f for f in scaled_specs(target_robot(ROOT / "data" / "robots" / f"{robot}.yaml"))
+    }
+    scaled = _leaves(rule["experiment"].data)
+    numbers = {k: v for k, v in hand.items() if isinstance(v, float) and k != "sim.engine"}
+    assert len(numbers) >= 20
+    for key, value in numbers.items():
+        assert value == pytest.approx(scaled[key], rel=5e-4), key

@@ -52,14 +52,10 @@ class Scaled:
 
 def target_robot(robot_file: Path) -> RobotSpec:
     """The robot of ``robot_file`` as a parametric spec (an imported one: its equivalent)."""
-    from hsrwalk.robot.equivalent import engine_inputs
-    from hsrwalk.robot.imported import import_robot
-    from hsrwalk.spec.imported import ImportedRobotSpec, load_any_robot
+    from hsrwalk.robot.inputs import robot_spec
+    from hsrwalk.spec.imported import load_any_robot
 
-    loaded = load_any_robot(robot_file)
-    if isinstance(loaded, ImportedRobotSpec):
-        return engine_inputs(import_robot(loaded))[0]
-    return loaded
+    return robot_spec(load_any_robot(robot_file))
 
 
 def scaled_specs(
