@@ -260,12 +260,14 @@ def robot_scale(
         typer.Option(
             "--set",
             help="KEY=VALUE override after scaling, e.g. gait.n_steps=5, "
-            "prefixed walk., experiment. or optimize. for one file only (repeatable).",
+            "prefixed walk., experiment., optimize. or optimize-quick. for one file only "
+            "(repeatable).",
         ),
     ] = None,
 ) -> None:
     """Scale the paper's parameters to a robot by Froude similarity (lengths by lambda, times by
-    sqrt(lambda), forces by mu) and write a starting walk.yaml, experiment.yaml and optimize.yaml.
+    sqrt(lambda), forces by mu) and write a starting walk.yaml, experiment.yaml,
+    optimize.yaml and optimize-quick.yaml.
 
     Example: hsrwalk robot scale data/robots/jvrc1.yaml --out experiments/jvrc1
     """

@@ -25,7 +25,8 @@ from tests import imported_robots
 
 runner = CliRunner()
 HSRIX = ROOT / "data" / "robots" / "hsrix.yaml"
-LOADERS = {"walk": load_walk, "experiment": load_experiment, "optimize": load_optimize}
+LOADERS = {"walk": load_walk, "experiment": load_experiment, "optimize": load_optimize,
+           "optimize-quick": load_optimize}  # fmt: skip
 #: The shipped walk spec's mapping (robot left out), the scaling laws' test subject.
 WALK = load_walk(SOURCES["walk"]).model_dump(mode="json", exclude={"robot"})
 factors = st.floats(min_value=0.1, max_value=10.0, allow_nan=False, allow_infinity=False)

@@ -2,10 +2,10 @@
 shipped ones scaled by Froude similarity (:mod:`hsrwalk.robot.scaling`).
 
 :func:`scaled_specs` loads each shipped spec (``experiments/walk.yaml``, ``paper.yaml``,
-``optimize.yaml``), takes lambda and mu against that spec's own robot (HSR-IX), scales every
+``optimize.yaml``, ``optimize-quick.yaml``), takes lambda and mu against that spec's own robot (HSR-IX), scales every
 dimensional value, applies the ``--set`` overrides and validates the result against the target
 robot (an imported robot through its parametric equivalent,
-:func:`~hsrwalk.robot.equivalent.engine_inputs`). :func:`write_scaled` writes the three files
+:func:`~hsrwalk.robot.equivalent.engine_inputs`). :func:`write_scaled` writes the four files
 atomically, each with a header stating lambda, mu and the rule; nothing is written on an error.
 """
 
@@ -30,6 +30,7 @@ SOURCES: dict[str, Path] = {
     "walk": ROOT / "experiments" / "walk.yaml",
     "experiment": ROOT / "experiments" / "paper.yaml",
     "optimize": ROOT / "experiments" / "optimize.yaml",
+    "optimize-quick": ROOT / "experiments" / "optimize-quick.yaml",
 }
 
 
@@ -92,7 +93,8 @@ def model_of(name: str) -> Any:
     from hsrwalk.spec.optimize import OptimizeSpec
     from hsrwalk.spec.walk import WalkSpec
 
-    return {"walk": WalkSpec, "experiment": ExperimentSpec, "optimize": OptimizeSpec}[name]
+    models = {"walk": WalkSpec, "experiment": ExperimentSpec, "optimize": OptimizeSpec}
+    return models[name.split("-")[0]]
 
 
 def _loader(name: str) -> Any:
@@ -100,7 +102,8 @@ def _loader(name: str) -> Any:
     from hsrwalk.spec.optimize import load_optimize
     from hsrwalk.spec.walk import load_walk
 
-    return {"walk": load_walk, "experiment": load_experiment, "optimize": load_optimize}[name]
+    loaders = {"walk": load_walk, "experiment": load_experiment, "optimize": load_optimize}
+    return loaders[name.split("-")[0]]
 
 
 def write_scaled(
@@ -109,8 +112,9 @@ def write_scaled(
     overrides: tuple[str, ...] = (),
     sources: dict[str, Path] | None = None,
 ) -> list[Path]:
-    """Write ``walk.yaml``, ``experiment.yaml`` and ``optimize.yaml`` for ``robot_file`` into the
-    directory ``out`` (created; its parent must exist). Nothing is written on an error.
+    """Write ``walk.yaml``, ``experiment.yaml``, ``optimize.yaml`` and ``optimize-quick.yaml`` for
+    ``robot_file`` into the directory ``out`` (created; its parent must exist). Nothing is written
+    on an error.
 
     Returns:
         The written files.
