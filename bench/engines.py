@@ -10,7 +10,9 @@
   :func:`hsrwalk.sim.mjnative.sample_steps`, one call a sample: mj_forwardSkip and mj_Euler with the
   target ramps and torque-limit re-solves) and ``mujoco_controller_us`` (the rest of the walk:
   settling, the pattern's recording, CPG, IK, sensing, scoring); ``mujoco_rollout_overhead_in_walk``
-  is the walk over that physics. ``mujoco_python_loop_s`` is the same walk in the Python loop
+  is the walk over that physics. ``imported_controller_us`` is ``mujoco_controller_us`` for
+  JVRC-1 (an imported robot: numeric leg IK), alternating with HSR-IX's walks, and
+  ``imported_controller_ratio`` the two's ratio per repeat. ``mujoco_python_loop_s`` is the same walk in the Python loop
   (:func:`hsrwalk.sim.rollout._walk`, what PyBullet and traced walks run) and
   ``mujoco_compiled_speedup`` its time over the compiled walk's.
 - ``mujoco_candidate_s``: one optimisation candidate of experiments/optimize.yaml (two walks,
@@ -22,6 +24,7 @@ from __future__ import annotations
 
 import time
 from collections import defaultdict
+from typing import Any
 
 import numpy as np
 
@@ -63,41 +66,73 @@ def _walk_pairs(runs: dict[str, list[float]]) -> None:
         w.close()
 
 
-def _split(runs: dict[str, list[float]]) -> None:
-    """Where the MuJoCo walk's time goes: its physics replayed, the rest; the Python loop's time."""
-    from hsrwalk.sim import mujoco_engine
-    from hsrwalk.sim.mjnative import native_step
-    from hsrwalk.sim.rollout import _walk, rollout
+class _SplitWalk:
+    """One MuJoCo walk, compiled, timed against its own joint targets replayed as bare physics."""
 
-    spec = _spec(**{"sim.engine": "mujoco"})
-    with mujoco_engine.MujocoEngine(spec.robot, spec.sim) as w:
-        targets: list[np.ndarray] = []
+    def __init__(self, spec: Any) -> None:
+        from hsrwalk.sim.mujoco_engine import MujocoEngine
+        from hsrwalk.sim.rollout import _walk, rollout
+        from hsrwalk.sim.world import make_world
+
+        self.spec, self.world = spec, make_world(spec.robot, spec.sim)
+        w = self.world
+        self.targets: list[np.ndarray] = []
         step = w.step
-        w.step = lambda q: targets.append(np.array(q)) or step(q)  # type: ignore[method-assign]
+        w.step = lambda q: self.targets.append(np.array(q)) or step(q)  # type: ignore[method-assign]
         _walk(spec, w, keep_trace=False)  # the walk's targets, settling included
         del w.step
         rollout(spec, keep_trace=False, world=w)  # warm up
-        handle = w.native_handle()
-        assert handle is not None
-        for _ in range(max(REPEATS, 3)):
+        assert isinstance(w, MujocoEngine)
+        self.handle = w.native_handle()
+        assert self.handle is not None
+
+    def measure(self) -> tuple[float, float, float]:
+        """(walk [s], its physics [s], the Python loop's walk [s]) of one repeat."""
+        from hsrwalk.sim.mjnative import native_step
+        from hsrwalk.sim.rollout import _walk, rollout
+
+        t0 = time.perf_counter()
+        rollout(self.spec, keep_trace=False, world=self.world)
+        t_walk = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        _walk(self.spec, self.world, keep_trace=False)
+        t_python = time.perf_counter() - t0
+        self.world.reset()  # the targets ramp from the nominal posture's, as the walk's did
+        physics = 0.0
+        for q in self.targets:
             t0 = time.perf_counter()
-            rollout(spec, keep_trace=False, world=w)
-            t_walk = time.perf_counter() - t0
-            t0 = time.perf_counter()
-            _walk(spec, w, keep_trace=False)
-            t_python = time.perf_counter() - t0
-            w.reset()  # the targets ramp from the nominal posture's, as the walk's did
-            physics = 0.0
-            for q in targets:
-                t0 = time.perf_counter()
-                native_step(handle.step, q)
-                physics += time.perf_counter() - t0
-            n = len(targets)
-            runs["mujoco_rollout_overhead_in_walk"].append(t_walk / physics)
-            runs["mujoco_physics_us"].append(1e6 * physics / n)
-            runs["mujoco_controller_us"].append(1e6 * (t_walk - physics) / n)
-            runs["mujoco_python_loop_s"].append(t_python)
-            runs["mujoco_compiled_speedup"].append(t_python / t_walk)
+            native_step(self.handle.step, q)
+            physics += time.perf_counter() - t0
+        return t_walk, physics, t_python
+
+
+def _split(runs: dict[str, list[float]]) -> None:
+    """Where the MuJoCo walk's time goes: its physics replayed, the rest; the Python loop's time.
+    JVRC-1's walk (experiments/jvrc1.yaml's, imported robot, numeric leg IK) alternates with
+    HSR-IX's: ``imported_controller_us`` and its ratio to ``mujoco_controller_us``."""
+    from hsrwalk.experiment.run import walk_spec
+    from hsrwalk.spec.experiment import load_experiment
+
+    jvrc = load_experiment(ROOT / "experiments" / "jvrc1.yaml")
+    step = jvrc.gait.command.step_length  # 4 cm times lambda, as HSR-IX's walk
+    jvrc_walk = walk_spec(jvrc, jvrc.perturbations[0], "cpg-feedback", step)
+    hsrix = _SplitWalk(_spec(**{"sim.engine": "mujoco"}))
+    walks = {"hsrix": hsrix, "jvrc1": _SplitWalk(jvrc_walk)}
+    for _ in range(max(REPEATS, 3)):
+        us = {}
+        for name, walk in walks.items():
+            t_walk, physics, t_python = walk.measure()
+            us[name] = 1e6 * (t_walk - physics) / len(walk.targets)
+            if name == "hsrix":
+                runs["mujoco_rollout_overhead_in_walk"].append(t_walk / physics)
+                runs["mujoco_physics_us"].append(1e6 * physics / len(walk.targets))
+                runs["mujoco_python_loop_s"].append(t_python)
+                runs["mujoco_compiled_speedup"].append(t_python / t_walk)
+        runs["mujoco_controller_us"].append(us["hsrix"])
+        runs["imported_controller_us"].append(us["jvrc1"])
+        runs["imported_controller_ratio"].append(us["jvrc1"] / us["hsrix"])
+    for walk in walks.values():
+        walk.world.close()
 
 
 def _candidates(runs: dict[str, list[float]]) -> None:
