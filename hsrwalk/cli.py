@@ -425,6 +425,13 @@ def optimize(
     quick: Annotated[
         bool, typer.Option(help="Use experiments/optimize-quick.yaml (about 2 minutes).")
     ] = False,
+    robot: Annotated[
+        Path | None,
+        typer.Option(
+            help="Robot spec YAML (either kind): the spec scaled to it by Froude similarity "
+            "(as `hsrwalk robot scale`)."
+        ),
+    ] = None,
     backend: BackendOpt = None,
     workers: WorkersOpt = None,
     max_evals: Annotated[
@@ -442,6 +449,8 @@ def optimize(
 
       hsrwalk optimize --quick
 
+      hsrwalk optimize --quick --robot data/robots/jvrc1.yaml --engine mujoco
+
       hsrwalk optimize experiments/optimize.yaml --out runs/opt --backend pool --workers 2
 
       hsrwalk optimize --resume runs/opt
@@ -455,7 +464,7 @@ def optimize(
     overrides = _engine_override(_backend_overrides(backend, workers, ray_address), engine)
     if max_evals is not None:
         overrides["tpep.max_evals"] = max_evals
-    spec, target = _optimize_spec(spec_file, out, resume, quick, overrides)
+    spec, target = _optimize_spec(spec_file, out, resume, quick, overrides, robot)
     with _progress("TPEP") as bar, _resumable(f"hsrwalk optimize --resume {target}"):
         task = bar.add_task("tpep", total=spec.tpep.max_evals, status="")
 
@@ -480,16 +489,23 @@ def _optimize_spec(
     resume: Path | None,
     quick: bool,
     overrides: dict[str, Any],
+    robot: Path | None = None,
 ) -> tuple[OptimizeSpec, Path]:
-    """`optimize`'s spec and run directory: the resumed run's, or the spec file's and --out."""
+    """`optimize`'s spec and run directory: the resumed run's, or the spec file's (scaled to
+    ``robot`` if given) and --out."""
     from hsrwalk.experiment.optimize import load_run_spec
     from hsrwalk.experiment.runs import default_run_dir
+    from hsrwalk.robot.scale_files import load_scaled
     from hsrwalk.spec.optimize import load_optimize
 
     if resume is not None:
         return load_run_spec(resume, overrides), resume
     default = ROOT / "experiments" / ("optimize-quick.yaml" if quick else "optimize.yaml")
-    spec = load_optimize(spec_file or default, overrides)
+    source = spec_file or default
+    if robot is not None:
+        spec = load_scaled("optimize", source, robot, overrides)
+    else:
+        spec = load_optimize(source, overrides)
     return spec, out if out is not None else default_run_dir("optimize")
 
 

@@ -203,3 +203,29 @@ def test_shipped_experiments_follow_the_rule(robot):
     assert len(numbers) >= 20
     for key, value in numbers.items():
         assert value == pytest.approx(scaled[key], rel=5e-4), key
+
+
+def test_optimize_quick_robot_is_the_scaled_quick_spec(tmp_path):
+    """`hsrwalk optimize --quick --robot jvrc1.yaml` optimises the spec that `hsrwalk robot scale`
+    writes as optimize-quick.yaml (loaded from that file: the same spec, value for value)."""
+    from hsrwalk.robot.scale_files import load_scaled
+
+    imported_robots.jvrc()
+    out = tmp_path / "j"
+    result = runner.invoke(
+        app, ["robot", "scale", str(imported_robots.JVRC_YAML), "--out", str(out)]
+    )
+    assert result.exit_code == 0, result.output
+    written = load_optimize(out / "optimize-quick.yaml", {"sim.engine": "mujoco"})
+    direct = load_scaled(
+        "optimize", SOURCES["optimize-quick"], imported_robots.JVRC_YAML, {"sim.engine": "mujoco"}
+    )
+    assert direct == written and direct.robot.kind == "imported"
+
+
+def test_optimize_robot_error_is_one_line(tmp_path):
+    """A --robot file that does not exist is one line naming it, exit 2."""
+    missing = tmp_path / "nope.yaml"
+    result = runner.invoke(app, ["optimize", "--quick", "--robot", str(missing)])
+    assert result.exit_code == 2
+    assert result.output.strip().splitlines() == [f"error: {missing}: no such file"]

@@ -87,6 +87,29 @@ def scaled_specs(
     return out
 
 
+def load_scaled(
+    name: str, source: Path, robot_file: Path, overrides: dict[str, Any] | None = None
+) -> Any:
+    """The spec file ``source`` (a ``walk``, ``experiment`` or ``optimize`` spec, by ``name``)
+    scaled to the robot of ``robot_file`` by the rule, that robot in it (either kind) and the
+    dotted ``overrides`` set after scaling: ``hsrwalk optimize --quick --robot ROBOT``.
+
+    Raises:
+        SpecError: The robot, a scaled or an overridden value is invalid.
+        RobotImportError: An imported robot's file cannot be read or stood.
+    """
+    from hsrwalk.robot.inputs import robot_spec
+    from hsrwalk.spec.base import set_path, validate
+    from hsrwalk.spec.imported import load_any_robot
+
+    robot = load_any_robot(robot_file)
+    [scaled] = scaled_specs(robot_spec(robot), sources={name: source})
+    data = {**scaled.data, "robot": robot.model_dump(mode="json")}
+    for key, value in (overrides or {}).items():
+        set_path(data, key.split("."), value)
+    return validate(model_of(name), data)
+
+
 def model_of(name: str) -> Any:
     """The spec model of a scaled spec's name."""
     from hsrwalk.spec.experiment import ExperimentSpec
