@@ -37,8 +37,9 @@ FLOOR_STIFFNESS_RATIO = 1e6
 #: a height field collects one contact point per triangle into a manifold of four, and points kept
 #: until they part by 2 cm make a robot standing still on a field that is flat under it chatter:
 #: sum(F) swings with a standard deviation of 28 % of m g (peaks 117 %), against 0 on the plane.
-#: At 1 mm it is 2.4 % (peaks 10 %); 0.5 and 2 mm are no better, 5 mm is worse (13 %). The plane's
-#: walks keep Bullet's default, so flat-ground results are unchanged.
+#: At 1 mm it is 2.4 % (peaks 10 %, the lowest); 0.5 mm is no better, 2 mm trades 1.6 % for peaks of
+#: 13 %, 5 mm and below 0.2 mm are worse. The plane's walks keep Bullet's default, so flat-ground
+#: results are unchanged.
 TERRAIN_BREAKING_THRESHOLD = 0.001
 
 
