@@ -7,6 +7,7 @@ robot standing still on a height field presses on it with a steady force."""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -144,3 +145,19 @@ def test_standing_still_on_a_height_field_is_steady(robot_spec, engine, limit):
         mg = w.mass * sim.gravity
         assert np.std(total[-400:]) <= limit * mg
         assert np.mean(total[-400:]) == pytest.approx(mg, rel=0.01)
+
+
+def test_a_terrain_world_leaves_later_flat_walks_alone(robot_spec):
+    """Bullet's contact breaking threshold is one global per process: a PyBullet world on a
+    height field must not change the flat walk that a later world in the same process walks
+    (the same f to the bit before and after it)."""
+    from hsrwalk.sim.rollout import rollout
+    from hsrwalk.spec.walk import load_walk
+
+    root = Path(__file__).resolve().parents[1]
+    spec = load_walk(root / "experiments" / "walk.yaml", {"gait.n_steps": 2})
+    before = rollout(spec, keep_trace=False).metrics.f_N
+    sim = validate(SimSpec, {"engine": "pybullet"})
+    with make_world(robot_spec, sim, terrain=_grid(ROUGH)) as w:
+        w.step(w.nominal.q)
+    assert rollout(spec, keep_trace=False).metrics.f_N == before

@@ -41,6 +41,10 @@ FLOOR_STIFFNESS_RATIO = 1e6
 #: 13 %, 5 mm and below 0.2 mm are worse. The plane's walks keep Bullet's default, so flat-ground
 #: results are unchanged.
 TERRAIN_BREAKING_THRESHOLD = 0.001
+#: Bullet's default contact breaking threshold [m]. The threshold is a global of the Bullet library
+#: (one per process, not per client), so every engine sets its own: left at a terrain walk's, it
+#: would change the flat walks that follow in the same process.
+DEFAULT_BREAKING_THRESHOLD = 0.02
 
 
 class PybulletEngine(Engine):
@@ -80,8 +84,8 @@ class PybulletEngine(Engine):
             deterministicOverlappingPairs=1,
         )
         c.setGravity(0.0, 0.0, -sim.gravity)
-        if terrain is not None:
-            c.setPhysicsEngineParameter(contactBreakingThreshold=TERRAIN_BREAKING_THRESHOLD)
+        threshold = DEFAULT_BREAKING_THRESHOLD if terrain is None else TERRAIN_BREAKING_THRESHOLD
+        c.setPhysicsEngineParameter(contactBreakingThreshold=threshold)
         self.plane = self._ground() if terrain is not None else self._plane()
         self._push: list[float] | None = None
         with tempfile.TemporaryDirectory(prefix="hsrwalk-") as tmp:
