@@ -95,7 +95,8 @@ def test_backwards_base_walks_forward(tmp_path, engine):
     """HSR-IX with its base turned 180 deg about z (tests.leg_variants.backwards: x points
     backwards, hip roll and knee axes negated), imported: the walking frame is taken from the soles,
     so experiments/walk.yaml's constant walk advances the torso along the soles' x by the parametric
-    robot's advance (to 1 mm: 0.24 m), and in MuJoCo f is the parametric robot's to 1e-8."""
+    robot's advance (to 1 mm: 0.24 m), and in MuJoCo f is the parametric robot's to 1e-4 (its
+    numeric leg IK stops the COM passes at another point within their 1e-7 m tolerance)."""
     from tests.leg_variants import backwards
 
     parametric = load_robot(HSRIX)
@@ -115,4 +116,4 @@ def test_backwards_base_walks_forward(tmp_path, engine):
     assert b.advance_m == pytest.approx(a.advance_m, abs=1e-3)
     assert b.advance_m > 0.9 * 6 * walk.gait.command.step_length
     if engine == "mujoco":
-        assert b.f_N == pytest.approx(a.f_N, rel=1e-8)
+        assert b.f_N == pytest.approx(a.f_N, rel=1e-4)

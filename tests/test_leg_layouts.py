@@ -113,7 +113,8 @@ def test_other_legs_track_the_com_with_the_soles_on_target(iks, models, name, c)
 def test_tracking_along_a_walk_warm_starts(iks, robot_spec):
     """track_com along COM targets 5 ms apart, each warm-started from the last sample's angles and
     torso: the negated variant follows HSR-IX's closed form (signs flipped) to 1e-6 rad with at most
-    one pass more per sample."""
+    one pass more per warm-started sample (the numeric passes take one LM step per leg each, so the
+    first sample, from the nominal angles, takes more)."""
     ik_ref, ik = iks["hsrix"], iks["negated"]
     R = np.eye(3)
     feet = {"left": (np.array([0.0, 0.035, 0.0]), R), "right": (np.array([0.03, -0.035, 0.0]), R)}
@@ -130,9 +131,11 @@ def test_tracking_along_a_walk_warm_starts(iks, robot_spec):
             rows.append((q.copy(), out[1]))
             p_start = p.copy()
         state[name] = rows
-    for (q_ref, it_ref), (q, it) in zip(state["hsrix"], state["negated"], strict=True):
+    for k, ((q_ref, it_ref), (q, it)) in enumerate(
+        zip(state["hsrix"], state["negated"], strict=True)
+    ):
         assert np.max(np.abs(q - SIGNS * q_ref)) < 1e-6
-        assert it <= it_ref + 1
+        assert k == 0 or it <= it_ref + 1
 
 
 def test_numeric_failures_are_one_line_errors(iks, robot_spec):
@@ -180,11 +183,13 @@ def _planned_walk(robot, ik, step_length):
 @pytest.mark.parametrize("step_length", [0.086, 0.09])
 def test_the_planned_walk_meets_the_singularity_at_the_same_sample(robot_spec, iks, step_length):
     """Along a whole planned walk (constant COM height), the numeric IK on the negated variant gives
-    HSR-IX's closed-form angles (signs flipped) to 1e-9 rad at every sample, and meets the
+    HSR-IX's closed-form angles (signs flipped) at every sample, and meets the
     knee-stretch singularity at the same sample and leg (S = 9 cm) or not at all (8.6 cm): the
-    maximum-step search ends at the same place with either IK."""
+    maximum-step search ends at the same place with either IK. The angles agree to 1e-5 rad: the
+    numeric passes (one LM step per leg each) stop at another point within the COM tolerance
+    (1e-7 m) than the closed form's."""
     ref, ref_end = _planned_walk(robot_spec, iks["hsrix"], step_length)
     got, got_end = _planned_walk(robot_spec, iks["negated"], step_length)
     assert got_end == ref_end and (ref_end is None) == (step_length < 0.088)
     assert got.shape == ref.shape
-    assert np.max(np.abs(got - SIGNS * ref)) < 1e-9
+    assert np.max(np.abs(got - SIGNS * ref)) < 1e-5

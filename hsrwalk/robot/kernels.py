@@ -22,24 +22,12 @@ import math
 import numpy as np
 from numba import njit
 
-from hsrwalk.robot.chain import SIZES
-from hsrwalk.robot.numeric_ik import leg_ik_numeric
-from hsrwalk.robot.rotations import turn_about
+from hsrwalk.robot.numeric_track import track_com_numeric
 from hsrwalk.robot.status import FOLDED, LIMITED, OK, STRETCHED, UNCONVERGED  # noqa: F401 (here too)
+from hsrwalk.robot.tree_com import chain_com, world_com
 
 # Leg parameters, in this order, in the ``leg`` array the kernels take.
 LEG_A, LEG_B, LEG_HALF_SPACING, LEG_ANKLE_X, LEG_ANKLE_HEIGHT, LEG_LIMIT, LEG_MIN = range(7)
-
-
-@njit(cache=True)
-def _rotate_columns(R, axis, t):
-    """R <- R @ (rotation by ``t`` [rad] about x (0), y (1) or z (2)), in place."""
-    c, s = math.cos(t), math.sin(t)
-    i, j = (1, 2) if axis == 0 else (2, 0) if axis == 1 else (0, 1)
-    for r in range(3):
-        a, b = R[r, i], R[r, j]
-        R[r, i] = a * c + b * s
-        R[r, j] = b * c - a * s
 
 
 @njit(cache=True)
@@ -121,68 +109,6 @@ def leg_ik(sign, p_torso, R_torso, p_sole, R_sole, leg, q_out):
 
 
 @njit(cache=True)
-def chain_com(q, parent, axis, axis_vec, place_R, place_p, mass, lever, Rw, pw, out):
-    """Whole-body COM in the root (torso) frame of a tree of revolute joints, into ``out`` [m].
-
-    Body 0 is the root, fixed at the identity; body ``j >= 1`` hangs on revolute joint ``j - 1`` with
-    angle ``q[j - 1]``, whose frame is ``parent frame * placement * rotation about its axis``.
-
-    Args:
-        q: Joint angles [rad], (n,).
-        parent: Parent body of each joint's body (0 is the root), (n,), parents before children.
-        axis: Joint axis, 0/1/2 for x/y/z (turned by :func:`_rotate_columns`), 3 for any other
-            (``axis_vec``, turned by Rodrigues' formula), (n,).
-        axis_vec: Joint axes as unit vectors in their joint frames, (n, 3).
-        place_R: Joint placement rotations in the parent frame, (n, 3, 3).
-        place_p: Joint placement translations in the parent frame [m], (n, 3).
-        mass: Body masses, root first [kg], (n + 1,).
-        lever: Body COMs in their joint frames, root first [m], (n + 1, 3).
-        Rw: Work space, the body rotations (n + 1, 3, 3).
-        pw: Work space, the body origins [m], (n + 1, 3).
-        out: Output (3,).
-    """
-    n = q.shape[0]
-    total = mass[0]
-    for i in range(3):
-        for k in range(3):
-            Rw[0, i, k] = 1.0 if i == k else 0.0
-        pw[0, i] = 0.0
-        out[i] = mass[0] * lever[0, i]
-    for j in range(n):
-        b = j + 1
-        a = parent[j]
-        for i in range(3):
-            pw[b, i] = (
-                pw[a, i]
-                + Rw[a, i, 0] * place_p[j, 0]
-                + Rw[a, i, 1] * place_p[j, 1]
-                + Rw[a, i, 2] * place_p[j, 2]
-            )
-            for k in range(3):
-                Rw[b, i, k] = (
-                    Rw[a, i, 0] * place_R[j, 0, k]
-                    + Rw[a, i, 1] * place_R[j, 1, k]
-                    + Rw[a, i, 2] * place_R[j, 2, k]
-                )
-        if axis[j] < 3:
-            _rotate_columns(Rw[b], axis[j], q[j])
-        else:
-            turn_about(Rw[b], axis_vec[j], q[j])
-        m = mass[b]
-        total += m
-        for i in range(3):
-            c = (
-                pw[b, i]
-                + Rw[b, i, 0] * lever[b, 0]
-                + Rw[b, i, 1] * lever[b, 1]
-                + Rw[b, i, 2] * lever[b, 2]
-            )
-            out[i] += m * c
-    for i in range(3):
-        out[i] /= total
-
-
-@njit(cache=True)
 def track_com(
     com,
     R_torso,
@@ -213,47 +139,41 @@ def track_com(
     Each pass solves both legs (left into ``q_out[0:6]``, right into ``q_out[6:12]``) for the torso at
     ``p_out``, computes the world COM ``p + R_torso @ com_local(q)`` into ``c_out`` and stops once every
     component of the error is below ``tol`` [m]; after ``max_iter`` passes the last torso correction
-    is applied and the legs solved once more. With ``numeric``, the legs are the packed chains
-    ``legs[0]`` (left) and ``legs[1]`` (:func:`~hsrwalk.robot.chain.pack`) solved by
-    :func:`~hsrwalk.robot.numeric_ik.leg_ik_numeric`, warm-started from ``q_out`` as it comes in;
-    without, :func:`leg_ik` with ``leg`` (and ``q_out`` is only written).
+    is applied and the legs solved once more; the legs by :func:`leg_ik` with ``leg`` (``q_out`` is
+    only written). With ``numeric``, the legs are the packed chains ``legs[0]`` (left) and
+    ``legs[1]`` (:func:`~hsrwalk.robot.chain.pack`), warm-started from ``q_out`` as it comes in, and
+    the passes are :func:`~hsrwalk.robot.numeric_track.track_com_numeric`'s, one LM step per leg
+    each, towards the same fixed point.
 
     Returns:
         (status, passes, side of a failing leg (0 left, 1 right), its hip-ankle distance [m],
         largest stretch ratio C / (A + B) [1], A + B the leg's full extension).
     """
+    if numeric:
+        targets_p, targets_R = np.empty((2, 3)), np.empty((2, 3, 3))
+        targets_p[0], targets_p[1], targets_R[0], targets_R[1] = p_left, p_right, R_left, R_right
+        tree = (parent, axis, axis_vec, place_R, place_p, mass, lever)
+        return track_com_numeric(
+            com, R_torso, targets_p, targets_R, p_start, gain, tol, max_iter, tree, legs, q_out,
+            p_out, c_out,
+        )  # fmt: skip
     local = np.empty(3)
     n = q_out.shape[0]
     Rw = np.empty((n + 1, 3, 3))
     pw = np.empty((n + 1, 3))
-    reach_l = legs[0, SIZES, 0] if numeric else leg[LEG_A] + leg[LEG_B]
-    reach_r = legs[1, SIZES, 0] if numeric else reach_l
+    reach = leg[LEG_A] + leg[LEG_B]
     for i in range(3):
         p_out[i] = p_start[i]
     for it in range(1, max_iter + 2):
-        if numeric:
-            status, c_l, _ = leg_ik_numeric(p_out, R_torso, p_left, R_left, legs[0], q_out[0:6])
-        else:
-            status, c_l = leg_ik(1.0, p_out, R_torso, p_left, R_left, leg, q_out[0:6])
+        status, c_l = leg_ik(1.0, p_out, R_torso, p_left, R_left, leg, q_out[0:6])
         if status != OK:
-            return status, it, 0, c_l, c_l / reach_l
-        if numeric:
-            status, c_r, _ = leg_ik_numeric(p_out, R_torso, p_right, R_right, legs[1], q_out[6:12])
-        else:
-            status, c_r = leg_ik(-1.0, p_out, R_torso, p_right, R_right, leg, q_out[6:12])
+            return status, it, 0, c_l, c_l / reach
+        status, c_r = leg_ik(-1.0, p_out, R_torso, p_right, R_right, leg, q_out[6:12])
         if status != OK:
-            return status, it, 1, c_r, c_r / reach_r
+            return status, it, 1, c_r, c_r / reach
         chain_com(q_out, parent, axis, axis_vec, place_R, place_p, mass, lever, Rw, pw, local)
-        worst = 0.0
-        for i in range(3):
-            c_out[i] = (
-                p_out[i]
-                + R_torso[i, 0] * local[0]
-                + R_torso[i, 1] * local[1]
-                + R_torso[i, 2] * local[2]
-            )
-            worst = max(worst, abs(com[i] - c_out[i]))
-        stretch = max(c_l / reach_l, c_r / reach_r)
+        worst = world_com(p_out, R_torso, local, com, c_out)
+        stretch = max(c_l / reach, c_r / reach)
         if worst < tol or it > max_iter:
             return OK, min(it, max_iter), 0, 0.0, stretch
         for i in range(3):

@@ -8,8 +8,9 @@ target it is a short gradient step and near it a Newton step (quadratic converge
 squares of Buss 2004 with a vanishing damping). ``e`` is the position error [m] and the rotation
 error's log map [rad], both in the world frame; ``J`` is the chain's geometric Jacobian at the sole
 origin (world-aligned), formed in the kernel from the joints' axes and origins. Every iterate is
-clamped into the joint limits. Warm-started from the previous sample's angles, a walk needs one to
-three steps per sample.
+clamped into the joint limits. Warm-started from the previous sample's angles, a solve takes one
+to three steps; along a walk the COM tracking takes one step per leg per pass instead
+(:mod:`hsrwalk.robot.numeric_track`).
 
 The knee-stretch check is the closed form's, on the chain's geometry: the hip-ankle distance C (hip
 centre to ankle centre, :mod:`hsrwalk.robot.chain`) of the target, against the chain's reach and fold
@@ -89,7 +90,7 @@ def _row_dot(A, B, i, k):
 
 
 @njit(cache=True)
-def _pose_error(p_t, R_t, p, R, e):
+def pose_error(p_t, R_t, p, R, e):
     """e <- (p_t - p [m], log(R_t R^T) [rad]), the rotation error as an angle-axis in the world.
 
     The angle is atan2(sin, cos) of the skew and trace parts, well conditioned at any angle; only at
@@ -174,7 +175,7 @@ def _point(R, p, x, out):
 
 
 @njit(cache=True)
-def _centred(chain):
+def centred(chain):
     """Whether the chain's hip axes meet and its ankle axes meet (LegChain.centred)."""
     return chain[FLAGS, 0] != 0.0
 
@@ -192,11 +193,11 @@ def _upper(chain, j):
 
 
 @njit(cache=True)
-def _hip_ankle_distance(chain, p_base, R_base, Rw, pw, p_sole, R_sole):
+def hip_ankle_distance(chain, p_base, R_base, Rw, pw, p_sole, R_sole):
     """The target's hip-ankle distance C [m]: H fixed in the base where the hip axes meet, else at
     the hip angles of the frames ``Rw``, ``pw``; K where the sole target puts it."""
     H = np.empty(3)
-    if _centred(chain):
+    if centred(chain):
         _point(R_base, p_base, chain[HIP_BASE], H)
     else:
         _point(Rw[2], pw[2], chain[HIP], H)
@@ -204,7 +205,7 @@ def _hip_ankle_distance(chain, p_base, R_base, Rw, pw, p_sole, R_sole):
 
 
 @njit(cache=True)
-def _solution_distance(chain, Rw, pw):
+def solution_distance(chain, Rw, pw):
     """The hip-ankle distance of the joint frames ``Rw``, ``pw`` [m] (H in joint 2, K in joint 4)."""
     H, K = np.empty(3), np.empty(3)
     _point(Rw[2], pw[2], chain[HIP], H)
@@ -213,12 +214,34 @@ def _solution_distance(chain, Rw, pw):
 
 
 @njit(cache=True)
-def _at_limit(chain, q):
+def reach_status(chain, C):
+    """STRETCHED (``C`` at or beyond the chain's reach), FOLDED (at or below its fold limit) or OK,
+    for the hip-ankle distance ``C`` [m]."""
+    if chain[SIZES, 1] <= C:
+        return STRETCHED
+    if chain[SIZES, 2] >= C:
+        return FOLDED
+    return OK
+
+
+@njit(cache=True)
+def at_limit(chain, q):
     """Whether a joint angle of ``q`` is at one of its limits."""
     at = False
     for j in range(6):
         at = at or q[j] <= _lower(chain, j) or q[j] >= _upper(chain, j)
     return at
+
+
+@njit(cache=True)
+def lm_update(chain, Rw, pw, p_sole, e, J, dq, A, q):
+    """One Levenberg-Marquardt step of ``q`` [rad] (in place, clamped into the joint limits) for the
+    pose error ``e`` of the sole at ``p_sole`` [m], joint frames ``Rw``, ``pw``; ``J``, ``dq``, ``A``
+    are work space."""
+    _jacobian(chain, Rw, pw, p_sole, J)
+    _lm_step(J, e, dq, A)
+    for j in range(6):
+        q[j] = min(max(q[j] + dq[j], _lower(chain, j)), _upper(chain, j))
 
 
 @njit(cache=True)
@@ -229,7 +252,7 @@ def _iterate(chain, p_base, R_base, p_target, R_target, q, Rw, pw):
     e, dq, J, A = np.empty(6), np.empty(6), np.empty((6, 6)), np.empty((6, 6))
     for it in range(MAX_ITER + 1):
         leg_fk(chain, q, p_base, R_base, Rw, pw, p, R)
-        _pose_error(p_target, R_target, p, R, e)
+        pose_error(p_target, R_target, p, R, e)
         worst = 0.0
         for i in range(6):
             worst = max(worst, abs(e[i]))
@@ -237,10 +260,7 @@ def _iterate(chain, p_base, R_base, p_target, R_target, q, Rw, pw):
             return True, it
         if it == MAX_ITER:
             break
-        _jacobian(chain, Rw, pw, p, J)
-        _lm_step(J, e, dq, A)
-        for j in range(6):
-            q[j] = min(max(q[j] + dq[j], _lower(chain, j)), _upper(chain, j))
+        lm_update(chain, Rw, pw, p, e, J, dq, A, q)
     return False, MAX_ITER
 
 
@@ -263,22 +283,17 @@ def leg_ik_numeric(p_base, R_base, p_sole, R_sole, chain, q):
         convergence, a joint at its limit) or ``UNCONVERGED``.
     """
     Rw, pw = np.empty((6, 3, 3)), np.empty((6, 3))
-    centred, reach, fold = _centred(chain), chain[SIZES, 1], chain[SIZES, 2]
-    if not centred:
+    hip_fixed = centred(chain)
+    if not hip_fixed:
         leg_fk(chain, q, p_base, R_base, Rw, pw, np.empty(3), np.empty((3, 3)))
-    C = _hip_ankle_distance(chain, p_base, R_base, Rw, pw, p_sole, R_sole)
-    if reach <= C:
-        return STRETCHED, C, 0
-    if fold >= C:
-        return FOLDED, C, 0
+    C = hip_ankle_distance(chain, p_base, R_base, Rw, pw, p_sole, R_sole)
+    status = reach_status(chain, C)
+    if status != OK:
+        return status, C, 0
     converged, steps = _iterate(chain, p_base, R_base, p_sole, R_sole, q, Rw, pw)
     if not converged:
-        return (LIMITED if _at_limit(chain, q) else UNCONVERGED), C, steps
-    if centred:
+        return (LIMITED if at_limit(chain, q) else UNCONVERGED), C, steps
+    if hip_fixed:
         return OK, C, steps
-    C = _solution_distance(chain, Rw, pw)
-    if reach <= C:
-        return STRETCHED, C, steps
-    if fold >= C:
-        return FOLDED, C, steps
-    return OK, C, steps
+    C = solution_distance(chain, Rw, pw)
+    return reach_status(chain, C), C, steps
