@@ -2,6 +2,10 @@
 
 from importlib.metadata import PackageNotFoundError, version
 
+from hsrwalk.jit_cache import use_source_keyed_cache
+
+use_source_keyed_cache()
+
 try:
     __version__ = version("hsrwalk")
 except PackageNotFoundError:  # pragma: no cover - running from a source tree without install

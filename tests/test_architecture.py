@@ -11,7 +11,7 @@ import pytest
 PACKAGE = Path(__file__).resolve().parents[1] / "hsrwalk"
 #: Sub-packages and top-level modules, lowest first; a module imports only its own layer or lower.
 LAYERS: list[set[str]] = [
-    {"hsrwalk", "errors", "scalar", "io", "paper"},
+    {"hsrwalk", "errors", "scalar", "io", "paper", "jit_cache"},
     {"spec"},
     {"gait", "cpg", "robot", "geometry", "stats", "optim"},
     {"sim"},
