@@ -7,12 +7,13 @@
   ``mj_step`` call advancing the standing robot all the steps in C), alternating with the walks.
 - Where a MuJoCo walk's time goes, per 5 ms sample (the walk runs in the compiled loop of
   :mod:`hsrwalk.sim.compiled`): ``mujoco_physics_us`` (the walk's own joint targets replayed through
-  :func:`hsrwalk.sim.mjnative.sample_steps`, one call a sample: mj_forwardSkip and mj_Euler with the
-  target ramps and torque-limit re-solves) and ``mujoco_controller_us`` (the rest of the walk:
+  :func:`hsrwalk.sim.mjnative.sample_steps` in one compiled loop: mj_forwardSkip and mj_Euler with
+  the target ramps and torque-limit re-solves) and ``mujoco_controller_us`` (the rest of the walk:
   settling, the pattern's recording, CPG, IK, sensing, scoring); ``mujoco_rollout_overhead_in_walk``
   is the walk over that physics. ``imported_controller_us`` is ``mujoco_controller_us`` for
   JVRC-1 (an imported robot: numeric leg IK), alternating with HSR-IX's walks, and
-  ``imported_controller_ratio`` the two's ratio per repeat. ``mujoco_python_loop_s`` is the same walk in the Python loop
+  ``imported_controller_ratio`` the two's ratio (each from the fastest walk and the fastest replay
+  of 8 repeats). ``mujoco_python_loop_s`` is the same walk in the Python loop
   (:func:`hsrwalk.sim.rollout._walk`, what PyBullet and traced walks run) and
   ``mujoco_compiled_speedup`` its time over the compiled walk's.
 - ``mujoco_candidate_s``: one optimisation candidate of experiments/optimize.yaml (two walks,
@@ -27,6 +28,9 @@ from collections import defaultdict
 from typing import Any
 
 import numpy as np
+from numba import njit
+
+from hsrwalk.sim.mjnative import native_step
 
 from .performance import REPEATS, ROOT, _medians, _spec
 
@@ -66,6 +70,14 @@ def _walk_pairs(runs: dict[str, list[float]]) -> None:
         w.close()
 
 
+@njit
+def _replay(step: Any, targets: np.ndarray) -> None:
+    """The walk's joint targets through its physics, one compiled loop: no Python call per sample
+    (a call from Python costs about a microsecond, a fifth of HSR-IX's controller)."""
+    for k in range(targets.shape[0]):
+        native_step(step, targets[k])
+
+
 class _SplitWalk:
     """One MuJoCo walk, compiled, timed against its own joint targets replayed as bare physics."""
 
@@ -85,10 +97,12 @@ class _SplitWalk:
         assert isinstance(w, MujocoEngine)
         self.handle = w.native_handle()
         assert self.handle is not None
+        self.target_rows = np.array(self.targets)
+        w.reset()
+        _replay(self.handle.step, self.target_rows[:1])  # compile
 
     def measure(self) -> tuple[float, float, float]:
         """(walk [s], its physics [s], the Python loop's walk [s]) of one repeat."""
-        from hsrwalk.sim.mjnative import native_step
         from hsrwalk.sim.rollout import _walk, rollout
 
         t0 = time.perf_counter()
@@ -98,18 +112,26 @@ class _SplitWalk:
         _walk(self.spec, self.world, keep_trace=False)
         t_python = time.perf_counter() - t0
         self.world.reset()  # the targets ramp from the nominal posture's, as the walk's did
-        physics = 0.0
-        for q in self.targets:
-            t0 = time.perf_counter()
-            native_step(self.handle.step, q)
-            physics += time.perf_counter() - t0
+        t0 = time.perf_counter()
+        _replay(self.handle.step, self.target_rows)
+        physics = time.perf_counter() - t0
         return t_walk, physics, t_python
+
+
+#: Repeats of the split walks: the controller's share is small beside the physics, so its estimate
+#: needs the best of several.
+SPLIT_REPEATS = 8
 
 
 def _split(runs: dict[str, list[float]]) -> None:
     """Where the MuJoCo walk's time goes: its physics replayed, the rest; the Python loop's time.
     JVRC-1's walk (experiments/jvrc1.yaml's, imported robot, numeric leg IK) alternates with
-    HSR-IX's: ``imported_controller_us`` and its ratio to ``mujoco_controller_us``."""
+    HSR-IX's: ``imported_controller_us`` and its ratio to ``mujoco_controller_us``.
+
+    The controller's time is a difference of two times about ten times larger (walk and physics),
+    so each is taken as its fastest of :data:`SPLIT_REPEATS` (timing noise only adds); the per-repeat
+    differences swing by more than the controller's own time on a busy machine.
+    """
     from hsrwalk.experiment.run import walk_spec
     from hsrwalk.spec.experiment import load_experiment
 
@@ -118,21 +140,24 @@ def _split(runs: dict[str, list[float]]) -> None:
     jvrc_walk = walk_spec(jvrc, jvrc.perturbations[0], "cpg-feedback", step)
     hsrix = _SplitWalk(_spec(**{"sim.engine": "mujoco"}))
     walks = {"hsrix": hsrix, "jvrc1": _SplitWalk(jvrc_walk)}
-    for _ in range(max(REPEATS, 3)):
-        us = {}
+    times: dict[str, list[tuple[float, float]]] = {name: [] for name in walks}
+    for _ in range(SPLIT_REPEATS):
         for name, walk in walks.items():
             t_walk, physics, t_python = walk.measure()
-            us[name] = 1e6 * (t_walk - physics) / len(walk.targets)
+            times[name].append((t_walk, physics))
             if name == "hsrix":
                 runs["mujoco_rollout_overhead_in_walk"].append(t_walk / physics)
                 runs["mujoco_physics_us"].append(1e6 * physics / len(walk.targets))
                 runs["mujoco_python_loop_s"].append(t_python)
                 runs["mujoco_compiled_speedup"].append(t_python / t_walk)
-        runs["mujoco_controller_us"].append(us["hsrix"])
-        runs["imported_controller_us"].append(us["jvrc1"])
-        runs["imported_controller_ratio"].append(us["jvrc1"] / us["hsrix"])
-    for walk in walks.values():
+    us = {}
+    for name, walk in walks.items():
+        best = np.min(np.array(times[name]), axis=0)
+        us[name] = 1e6 * (best[0] - best[1]) / len(walk.targets)
         walk.world.close()
+    runs["mujoco_controller_us"].append(us["hsrix"])
+    runs["imported_controller_us"].append(us["jvrc1"])
+    runs["imported_controller_ratio"].append(us["jvrc1"] / us["hsrix"])
 
 
 def _candidates(runs: dict[str, list[float]]) -> None:

@@ -152,10 +152,9 @@ def track_com(
     if numeric:
         targets_p, targets_R = np.empty((2, 3)), np.empty((2, 3, 3))
         targets_p[0], targets_p[1], targets_R[0], targets_R[1] = p_left, p_right, R_left, R_right
-        tree = (parent, axis, axis_vec, place_R, place_p, mass, lever)
         return track_com_numeric(
-            com, R_torso, targets_p, targets_R, p_start, gain, tol, max_iter, tree, legs, q_out,
-            p_out, c_out,
+            com, R_torso, targets_p, targets_R, p_start, gain, tol, max_iter, mass, lever, legs,
+            q_out, p_out, c_out,
         )  # fmt: skip
     local = np.empty(3)
     n = q_out.shape[0]

@@ -46,6 +46,7 @@ from hsrwalk.robot.chain import (
 )
 from hsrwalk.robot.rotations import turn_about
 from hsrwalk.robot.status import FOLDED, LIMITED, OK, STRETCHED, UNCONVERGED
+from hsrwalk.robot.tree_com import rotate_columns
 
 #: Convergence: every component of the pose error below this [m for positions, rad for angles].
 POSE_TOL = 1e-12
@@ -66,6 +67,18 @@ def _compose(Ra, pa, Rb, pb, R_out, p_out):
 
 
 @njit(cache=True)
+def _turn(R, a, t):
+    """R <- R @ (the rotation by ``t`` [rad] about the unit axis ``a``): about a principal axis of
+    either sign by :func:`~hsrwalk.robot.tree_com.rotate_columns` (a third of the arithmetic),
+    else by :func:`~hsrwalk.robot.rotations.turn_about`."""
+    for k in range(3):
+        if a[(k + 1) % 3] == 0.0 and a[(k + 2) % 3] == 0.0:
+            rotate_columns(R, k, t if a[k] > 0.0 else -t)
+            return
+    turn_about(R, a, t)
+
+
+@njit(cache=True)
 def leg_fk(chain, q, p_base, R_base, Rw, pw, p_sole, R_sole):
     """Forward kinematics of the packed ``chain`` at angles ``q`` [rad] under the base pose (p_base
     [m], R_base).
@@ -79,7 +92,7 @@ def leg_fk(chain, q, p_base, R_base, Rw, pw, p_sole, R_sole):
             _compose(R_base, p_base, R, p, Rw[0], pw[0])
         else:
             _compose(Rw[j - 1], pw[j - 1], R, p, Rw[j], pw[j])
-        turn_about(Rw[j], chain[AXIS + j], q[j])
+        _turn(Rw[j], chain[AXIS + j], q[j])
     _compose(Rw[5], pw[5], chain[SOLE_R : SOLE_R + 3], chain[SOLE_P], R_sole, p_sole)
 
 
@@ -156,11 +169,12 @@ def _lm_step(J, e, dq, A):
 
 
 @njit(cache=True)
-def _distance(H, p_sole, R_sole, k):
-    """|H - K| [m] for K = ``k`` in the sole frame (p_sole [m], R_sole), the closed form's way."""
-    d0 = H[0] - (p_sole[0] + R_sole[0, 0] * k[0] + R_sole[0, 1] * k[1] + R_sole[0, 2] * k[2])
-    d1 = H[1] - (p_sole[1] + R_sole[1, 0] * k[0] + R_sole[1, 1] * k[1] + R_sole[1, 2] * k[2])
-    d2 = H[2] - (p_sole[2] + R_sole[2, 0] * k[0] + R_sole[2, 1] * k[1] + R_sole[2, 2] * k[2])
+def _distance(h0, h1, h2, p_sole, R_sole, k):
+    """|H - K| [m] for H = (h0, h1, h2) [m] and K = ``k`` in the sole frame (p_sole [m], R_sole),
+    the closed form's way."""
+    d0 = h0 - (p_sole[0] + R_sole[0, 0] * k[0] + R_sole[0, 1] * k[1] + R_sole[0, 2] * k[2])
+    d1 = h1 - (p_sole[1] + R_sole[1, 0] * k[0] + R_sole[1, 1] * k[1] + R_sole[1, 2] * k[2])
+    d2 = h2 - (p_sole[2] + R_sole[2, 0] * k[0] + R_sole[2, 1] * k[1] + R_sole[2, 2] * k[2])
     r0 = R_sole[0, 0] * d0 + R_sole[1, 0] * d1 + R_sole[2, 0] * d2
     r1 = R_sole[0, 1] * d0 + R_sole[1, 1] * d1 + R_sole[2, 1] * d2
     r2 = R_sole[0, 2] * d0 + R_sole[1, 2] * d1 + R_sole[2, 2] * d2
@@ -168,10 +182,9 @@ def _distance(H, p_sole, R_sole, k):
 
 
 @njit(cache=True)
-def _point(R, p, x, out):
-    """out <- p + R x."""
-    for i in range(3):
-        out[i] = p[i] + R[i, 0] * x[0] + R[i, 1] * x[1] + R[i, 2] * x[2]
+def _at(R, p, x, i):
+    """(p + R x)[i]."""
+    return p[i] + R[i, 0] * x[0] + R[i, 1] * x[1] + R[i, 2] * x[2]
 
 
 @njit(cache=True)
@@ -196,21 +209,21 @@ def _upper(chain, j):
 def hip_ankle_distance(chain, p_base, R_base, Rw, pw, p_sole, R_sole):
     """The target's hip-ankle distance C [m]: H fixed in the base where the hip axes meet, else at
     the hip angles of the frames ``Rw``, ``pw``; K where the sole target puts it."""
-    H = np.empty(3)
     if centred(chain):
-        _point(R_base, p_base, chain[HIP_BASE], H)
+        R, p, x = R_base, p_base, chain[HIP_BASE]
     else:
-        _point(Rw[2], pw[2], chain[HIP], H)
-    return _distance(H, p_sole, R_sole, chain[ANKLE_SOLE])
+        R, p, x = Rw[2], pw[2], chain[HIP]
+    h0, h1, h2 = _at(R, p, x, 0), _at(R, p, x, 1), _at(R, p, x, 2)
+    return _distance(h0, h1, h2, p_sole, R_sole, chain[ANKLE_SOLE])
 
 
 @njit(cache=True)
 def solution_distance(chain, Rw, pw):
     """The hip-ankle distance of the joint frames ``Rw``, ``pw`` [m] (H in joint 2, K in joint 4)."""
-    H, K = np.empty(3), np.empty(3)
-    _point(Rw[2], pw[2], chain[HIP], H)
-    _point(Rw[4], pw[4], chain[ANKLE], K)
-    return math.sqrt((H[0] - K[0]) ** 2 + (H[1] - K[1]) ** 2 + (H[2] - K[2]) ** 2)
+    d = 0.0
+    for i in range(3):
+        d += (_at(Rw[2], pw[2], chain[HIP], i) - _at(Rw[4], pw[4], chain[ANKLE], i)) ** 2
+    return math.sqrt(d)
 
 
 @njit(cache=True)

@@ -37,7 +37,20 @@ from hsrwalk.robot.numeric_ik import (
     solution_distance,
 )
 from hsrwalk.robot.status import LIMITED, OK, UNCONVERGED
-from hsrwalk.robot.tree_com import chain_com, world_com
+
+#: The size of :func:`track_com_numeric`'s work space [float64s].
+WORK = 263
+
+
+@njit(cache=True)
+def _work():
+    """The work arrays of :func:`track_com_numeric`, views of one zeroed allocation (it costs a few
+    percent of a sample otherwise): (Rw, pw, ps, Rs, e, J, A, C, dq, dp)."""
+    w = np.zeros(WORK)
+    Rw, pw = w[0:108].reshape((2, 6, 3, 3)), w[108:144].reshape((2, 6, 3))
+    ps, Rs = w[144:150].reshape((2, 3)), w[150:168].reshape((2, 3, 3))
+    e, J, A = w[168:180].reshape((2, 6)), w[180:216].reshape((6, 6)), w[216:252].reshape((6, 6))
+    return Rw, pw, ps, Rs, e, J, A, w[252:254], w[254:260], w[260:263]
 
 
 @njit(cache=True)
@@ -63,6 +76,35 @@ def _legs_state(legs, p, R, targets_p, targets_R, q, Rw, pw, ps, Rs, e, C):
 
 
 @njit(cache=True)
+def legs_com(p, R, Rw, pw, mass, lever, com, out):
+    """out <- the world COM [m] of the torso at (p [m], R) and the legs' joint frames ``Rw``, ``pw``
+    [m] (:func:`_legs_state`'s), body ``1 + 6 s + j`` on leg ``s``'s joint ``j`` as in
+    :func:`~hsrwalk.robot.tree_com.chain_com`'s tree (a tree of the two legs alone: the model's
+    joints are the twelve, :meth:`~hsrwalk.robot.model.RobotModel.chain`); returns the largest
+    component of ``|com - out|`` [m].
+
+    The legs' frames are the pass's forward kinematics already, so this spares the tree's.
+    """
+    total = mass[0]
+    for i in range(3):
+        out[i] = mass[0] * (
+            p[i] + R[i, 0] * lever[0, 0] + R[i, 1] * lever[0, 1] + R[i, 2] * lever[0, 2]
+        )
+    for s in range(2):
+        for j in range(6):
+            b = 1 + 6 * s + j
+            m, F, o, c = mass[b], Rw[s, j], pw[s, j], lever[b]
+            total += m
+            for i in range(3):
+                out[i] += m * (o[i] + F[i, 0] * c[0] + F[i, 1] * c[1] + F[i, 2] * c[2])
+    worst = 0.0
+    for i in range(3):
+        out[i] /= total
+        worst = max(worst, abs(com[i] - out[i]))
+    return worst
+
+
+@njit(cache=True)
 def _solution_status(legs, Rw, pw, C):
     """Where the hip axes do not meet: the reach check on the solution's own hip-ankle distance
     (into ``C`` [m]). Returns (status, failing side)."""
@@ -85,7 +127,8 @@ def track_com_numeric(
     gain,
     tol,
     max_iter,
-    tree,
+    mass,
+    lever,
     legs,
     q_out,
     p_out,
@@ -103,8 +146,8 @@ def track_com_numeric(
         tol: COM error at which the passes stop [m].
         max_iter: Passes that move the torso; after them the legs alone converge, in at most
             :data:`~hsrwalk.robot.numeric_ik.MAX_ITER` more.
-        tree: The kinematic tree for :func:`~hsrwalk.robot.tree_com.chain_com` (parent, axis,
-            axis_vec, place_R, place_p, mass, lever).
+        mass: The bodies' masses, torso first [kg], (13,) (:func:`legs_com`).
+        lever: Their COMs in their joint frames [m], (13, 3).
         legs: The packed chains, left then right, (2, CHAIN_ROWS, 3).
         q_out: The warm start on entry, the 12 joint angles on return [rad].
         p_out: The torso origin reached [m], (3,).
@@ -114,12 +157,7 @@ def track_com_numeric(
         As :func:`hsrwalk.robot.kernels.track_com`: (status, passes that moved the torso, failing
         side, its hip-ankle distance [m], largest stretch ratio C / the leg's full extension [1]).
     """
-    parent, axis, axis_vec, place_R, place_p, mass, lever = tree
-    Rw, pw = np.empty((2, 6, 3, 3)), np.empty((2, 6, 3))
-    ps, Rs, e, C = np.empty((2, 3)), np.empty((2, 3, 3)), np.empty((2, 6)), np.empty(2)
-    J, dq, A = np.empty((6, 6)), np.empty(6), np.empty((6, 6))
-    n = q_out.shape[0] + 1
-    Rt, pt, local, dp = np.empty((n, 3, 3)), np.empty((n, 3)), np.empty(3), np.zeros(3)
+    Rw, pw, ps, Rs, e, J, A, C, dq, dp = _work()
     extension = (legs[0, SIZES, 0], legs[1, SIZES, 0])
     p_out[:] = p_start
     for it in range(1, max_iter + MAX_ITER + 1):
@@ -128,8 +166,7 @@ def track_com_numeric(
         )
         if status != OK:
             return status, min(it, max_iter), side, C[side], C[side] / extension[side]
-        chain_com(q_out, parent, axis, axis_vec, place_R, place_p, mass, lever, Rt, pt, local)
-        off = world_com(p_out, R_torso, local, com, c_out)
+        off = legs_com(p_out, R_torso, Rw, pw, mass, lever, com, c_out)
         moving = it <= max_iter
         if worst < POSE_TOL and (off < tol or not moving):
             status, side = _solution_status(legs, Rw, pw, C)

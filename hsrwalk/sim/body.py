@@ -23,8 +23,16 @@ from hsrwalk.sim.engine import Engine
 
 Vec = NDArray[np.float64]
 
-#: The tracker's state between samples: the last torso origin [m] and COM target [m].
-TRACKER = np.dtype([("p_torso", np.float64, 3), ("com_prev", np.float64, 3)])
+#: The tracker's state between samples: the last torso origin [m] and COM target [m]; for numeric
+#: legs also the torso's offset from the COM target [m] and the joint angles [rad] a sample before.
+TRACKER = np.dtype(
+    [
+        ("p_torso", np.float64, 3),
+        ("com_prev", np.float64, 3),
+        ("offset_prev", np.float64, 3),
+        ("q_prev", np.float64, 12),
+    ]
+)
 
 
 class IkBuffers(NamedTuple):
@@ -75,14 +83,44 @@ def track_sample(row, com: Vec, ik, tracker, b) -> tuple[int, int, float, int, f
     rot_z_into((left.yaw + right.yaw) / 2, b.R_torso)
     for i in range(3):
         b.guess[i] = tracker.p_torso[i] + (com[i] - tracker.com_prev[i])
+    if ik.numeric:
+        _extrapolate(com, tracker, b)
     status, it, side, distance, stretch = kernels.track_com(
         com, b.R_torso, b.p_left, b.R_left, b.p_right, b.R_right, b.guess, ik.gain, ik.tol,
         ik.max_iter, ik.leg, ik.parent, ik.axis, ik.axis_vec, ik.place_R, ik.place_p, ik.mass,
         ik.lever, ik.numeric, ik.legs, b.q, b.p_torso, b.com,
     )  # fmt: skip
     if status == kernels.OK:
+        for i in range(3):
+            tracker.offset_prev[i] = tracker.p_torso[i] - tracker.com_prev[i]
         tracker.p_torso[:], tracker.com_prev[:] = b.p_torso, com
     return status, side, distance, it, stretch
+
+
+@njit(cache=True)
+def _extrapolate(com: Vec, tracker, b) -> None:
+    """Numeric legs start from the last two samples extrapolated linearly: the angles ``b.q`` [rad]
+    and the torso's offset from the COM target [m] (into ``b.guess``). Each pass of their tracking
+    takes one LM step per leg (:mod:`hsrwalk.robot.numeric_track`), so a start closer to the
+    solution saves passes (3.7 against 4.9 a sample on JVRC-1's walk). The closed form solves the
+    legs from any start; its passes keep the first-order guess."""
+    for i in range(3):
+        offset = tracker.p_torso[i] - tracker.com_prev[i]
+        b.guess[i] = com[i] + (2.0 * offset - tracker.offset_prev[i])
+    for j in range(b.q.shape[0]):
+        q = b.q[j]
+        b.q[j] = 2.0 * q - tracker.q_prev[j]
+        tracker.q_prev[j] = q
+
+
+def new_tracker(world: Engine) -> tuple[np.void, IkBuffers]:
+    """A :data:`TRACKER` record and :class:`IkBuffers` at the world's nominal posture: both samples
+    of the history are the nominal one, so the first extrapolation is the nominal posture itself."""
+    state = np.zeros(1, TRACKER)[0]
+    nominal = world.nominal
+    state["p_torso"], state["com_prev"] = nominal.p_torso, nominal.com
+    state["offset_prev"], state["q_prev"] = nominal.p_torso - nominal.com, nominal.q
+    return state, ik_buffers(nominal.q)
 
 
 class BodyTracker:
@@ -95,9 +133,7 @@ class BodyTracker:
     def __init__(self, world: Engine) -> None:
         self.ik = world.ik
         self.args: IkArgs = world.ik.args
-        self.state = np.zeros(1, TRACKER)[0]
-        self.state["p_torso"], self.state["com_prev"] = world.nominal.p_torso, world.nominal.com
-        self.buffers = ik_buffers(world.nominal.q)
+        self.state, self.buffers = new_tracker(world)
 
     def solve(self, row: np.void, com: Vec) -> BodySolution:
         """Joint angles that put the COM at ``com`` [m] with the soles where ``row`` plans them.

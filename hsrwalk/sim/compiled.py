@@ -37,7 +37,7 @@ from hsrwalk.gait.tape import PatternRecorder
 from hsrwalk.robot import kernels
 from hsrwalk.robot.ik import IkArgs
 from hsrwalk.robot.sides import SIDES
-from hsrwalk.sim.body import TRACKER, IkBuffers, ik_buffers, track_sample
+from hsrwalk.sim.body import new_tracker, track_sample
 from hsrwalk.sim.engine import BLOWUP, FALL, Engine, FallConstants, fall_test
 from hsrwalk.sim.mjnative import native_step
 from hsrwalk.sim.mujoco_engine import MujocoEngine, NativeHandle, read_state
@@ -257,9 +257,7 @@ class _Walk:
         self.loop["force"] = s.left.force + s.right.force
         handle.sense.quat[:] = s.base_quat  # what a push of sample 0 turns with
         self.ik: IkArgs = world.ik.args
-        self.tracker = np.zeros(1, TRACKER)[0]
-        self.tracker["p_torso"], self.tracker["com_prev"] = world.nominal.p_torso, world.nominal.com
-        self.b: IkBuffers = ik_buffers(world.nominal.q)
+        self.tracker, self.b = new_tracker(world)
 
     def run(self) -> int:
         """The loop to its end, handing the pattern's chunks and the closing quintic to Python."""
