@@ -19,6 +19,7 @@ from hsrwalk.robot.ik import ComTrackingIK, LegIK
 from hsrwalk.robot.model import RobotModel
 from hsrwalk.robot.numeric_ik import leg_ik_numeric
 from hsrwalk.robot.rotations import rot_x, rot_y, rot_z
+from hsrwalk.sim.body import track_sample
 from hsrwalk.spec import load_robot
 from hsrwalk.spec.robot import JOINT_ORDER
 
@@ -146,6 +147,63 @@ def tracking(spec) -> None:
         )
 
 
+@njit(cache=True)
+def _replay_samples(rows, coms, states, qs, ik, tracker, b, passes):
+    """track_sample over a walk's recorded inputs, each from the state the walk had."""
+    for k in range(rows.shape[0]):
+        tracker.p_torso[:], tracker.com_prev[:] = states[k].p_torso, states[k].com_prev
+        tracker.offset_prev[:], tracker.q_prev[:] = states[k].offset_prev, states[k].q_prev
+        b.q[:] = qs[k]
+        passes[k] = track_sample(rows[k], coms[k], ik, tracker, b)[3]
+
+
+def walk_samples(spec) -> tuple[float, np.ndarray]:
+    """The COM tracking of a whole walk (the Python loop's, recorded per sample, then replayed in a
+    compiled loop): [s] per sample, best of 7, and the passes per sample."""
+    from hsrwalk.sim import body
+    from hsrwalk.sim.rollout import _walk
+    from hsrwalk.sim.world import make_world
+
+    recorded, solve = [], body.BodyTracker.solve
+
+    def spy(self, row, com):
+        recorded.append((row.copy(), np.array(com), self.state.copy(), self.buffers.q.copy()))
+        return solve(self, row, com)
+
+    world = make_world(spec.robot, spec.sim)
+    body.BodyTracker.solve = spy  # type: ignore[method-assign]
+    try:
+        tracker = body.BodyTracker(world)
+        _walk(spec, world, keep_trace=False)
+    finally:
+        body.BodyTracker.solve = solve  # type: ignore[method-assign]
+        world.close()
+    rows, coms, states, qs = (np.array([r[i] for r in recorded]) for i in range(4))
+    passes = np.empty(len(rows), dtype=np.int64)
+    args = (rows, coms, states, qs, tracker.args, tracker.state, tracker.buffers, passes)
+    _replay_samples(*args)
+    return best(lambda: _replay_samples(*args)) / len(rows), passes
+
+
+def walks() -> None:
+    """HSR-IX's default walk (closed form) and JVRC-1's (numeric), replayed (:func:`walk_samples`)."""
+    from hsrwalk.experiment.run import walk_spec
+    from hsrwalk.spec.experiment import load_experiment
+    from hsrwalk.spec.walk import load_walk
+
+    root = Path(__file__).resolve().parents[1]
+    jvrc = load_experiment(root / "experiments" / "jvrc1.yaml")
+    specs = {
+        "HSR-IX": load_walk(root / "experiments" / "walk.yaml", {"sim.engine": "mujoco"}),
+        "JVRC-1": walk_spec(
+            jvrc, jvrc.perturbations[0], "cpg-feedback", jvrc.gait.command.step_length
+        ),
+    }
+    for name, spec in specs.items():
+        t, passes = walk_samples(spec)
+        print(f"  {name:7s} {t * 1e6:.2f} us/sample, passes/sample {passes.mean():.2f}")
+
+
 def main() -> None:
     spec = load_robot(sys.argv[1] if len(sys.argv) > 1 else "data/robots/hsrix.yaml")
     model = RobotModel(spec)
@@ -177,6 +235,8 @@ def main() -> None:
     print(f"  max |q - closed| = {worst:.3g} rad, steps histogram {hist}")
     print("COM tracking (track_com), 400 samples 5 ms apart:")
     tracking(spec)
+    print("COM tracking of whole walks (track_sample, the walk's own inputs, compiled loop):")
+    walks()
 
 
 if __name__ == "__main__":
