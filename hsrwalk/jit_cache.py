@@ -39,11 +39,16 @@ def cache_dir(root: Path = PACKAGE) -> Path:
 
 
 def use_source_keyed_cache() -> None:
-    """Point numba's cache at :func:`cache_dir`, unless ``NUMBA_CACHE_DIR`` is set; worker processes
-    inherit it through the environment."""
+    """Point numba's cache at :func:`cache_dir`, unless ``NUMBA_CACHE_DIR`` is set or the directory
+    cannot be made; worker processes inherit it through the environment."""
     if os.environ.get("NUMBA_CACHE_DIR"):
         return
-    os.environ["NUMBA_CACHE_DIR"] = str(cache_dir())
+    path = cache_dir()
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError:  # a read-only home: numba's own places (beside the sources, or none)
+        return
+    os.environ["NUMBA_CACHE_DIR"] = str(path)
     config = sys.modules.get("numba.core.config")
     if config is not None:  # numba imported first: its config has already read the environment
         config.CACHE_DIR = os.environ["NUMBA_CACHE_DIR"]  # type: ignore[attr-defined]

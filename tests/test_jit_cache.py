@@ -54,3 +54,14 @@ def test_numba_uses_the_directory_after_import():
     package's source-keyed one unless the user chose another)."""
     config = pytest.importorskip("numba.core.config")
     assert os.environ["NUMBA_CACHE_DIR"] == config.CACHE_DIR
+
+
+def test_an_unwritable_cache_home_leaves_numba_alone(monkeypatch, tmp_path):
+    """Where the cache directory cannot be made (a file where the cache home should be), the
+    environment is left without NUMBA_CACHE_DIR: numba falls back to its own places."""
+    blocker = tmp_path / "cache"
+    blocker.write_text("a file, not a directory")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(blocker))
+    monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    jit_cache.use_source_keyed_cache()
+    assert "NUMBA_CACHE_DIR" not in os.environ
