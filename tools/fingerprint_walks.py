@@ -4,7 +4,10 @@ Usage: python tools/fingerprint_walks.py OUT.json [--compare BASE.json] [--engin
 
 Each walk is experiments/walk.yaml on the calibrated robot at S = 5 cm with a micro-perturbed
 posture; the fingerprint holds the SHA-256 of the trace array, of the CPG rows, the metrics and the
-command events. With --compare, prints every difference and exits 1 if there is any.
+command events. Two more walks are pushed (cpg-feedback, a lateral push anchored to step 2's single
+support and one at a time), and in MuJoCo every walk is also walked without a trace, by the
+compiled loop (its metrics and CPG rows). With --compare, prints every difference and exits 1 if
+there is any.
 """
 
 from __future__ import annotations
@@ -20,26 +23,44 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 
 
+#: The pushed walks: a push anchored to the gait and one to the clock.
+PUSHES = {
+    "cpg-feedback+push-step": {"step": 2, "phase": 0.3, "direction": [0, 1, 0], "impulse": 0.6},
+    "cpg-feedback+push-time": {"step": None, "time": 2.1, "direction": [1, 0, 0], "impulse": 1.0},
+}
+
+
 def fingerprint(engine: str) -> dict[str, dict[str, object]]:
-    """The fingerprint of each condition's walk."""
+    """The fingerprint of each condition's walk (and the pushed walks)."""
     from hsrwalk.sim.rollout import rollout
     from hsrwalk.spec import load_robot
     from hsrwalk.spec.walk import load_walk
 
     robot = load_robot(ROOT / "data" / "robots" / "hsrix-calibrated.yaml")
     out: dict[str, dict[str, object]] = {}
-    for cond in ("constant", "cpg", "cpg-feedback"):
+    walks = {c: (c, None) for c in ("constant", "cpg", "cpg-feedback")}
+    walks |= {name: ("cpg-feedback", push) for name, push in PUSHES.items()}
+    for name, (cond, push) in walks.items():
         overrides = {
             "condition": cond,
             "gait": {"command": {"step_length": 0.05}},
             "posture_offsets": [1e-6 * i for i in range(12)],
             "sim": {"engine": engine},
         }
+        if push is not None:
+            overrides["disturbances"] = {"pushes": [{"duration": 0.1, **push}]}
         spec = load_walk(ROOT / "experiments" / "walk.yaml", overrides)
-        r = rollout(spec.model_copy(update={"robot": robot}), keep_trace=True)
+        spec = spec.model_copy(update={"robot": robot})
+        r = rollout(spec, keep_trace=True)
         assert r.trace is not None
         arr = np.ascontiguousarray(r.trace.to_numpy(dtype=np.float64))
-        out[cond] = {
+        if engine == "mujoco":
+            c = rollout(spec, keep_trace=False)
+            out[name + "/compiled"] = {
+                "cpg_sha": hashlib.sha256(np.ascontiguousarray(c.cpg_trace).tobytes()).hexdigest(),
+                "metrics": json.loads(json.dumps(c.metrics.to_dict(), default=str)),
+            }
+        out[name] = {
             "trace_sha": hashlib.sha256(arr.tobytes()).hexdigest(),
             "shape": list(arr.shape),
             "cpg_sha": hashlib.sha256(np.ascontiguousarray(r.cpg_trace).tobytes()).hexdigest(),
