@@ -6,15 +6,15 @@
 - ``mujoco_rollout_overhead``: the MuJoCo walk over bare physics for the same simulated time (one
   ``mj_step`` call advancing the standing robot all the steps in C), alternating with the walks.
 - Where a MuJoCo walk's time goes, per 5 ms sample (the walk runs in the compiled loop of
-  :mod:`hsrwalk.sim.compiled`): ``mujoco_physics_us`` (the walk's own joint targets replayed through
-  :func:`hsrwalk.sim.mjnative.sample_steps` in one compiled loop: mj_forwardSkip and mj_Euler with
+  :mod:`hsrwalk.sim.walk.compiled`): ``mujoco_physics_us`` (the walk's own joint targets replayed through
+  :func:`hsrwalk.sim.engines.mjnative.sample_steps` in one compiled loop: mj_forwardSkip and mj_Euler with
   the target ramps and torque-limit re-solves) and ``mujoco_controller_us`` (the rest of the walk:
   settling, the pattern's recording, CPG, IK, sensing, scoring); ``mujoco_rollout_overhead_in_walk``
   is the walk over that physics. ``imported_controller_us`` is ``mujoco_controller_us`` for
   JVRC-1 (an imported robot: numeric leg IK), alternating with HSR-IX's walks, and
   ``imported_controller_ratio`` the two's ratio (each from the fastest walk and the fastest replay
   of 8 repeats). ``mujoco_python_loop_s`` is the same walk in the Python loop
-  (:func:`hsrwalk.sim.rollout._walk`, what PyBullet and traced walks run) and
+  (:func:`hsrwalk.sim.walk.rollout._walk`, what PyBullet and traced walks run) and
   ``mujoco_compiled_speedup`` its time over the compiled walk's.
 - ``mujoco_candidate_s``: one optimisation candidate of experiments/optimize.yaml (two walks,
   worlds built) in MuJoCo, and ``mujoco_optimize_estimate_s``: its 480 candidates on 2 workers
@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 from numba import njit
 
-from hsrwalk.sim.mjnative import native_step
+from hsrwalk.sim.engines.mjnative import native_step
 
 from .performance import REPEATS, ROOT, _medians, _spec
 
@@ -42,8 +42,8 @@ def _walk_pairs(runs: dict[str, list[float]]) -> None:
     """PyBullet and MuJoCo walks alternating; MuJoCo's against bare mj_step of the same steps."""
     import mujoco
 
-    from hsrwalk.sim.rollout import rollout
-    from hsrwalk.sim.world import make_world
+    from hsrwalk.sim.engines.world import make_world
+    from hsrwalk.sim.walk.rollout import rollout
 
     specs = {e: _spec(**{"sim.engine": e}) for e in ("pybullet", "mujoco")}
     worlds = {e: make_world(s.robot, s.sim) for e, s in specs.items()}
@@ -82,9 +82,9 @@ class _SplitWalk:
     """One MuJoCo walk, compiled, timed against its own joint targets replayed as bare physics."""
 
     def __init__(self, spec: Any) -> None:
-        from hsrwalk.sim.mujoco_engine import MujocoEngine
-        from hsrwalk.sim.rollout import _walk, rollout
-        from hsrwalk.sim.world import make_world
+        from hsrwalk.sim.engines.mujoco_engine import MujocoEngine
+        from hsrwalk.sim.engines.world import make_world
+        from hsrwalk.sim.walk.rollout import _walk, rollout
 
         self.spec, self.world = spec, make_world(spec.robot, spec.sim)
         w = self.world
@@ -103,7 +103,7 @@ class _SplitWalk:
 
     def measure(self) -> tuple[float, float, float]:
         """(walk [s], its physics [s], the Python loop's walk [s]) of one repeat."""
-        from hsrwalk.sim.rollout import _walk, rollout
+        from hsrwalk.sim.walk.rollout import _walk, rollout
 
         t0 = time.perf_counter()
         rollout(self.spec, keep_trace=False, world=self.world)

@@ -45,12 +45,12 @@ def _medians(runs: dict[str, list[float]]) -> dict[str, float]:
 def tick() -> dict[str, float]:
     """Median time of one controller sample without physics [us], and its parts."""
     from hsrwalk.cpg.matsuoka import MatsuokaCpg
-    from hsrwalk.robot.ik import ComTrackingIK
+    from hsrwalk.robot.kinematics.ik import ComTrackingIK
+    from hsrwalk.robot.kinematics.rotations import rot_z
     from hsrwalk.robot.model import RobotModel
-    from hsrwalk.robot.rotations import rot_z
-    from hsrwalk.sim.sensors import foot_reading, zmp
-    from hsrwalk.sim.setup import make_pattern
-    from hsrwalk.sim.vertical import cpg_start_state
+    from hsrwalk.sim.engines.sensors import foot_reading, zmp
+    from hsrwalk.sim.walk.setup import make_pattern
+    from hsrwalk.sim.walk.vertical import cpg_start_state
 
     spec = _spec()
     assert spec.cpg is not None
@@ -127,8 +127,8 @@ def rollout_overhead() -> dict[str, float]:
     """
     import pybullet
 
-    from hsrwalk.sim.pybullet_engine import PybulletEngine as World
-    from hsrwalk.sim.rollout import rollout
+    from hsrwalk.sim.engines.pybullet_engine import PybulletEngine as World
+    from hsrwalk.sim.walk.rollout import rollout
 
     spec = _spec()
     samples = round((spec.sim.settle_time + 10.5) / spec.sim.control_period)
@@ -173,8 +173,8 @@ def recording_overhead() -> dict[str, float]:
     """
     from hsrwalk.record.rerun import record_walk
     from hsrwalk.record.trace import write_trace
-    from hsrwalk.sim.pybullet_engine import PybulletEngine as World
-    from hsrwalk.sim.rollout import rollout
+    from hsrwalk.sim.engines.pybullet_engine import PybulletEngine as World
+    from hsrwalk.sim.walk.rollout import rollout
 
     spec = _spec()
     runs: dict[str, list[float]] = defaultdict(list)
@@ -305,7 +305,7 @@ def growth() -> dict[str, Any]:
 
 def fidelity() -> dict[str, Any]:
     """What coarser physics buys in time and changes in f and the ZMP variance."""
-    from hsrwalk.sim.rollout import rollout
+    from hsrwalk.sim.walk.rollout import rollout
 
     profiles = {
         "1ms-50it (default)": {"sim.time_step": 0.001, "sim.solver_iterations": 50},

@@ -1,5 +1,5 @@
 # yaml-language-server: $schema=../docs/schemas/experiment.json
-# Sim-to-sim: experiments/paper.yaml with the MuJoCo engine (hsrwalk.sim.mujoco_engine); every other
+# Sim-to-sim: experiments/paper.yaml with the MuJoCo engine (hsrwalk.sim.engines.mujoco_engine); every other
 # setting is the same. Compare with a run of experiments/paper.yaml (PyBullet).
 # Hong & Lee 2016, section 3: the three walking experiments on the HanSaRam-IX-like robot.
 #   1. constant COM height, cycloid swing foot;

@@ -150,8 +150,8 @@ def urdf(
 
     Example: hsrwalk urdf data/robots/hsrix.yaml
     """
-    from hsrwalk.robot.cleaned import write_cleaned_urdf
-    from hsrwalk.robot.imported import import_robot
+    from hsrwalk.robot.importing.cleaned import write_cleaned_urdf
+    from hsrwalk.robot.importing.imported import import_robot
     from hsrwalk.robot.urdf import write_urdf
     from hsrwalk.spec.imported import ImportedRobotSpec, load_any_robot
 
@@ -191,7 +191,7 @@ def robot_check(
     """
     from hsrwalk.report.tables import print_tables, robot_table
     from hsrwalk.robot.inputs import robot_inputs
-    from hsrwalk.sim.stand import stand
+    from hsrwalk.sim.engines.stand import stand
     from hsrwalk.spec import SimSpec, validate
     from hsrwalk.spec.imported import load_any_robot
 
@@ -237,8 +237,8 @@ def robot_import(
 
     Example: hsrwalk robot import package://jvrc_description/urdf/jvrc1.urdf --out jvrc1.yaml
     """
-    from hsrwalk.robot.discover import FORWARD_AXES
-    from hsrwalk.robot.import_file import import_file
+    from hsrwalk.robot.importing.discover import FORWARD_AXES
+    from hsrwalk.robot.importing.import_file import import_file
 
     if forward is not None and forward not in FORWARD_AXES:
         raise ArgumentError(f"--forward: must be one of x, -x, y, -y, got {forward}")
@@ -271,7 +271,7 @@ def robot_scale(
 
     Example: hsrwalk robot scale data/robots/jvrc1.yaml --out experiments/jvrc1
     """
-    from hsrwalk.robot.scale_files import write_scaled
+    from hsrwalk.robot.scaling.files import write_scaled
 
     for path in write_scaled(robot_file, out, overrides=tuple(set_ or ())):
         typer.echo(f"wrote {path}")
@@ -495,7 +495,7 @@ def _optimize_spec(
     ``robot`` if given) and --out."""
     from hsrwalk.experiment.optimize import load_run_spec
     from hsrwalk.experiment.runs import default_run_dir
-    from hsrwalk.robot.scale_files import load_scaled
+    from hsrwalk.robot.scaling.files import load_scaled
     from hsrwalk.spec.optimize import load_optimize
 
     if resume is not None:

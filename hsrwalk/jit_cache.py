@@ -1,7 +1,7 @@
 """Where numba keeps the compiled kernels: one directory per version of the package's source.
 
 Numba checks a cached function against its own file only, not against the files of the functions it
-calls (numba's documentation, "Cache invalidation"). So after an edit to ``robot/kernels.py`` the
+calls (numba's documentation, "Cache invalidation"). So after an edit to ``robot/kinematics/kernels.py`` the
 cached ``sim/body.track_sample`` would go on running the old kernels, silently: a walk that is not
 the code's. Keying the cache directory by a hash of every module of the package makes any edit start
 a fresh cache. Set ``NUMBA_CACHE_DIR`` to choose the directory yourself (then this is not applied).

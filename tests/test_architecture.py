@@ -10,11 +10,18 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parents[1] / "hsrwalk"
 #: Sub-packages and top-level modules, lowest first; a module imports only its own layer or lower.
+#: A dotted name (``robot.kinematics``) places a sub-package or module apart from its package.
 LAYERS: list[set[str]] = [
     {"hsrwalk", "errors", "scalar", "io", "paper", "jit_cache"},
     {"spec"},
-    {"gait", "cpg", "robot", "geometry", "stats", "optim"},
-    {"sim"},
+    {"gait", "cpg", "robot", "robot.kinematics", "robot.sides", "geometry", "stats", "optim"},
+    {"robot.urdf", "robot.model"},
+    {"robot.importing"},
+    {"robot.inputs"},
+    {"robot.scaling"},
+    {"sim", "sim.engines"},
+    {"sim.disturb"},
+    {"sim.walk"},
     {"record"},
     {"experiment"},
     {"report"},
@@ -69,24 +76,43 @@ def _cycle_from(start: str) -> list[str] | None:
 
 
 def _layer(module: str) -> int:
-    top = module.split(".")[1] if "." in module else module
-    return next(i for i, names in enumerate(LAYERS) if top in names)
+    """The layer of ``module``: its most specific entry in :data:`LAYERS`."""
+    parts = module.split(".")[1:] or [module]
+    for depth in (2, 1):
+        name = ".".join(parts[:depth])
+        hit = [i for i, names in enumerate(LAYERS) if name in names]
+        if len(parts) >= depth and hit:
+            return hit[0]
+    raise KeyError(module)
+
+
+def test_every_module_has_a_layer():
+    """Every module of the package is placed (a new sub-package must be given its layer); the
+    sub-packages sit in the order of the data's path (kinematics below the importer, the engines
+    below the pushes below the walk)."""
+    for module in MODULES:
+        _layer(module)
+    order = ["robot.kinematics.ik", "robot.importing.imported", "sim.engines.engine"]
+    order += ["sim.disturb.pushes", "sim.walk.rollout"]
+    layers = [_layer(f"hsrwalk.{m}") for m in order]
+    assert layers == sorted(layers) and len(set(layers)) == len(layers)
 
 
 def test_the_graph_is_the_packages(monkeypatch):
     """The graph's edges are real (the compiled walk imports the pattern tape, the rollout the
     compiled walk), and an edge back from the compiled walk to the rollout would be a cycle."""
-    assert "hsrwalk.gait.tape" in GRAPH["hsrwalk.sim.compiled"]
-    assert "hsrwalk.sim.compiled" in GRAPH["hsrwalk.sim.rollout"]
+    assert "hsrwalk.gait.tape" in GRAPH["hsrwalk.sim.walk.compiled"]
+    assert "hsrwalk.sim.walk.compiled" in GRAPH["hsrwalk.sim.walk.rollout"]
     back = {
         **GRAPH,
-        "hsrwalk.sim.compiled": GRAPH["hsrwalk.sim.compiled"] | {"hsrwalk.sim.rollout"},
+        "hsrwalk.sim.walk.compiled": GRAPH["hsrwalk.sim.walk.compiled"]
+        | {"hsrwalk.sim.walk.rollout"},
     }
     monkeypatch.setitem(globals(), "GRAPH", back)
-    assert _cycle_from("hsrwalk.sim.rollout") == [
-        "hsrwalk.sim.rollout",
-        "hsrwalk.sim.compiled",
-        "hsrwalk.sim.rollout",
+    assert _cycle_from("hsrwalk.sim.walk.rollout") == [
+        "hsrwalk.sim.walk.rollout",
+        "hsrwalk.sim.walk.compiled",
+        "hsrwalk.sim.walk.rollout",
     ]
 
 

@@ -10,8 +10,8 @@ import pinocchio as pin
 import pytest
 
 from hsrwalk.errors import HsrwalkError, LegChainError
-from hsrwalk.robot.chain import is_kajita, kajita_params, leg_chain
-from hsrwalk.robot.ik import LegIK
+from hsrwalk.robot.kinematics.chain import is_kajita, kajita_params, leg_chain
+from hsrwalk.robot.kinematics.ik import LegIK
 from hsrwalk.robot.model import RobotModel
 from hsrwalk.robot.urdf import generate_urdf
 from tests.leg_variants import (
@@ -155,7 +155,7 @@ def test_kajita_params_are_the_closed_forms(hsrix, robot_spec):
 def test_pack_puts_each_field_at_its_rows(robot_spec):
     """The packed chain (what the kernels read) holds each field of the chain at the rows its
     constants name, limits row-major, the centred flag as 1.0."""
-    from hsrwalk.robot import chain as c
+    from hsrwalk.robot.kinematics import chain as c
 
     chain = _chain(model_of(offset_hip(robot_spec), robot_spec), robot_spec)
     packed = c.pack(chain)

@@ -7,9 +7,9 @@ import json
 import numpy as np
 import pytest
 
-from hsrwalk.sim import compiled
-from hsrwalk.sim.mujoco_engine import MujocoEngine
-from hsrwalk.sim.rollout import _walk, rollout
+from hsrwalk.sim.engines.mujoco_engine import MujocoEngine
+from hsrwalk.sim.walk import compiled
+from hsrwalk.sim.walk.rollout import _walk, rollout
 from hsrwalk.spec import load_robot
 from hsrwalk.spec.walk import WalkSpec, load_walk
 
@@ -92,7 +92,7 @@ def test_torque_limited_servos_are_the_engines(monkeypatch):
     """With every torque limit at most 2 N m, servos saturate in hundreds of samples of a walk that
     still completes; the compiled walk's re-solve (inside its loop) gives the Python loop's walk
     (the engine's) bit for bit."""
-    from hsrwalk.sim import mujoco_engine
+    from hsrwalk.sim.engines import mujoco_engine
 
     spec = _spec(condition="cpg-feedback")
     joints = spec.robot.joints

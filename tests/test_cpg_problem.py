@@ -7,7 +7,7 @@ import pytest
 
 from hsrwalk.experiment.cpg_problem import CpgWalkProblem, params_of, walk_of
 from hsrwalk.experiment.replicates import perturbed, replicates
-from hsrwalk.sim.rollout import rollout
+from hsrwalk.sim.walk.rollout import rollout
 from hsrwalk.spec.optimize import DECISION, load_optimize
 
 from .conftest import ROOT

@@ -7,10 +7,10 @@ import math
 import numpy as np
 import pytest
 
-from hsrwalk.sim.engine import Engine, Sensing
-from hsrwalk.sim.pybullet_engine import PybulletEngine
-from hsrwalk.sim.sensors import NO_CONTACT
-from hsrwalk.sim.world import make_world
+from hsrwalk.sim.engines.engine import Engine, Sensing
+from hsrwalk.sim.engines.pybullet_engine import PybulletEngine
+from hsrwalk.sim.engines.sensors import NO_CONTACT
+from hsrwalk.sim.engines.world import make_world
 from hsrwalk.spec.sim import SimSpec
 
 

@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from hsrwalk.sim.fsr import FsrModel
-from hsrwalk.sim.pybullet_engine import PybulletEngine as World
-from hsrwalk.sim.sensors import FootReading
+from hsrwalk.sim.engines.fsr import FsrModel
+from hsrwalk.sim.engines.pybullet_engine import PybulletEngine as World
+from hsrwalk.sim.engines.sensors import FootReading
 from hsrwalk.spec import SimSpec, validate
 from hsrwalk.spec.sim import FsrSpec
 
@@ -76,7 +76,7 @@ def test_noise_seeded_clipped_and_quantised(robot_spec):
 def test_noisy_fsrs_raise_f(robot_spec):
     """Standing with noisy FSRs, |F_l + F_r - m g| averages the noise's mean absolute value:
     sigma sqrt(8) sqrt(2 / pi) for eight readings (to 15 %)."""
-    from hsrwalk.sim.stand import stand
+    from hsrwalk.sim.engines.stand import stand
 
     sim = validate(SimSpec, {"fsr": {"noise": 3.0}})
     report = stand(robot_spec, sim, duration=2.0, settle=0.5)

@@ -8,9 +8,9 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from hsrwalk.errors import WorkspaceBoundaryError
-from hsrwalk.robot.ik import ComTrackingIK, LegIK
+from hsrwalk.robot.kinematics.ik import ComTrackingIK, LegIK
+from hsrwalk.robot.kinematics.rotations import rot_x, rot_y, rot_z
 from hsrwalk.robot.model import RobotModel
-from hsrwalk.robot.rotations import rot_x, rot_y, rot_z
 
 
 @pytest.fixture(scope="module")

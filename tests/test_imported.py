@@ -13,8 +13,8 @@ import pinocchio as pin
 import pybullet
 import pytest
 
-from hsrwalk.robot.cleaned import CHILD, cleaned_urdf
-from hsrwalk.robot.imported import ImportedRobot, import_robot
+from hsrwalk.robot.importing.cleaned import CHILD, cleaned_urdf
+from hsrwalk.robot.importing.imported import ImportedRobot, import_robot
 from hsrwalk.robot.sides import SIDES
 from hsrwalk.robot.urdf import joint_names
 from hsrwalk.spec.robot import JOINT_ORDER
@@ -234,8 +234,8 @@ def test_mjcf_and_urdf_of_one_robot_import_alike(tmp_path):
 def test_cleaned_legs_are_the_files_chains(imported):
     """Each leg of the cleaned URDF is the file's chain, renamed: the same joint placements, unit
     axes (any direction and sign) and limits, to 1e-12, and torque limits as the file gives them."""
-    from hsrwalk.robot.chain import leg_chain
-    from hsrwalk.robot.cleaned import sole_placement
+    from hsrwalk.robot.importing.cleaned import sole_placement
+    from hsrwalk.robot.kinematics.chain import leg_chain
 
     robot, urdf, _ = imported
     model = pin.buildModelFromXML(urdf, pin.JointModelFreeFlyer())

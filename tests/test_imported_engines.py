@@ -1,5 +1,5 @@
 """Imported bipeds in the engines: the cleaned URDF and the parametric spec of its numbers
-(:func:`hsrwalk.robot.equivalent.engine_inputs`) stand JVRC-1 and TALOS in PyBullet and MuJoCo; the
+(:func:`hsrwalk.robot.importing.equivalent.engine_inputs`) stand JVRC-1 and TALOS in PyBullet and MuJoCo; the
 engines hold the file's mass and the model's soles are the file's sole frames."""
 
 from __future__ import annotations
@@ -9,11 +9,11 @@ import pinocchio as pin
 import pytest
 
 from hsrwalk.errors import RobotImportError
-from hsrwalk.robot.equivalent import engine_inputs
-from hsrwalk.robot.imported import import_robot
+from hsrwalk.robot.importing.equivalent import engine_inputs
+from hsrwalk.robot.importing.imported import import_robot
 from hsrwalk.robot.sides import SIDES
-from hsrwalk.sim.stand import stand
-from hsrwalk.sim.world import make_world
+from hsrwalk.sim.engines.stand import stand
+from hsrwalk.sim.engines.world import make_world
 from hsrwalk.spec import SimSpec
 from tests import imported_robots
 
@@ -108,7 +108,7 @@ def test_cli_robot_check_on_the_shipped_jvrc():
 def test_nominal_com_height_is_the_posture_or_the_spec(tmp_path):
     """Without ``posture.com_height`` the engines' Zc is the posture's COM height above the soles;
     with it, that value."""
-    from hsrwalk.robot.equivalent import equivalent_data
+    from hsrwalk.robot.importing.equivalent import equivalent_data
 
     spec = imported_robots.hsrix(tmp_path)
     robot = import_robot(spec)

@@ -13,8 +13,8 @@ import pytest
 import yaml
 
 from hsrwalk.errors import RobotImportError
-from hsrwalk.robot.cleaned import cleaned_urdf
-from hsrwalk.robot.imported import import_robot
+from hsrwalk.robot.importing.cleaned import cleaned_urdf
+from hsrwalk.robot.importing.imported import import_robot
 from hsrwalk.spec.imported import ImportedRobotSpec, load_any_robot
 from tests import imported_robots
 

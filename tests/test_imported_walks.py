@@ -12,7 +12,7 @@ import pytest
 from hsrwalk.experiment.replicates import perturbed, replicate
 from hsrwalk.experiment.run import walk_spec
 from hsrwalk.robot.inputs import robot_inputs, robot_spec
-from hsrwalk.sim.rollout import rollout
+from hsrwalk.sim.walk.rollout import rollout
 from hsrwalk.spec import load_robot
 from hsrwalk.spec.base import load_yaml
 from hsrwalk.spec.experiment import load_experiment

@@ -7,10 +7,10 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from hsrwalk.robot import kernels
-from hsrwalk.robot.ik import ComTrackingIK
+from hsrwalk.robot.kinematics import kernels
+from hsrwalk.robot.kinematics.ik import ComTrackingIK
+from hsrwalk.robot.kinematics.rotations import rot_z
 from hsrwalk.robot.model import RobotModel
-from hsrwalk.robot.rotations import rot_z
 
 
 @pytest.fixture(scope="module")
@@ -60,7 +60,7 @@ def test_track_com_reaches_the_target(model, robot_spec, x, y, z, yaw):
 
 def test_leg_status_codes(robot_spec):
     """leg_ik reports STRETCHED at the knee limit and FOLDED closer than |thigh - shank|."""
-    from hsrwalk.robot.ik import LegIK
+    from hsrwalk.robot.kinematics.ik import LegIK
 
     leg = LegIK(robot_spec)
     eye = np.eye(3)

@@ -12,13 +12,13 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from hsrwalk.errors import IkConvergenceError, JointLimitError, WorkspaceBoundaryError
-from hsrwalk.robot import kernels
-from hsrwalk.robot.ik import ComTrackingIK
+from hsrwalk.robot.kinematics import kernels
+from hsrwalk.robot.kinematics.ik import ComTrackingIK
+from hsrwalk.robot.kinematics.rotations import rot_z
 from hsrwalk.robot.model import RobotModel
-from hsrwalk.robot.rotations import rot_z
-from hsrwalk.sim.body import BodyTracker
-from hsrwalk.sim.engine import nominal_posture
-from hsrwalk.sim.setup import make_pattern
+from hsrwalk.sim.engines.engine import nominal_posture
+from hsrwalk.sim.walk.body import BodyTracker
+from hsrwalk.sim.walk.setup import make_pattern
 from hsrwalk.spec.walk import load_walk
 from tests.leg_variants import (
     BACKWARDS_SIGNS,

@@ -13,12 +13,12 @@ import pytest
 
 from hsrwalk.errors import SpecError
 from hsrwalk.robot.urdf import joint_names
-from hsrwalk.sim.mjcf import UNUSED, build_model
-from hsrwalk.sim.mjnative import NativeLayerError, efc_force_offset, field_offset
-from hsrwalk.sim.mujoco_engine import MujocoEngine
-from hsrwalk.sim.pybullet_engine import PybulletEngine
-from hsrwalk.sim.rollout import rollout
-from hsrwalk.sim.sensors import cop_from_fsr, fsr_split
+from hsrwalk.sim.engines.mjcf import UNUSED, build_model
+from hsrwalk.sim.engines.mjnative import NativeLayerError, efc_force_offset, field_offset
+from hsrwalk.sim.engines.mujoco_engine import MujocoEngine
+from hsrwalk.sim.engines.pybullet_engine import PybulletEngine
+from hsrwalk.sim.engines.sensors import cop_from_fsr, fsr_split
+from hsrwalk.sim.walk.rollout import rollout
 from hsrwalk.spec import SimSpec, load_robot, validate
 from hsrwalk.spec.walk import load_walk
 
@@ -168,7 +168,7 @@ def test_native_steps_equal_the_bindings(robot_spec):
 def test_an_unreadable_mjdata_layout_falls_back_to_the_bindings(robot_spec, monkeypatch, caplog):
     """When mjnative cannot find its field (another MuJoCo's mjData), the engine builds anyway,
     logs one warning saying why, and steps through the bindings, to the same bits."""
-    import hsrwalk.sim.mujoco_engine as engine
+    import hsrwalk.sim.engines.mujoco_engine as engine
 
     def unreadable(data):
         raise NativeLayerError(
@@ -177,7 +177,7 @@ def test_an_unreadable_mjdata_layout_falls_back_to_the_bindings(robot_spec, monk
 
     monkeypatch.setattr(engine, "native_functions", unreadable)
     monkeypatch.setattr(engine, "_FALLBACKS", set())
-    with caplog.at_level(logging.WARNING, logger="hsrwalk.sim.mujoco_engine"):
+    with caplog.at_level(logging.WARNING, logger="hsrwalk.sim.engines.mujoco_engine"):
         fallback = MujocoEngine(robot_spec, SimSpec())
         MujocoEngine(robot_spec, SimSpec())  # the same reason: not logged again
     monkeypatch.undo()
@@ -197,7 +197,7 @@ def test_the_native_layer_checks_what_it_assumes(monkeypatch):
     """The C signatures are checked against mujoco.introspect (a different one is refused, naming
     both); the scan for qvel stops at the bound introspect gives (a bound below qvel's word is
     refused, not read past)."""
-    from hsrwalk.sim import mjnative
+    from hsrwalk.sim.engines import mjnative
 
     mjnative.check_signatures()  # this MuJoCo's signatures are the ones the calls are written for
     bad = dict(mjnative.SIGNATURES, mj_Euler="void mj_Euler(mjModel * m)")
@@ -348,7 +348,7 @@ def test_pad_rows_are_bullets_implicit_kelvin_voigt(robot_spec):
     law f = -k r - (c + h k) v - h (c + h k) a in force units (r depth, v its rate, a its
     acceleration, from MuJoCo's own row quantities) to 1e-6 relative, its inverse mass being the
     foot's body_invweight0 that the mapping assumed."""
-    from hsrwalk.sim.mjcf import contact_inv_mass
+    from hsrwalk.sim.engines.mjcf import contact_inv_mass
 
     sim = SimSpec()
     k, c, h = sim.contact.pad.stiffness, sim.contact.pad.damping, sim.time_step
@@ -395,7 +395,7 @@ def test_without_the_jit_mujoco_steps_through_its_bindings(tmp_path):
     code = (
         "import json, numpy as np\n"
         "from hsrwalk.spec import SimSpec, load_robot\n"
-        "from hsrwalk.sim.mujoco_engine import MujocoEngine\n"
+        "from hsrwalk.sim.engines.mujoco_engine import MujocoEngine\n"
         "from hsrwalk.gait.swing import hermite\n"
         f"w = MujocoEngine(load_robot({str(CALIBRATED)!r}), SimSpec())\n"
         "for _ in range(3): w.step(w.nominal.q)\n"

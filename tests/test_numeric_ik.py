@@ -9,12 +9,12 @@ import pytest
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
-from hsrwalk.robot import kernels
-from hsrwalk.robot.chain import leg_chain, pack
-from hsrwalk.robot.ik import LegIK
+from hsrwalk.robot.kinematics import kernels
+from hsrwalk.robot.kinematics.chain import leg_chain, pack
+from hsrwalk.robot.kinematics.ik import LegIK
+from hsrwalk.robot.kinematics.numeric_ik import MAX_ITER, leg_ik_numeric
+from hsrwalk.robot.kinematics.rotations import rot_x, rot_y, rot_z
 from hsrwalk.robot.model import RobotModel
-from hsrwalk.robot.numeric_ik import MAX_ITER, leg_ik_numeric
-from hsrwalk.robot.rotations import rot_x, rot_y, rot_z
 from tests.leg_variants import (
     BACKWARDS_SIGNS,
     backwards,

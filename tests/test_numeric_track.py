@@ -1,4 +1,4 @@
-"""The interleaved COM tracking of numeric legs (hsrwalk.robot.numeric_track): the translation
+"""The interleaved COM tracking of numeric legs (hsrwalk.robot.kinematics.numeric_track): the translation
 identity it rests on, and the fixed point it reaches against the legs solved exactly."""
 
 from __future__ import annotations
@@ -8,12 +8,12 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from hsrwalk.robot import kernels
-from hsrwalk.robot.chain import leg_chain, pack
-from hsrwalk.robot.ik import ComTrackingIK
+from hsrwalk.robot.kinematics import kernels
+from hsrwalk.robot.kinematics.chain import leg_chain, pack
+from hsrwalk.robot.kinematics.ik import ComTrackingIK
+from hsrwalk.robot.kinematics.numeric_ik import POSE_TOL, leg_fk, leg_ik_numeric, pose_error
+from hsrwalk.robot.kinematics.rotations import rot_z
 from hsrwalk.robot.model import RobotModel
-from hsrwalk.robot.numeric_ik import POSE_TOL, leg_fk, leg_ik_numeric, pose_error
-from hsrwalk.robot.rotations import rot_z
 from tests.leg_variants import joints, pitch_roll_yaw
 
 small = st.floats(-0.01, 0.01)

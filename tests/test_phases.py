@@ -11,8 +11,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from hsrwalk.gait.kernels import DOUBLE_SUPPORT, FINAL, INIT, REST, SINGLE_SUPPORT
-from hsrwalk.sim import phases as gp
-from hsrwalk.sim.rollout import rollout
+from hsrwalk.sim.walk import phases as gp
+from hsrwalk.sim.walk.rollout import rollout
 from hsrwalk.spec import load_robot
 from hsrwalk.spec.walk import load_walk
 

@@ -11,13 +11,14 @@ import math
 import numpy as np
 import pytest
 
+from hsrwalk.errors import SpecError
 from hsrwalk.gait.kernels import DOUBLE_SUPPORT, SINGLE_SUPPORT
-from hsrwalk.sim.engine import Engine
-from hsrwalk.sim.mujoco_engine import MujocoEngine
-from hsrwalk.sim.pushes import PushSchedule, push_force, resolve_pushes
-from hsrwalk.sim.rollout import _walk, rollout
-from hsrwalk.sim.terrain import height_grid
-from hsrwalk.sim.world import make_world
+from hsrwalk.sim.disturb.pushes import UNPLACED, PushPlacer, PushSchedule, push_force
+from hsrwalk.sim.engines.engine import Engine
+from hsrwalk.sim.engines.mujoco_engine import MujocoEngine
+from hsrwalk.sim.engines.terrain import height_grid
+from hsrwalk.sim.engines.world import make_world
+from hsrwalk.sim.walk.rollout import _walk, rollout
 from hsrwalk.spec import SimSpec, validate
 from hsrwalk.spec.walk import WalkSpec, load_walk
 
@@ -91,6 +92,17 @@ def _walk_spec(engine: str, disturbances: dict, **more: object) -> WalkSpec:
     return load_walk(WALK, {**over, "disturbances": disturbances})
 
 
+def _tape(spec: WalkSpec):
+    """The walk's whole pattern recorded (what the compiled walk reads)."""
+    from hsrwalk.gait.tape import PatternRecorder
+    from hsrwalk.sim.walk.setup import make_pattern, max_samples
+
+    pattern = make_pattern(spec, lambda x: 0.0)
+    tape = PatternRecorder(pattern, max_samples(spec, pattern))
+    tape.extend(tape.n_max)
+    return tape
+
+
 def test_anchors_resolve_to_their_phase():
     """A push anchored to step k's single (double) support at phase p starts on the first sample
     of that phase with progress >= p; its span is duration / T samples and its force J / (n T);
@@ -101,14 +113,11 @@ def test_anchors_resolve_to_their_phase():
         {**PUSH, "step": None, "time": 1.5},
     ]
     spec = _walk_spec("pybullet", {"pushes": pushes})
-    s = resolve_pushes(spec)
-    from hsrwalk.gait.tape import PatternRecorder
-    from hsrwalk.sim.setup import make_pattern, max_samples
-
-    pattern = make_pattern(spec, lambda x: 0.0)
-    tape = PatternRecorder(pattern, max_samples(spec, pattern))
-    tape.extend(tape.n_max)
-    rows = tape.samples
+    tape = _tape(spec)
+    placer = PushPlacer(spec)
+    assert list(placer.schedule.start) == [UNPLACED] * 3
+    placer.observe_rows(tape.samples, 0, tape.n)
+    s, rows = placer.schedule, tape.samples
     k = int(s.start[0])
     assert (rows[k]["phase"], rows[k]["step"]) == (SINGLE_SUPPORT, 2)
     assert rows[k]["progress"] >= 0.25 > rows[k - 1]["progress"]
@@ -118,6 +127,39 @@ def test_anchors_resolve_to_their_phase():
     assert rows[int(s.start[2])]["t"] >= 1.5 > rows[int(s.start[2]) - 1]["t"]
     assert list(s.span) == [20, 2, 20]
     assert s.force[1] == pytest.approx([0.0, 0.4 / 0.01, 0.0])
+    placer.check_reached()
+
+
+def test_placed_alike_sample_by_sample_and_by_chunks():
+    """Placing as the Python walk does (each sample as it is planned) and as the compiled walk
+    does (recorded chunks of 7 samples) gives the same first samples; an unplaced push starts
+    beyond every sample, so no push acts before its anchor."""
+    pushes = [{**PUSH, "step": 2, "phase": 0.25}, {**PUSH, "step": None, "time": 1.5}]
+    spec = _walk_spec("pybullet", {"pushes": pushes})
+    tape = _tape(spec)
+    one, chunks = PushPlacer(spec), PushPlacer(spec)
+    out = np.zeros(3)
+    for k, r in enumerate(tape.samples[: tape.n]):
+        assert not push_force(k, one.schedule, np.array([0.0, 0, 0, 1]), out) or k >= min(
+            one.schedule.start
+        )
+        one.observe(k, float(r["t"]), int(r["phase"]), int(r["step"]), float(r["progress"]))
+    for first in range(0, tape.n, 7):
+        chunks.observe_rows(tape.samples, first, min(first + 7, tape.n))
+    assert list(one.schedule.start) == list(chunks.schedule.start)
+    assert all(k < tape.n for k in one.schedule.start)
+
+
+def test_an_anchor_the_walk_never_reaches_is_refused():
+    """A push anchored to a time after the walk's end: one line naming the push, once the walk's
+    pattern has run to its end (the push is never placed), in both walk loops."""
+    for engine in ENGINES:
+        late = {**PUSH, "step": None, "time": 60.0}
+        spec = _walk_spec(engine, {"pushes": [PUSH, late]})
+        with pytest.raises(SpecError) as err:
+            rollout(spec, keep_trace=False)
+        msg = "disturbances.pushes.1: the walk never reaches its anchor, got time 60.0"
+        assert str(err.value) == msg
 
 
 def _fingerprint(spec: WalkSpec) -> str:

@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 
 from hsrwalk.record.rerun import entity_rows, record_walk, terrain_mesh
-from hsrwalk.sim.rollout import rollout
-from hsrwalk.sim.terrain import height_grid
+from hsrwalk.sim.engines.terrain import height_grid
+from hsrwalk.sim.walk.rollout import rollout
 from hsrwalk.spec.walk import load_walk
 
 from .conftest import ROOT

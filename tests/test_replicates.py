@@ -160,7 +160,7 @@ def test_model_replicate_changes_robot_and_world(walk):
 def test_drawn_masses_reach_the_engine(walk, engine):
     """A drawn robot's total mass in the engine differs from the nominal's by the drawn amount
     (the draws table's mass_total_kg), in both engines; so does one leg's link."""
-    from hsrwalk.sim.world import make_world
+    from hsrwalk.sim.engines.world import make_world
 
     r = replicate(MODEL, 2)
     drawn = draws_table([r], walk.robot).iloc[0]

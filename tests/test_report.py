@@ -143,7 +143,7 @@ def test_command_tables_cut_nothing_at_80_columns():
         sweep_table,
     )
     from hsrwalk.robot.model import RobotModel
-    from hsrwalk.sim.stand import StandReport
+    from hsrwalk.sim.engines.stand import StandReport
     from hsrwalk.spec import load_robot, load_yaml, validate
     from hsrwalk.spec.cpg import CpgParams
 

@@ -14,10 +14,10 @@ from hypothesis import strategies as st
 from rerun.chunk import RrdReader
 
 from hsrwalk.record.rerun import entity_rows, joint_quaternions, record_walk, verify
+from hsrwalk.robot.kinematics.rotations import rot_x, rot_y, rot_z
 from hsrwalk.robot.model import RobotModel
-from hsrwalk.robot.rotations import rot_x, rot_y, rot_z
 from hsrwalk.robot.urdf import joint_names
-from hsrwalk.sim.rollout import rollout
+from hsrwalk.sim.walk.rollout import rollout
 from hsrwalk.spec.walk import load_walk
 
 from .conftest import ROOT

@@ -1,4 +1,4 @@
-"""`hsrwalk robot import`: a robot spec found in a URDF or MJCF alone (hsrwalk.robot.discover,
+"""`hsrwalk robot import`: a robot spec found in a URDF or MJCF alone (hsrwalk.robot.importing.discover,
 bend, import_file) that `hsrwalk robot check` accepts unedited, and that matches the hand-written
 specs of JVRC-1 and TALOS."""
 
@@ -15,12 +15,12 @@ import yaml
 from typer.testing import CliRunner
 
 from hsrwalk.cli import app
-from hsrwalk.robot.discover import discover
-from hsrwalk.robot.equivalent import engine_inputs
-from hsrwalk.robot.import_file import import_file
-from hsrwalk.robot.imported import import_robot
+from hsrwalk.robot.importing.discover import discover
+from hsrwalk.robot.importing.equivalent import engine_inputs
+from hsrwalk.robot.importing.import_file import import_file
+from hsrwalk.robot.importing.imported import import_robot
 from hsrwalk.robot.sides import SIDES
-from hsrwalk.sim.stand import stand
+from hsrwalk.sim.engines.stand import stand
 from hsrwalk.spec import SimSpec
 from hsrwalk.spec.imported import load_any_robot
 from tests import imported_robots

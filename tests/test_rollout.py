@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hsrwalk.sim.rollout import rollout
-from hsrwalk.sim.scoring import GROUND_TOL, ZMP_TOL
-from hsrwalk.sim.tracing import TRACE_COLUMNS
-from hsrwalk.sim.vertical import cpg_start_state
+from hsrwalk.sim.walk.rollout import rollout
+from hsrwalk.sim.walk.scoring import GROUND_TOL, ZMP_TOL
+from hsrwalk.sim.walk.tracing import TRACE_COLUMNS
+from hsrwalk.sim.walk.vertical import cpg_start_state
 from hsrwalk.spec.walk import load_walk
 
 from .conftest import ROOT

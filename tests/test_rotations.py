@@ -6,8 +6,8 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
-from hsrwalk.robot.rotations import bullet_quat_matrix, quat_matrix, rot_x, rot_y, rot_z
-from hsrwalk.sim.quiet import quiet_stdout
+from hsrwalk.robot.kinematics.rotations import bullet_quat_matrix, quat_matrix, rot_x, rot_y, rot_z
+from hsrwalk.sim.engines.quiet import quiet_stdout
 
 with quiet_stdout():
     import pybullet

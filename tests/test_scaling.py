@@ -1,4 +1,4 @@
-"""Froude scaling of the paper's parameters (hsrwalk.robot.scaling, scale_files) and `hsrwalk robot
+"""Froude scaling of the paper's parameters (hsrwalk.robot.scaling.similarity, scale_files) and `hsrwalk robot
 scale`: HSR-IX scaled to itself is the shipped specs to the bit; the laws keep the Froude number,
 the pads' static sinkage in proportion and their damping ratio; scaling is invertible."""
 
@@ -14,8 +14,8 @@ from hypothesis import strategies as st
 from typer.testing import CliRunner
 
 from hsrwalk.cli import app
-from hsrwalk.robot.scale_files import ROOT, SOURCES, model_of, scaled_specs, target_robot
-from hsrwalk.robot.scaling import RULES, Similarity, froude, scale_mapping
+from hsrwalk.robot.scaling.files import ROOT, SOURCES, model_of, scaled_specs, target_robot
+from hsrwalk.robot.scaling.similarity import RULES, Similarity, froude, scale_mapping
 from hsrwalk.spec import load_robot
 from hsrwalk.spec.experiment import load_experiment
 from hsrwalk.spec.optimize import load_optimize
@@ -208,7 +208,7 @@ def test_shipped_experiments_follow_the_rule(robot):
 def test_optimize_quick_robot_is_the_scaled_quick_spec(tmp_path):
     """`hsrwalk optimize --quick --robot jvrc1.yaml` optimises the spec that `hsrwalk robot scale`
     writes as optimize-quick.yaml (loaded from that file: the same spec, value for value)."""
-    from hsrwalk.robot.scale_files import load_scaled
+    from hsrwalk.robot.scaling.files import load_scaled
 
     imported_robots.jvrc()
     out = tmp_path / "j"

@@ -11,8 +11,8 @@ from hypothesis import strategies as st
 
 from hsrwalk.gait.kernels import SAMPLE
 from hsrwalk.gait.mwpg import PHASES
-from hsrwalk.sim.scoring import WalkEnd, WalkScorer
-from hsrwalk.sim.sensors import NO_CONTACT
+from hsrwalk.sim.engines.sensors import NO_CONTACT
+from hsrwalk.sim.walk.scoring import WalkEnd, WalkScorer
 from hsrwalk.spec.walk import load_walk
 
 from .conftest import ROOT

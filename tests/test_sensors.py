@@ -6,8 +6,8 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
-from hsrwalk.robot.rotations import rot_z
-from hsrwalk.sim.sensors import FootReading, cop_from_fsr, fsr_split, zmp
+from hsrwalk.robot.kinematics.rotations import rot_z
+from hsrwalk.sim.engines.sensors import FootReading, cop_from_fsr, fsr_split, zmp
 
 L, W = 0.10, 0.06
 
@@ -45,7 +45,7 @@ def test_zmp_is_force_weighted_cops():
 def test_world_sensing_matches_reference(robot_spec):
     """The world's FSR readings (one contact query for both soles, plain-float arithmetic) equal
     fsr_split / cop_from_fsr on the left sole's own contact query."""
-    from hsrwalk.sim.pybullet_engine import PybulletEngine as World
+    from hsrwalk.sim.engines.pybullet_engine import PybulletEngine as World
     from hsrwalk.spec import SimSpec
 
     with World(robot_spec, SimSpec()) as w:
@@ -79,7 +79,7 @@ def test_compiled_readings_equal_the_reference(left, right, yaw_l, yaw_r):
     """foot_reading (compiled) gives fsr_split / cop_from_fsr's readings and CoP for contacts on a
     yawed sole, and sole_readings (both soles from quaternions, one call) gives the same two readings
     and zmp() of them; a sole without contacts reads NO_CONTACT."""
-    from hsrwalk.sim.sensors import NO_CONTACT, foot_reading, sole_readings
+    from hsrwalk.sim.engines.sensors import NO_CONTACT, foot_reading, sole_readings
     from hsrwalk.spec.robot import FootSpec
 
     foot = FootSpec(length=L, width=W, thickness=0.005, ankle_x_offset=0.0)

@@ -14,11 +14,11 @@ import numpy as np
 import pybullet
 import pytest
 
-from hsrwalk.sim.engine import Engine
-from hsrwalk.sim.mujoco_engine import MujocoEngine
-from hsrwalk.sim.pybullet_engine import PybulletEngine
-from hsrwalk.sim.terrain import CLEAR_START, HeightGrid, height_grid
-from hsrwalk.sim.world import make_world
+from hsrwalk.sim.engines.engine import Engine
+from hsrwalk.sim.engines.mujoco_engine import MujocoEngine
+from hsrwalk.sim.engines.pybullet_engine import PybulletEngine
+from hsrwalk.sim.engines.terrain import CLEAR_START, HeightGrid, height_grid
+from hsrwalk.sim.engines.world import make_world
 from hsrwalk.spec import SimSpec, validate
 from hsrwalk.spec.disturbance import DisturbanceSpec
 
@@ -151,7 +151,7 @@ def test_a_terrain_world_leaves_later_flat_walks_alone(robot_spec):
     """Bullet's contact breaking threshold is one global per process: a PyBullet world on a
     height field must not change the flat walk that a later world in the same process walks
     (the same f to the bit before and after it)."""
-    from hsrwalk.sim.rollout import rollout
+    from hsrwalk.sim.walk.rollout import rollout
     from hsrwalk.spec.walk import load_walk
 
     root = Path(__file__).resolve().parents[1]

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hsrwalk.sim.rollout import rollout
-from hsrwalk.sim.tracing import PHASES, TRACE_COLUMNS
+from hsrwalk.sim.walk.rollout import rollout
+from hsrwalk.sim.walk.tracing import PHASES, TRACE_COLUMNS
 from hsrwalk.spec.walk import load_walk
 
 from .conftest import ROOT

@@ -9,7 +9,7 @@ import pytest
 
 from hsrwalk.robot.model import RobotModel
 from hsrwalk.robot.urdf import generate_urdf, joint_names
-from hsrwalk.sim.quiet import quiet_stdout
+from hsrwalk.sim.engines.quiet import quiet_stdout
 
 from .conftest import ROOT
 

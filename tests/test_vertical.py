@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from hsrwalk.cpg.matsuoka import z_com
-from hsrwalk.sim.setup import make_pattern
-from hsrwalk.sim.vertical import VerticalSchedule, vertical_schedule
+from hsrwalk.sim.walk.setup import make_pattern
+from hsrwalk.sim.walk.vertical import VerticalSchedule, vertical_schedule
 from hsrwalk.spec.walk import load_walk
 
 from .conftest import ROOT

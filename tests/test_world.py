@@ -7,13 +7,13 @@ import numpy as np
 import pytest
 
 from hsrwalk.errors import SpecError
-from hsrwalk.sim.stand import stand
-from hsrwalk.sim.world import make_world
+from hsrwalk.sim.engines.stand import stand
+from hsrwalk.sim.engines.world import make_world
 from hsrwalk.spec import RobotSpec, SimSpec, validate
 
 ENGINES = ["pybullet", "mujoco"]
 #: How much more than m g / (8 k) each engine's compliant pads may sink: Bullet's soft contact adds
-#: up to 25 % at this stiffness and damping; MuJoCo's pads are mapped exactly (:mod:`hsrwalk.sim.mjcf`).
+#: up to 25 % at this stiffness and damping; MuJoCo's pads are mapped exactly (:mod:`hsrwalk.sim.engines.mjcf`).
 SINK_TOLERANCE = {"pybullet": 0.25, "mujoco": 0.02}
 
 

@@ -32,7 +32,7 @@ PUSHES = {
 
 def fingerprint(engine: str) -> dict[str, dict[str, object]]:
     """The fingerprint of each condition's walk (and the pushed walks)."""
-    from hsrwalk.sim.rollout import rollout
+    from hsrwalk.sim.walk.rollout import rollout
     from hsrwalk.spec import load_robot
     from hsrwalk.spec.walk import load_walk
 

@@ -13,13 +13,13 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
-from hsrwalk.robot import kernels
-from hsrwalk.robot.chain import leg_chain, pack
-from hsrwalk.robot.ik import ComTrackingIK, LegIK
+from hsrwalk.robot.kinematics import kernels
+from hsrwalk.robot.kinematics.chain import leg_chain, pack
+from hsrwalk.robot.kinematics.ik import ComTrackingIK, LegIK
+from hsrwalk.robot.kinematics.numeric_ik import leg_ik_numeric
+from hsrwalk.robot.kinematics.rotations import rot_x, rot_y, rot_z
 from hsrwalk.robot.model import RobotModel
-from hsrwalk.robot.numeric_ik import leg_ik_numeric
-from hsrwalk.robot.rotations import rot_x, rot_y, rot_z
-from hsrwalk.sim.body import track_sample
+from hsrwalk.sim.walk.body import track_sample
 from hsrwalk.spec import load_robot
 from hsrwalk.spec.robot import JOINT_ORDER
 
@@ -160,9 +160,9 @@ def _replay_samples(rows, coms, states, qs, ik, tracker, b, passes):
 def walk_samples(spec) -> tuple[float, np.ndarray]:
     """The COM tracking of a whole walk (the Python loop's, recorded per sample, then replayed in a
     compiled loop): [s] per sample, best of 7, and the passes per sample."""
-    from hsrwalk.sim import body
-    from hsrwalk.sim.rollout import _walk
-    from hsrwalk.sim.world import make_world
+    from hsrwalk.sim.engines.world import make_world
+    from hsrwalk.sim.walk import body
+    from hsrwalk.sim.walk.rollout import _walk
 
     recorded, solve = [], body.BodyTracker.solve
 

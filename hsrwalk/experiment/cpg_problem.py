@@ -8,8 +8,8 @@ import numpy as np
 
 from hsrwalk.cpg.analysis import analyze
 from hsrwalk.optim.problem import Evaluation, Vec
-from hsrwalk.sim.rollout import rollout
-from hsrwalk.sim.scoring import WalkMetrics
+from hsrwalk.sim.walk.rollout import rollout
+from hsrwalk.sim.walk.scoring import WalkMetrics
 from hsrwalk.spec.cpg import CpgParams
 from hsrwalk.spec.optimize import DECISION, OptimizeSpec
 from hsrwalk.spec.walk import WalkSpec

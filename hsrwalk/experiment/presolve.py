@@ -22,7 +22,7 @@ from hsrwalk.cpg.analysis import analyze
 from hsrwalk.cpg.matsuoka import run_open_loop
 from hsrwalk.optim.problem import Vec
 from hsrwalk.optim.tpep import minimize
-from hsrwalk.sim.vertical import cpg_start_state
+from hsrwalk.sim.walk.vertical import cpg_start_state
 from hsrwalk.spec.cpg import CpgParams
 from hsrwalk.spec.optimize import DECISION, OptimizeSpec
 

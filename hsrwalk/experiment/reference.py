@@ -31,7 +31,7 @@ SETUP: dict[str, Any] = {
 
 def reference_intervals(setup: dict[str, Any] = SETUP) -> dict[str, Any]:
     """Each condition's f over the replicate set: mean, 95 % interval and every walk's value [N]."""
-    from hsrwalk.sim.rollout import rollout
+    from hsrwalk.sim.walk.rollout import rollout
 
     reps = replicates(ReplicateSpec.model_validate(setup["replicates"]))
     out: dict[str, Any] = {"setup": setup, "conditions": {}}

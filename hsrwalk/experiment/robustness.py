@@ -27,7 +27,7 @@ import pandas as pd
 from hsrwalk.experiment.max_step import GridSearch, ReplicatedSearch, worked
 from hsrwalk.gait.tape import PatternRecorder
 from hsrwalk.io import atomic_write
-from hsrwalk.sim.setup import make_pattern, max_samples
+from hsrwalk.sim.walk.setup import make_pattern, max_samples
 from hsrwalk.spec.experiment import ExperimentSpec
 from hsrwalk.spec.robustness import RobustnessSpec, RobustnessTest
 from hsrwalk.spec.walk import WalkSpec

@@ -49,7 +49,7 @@ from hsrwalk.spec.robot import RobotSpec
 from hsrwalk.spec.robustness import RobustnessTest
 from hsrwalk.spec.walk import WalkSpec
 
-#: f by gait phase (:mod:`hsrwalk.sim.phases`) and the CPG's lag behind the gait, per walk.
+#: f by gait phase (:mod:`hsrwalk.sim.walk.phases`) and the CPG's lag behind the gait, per walk.
 PHASE_COLUMNS = (
     "f_touchdown_N", "f_liftoff_N", "f_single_N", "f_double_N", "f_other_N", "cpg_lag_mean_ms",
     "cpg_lag_max_ms", "cpg_lag_drift_ms",

@@ -31,7 +31,7 @@ class WalkTasks:
         i = int(x[0])
         out = self.outs[i]
         if out is None:
-            from hsrwalk.sim.rollout import rollout
+            from hsrwalk.sim.walk.rollout import rollout
 
             metrics = rollout(self.specs[i], keep_trace=False).metrics.to_dict()
         else:

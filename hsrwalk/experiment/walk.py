@@ -10,12 +10,12 @@ from hsrwalk.errors import HsrwalkError, SpecError
 from hsrwalk.io import atomic_write_json
 from hsrwalk.record.rerun import record_walk
 from hsrwalk.record.trace import write_trace
-from hsrwalk.robot.ik import ComTrackingIK
 from hsrwalk.robot.inputs import robot_inputs
+from hsrwalk.robot.kinematics.ik import ComTrackingIK
 from hsrwalk.robot.sides import Side
-from hsrwalk.sim.rollout import Rollout, rollout
-from hsrwalk.sim.setup import command_of
-from hsrwalk.sim.terrain import height_grid
+from hsrwalk.sim.engines.terrain import height_grid
+from hsrwalk.sim.walk.rollout import Rollout, rollout
+from hsrwalk.sim.walk.setup import command_of
 from hsrwalk.spec.disturbance import check_disturbances
 from hsrwalk.spec.robot import RobotSpec
 from hsrwalk.spec.walk import WalkSpec

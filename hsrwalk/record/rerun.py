@@ -25,7 +25,7 @@ import pyarrow as pa
 from hsrwalk.geometry import convex_hull, sole_corners
 from hsrwalk.io import atomic_write
 from hsrwalk.robot.urdf import generate_urdf, joint_names
-from hsrwalk.sim.terrain import HeightGrid
+from hsrwalk.sim.engines.terrain import HeightGrid
 from hsrwalk.spec.robot import FootSpec, RobotSpec
 
 os.environ.setdefault("RERUN_ANALYTICS", "0")
@@ -154,7 +154,7 @@ def record_walk(
     """Write a rerun recording of one walk to ``path`` (atomically).
 
     Args:
-        trace: A rollout trace (:data:`hsrwalk.sim.rollout.TRACE_COLUMNS`).
+        trace: A rollout trace (:data:`hsrwalk.sim.walk.rollout.TRACE_COLUMNS`).
         robot: The robot spec (its URDF is generated and embedded).
         path: Output ``.rrd`` file.
         name: Recording name shown in the viewer.

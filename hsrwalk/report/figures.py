@@ -322,7 +322,7 @@ def f_box_figure(table: pd.DataFrame, path: Path) -> Path:
     return _save(fig, path)
 
 
-#: f's parts (:data:`hsrwalk.sim.phases.F_PARTS`) as results.csv names them, and their labels.
+#: f's parts (:data:`hsrwalk.sim.walk.phases.F_PARTS`) as results.csv names them, and their labels.
 F_PART_COLUMNS = {
     "f_touchdown_N": "touchdown", "f_liftoff_N": "lift-off", "f_single_N": "single support",
     "f_double_N": "double support", "f_other_N": "weight shift, closing",
@@ -330,7 +330,7 @@ F_PART_COLUMNS = {
 
 
 def f_phases_figure(table: pd.DataFrame, path: Path) -> Path:
-    """Stacked bars of f's mean parts by gait phase (:mod:`hsrwalk.sim.phases`), one bar per
+    """Stacked bars of f's mean parts by gait phase (:mod:`hsrwalk.sim.walk.phases`), one bar per
     condition and protocol, over the completed walks."""
     plt = _plt()
     done = table[table["outcome"] == "completed"]

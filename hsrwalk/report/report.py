@@ -71,7 +71,7 @@ def means(table: pd.DataFrame, seed: int = 0) -> pd.DataFrame:
 
 def phase_means(table: pd.DataFrame) -> pd.DataFrame:
     """Per protocol and condition, over the completed walks: the mean f, its mean parts by gait
-    phase (:mod:`hsrwalk.sim.phases`) [N] and the CPG's mean lag behind the gait [ms]."""
+    phase (:mod:`hsrwalk.sim.walk.phases`) [N] and the CPG's mean lag behind the gait [ms]."""
     cols = ["f_N", *(c for c in PHASE_COLUMNS if c in table.columns)]
     done = table[table["outcome"] == "completed"]
     out = done.groupby(["protocol", "condition"], sort=False)[cols].mean().reset_index()

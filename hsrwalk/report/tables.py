@@ -13,7 +13,7 @@ from hsrwalk.experiment.findings import FACTORS
 if TYPE_CHECKING:
     from hsrwalk.cpg.analysis import CpgAnalysis
     from hsrwalk.robot.model import RobotModel
-    from hsrwalk.sim.stand import StandReport
+    from hsrwalk.sim.engines.stand import StandReport
 
 LABELS = {
     "constant": "constant COM height, cycloid foot",

@@ -4,7 +4,7 @@ The engines, the IK, the pattern and the scoring read a parametric
 :class:`~hsrwalk.spec.robot.RobotSpec` and a :class:`~hsrwalk.robot.model.RobotModel`.
 A parametric spec is both's source as it stands (a fresh model each call, as before). An imported
 spec (:class:`~hsrwalk.spec.imported.ImportedRobotSpec`) is read, reduced and turned into its
-equivalent spec and cleaned model (:func:`hsrwalk.robot.equivalent.engine_inputs`) once per process
+equivalent spec and cleaned model (:func:`hsrwalk.robot.importing.equivalent.engine_inputs`) once per process
 and spec: the import parses the file with pinocchio, so every later call returns the cached pair.
 """
 
@@ -23,14 +23,14 @@ def robot_inputs(robot: RobotSpec | ImportedRobotSpec) -> tuple[RobotSpec, Robot
 
     Raises:
         RobotImportError: An imported robot's file cannot be read, reduced or stood
-            (:func:`hsrwalk.robot.imported.import_robot`).
+            (:func:`hsrwalk.robot.importing.imported.import_robot`).
     """
     if isinstance(robot, RobotSpec):
         return robot, RobotModel(robot)
     key = robot.model_dump_json()
     if key not in _IMPORTED:
-        from hsrwalk.robot.equivalent import engine_inputs
-        from hsrwalk.robot.imported import import_robot
+        from hsrwalk.robot.importing.equivalent import engine_inputs
+        from hsrwalk.robot.importing.imported import import_robot
 
         _IMPORTED[key] = engine_inputs(import_robot(robot))
     return _IMPORTED[key]

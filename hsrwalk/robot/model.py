@@ -12,7 +12,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
-from hsrwalk.robot.chain import LegChain, leg_chain
+from hsrwalk.robot.kinematics.chain import LegChain, leg_chain
 from hsrwalk.robot.sides import SIDES, Side, prefix
 from hsrwalk.robot.urdf import generate_urdf, joint_names
 from hsrwalk.spec.robot import JOINT_ORDER, RobotSpec
@@ -62,7 +62,7 @@ class RobotModel:
         self.mass = float(sum(inertia.mass for inertia in self.model.inertias))
 
     def chain(self) -> tuple[NDArray[np.int64], NDArray[np.int64], Vec, Vec, Vec, Vec, Vec]:
-        """The kinematic tree as arrays for :func:`hsrwalk.robot.kernels.chain_com`.
+        """The kinematic tree as arrays for :func:`hsrwalk.robot.kinematics.kernels.chain_com`.
 
         Returns:
             (parent, axis, axis_vec, place_R, place_p, mass, lever): body 0 is the torso (the free
@@ -87,7 +87,7 @@ class RobotModel:
         return parent, axis, axis_vec, place_R, place_p, mass, lever
 
     def leg_chains(self) -> dict[Side, LegChain]:
-        """Each leg's chain (:func:`hsrwalk.robot.chain.leg_chain`), hip yaw to the sole frame.
+        """Each leg's chain (:func:`hsrwalk.robot.kinematics.chain.leg_chain`), hip yaw to the sole frame.
 
         Raises:
             LegChainError: A leg is not a 6-DoF revolute chain to its sole frame.

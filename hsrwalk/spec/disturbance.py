@@ -11,9 +11,9 @@ Example::
 
 The MWPG still plans for flat ground: the terrain is the disturbance. Every non-flat terrain is a
 grid of heights over a rectangle of the ground (:class:`GridSpec`), the same grid in both engines
-(:mod:`hsrwalk.sim.terrain`). A push is a constant force ``impulse / duration`` along ``direction``
+(:mod:`hsrwalk.sim.engines.terrain`). A push is a constant force ``impulse / duration`` along ``direction``
 on the torso's COM, anchored to the gait (a step's single or double support, at a fraction of it)
-or to the walk's clock; it acts for whole control samples (:mod:`hsrwalk.sim.pushes`).
+or to the walk's clock; it acts for whole control samples (:mod:`hsrwalk.sim.disturb.pushes`).
 """
 
 from __future__ import annotations

@@ -5,7 +5,7 @@ in chain order from the base (they take hsrwalk's role names hip yaw, hip roll, 
 ankle pitch, ankle roll by position, whatever their axes), each foot's sole frame and rectangle (the
 four FSRs sit at its corners, as on HSR-IX), and the standing posture. Every joint that is not a leg
 joint (arms, waist, head) is locked at that posture. Masses, inertias, axes, offsets and limits are
-read from the file by :mod:`hsrwalk.robot.imported`.
+read from the file by :mod:`hsrwalk.robot.importing.imported`.
 
 :data:`AnyRobotSpec` is the discriminated union of this spec and the parametric
 :class:`~hsrwalk.spec.robot.RobotSpec`; a mapping without ``kind`` is parametric.
@@ -25,7 +25,7 @@ from hsrwalk.spec.robot import RobotSpec
 #: names the key and its value).
 KIND_ERROR = "robot_kind"
 #: The prefix of a path inside a package (``package://<package>/<path>``): found in ``package_dirs``
-#: or as an installed Python package (:func:`hsrwalk.robot.imported.locate`).
+#: or as an installed Python package (:func:`hsrwalk.robot.importing.imported.locate`).
 PACKAGE_URL = "package://"
 #: File suffixes read as MJCF (any other is read as URDF).
 MJCF_SUFFIXES = (".xml", ".mjcf")

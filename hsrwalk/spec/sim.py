@@ -122,7 +122,7 @@ class SimSpec(SpecModel):
     """Physics settings. Control runs at the paper's 5 ms sample; physics is finer.
 
     ``engine`` chooses PyBullet (the default) or MuJoCo; every other field means the same in both
-    (see :mod:`hsrwalk.sim.mujoco_engine` for how the servo gains and the pads are mapped).
+    (see :mod:`hsrwalk.sim.engines.mujoco_engine` for how the servo gains and the pads are mapped).
     """
 
     engine: Literal["pybullet", "mujoco"] = field(

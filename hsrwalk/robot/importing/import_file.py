@@ -1,0 +1,112 @@
+"""``hsrwalk robot import``: write an imported robot's spec YAML found in its URDF or MJCF alone.
+
+:func:`import_file` finds the spec (:func:`~hsrwalk.robot.importing.discover.discover`), bends the knees
+where the file names no posture (:func:`~hsrwalk.robot.importing.bend.bent_posture`), checks the result with
+:func:`~hsrwalk.robot.importing.imported.import_robot` (legs, limits, standing) and writes it atomically, a
+YAML comment on each guessed value saying how it was guessed. Nothing is written on an error.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import yaml
+
+from hsrwalk.errors import ArgumentError
+from hsrwalk.io import atomic_write_text
+from hsrwalk.robot.importing.discover import Discovered, Forward, discover
+from hsrwalk.spec.imported import PACKAGE_URL, ImportedRobotSpec
+
+#: The imported spec's JSON Schema in the source tree (``hsrwalk schema imported``).
+SCHEMA = Path(__file__).resolve().parents[2] / "docs" / "schemas" / "imported.json"
+
+
+def import_file(
+    description: str,
+    out: Path,
+    *,
+    package_dirs: tuple[str, ...] = (),
+    forward: Forward | None = None,
+    left_leg: str | None = None,
+    srdf: str | None = None,
+    state: str | None = None,
+    keyframe: str | None = None,
+    name: str | None = None,
+) -> ImportedRobotSpec:
+    """Find the robot in ``description`` (a path or ``package://``), check it, write its spec.
+
+    Args are those of :func:`~hsrwalk.robot.importing.discover.discover`; relative paths are taken from the
+    working directory and written relative to ``out``'s directory.
+
+    Returns:
+        The written spec (its paths absolute).
+
+    Raises:
+        ArgumentError: ``out``'s directory does not exist.
+        RobotImportError: The file cannot be imported (see ``discover`` and ``import_robot``).
+    """
+    from hsrwalk.robot.importing.bend import bent_posture
+    from hsrwalk.robot.importing.imported import import_robot
+
+    out = Path(out)
+    if not out.parent.is_dir():
+        raise ArgumentError(f"--out: no directory {out.parent} for {out.name}")
+    written = _relative(description, out)
+    dirs = tuple(_relative(d, out) for d in package_dirs)
+    found = discover(
+        description,
+        package_dirs=tuple(package_dirs), forward=forward, left_leg=left_leg, srdf=srdf,
+        state=state, keyframe=keyframe, name=name,
+    )  # fmt: skip
+    data = dict(found.data) | {"description": written}
+    if dirs:
+        data["package_dirs"] = list(dirs)
+    if srdf is not None:
+        data["posture"] = {"srdf": _relative(srdf, out), "state": state}
+    spec = ImportedRobotSpec.model_validate(data).resolved(out.resolve().parent)
+    if not data["posture"]:
+        angles = bent_posture(spec)
+        data["posture"] = {"joints": angles}
+        spec = ImportedRobotSpec.model_validate(data).resolved(out.resolve().parent)
+    import_robot(spec)
+    schema = os.path.relpath(SCHEMA, out.resolve().parent)
+    atomic_write_text(out, render(Discovered(data, found.notes), description, schema))
+    return spec
+
+
+def _relative(path: str, out: Path) -> str:
+    """``path`` as written in a spec at ``out``: package:// as is, else relative to its directory."""
+    if path.startswith(PACKAGE_URL):
+        return path
+    return os.path.relpath(Path(path).resolve(), out.resolve().parent)
+
+
+def render(found: Discovered, source: str, schema: str) -> str:
+    """The spec YAML: a header (``schema``: the JSON Schema's path), then each top-level key, a
+    comment on each guessed value."""
+    data, notes = found.data, found.notes
+    lines = [
+        f"# yaml-language-server: $schema={schema}",
+        f"# Written by `hsrwalk robot import {source}`: every value the file does not state",
+        "# is a guess, its comment says how it was guessed. Edit freely, then `hsrwalk robot check`.",
+        f"# forward: {notes['forward']}.",
+        f"# legs: {notes['legs.*.joints']}; left: {notes['legs.left']}.",
+    ]
+    for key in ("kind", "name", "description", "package_dirs", "base_link"):
+        if key in data:
+            note = notes.get(key)
+            lines.append(_flow(key, data[key]) + (f"   # {note}" if note else ""))
+    lines.append("legs:")
+    for side in ("left", "right"):
+        leg = data["legs"][side]  # type: ignore[index]
+        lines += [f"  {side}:", "    " + _flow("joints", leg["joints"])]
+        lines.append("    " + _flow("sole", leg["sole"]) + f"   # {notes[f'legs.{side}.sole']}")
+    lines.append(_flow("posture", data["posture"]) + f"   # {notes['posture']}")
+    return "\n".join(lines) + "\n"
+
+
+def _flow(key: str, value: object) -> str:
+    """``key: value`` on one line (YAML flow style)."""
+    text = yaml.safe_dump({key: value}, default_flow_style=True, sort_keys=False, width=10**6)
+    return text.strip().removeprefix("{").removesuffix("}")
