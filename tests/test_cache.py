@@ -59,3 +59,22 @@ def test_corrupt_entry_is_missing(tmp_path):
     (tmp_path / "rollouts" / "bad.json").write_text('{"f_N": 12')
     assert cache.get("bad") is None
     assert cache.hits == 0
+
+
+def test_nonfinite_metrics_round_trip_through_strict_json(tmp_path):
+    """A walk's NaN and infinite metrics are stored as strict JSON (null, named under the cache's
+    NONFINITE key) and come back as the same floats; None stays None, finite floats bit for bit."""
+    import json
+    import math
+
+    from hsrwalk.experiment.cache import NONFINITE, RolloutCache
+
+    cache = RolloutCache(tmp_path)
+    metrics = {"f_N": 0.1 + 0.2, "cpg_lag_s": math.nan, "low": -math.inf, "error": None}
+    cache.put("k", metrics)
+    text = (tmp_path / "rollouts" / "k.json").read_text()
+    stored = json.loads(text, parse_constant=lambda c: (_ for _ in ()).throw(ValueError(c)))
+    assert stored["cpg_lag_s"] is None and stored[NONFINITE] == {"cpg_lag_s": "nan", "low": "-inf"}
+    back = cache.get("k")
+    assert back is not None and back["f_N"] == 0.1 + 0.2 and back["error"] is None
+    assert math.isnan(back["cpg_lag_s"]) and back["low"] == -math.inf and NONFINITE not in back

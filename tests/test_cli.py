@@ -36,6 +36,48 @@ def test_help_lists_commands_with_examples():
     assert "Example: hsrwalk urdf data/robots/hsrix.yaml" in sub.output
 
 
+def _all_commands(group=None, path=()):
+    """Every leaf command of the app, with its path of names."""
+    group = group or typer.main.get_command(app)
+    for name, cmd in group.commands.items():
+        if hasattr(cmd, "commands"):
+            yield from _all_commands(cmd, (*path, name))
+        else:
+            yield (*path, name), cmd
+
+
+def test_help_keeps_every_unit_and_no_type_labels():
+    """Every option's bracketed unit in the source ([cm], [s], [um], ...) is in its command's
+    --help, whatever the width, and no flag is labelled ``<bool>``; examples are not broken
+    across lines."""
+    for path, cmd in _all_commands():
+        out = runner.invoke(app, [*path, "--help"], env={"COLUMNS": "80"}).output
+        flat = " ".join(out.split())
+        assert "<bool>" not in out, path
+        for param in cmd.params:
+            for unit in re.findall(r"\[[^\]]+\]", getattr(param, "help", None) or ""):
+                assert unit in flat, (path, param.name, unit)
+    out = runner.invoke(app, ["simulate", "--help"], env={"COLUMNS": "80"}).output
+    assert "Step length S [cm] (overrides the spec)." in " ".join(out.split())
+    line = "hsrwalk simulate experiments/walk.yaml --condition cpg-feedback --step-length 5 --out runs/fb"
+    assert line in out
+
+
+def test_no_command_function_is_over_50_lines():
+    """The CLI stays a thin layer: no function in hsrwalk/cli/ (decorators included) is longer
+    than 50 lines."""
+    import ast
+
+    long = []
+    for path in sorted((Path(__file__).parents[1] / "hsrwalk" / "cli").glob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.FunctionDef):
+                start = node.decorator_list[0].lineno if node.decorator_list else node.lineno
+                if node.end_lineno is not None and node.end_lineno - start + 1 > 50:
+                    long.append(f"{path.name}:{node.name}")
+    assert long == []
+
+
 def test_robot_is_a_group_of_check_import_scale():
     """`hsrwalk robot` is a command group: check, import and scale, each --help with an
     ``hsrwalk robot <sub>`` example; the old form `hsrwalk robot ROBOT` is a usage error (exit 2)
@@ -120,6 +162,31 @@ def test_simulate_writes_run_directory(tmp_path):
     assert "step_length: 0.03" in (out / "spec.resolved.yaml").read_text()
     assert (out / "trace.parquet").stat().st_size > 0 and (out / "run.rrd").stat().st_size > 0
     assert "f = sum |F_l + F_r - m g| [N]" in result.output
+
+
+def _strict(text: str):
+    """Parse JSON strictly: NaN and Infinity (not JSON, RFC 8259) raise."""
+
+    def refuse(name: str):
+        raise ValueError(f"not JSON: {name}")
+
+    return json.loads(text, parse_constant=refuse)
+
+
+def test_every_json_file_of_a_walk_is_strict(tmp_path):
+    """A constant-height walk has no CPG lag (NaN in the metrics): every JSON file of its run
+    directory parses with a strict parser, the lag written as null."""
+    out = tmp_path / "run"
+    args = ["simulate", str(WALK), "--out", str(out), "--condition", "constant", "--no-record"]
+    result = runner.invoke(app, args)
+    assert result.exit_code == 0, result.output
+    files = sorted(out.rglob("*.json"))
+    assert len(files) >= 2
+    parsed = {f.name: _strict(f.read_text()) for f in files}
+    lags = [k for k in parsed["metrics.json"] if k.startswith("cpg_lag")]
+    assert lags and all(parsed["metrics.json"][k] is None for k in lags)
+    with pytest.raises(ValueError, match="not JSON: NaN"):
+        _strict('{"a": NaN}')
 
 
 @pytest.mark.parametrize(

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 
 import pandas as pd
 import yaml
@@ -51,6 +52,13 @@ def test_pipeline(tmp_path):
         app, ["run-experiment", str(tmp_path / "exp.yaml"), "--out", str(tmp_path / "exp")]
     )
     assert r.exit_code == 0, r.output
+    # not a terminal: plain progress lines with counts on stderr, and the last one
+    lines = r.stderr.splitlines()
+    assert re.fullmatch(
+        r"run-experiment: max-step search, round 1 \(\d+ walks\): walks 0/\d+, 0:00:0\d elapsed",
+        lines[0],
+    ), lines
+    assert re.fullmatch(r"run-experiment: done, \d+ walks in \d:\d\d:\d\d", lines[-1]), lines
     table = pd.read_csv(tmp_path / "exp" / "results.csv")
     assert len(table) == 12  # 3 conditions x 2 protocols x 2 replicates
     for _, row in table[table["outcome"] == "completed"].iterrows():  # f by gait phase sums to f

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+from math import isfinite
 from pathlib import Path
 from typing import Any
 
@@ -21,6 +22,10 @@ def walk_key(spec: WalkSpec, kind: str) -> str:
     plain = {"disturbances"} if spec.disturbances.none else None
     payload = spec.model_dump_json(exclude=plain) + "|" + kind
     return hashlib.sha256(payload.encode()).hexdigest()[:20]
+
+
+#: The key under which a cache entry names its top-level non-finite floats ("nan", "inf", "-inf").
+NONFINITE = "_nonfinite"
 
 
 class RolloutCache:
@@ -42,9 +47,13 @@ class RolloutCache:
         except (OSError, json.JSONDecodeError):
             return None
         self.hits += 1
+        for name, text in data.pop(NONFINITE, {}).items():
+            data[name] = float(text)
         return data
 
     def put(self, key: str, metrics: dict[str, Any]) -> None:
-        """Store finished metrics."""
+        """Store finished metrics (strict JSON: the top-level non-finite floats named under
+        :data:`NONFINITE`, so that :meth:`get` gives them back, bit for bit)."""
         self.misses += 1
-        atomic_write_json(self.dir / f"{key}.json", metrics)
+        odd = {k: repr(v) for k, v in metrics.items() if isinstance(v, float) and not isfinite(v)}
+        atomic_write_json(self.dir / f"{key}.json", {**metrics, NONFINITE: odd} if odd else metrics)

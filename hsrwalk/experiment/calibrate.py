@@ -20,9 +20,10 @@ from hsrwalk.errors import CalibrationError, SpecError
 from hsrwalk.experiment.cache import RolloutCache
 from hsrwalk.experiment.lock import claim_run_dir
 from hsrwalk.experiment.replicates import replicates
-from hsrwalk.experiment.run import Maker, Progress, Runner, replicate_maker, search_max_steps
+from hsrwalk.experiment.run import Maker, Runner, replicate_maker, search_max_steps
 from hsrwalk.io import atomic_write_json, atomic_write_text
 from hsrwalk.optim.evaluators import make_evaluator
+from hsrwalk.progress import SILENT, Progress
 from hsrwalk.spec.base import to_yaml
 from hsrwalk.spec.experiment import ExperimentSpec
 from hsrwalk.spec.robot import RobotSpec
@@ -63,7 +64,7 @@ def calibrate_legs(
     low: float = 0.9,
     high: float = 1.1,
     iterations: int = 6,
-    progress: Any = None,
+    progress: Progress = SILENT,
 ) -> Calibration:
     """Find the leg scale whose constant-height maximum step (over the spec's replicates, see
     :class:`~hsrwalk.experiment.max_step.ReplicatedSearch`) is ``target`` [m].
@@ -190,11 +191,11 @@ def calibrate_fsr_noise(
 
 
 @contextmanager
-def _runner(spec: ExperimentSpec, out: Path) -> Iterator[Runner]:
+def _runner(spec: ExperimentSpec, out: Path, progress: Progress = SILENT) -> Iterator[Runner]:
     """A runner on the spec's backend, caching in ``out``, without recordings; closed on exit."""
     ev = make_evaluator(spec.backend, spec.workers, spec.ray_address)
     try:
-        yield Runner(ev, RolloutCache(out), False)
+        yield Runner(ev, RolloutCache(out), False, progress)
     finally:
         ev.close()
 
@@ -206,7 +207,7 @@ def run_leg_calibration(
     target_cm: float,
     source: str,
     *,
-    progress: Progress | None = None,
+    progress: Progress = SILENT,
     force: bool = False,
 ) -> Calibration:
     """`hsrwalk calibrate` as a library call: :func:`calibrate_legs`, walks cached in ``run_dir``.
@@ -229,7 +230,7 @@ def run_leg_calibration(
     """
     with (
         claim_run_dir(run_dir, spec, spec.perturbations[0].seed, force=force),
-        _runner(spec, run_dir) as runner,
+        _runner(spec, run_dir, progress) as runner,
     ):
         result = calibrate_legs(spec, runner, target_cm / 100, progress=progress)
     write_calibrated_robot(robot_out, result, target_cm, source)

@@ -27,6 +27,7 @@ import pandas as pd
 from hsrwalk.experiment.max_step import GridSearch, ReplicatedSearch, worked
 from hsrwalk.gait.tape import PatternRecorder
 from hsrwalk.io import atomic_write
+from hsrwalk.progress import SILENT, Progress
 from hsrwalk.sim.walk.setup import make_pattern, max_samples
 from hsrwalk.spec.experiment import ExperimentSpec
 from hsrwalk.spec.robustness import RobustnessSpec, RobustnessTest
@@ -54,8 +55,6 @@ COMPARISONS = (("cpg-feedback", "cpg"), ("cpg", "constant"))
 DisturbedMaker = Callable[[Key, RobustnessTest, float, int], WalkSpec]
 #: Walks specs (no directories) and gives their metrics, in order.
 Walks = Callable[[list[WalkSpec]], list[dict[str, Any]]]
-#: Called with a status line per round.
-Progress = Callable[[str, int, int], None]
 
 
 #: A walk survives when it completes and its torso advances at least this share of the plan's.
@@ -85,7 +84,7 @@ def search_robustness(
     walks: Walks,
     make: DisturbedMaker,
     n: int,
-    progress: Progress | None = None,
+    progress: Progress = SILENT,
     survived: Callable[[dict[str, Any]], bool] = worked,
 ) -> dict[Key, ReplicatedSearch]:
     """Every (perturbation, condition, test)'s search over ``n`` replicates, in lockstep rounds.
@@ -112,8 +111,7 @@ def search_robustness(
     rounds = 0
     while asks := [(k, v, r) for k, s in searches.items() for v, r in (s.propose() or [])]:
         rounds += 1
-        if progress:
-            progress(f"robustness search, round {rounds} ({len(asks)} walks)", rounds, 0)
+        progress.stage(f"robustness search, round {rounds} ({len(asks)} walks)")
         metrics = walks([make(k, tests[k[2]], v, r) for k, v, r in asks])
         for (k, v, r), m in zip(asks, metrics, strict=True):
             searches[k].tell(v, r, survived(m))

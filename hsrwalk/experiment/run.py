@@ -43,6 +43,7 @@ from hsrwalk.experiment.tasks import run_walks
 from hsrwalk.experiment.walk import check_slope_of
 from hsrwalk.io import atomic_write, atomic_write_json
 from hsrwalk.optim.evaluators import Evaluator, make_evaluator
+from hsrwalk.progress import SILENT, Progress
 from hsrwalk.robot.inputs import robot_spec
 from hsrwalk.spec.experiment import ExperimentSpec, MaxStepSpec, Perturbation
 from hsrwalk.spec.robot import RobotSpec
@@ -60,7 +61,6 @@ RESULT_COLUMNS = (
     "max_step_capped", "fell", "outcome", "n_steps", "walk_dir",
 )  # fmt: skip
 
-Progress = Callable[[str, int, int], None]
 #: Makes the walk of one search key at (step length [m], replicate index).
 Maker = Callable[[float, int], WalkSpec]
 
@@ -114,10 +114,17 @@ class Runner:
         evaluator: Where walks run.
         cache: The run directory's cache.
         record: Whether walks written to a directory keep a rerun recording.
+        progress: Told how many of each batch's walks are done, as they finish.
     """
 
-    def __init__(self, evaluator: Evaluator, cache: RolloutCache, record: bool) -> None:
-        self.ev, self.cache, self.record = evaluator, cache, record
+    def __init__(
+        self,
+        evaluator: Evaluator,
+        cache: RolloutCache,
+        record: bool,
+        progress: Progress = SILENT,
+    ) -> None:
+        self.ev, self.cache, self.record, self.progress = evaluator, cache, record, progress
 
     def walks(
         self,
@@ -134,10 +141,21 @@ class Runner:
         ]
         results: list[dict[str, Any] | None] = [self.cache.get(k) for k in keys]
         todo = [i for i, r in enumerate(results) if r is None]
+        count = [len(specs) - len(todo)]
+        self.progress.walks(count[0], len(specs))
         if not todo:
             return [r for r in results if r is not None]
+
+        def tick() -> None:
+            count[0] += 1
+            self.progress.walks(count[0], len(specs))
+
         fresh = run_walks(
-            self.ev, [specs[i] for i in todo], [outs[i] for i in todo], [recs[i] for i in todo]
+            self.ev,
+            [specs[i] for i in todo],
+            [outs[i] for i in todo],
+            [recs[i] for i in todo],
+            tick,
         )
         for i, m in zip(todo, fresh, strict=True):
             if m.get("outcome") != "error":
@@ -151,7 +169,7 @@ def search_max_steps(
     makers: dict[Any, Maker],
     ms: MaxStepSpec,
     n: int = 1,
-    progress: Progress | None = None,
+    progress: Progress = SILENT,
 ) -> dict[Any, ReplicatedSearch]:
     """Run one replicated maximum-step search per key in lockstep: each round walks every open
     search's proposals in parallel."""
@@ -165,8 +183,7 @@ def search_max_steps(
         if not asks:
             return searches
         rounds += 1
-        if progress:
-            progress(f"max-step search, round {rounds} ({len(asks)} walks)", rounds, 0)
+        progress.stage(f"max-step search, round {rounds} ({len(asks)} walks)")
         specs = [makers[key](st, r) for key, st, r in asks]
         for (key, st, r), m in zip(asks, runner.walks(specs, [None] * len(specs)), strict=True):
             searches[key].tell(st, r, worked(m))
@@ -175,7 +192,7 @@ def search_max_steps(
 def run_experiment(
     spec: ExperimentSpec,
     out: Path,
-    progress: Progress | None = None,
+    progress: Progress = SILENT,
     evaluator: Evaluator | None = None,
     force: bool = False,
 ) -> pd.DataFrame:
@@ -198,7 +215,7 @@ def run_experiment(
         own = evaluator is None
         ev = evaluator or make_evaluator(spec.backend, spec.workers, spec.ray_address)
         try:
-            return _run(spec, out, Runner(ev, RolloutCache(out), spec.record), progress)
+            return _run(spec, out, Runner(ev, RolloutCache(out), spec.record, progress), progress)
         finally:
             if own:
                 ev.close()
@@ -238,9 +255,7 @@ def final_walks(
     return list(seen)
 
 
-def _run(
-    spec: ExperimentSpec, out: Path, runner: Runner, progress: Progress | None
-) -> pd.DataFrame:
+def _run(spec: ExperimentSpec, out: Path, runner: Runner, progress: Progress) -> pd.DataFrame:
     """Search the maximum steps, walk the final walks, and write the results into ``out``.
 
     Args:
@@ -280,7 +295,7 @@ def run_robustness(
     out: Path,
     runner: Runner,
     reps: list[Replicate],
-    progress: Progress | None,
+    progress: Progress,
 ) -> pd.DataFrame:
     """The robustness protocol (:mod:`hsrwalk.experiment.robustness`) into ``out``; returns
     ``robustness.csv``'s table."""
@@ -302,7 +317,7 @@ def run_robustness(
 
 
 def _plan(
-    spec: ExperimentSpec, runner: Runner, reps: list[Replicate], progress: Progress | None
+    spec: ExperimentSpec, runner: Runner, reps: list[Replicate], progress: Progress
 ) -> tuple[dict[Any, ReplicatedSearch], list[tuple[str, str, str, float]]]:
     """Planning: every (perturbation, condition)'s maximum-step search, then the protocols' walks.
 
@@ -331,7 +346,7 @@ def _walk_finals(
     runner: Runner,
     plan: list[tuple[str, str, str, float]],
     reps: list[Replicate],
-    progress: Progress | None,
+    progress: Progress,
 ) -> tuple[dict[FinalWalk, dict[str, Any]], dict[FinalWalk, str]]:
     """The final walks of a plan, every replicate, each written to its directory under ``out``.
 
@@ -350,8 +365,7 @@ def _walk_finals(
     """
     perts = {p.name: p for p in spec.perturbations}
     walks = final_walks(spec, plan, len(reps))
-    if progress:
-        progress(f"final walks ({len(walks)})", 0, 0)
+    progress.stage(f"final walks ({len(walks)})")
     dirs = {
         w: out / "walks" / w.pert / walk_dir_name(w.condition, w.step, w.replicate) for w in walks
     }

@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from hsrwalk.experiment.replicates import perturbed, replicates
+from hsrwalk.progress import SILENT, Progress
 from hsrwalk.spec.experiment import ExperimentSpec
 from hsrwalk.spec.replicate import ReplicateSpec
 
@@ -86,7 +87,8 @@ def experiment_steps(spec: ExperimentSpec, runner: Any) -> dict[str, float]:
 
     pert, nominal = spec.perturbations[0], replicates(ReplicateSpec(n=1))
     makers = {c: replicate_maker(spec, pert, c, nominal) for c in spec.conditions}
-    found = {c: g.result for c, g in search_max_steps(runner, makers, spec.max_step).items()}
+    searches = search_max_steps(runner, makers, spec.max_step, 1, runner.progress)
+    found = {c: g.result for c, g in searches.items()}
     return {c: paper_step(spec, found, c) for c in spec.conditions if not math.isnan(found[c])}
 
 
@@ -104,6 +106,7 @@ def run_sensitivity(
     out: Path,
     family: ReplicateSpec | None = None,
     step: float | None = None,
+    progress: Progress = SILENT,
 ) -> dict[str, Any]:
     """`hsrwalk sensitivity` as a library call: steps, walks, ``sensitivity.json`` in ``out``.
 
@@ -113,6 +116,7 @@ def run_sensitivity(
         family: The micro-perturbations (default: 8 rungs of a 1 micrometre COM ladder).
         step: One step length for every condition [m]; default the paper protocol's steps from
             the maximum-step search.
+        progress: Told of the search rounds and of the walks as they finish.
     """
     from hsrwalk.experiment.cache import RolloutCache
     from hsrwalk.experiment.lock import claim_run_dir
@@ -122,12 +126,13 @@ def run_sensitivity(
     with claim_run_dir(out, spec, spec.perturbations[0].seed):
         ev = make_evaluator(spec.backend, spec.workers, spec.ray_address)
         try:
-            runner = Runner(ev, RolloutCache(out), False)
+            runner = Runner(ev, RolloutCache(out), False, progress)
             steps: dict[str, float] = (
                 {str(c): step for c in spec.conditions}
                 if step is not None
                 else experiment_steps(spec, runner)
             )
+            progress.stage("the perturbed copies")
             result = sensitivity(spec, steps, runner, family)
         finally:
             ev.close()

@@ -13,7 +13,6 @@ import copy
 import itertools
 import math
 import time
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -21,6 +20,7 @@ import pandas as pd
 
 from hsrwalk.errors import SpecError
 from hsrwalk.experiment.replicates import replicates
+from hsrwalk.progress import SILENT, Progress
 from hsrwalk.spec.base import validate
 from hsrwalk.spec.experiment import ExperimentSpec
 from hsrwalk.spec.sweep import WALK_AXES, SweepSpec
@@ -29,7 +29,6 @@ from hsrwalk.stats import mean_interval
 #: Experiment fields a sweep may change (what a walk is made of).
 SWEEPABLE = ("robot", "sim", "gait", "cpg", "cpg_warmup", "metrics", "disturbances")
 METRICS = ("f_N", "zmp_var_x_cm2", "zmp_var_y_cm2")
-Progress = Callable[[int, int], None]
 
 
 def expand(grid: dict[str, list[Any]]) -> list[dict[str, Any]]:
@@ -139,7 +138,7 @@ def point_walks(sweep: SweepSpec, spec: ExperimentSpec, values: dict[str, Any]) 
 
 
 def run_sweep(
-    sweep: SweepSpec, out: Path, progress: Progress | None = None
+    sweep: SweepSpec, out: Path, progress: Progress = SILENT
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Run the sweep into ``out`` (resuming what a previous run there finished).
 
@@ -154,7 +153,7 @@ def run_sweep(
 
 
 def _run_sweep(
-    sweep: SweepSpec, specs: list[ExperimentSpec], out: Path, progress: Progress | None
+    sweep: SweepSpec, specs: list[ExperimentSpec], out: Path, progress: Progress
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     from hsrwalk.experiment.cache import RolloutCache
     from hsrwalk.experiment.run import Runner
@@ -165,11 +164,11 @@ def _run_sweep(
     seconds: dict[int, float] = {}
     max_steps: dict[tuple[int, str], float] = {}
     try:
-        runner = Runner(ev, RolloutCache(out), False)
+        runner = Runner(ev, RolloutCache(out), False, progress)
         for i, (values, spec) in enumerate(zip(points(sweep), specs, strict=True)):
+            progress.stage(f"point {i + 1}/{len(specs)}")
             rows += _walk_point(sweep, runner, i, values, spec, seconds, max_steps)
-            if progress:
-                progress(i + 1, len(specs))
+
     finally:
         ev.close()
     table = pd.DataFrame(rows)

@@ -6,6 +6,7 @@ backends' ordering, retry and failure handling then apply to experiments unchang
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -46,6 +47,7 @@ def run_walks(
     specs: list[WalkSpec],
     outs: list[str | None] | None = None,
     records: list[bool] | bool = True,
+    done: Callable[[], None] | None = None,
 ) -> list[dict[str, object]]:
     """Metrics of each walk, in order; a walk that failed twice gets ``{"outcome": "error", ...}``.
 
@@ -54,6 +56,7 @@ def run_walks(
         specs: The walks.
         outs: Run directory of each walk, or None for metrics only.
         records: Whether each walk written to a directory keeps its recording (or one for all).
+        done: Called once per walk as it ends.
     """
     if not specs:
         return []
@@ -63,7 +66,7 @@ def run_walks(
         None if o is None else str(Path(o).resolve()) for o in outs or [None] * len(specs)
     )
     tasks = WalkTasks(tuple(specs), where, tuple(recs))
-    results = evaluator.evaluate(tasks, [np.array([float(i)]) for i in range(len(specs))])
+    results = evaluator.evaluate(tasks, [np.array([float(i)]) for i in range(len(specs))], done)
     out = []
     for spec, e in zip(specs, results, strict=True):
         if e.failed is not None:

@@ -12,7 +12,7 @@ import multiprocessing
 import os
 import threading
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
@@ -31,8 +31,10 @@ class Evaluator(Protocol):
 
     workers: int
 
-    def evaluate(self, problem: Problem, xs: Sequence[Vec]) -> list[Evaluation]:
-        """Evaluations of ``xs``, in order."""
+    def evaluate(
+        self, problem: Problem, xs: Sequence[Vec], done: Callable[[], None] | None = None
+    ) -> list[Evaluation]:
+        """Evaluations of ``xs``, in order; ``done`` is called once per evaluation as it ends."""
         ...
 
     def close(self) -> None:
@@ -42,6 +44,10 @@ class Evaluator(Protocol):
 
 def _run(problem: Problem, x: Vec) -> Evaluation:
     return problem.evaluate(np.asarray(x, dtype=float))
+
+
+def _nothing() -> None:
+    """The ``done`` of an evaluation nobody watches."""
 
 
 def _describe(exc: BaseException) -> str:
@@ -54,7 +60,9 @@ class SerialEvaluator:
 
     workers = 1
 
-    def evaluate(self, problem: Problem, xs: Sequence[Vec]) -> list[Evaluation]:
+    def evaluate(
+        self, problem: Problem, xs: Sequence[Vec], done: Callable[[], None] | None = None
+    ) -> list[Evaluation]:
         out = []
         for x in xs:
             result: Evaluation | None = None
@@ -68,6 +76,8 @@ class SerialEvaluator:
             out.append(
                 result or failed_evaluation(f"raised twice: {reason}", problem.n_eq, problem.n_ineq)
             )
+            if done is not None:
+                done()
         return out
 
     def close(self) -> None:
@@ -118,10 +128,13 @@ class PoolEvaluator:
             self._pool.shutdown(wait=False, cancel_futures=True)
         self._pool = None
 
-    def evaluate(self, problem: Problem, xs: Sequence[Vec]) -> list[Evaluation]:
+    def evaluate(
+        self, problem: Problem, xs: Sequence[Vec], done: Callable[[], None] | None = None
+    ) -> list[Evaluation]:
         results: list[Evaluation | None] = [None] * len(xs)
         reasons = [""] * len(xs)
         pending = list(range(len(xs)))
+        tick = done or _nothing
         for _attempt in range(2):
             if not pending:
                 break
@@ -134,6 +147,7 @@ class PoolEvaluator:
             for i, fut in futures.items():
                 try:
                     results[i] = fut.result()
+                    tick()
                 except BrokenProcessPool as exc:
                     reasons[i] = f"worker died: {_describe(exc)}"
                     broken = True
@@ -144,6 +158,8 @@ class PoolEvaluator:
             if broken:
                 self._restart()
             pending = retry
+        for _ in pending:
+            tick()
         return [
             r
             if r is not None
@@ -256,8 +272,11 @@ class RayEvaluator:
             self._started = True
         self._task = ray.remote(max_retries=self.SYSTEM_RETRIES, retry_exceptions=False)(_run)
 
-    def evaluate(self, problem: Problem, xs: Sequence[Vec]) -> list[Evaluation]:
+    def evaluate(
+        self, problem: Problem, xs: Sequence[Vec], done: Callable[[], None] | None = None
+    ) -> list[Evaluation]:
         ray = self._ray
+        tick = done or _nothing
         ref = ray.put(problem)
         results: list[Evaluation | None] = [None] * len(xs)
         reasons = [""] * len(xs)
@@ -268,13 +287,17 @@ class RayEvaluator:
             for i, r in refs.items():
                 try:
                     results[i] = ray.get(r)
+                    tick()
                 except ray.exceptions.RayTaskError as exc:  # the evaluation raised: once more
                     reasons[i] = _describe(exc.cause if exc.cause is not None else exc)
                     pending.append(i)
                 except ray.exceptions.RayError as exc:  # lost after Ray's own retries
                     reasons[i] = f"worker lost: {_describe(exc)}"
+                    tick()
             if not pending:
                 break
+        for _ in pending:
+            tick()
         return [
             r
             if r is not None
