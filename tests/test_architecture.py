@@ -12,7 +12,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "hsrwalk"
 #: Sub-packages and top-level modules, lowest first; a module imports only its own layer or lower.
 #: A dotted name (``robot.kinematics``) places a sub-package or module apart from its package.
 LAYERS: list[set[str]] = [
-    {"hsrwalk", "errors", "scalar", "io", "paper", "jit_cache"},
+    {"hsrwalk", "errors", "scalar", "io", "paper", "jit_cache", "progress", "plotting"},
     {"spec"},
     {"gait", "cpg", "robot", "robot.kinematics", "robot.sides", "geometry", "stats", "optim"},
     {"robot.urdf", "robot.model"},

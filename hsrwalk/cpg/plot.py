@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from hsrwalk.cpg.matsuoka import z_com, z_foot
-from hsrwalk.io import atomic_write
+from hsrwalk.plotting import finish, subplots
 from hsrwalk.spec.cpg import CpgParams
 
 
@@ -23,16 +23,11 @@ def plot_fig9(
         t_ss: Single-support time [s] (only for the title).
         path: Output PNG.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     t, o1, o2 = trace[:, 0], trace[:, 1], trace[:, 2]
     zc = np.array([z_com(v, com_height, params) for v in o1]) * 100
     zf = np.array([z_foot(v, params) for v in o2]) * 100
     single = o1 > 0
-    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
+    fig, (ax1, ax2) = subplots(2, 1, figsize=(8, 5), sharex=True)
     ax1.plot(t, np.where(single, zc, np.nan), lw=2.5, color="C0", label="single support")
     ax1.plot(t, np.where(~single, zc, np.nan), lw=1.0, color="C0", label="double support")
     ax1.set_ylabel("z_com [cm]")
@@ -47,11 +42,4 @@ def plot_fig9(
     ax2.set_ylabel("z_foot [cm]")
     ax2.set_xlabel("time [s]")
     ax2.legend(loc="upper right", fontsize=8)
-    fig.tight_layout()
-
-    def write(tmp: Path) -> None:
-        fig.savefig(tmp, format="png", dpi=120)
-
-    out = atomic_write(Path(path), write)
-    plt.close(fig)
-    return out
+    return finish(fig, Path(path), dpi=120)

@@ -341,13 +341,7 @@ def minimize(
     *,
     eq_constraints: Sequence[Callable[[Vec], float]] = (),
     ineq_constraints: Sequence[Callable[[Vec], float]] = (),
-    seed: int = 0,
-    max_evals: int = 20_000,
-    evaluator: Evaluator | None = None,
-    checkpoint: str | Path | None = None,
-    resume: bool = False,
-    callback: Callable[[dict[str, Any]], None] | None = None,
-    **options: Any,
+    **settings: Any,
 ) -> TpepResult:
     """Minimise ``fun(x)`` subject to h(x) = 0 and g(x) <= 0 within box bounds, by TPEP.
 
@@ -356,22 +350,14 @@ def minimize(
         bounds: (low, high) per variable.
         eq_constraints: Callables h with h(x) = 0 at feasibility.
         ineq_constraints: Callables g with g(x) <= 0 at feasibility.
-        seed: Seed of every random choice.
-        max_evals: Evaluation budget; never exceeded.
-        evaluator: Backend (default serial); see :mod:`hsrwalk.optim.evaluators`.
-        checkpoint: File for the state after every generation.
-        resume: Continue from ``checkpoint`` if it exists.
-        callback: Called after every generation with its history row.
-        **options: :class:`TpepOptions` fields.
+        **settings: :func:`minimize_problem`'s keywords (``seed``, ``max_evals``, ``evaluator``,
+            ``checkpoint``, ``resume``, ``callback``) and :class:`TpepOptions` fields.
 
     Returns:
         The best individual and the run's history.
     """
     problem = FunctionProblem(fun, tuple(eq_constraints), tuple(ineq_constraints))
-    return minimize_problem(
-        problem, bounds, seed=seed, max_evals=max_evals, evaluator=evaluator,
-        checkpoint=checkpoint, resume=resume, callback=callback, **options,
-    )  # fmt: skip
+    return minimize_problem(problem, bounds, **settings)
 
 
 def minimize_problem(
@@ -386,7 +372,23 @@ def minimize_problem(
     callback: Callable[[dict[str, Any]], None] | None = None,
     **options: Any,
 ) -> TpepResult:
-    """:func:`minimize` for a batch :class:`~hsrwalk.optim.problem.Problem` (one evaluation gives f, h, g)."""
+    """Minimise a batch :class:`~hsrwalk.optim.problem.Problem` (one evaluation gives f, h and g)
+    within box bounds, by TPEP.
+
+    Args:
+        problem: The problem.
+        bounds: (low, high) per variable.
+        seed: Seed of every random choice.
+        max_evals: Evaluation budget; never exceeded.
+        evaluator: Backend (default serial); see :mod:`hsrwalk.optim.evaluators`.
+        checkpoint: File for the state after every generation.
+        resume: Continue from ``checkpoint`` if it exists.
+        callback: Called after every generation with its history row.
+        **options: :class:`TpepOptions` fields.
+
+    Returns:
+        The best individual and the run's history.
+    """
     opts = TpepOptions(**options)
     b = np.asarray(bounds, dtype=float)
     if b.ndim != 2 or b.shape[1] != 2 or len(b) == 0:

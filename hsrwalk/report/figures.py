@@ -9,30 +9,10 @@ import numpy as np
 import pandas as pd
 
 from hsrwalk.geometry import sole_corners
-from hsrwalk.io import atomic_write
+from hsrwalk.plotting import finish, save, subplots
 from hsrwalk.report.tables import LABELS, SHORT
 
 CONDITIONS = ("constant", "cpg", "cpg-feedback")
-
-
-def _plt() -> Any:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-def _save(fig: object, path: Path) -> Path:
-    plt = _plt()
-
-    def write(tmp: Path) -> None:
-        fig.savefig(tmp, format="png", dpi=110)  # type: ignore[attr-defined]
-
-    out = atomic_write(path, write)
-    plt.close(fig)
-    return out
 
 
 def _walking(tr: pd.DataFrame) -> pd.DataFrame:
@@ -41,8 +21,7 @@ def _walking(tr: pd.DataFrame) -> pd.DataFrame:
 
 def zmp_figure(traces: dict[str, pd.DataFrame], foot: tuple[float, float], path: Path) -> Path:
     """Measured and planned ZMP against the footprints, one panel per condition (Figs. 7, 10, 12)."""
-    plt = _plt()
-    fig, axes = plt.subplots(len(traces), 1, figsize=(9, 2.6 * len(traces)), squeeze=False)
+    fig, axes = subplots(len(traces), 1, figsize=(9, 2.6 * len(traces)), squeeze=False)
     for ax, (cond, tr) in zip(axes[:, 0], traces.items(), strict=True):
         for side, color in (("l", "0.55"), ("r", "0.75")):
             poses = tr[
@@ -62,17 +41,12 @@ def zmp_figure(traces: dict[str, pd.DataFrame], foot: tuple[float, float], path:
         ax.set_ylabel("y [cm]")
         ax.legend(fontsize=7, loc="upper right")
     axes[-1, 0].set_xlabel("x [cm]")
-    fig.suptitle("Measured ZMP against the footprints (paper Figs. 7, 10, 12)", fontsize=10)
-    fig.tight_layout()
-    return _save(fig, path)
+    return finish(fig, path, "Measured ZMP against the footprints (paper Figs. 7, 10, 12)")
 
 
 def grf_figure(traces: dict[str, pd.DataFrame], mg: float, path: Path) -> Path:
     """Left and right GRFs over the walk, one panel per condition (Figs. 8, 11, 13)."""
-    plt = _plt()
-    fig, axes = plt.subplots(
-        len(traces), 1, figsize=(9, 2.3 * len(traces)), sharex=True, squeeze=False
-    )
+    fig, axes = subplots(len(traces), 1, figsize=(9, 2.3 * len(traces)), sharex=True, squeeze=False)
     for ax, (cond, tr) in zip(axes[:, 0], traces.items(), strict=True):
         ax.plot(tr["t"], tr["F_l"], lw=0.8, label="F_l")
         ax.plot(tr["t"], tr["F_r"], lw=0.8, label="F_r")
@@ -80,18 +54,15 @@ def grf_figure(traces: dict[str, pd.DataFrame], mg: float, path: Path) -> Path:
         ax.axhline(mg, color="k", ls="--", lw=0.6, label="m g")
         ax.set_ylabel("GRF [N]")
         ax.set_title(LABELS.get(cond, cond), fontsize=9)
-        ax.legend(fontsize=7, ncol=4, loc="upper right")
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.005, 1.0), borderaxespad=0.0)
     axes[-1, 0].set_xlabel("time [s]")
-    fig.suptitle("Left and right GRFs (paper Figs. 8, 11, 13)", fontsize=10)
-    fig.tight_layout()
-    return _save(fig, path)
+    return finish(fig, path, "Left and right GRFs (paper Figs. 8, 11, 13)")
 
 
 def cpg_figure(tr: pd.DataFrame, path: Path) -> Path:
     """The CPG's z_com and z_foot during a walk (Fig. 9)."""
-    plt = _plt()
     w = _walking(tr)
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 4.5), sharex=True)
+    fig, (a1, a2) = subplots(2, 1, figsize=(9, 4.5), sharex=True)
     single = w["phase"] == 1
     a1.plot(
         w["t"],
@@ -114,30 +85,24 @@ def cpg_figure(tr: pd.DataFrame, path: Path) -> Path:
     a2.set_ylabel("z_foot [cm]")
     a2.set_xlabel("time [s]")
     a2.legend(fontsize=7)
-    fig.suptitle("Vertical COM and foot trajectories from the CPG (paper Fig. 9)", fontsize=10)
-    fig.tight_layout()
-    return _save(fig, path)
+    return finish(fig, path, "Vertical COM and foot trajectories from the CPG (paper Fig. 9)")
 
 
 def feedback_figure(tr: pd.DataFrame, path: Path) -> Path:
     """The feedback signals feed_1^e and feed_2^e during the walk (Fig. 14)."""
-    plt = _plt()
     w = _walking(tr)
-    fig, ax = plt.subplots(figsize=(9, 3))
+    fig, ax = subplots(figsize=(9, 3))
     ax.plot(w["t"], w["feed1"], lw=0.8, label="feed_1 (k_com |F_l+F_r-mg|)")
     ax.plot(w["t"], w["feed2"], lw=0.8, label="feed_2 (k_foot |F_l+F_r-mg|)")
     ax.set_xlabel("time [s]")
     ax.set_ylabel("feedback [1]")
     ax.legend(fontsize=7)
-    fig.suptitle("Sensory feedback signals in the CPG (paper Fig. 14)", fontsize=10)
-    fig.tight_layout()
-    return _save(fig, path)
+    return finish(fig, path, "Sensory feedback signals in the CPG (paper Fig. 14)")
 
 
 def convergence_figure(history: pd.DataFrame, path: Path) -> Path:
     """TPEP convergence: best f and its largest constraint violation per evaluation count."""
-    plt = _plt()
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 4.5), sharex=True)
+    fig, (a1, a2) = subplots(2, 1, figsize=(8, 4.5), sharex=True)
     for phase, style in ((1, "-"), (2, "-")):
         h = history[history["phase"] == phase]
         a1.plot(h["n_evals"], h["best_f"], style, label=f"phase {phase}")
@@ -148,9 +113,7 @@ def convergence_figure(history: pd.DataFrame, path: Path) -> Path:
     a2.set_ylabel("max |c_i|")
     a2.set_xlabel("walks simulated")
     a1.legend(fontsize=7)
-    fig.suptitle("TPEP convergence", fontsize=10)
-    fig.tight_layout()
-    return _save(fig, path)
+    return finish(fig, path, "TPEP convergence")
 
 
 def _axis_values(summary: pd.DataFrame, field: str) -> tuple[str, list[Any], bool]:
@@ -209,12 +172,11 @@ def gain_map_figure(gmap: pd.DataFrame, fields: list[str], path: Path, title: st
 
     from hsrwalk.experiment.gain_map import GAINS, best_points, map_groups, maps
 
-    plt = _plt()
     groups = map_groups(gmap, fields)
     panels = maps(gmap, groups)
     axes_values = (sorted(set(gmap[GAINS[0]])), sorted(set(gmap[GAINS[1]])))
     norm = LogNorm(vmin=0.4, vmax=2.5, clip=True)
-    fig, axs = plt.subplots(
+    fig, axs = subplots(
         1, len(panels), figsize=(5.0 * len(panels) + 1.0, 4.6), squeeze=False,
         constrained_layout=True,
     )  # fmt: skip
@@ -232,13 +194,12 @@ def gain_map_figure(gmap: pd.DataFrame, fields: list[str], path: Path, title: st
     bar.minorticks_off()
     fig.suptitle(title or "f with feedback / f without (bold: 95 % interval excludes 1; x: a walk "
                  "did not complete; ring: best)", fontsize=9)  # fmt: skip
-    return _save(fig, path)
+    return save(fig, path)
 
 
 def sweep_figure(summary: pd.DataFrame, field: str, path: Path) -> Path:
     """Mean and 95 % interval of f and of the ZMP variances against one swept field, one line per
     combination of the other swept fields and the condition; the CV of f below."""
-    plt = _plt()
     col, values, numeric = _axis_values(summary, field)
     others = [
         c for c in summary.columns
@@ -247,7 +208,7 @@ def sweep_figure(summary: pd.DataFrame, field: str, path: Path) -> Path:
     ]  # fmt: skip
     if col != "step_length_cm" and summary["step_length_cm"].nunique() > 1:
         others.append("step_length_cm")
-    fig, axes = plt.subplots(2, 2, figsize=(10, 6.5))
+    fig, axes = subplots(2, 2, figsize=(10, 6.5))
     panels = (("f_N", "f [N]"), ("zmp_var_x_cm2", "ZMP var x [cm^2]"),
               ("zmp_var_y_cm2", "ZMP var y [cm^2]"))  # fmt: skip
     x_of = {v: (v if numeric else i) for i, v in enumerate(values)}
@@ -269,18 +230,13 @@ def sweep_figure(summary: pd.DataFrame, field: str, path: Path) -> Path:
         elif min(values) > 0 and max(values) / min(values) > 20:
             ax.set_xscale("log")
     axes[0, 0].legend(fontsize=7)
-    fig.suptitle(f"sweep over {field}: means with 95 % bootstrap intervals", fontsize=10)
-    fig.tight_layout()
-    return _save(fig, path)
+    return finish(fig, path, f"sweep over {field}: means with 95 % bootstrap intervals")
 
 
 def grf_band_figure(traces: dict[str, list[pd.DataFrame]], path: Path) -> Path:
     """F_l + F_r - m g over the walk: the mean over the replicates with their min-max band, one
     panel per condition (the spread that one walk cannot show)."""
-    plt = _plt()
-    fig, axes = plt.subplots(
-        len(traces), 1, figsize=(9, 2.3 * len(traces)), sharex=True, squeeze=False
-    )
+    fig, axes = subplots(len(traces), 1, figsize=(9, 2.3 * len(traces)), sharex=True, squeeze=False)
     for ax, (cond, trs) in zip(axes[:, 0], traces.items(), strict=True):
         n = min(len(tr) for tr in trs)
         err = np.array([tr["grf_error"].to_numpy()[:n] for tr in trs])
@@ -292,19 +248,16 @@ def grf_band_figure(traces: dict[str, list[pd.DataFrame]], path: Path) -> Path:
         ax.set_title(LABELS.get(cond, cond), fontsize=9)
         ax.legend(fontsize=7, loc="upper right")
     axes[-1, 0].set_xlabel("time [s]")
-    fig.suptitle("GRF error across the replicates (paper protocol)", fontsize=10)
-    fig.tight_layout()
-    return _save(fig, path)
+    return finish(fig, path, "GRF error across the replicates (paper protocol)")
 
 
 def f_box_figure(table: pd.DataFrame, path: Path) -> Path:
     """Box plots of f, one panel per condition (each with its own scale, so the spread shows),
     one box per protocol, every completed walk as a dot."""
-    plt = _plt()
     done = table[table["outcome"] == "completed"]
     conds = [c for c in CONDITIONS if c in set(table["condition"])]
     protocols = list(dict.fromkeys(table["protocol"]))
-    fig, axes = plt.subplots(1, len(conds), figsize=(3.4 * len(conds), 3.4), squeeze=False)
+    fig, axes = subplots(1, len(conds), figsize=(3.4 * len(conds), 3.4), squeeze=False)
     for ax, cond in zip(axes[0], conds, strict=True):
         d = done[done["condition"] == cond]
         data = [d[d["protocol"] == p]["f_N"].to_numpy() for p in protocols]
@@ -317,9 +270,7 @@ def f_box_figure(table: pd.DataFrame, path: Path) -> Path:
             ax.plot(i + jitter, v, "o", ms=3, color="C3", alpha=0.7)
         ax.set_title(LABELS.get(cond, cond), fontsize=8)
         ax.set_ylabel("f [N]")
-    fig.suptitle("f over the replicates, per condition and protocol", fontsize=10)
-    fig.tight_layout()
-    return _save(fig, path)
+    return finish(fig, path, "f over the replicates, per condition and protocol")
 
 
 #: f's parts (:data:`hsrwalk.sim.walk.phases.F_PARTS`) as results.csv names them, and their labels.
@@ -332,13 +283,12 @@ F_PART_COLUMNS = {
 def f_phases_figure(table: pd.DataFrame, path: Path) -> Path:
     """Stacked bars of f's mean parts by gait phase (:mod:`hsrwalk.sim.walk.phases`), one bar per
     condition and protocol, over the completed walks."""
-    plt = _plt()
     done = table[table["outcome"] == "completed"]
     groups = [
         (p, c) for p in dict.fromkeys(done["protocol"]) for c in CONDITIONS
         if len(done[(done["protocol"] == p) & (done["condition"] == c)])
     ]  # fmt: skip
-    fig, ax = plt.subplots(figsize=(1.3 * len(groups) + 2.5, 3.6))
+    fig, ax = subplots(figsize=(1.3 * len(groups) + 2.5, 3.6))
     bottom = np.zeros(len(groups))
     for col, label in F_PART_COLUMNS.items():
         rows = [done[(done["protocol"] == p) & (done["condition"] == c)] for p, c in groups]
@@ -350,8 +300,7 @@ def f_phases_figure(table: pd.DataFrame, path: Path) -> Path:
     ax.set_ylabel("f [N]")
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0))
     ax.set_title("f by gait phase (means over the replicates)", fontsize=10)
-    fig.tight_layout()
-    return _save(fig, path)
+    return finish(fig, path)
 
 
 def survival_curves(table: pd.DataFrame) -> dict[str, dict[str, tuple[np.ndarray, np.ndarray]]]:
@@ -371,10 +320,9 @@ def survival_curves(table: pd.DataFrame) -> dict[str, dict[str, tuple[np.ndarray
 def survival_figure(table: pd.DataFrame, path: Path) -> Path:
     """The fraction of replicates surviving a disturbance against its magnitude, one panel per
     test and one line per condition (a step down at each replicate's largest survived value)."""
-    plt = _plt()
     curves = survival_curves(table)
     units = dict(zip(table["test"], table["unit"], strict=False))
-    fig, axes = plt.subplots(1, len(curves), figsize=(3.2 * len(curves), 3.2), squeeze=False)
+    fig, axes = subplots(1, len(curves), figsize=(3.2 * len(curves), 3.2), squeeze=False)
     for ax, (test, by_cond) in zip(axes[0], curves.items(), strict=True):
         for cond, (x, frac) in by_cond.items():
             xs = np.concatenate([[0.0], np.repeat(x, 2)])
@@ -386,6 +334,4 @@ def survival_figure(table: pd.DataFrame, path: Path) -> Path:
         ax.set_ylabel("fraction surviving")
         ax.set_ylim(-0.03, 1.03)
         ax.legend(fontsize=7)
-    fig.suptitle("largest disturbance survived, over the replicates", fontsize=10)
-    fig.tight_layout()
-    return _save(fig, path)
+    return finish(fig, path, "largest disturbance survived, over the replicates")
