@@ -233,3 +233,97 @@ def test_bad_model_range_on_the_command_line(tmp_path):
     assert proc.returncode == 2
     assert proc.stderr == "error: replicates.model.link_mass: must be < 1, got 1.2\n"
     assert not out.exists()
+
+
+def test_the_geometry_draws_left_the_earlier_factors_as_they_were():
+    """The geometry and zero offsets are drawn after the earlier factors: a replicate's COM,
+    masses, pads, servo, friction and FSR noise are those of the first 20 unit draws of its
+    generator, as before the new factors existed."""
+    from hsrwalk.experiment.replicates import unit_draws
+
+    m = MODEL.spread
+    for r in replicates(MODEL)[1:]:
+        t = unit_draws(m, np.random.default_rng([MODEL.seed, r.number]), 20)
+        assert (r.com_dx, r.com_dy) == (m.com_offset * t[0], m.com_offset * t[1])
+        assert r.model.pad_stiffness == 1.0 + m.pad_stiffness * t[2]
+        assert r.model.mass_scale == tuple(1.0 + m.link_mass * v for v in t[7:20])
+
+
+def test_geometry_and_zero_offsets_are_drawn_within_their_ranges(walk):
+    """Each length within its half-width (2 mm legs, hips and ankle; 5 mm sole), 12 zero offsets
+    within 0.5 deg; the drawn robot carries them, its height changed by the legs' change (the
+    torso keeps its own), and the draws table reports them."""
+    spec = ReplicateSpec(n=60, kind="model")
+    half = (0.002, 0.002, 0.002, 0.002, 0.005, 0.005)
+    for r in replicates(spec)[1:]:
+        assert all(abs(g) <= h for g, h in zip(r.model.geometry, half, strict=True))
+        assert len(r.model.joint_offsets) == 12
+        assert max(abs(v) for v in r.model.joint_offsets) <= 0.0087266
+    r = replicates(spec)[3]
+    nominal, drawn = walk.robot, perturbed(walk, r).robot
+    assert drawn.legs.thigh_length == nominal.legs.thigh_length + r.model.geometry[0]
+    assert drawn.legs.foot.width == nominal.legs.foot.width + r.model.geometry[5]
+    assert drawn.torso_height == pytest.approx(nominal.torso_height, abs=1e-15)
+    assert drawn.joint_zero_offsets == r.model.joint_offsets
+    row = draws_table([r], nominal).iloc[0]
+    assert row["hip_spacing_dm"] == r.model.geometry[2] and row["controller"] == "nominal"
+
+
+def test_a_zero_offset_turns_the_joint_zero():
+    """The URDF of a robot with encoder zero offsets is the nominal robot's with each joint's
+    angle shifted: its soles at angles q are the nominal's at q + offsets (pinocchio, to 1e-12)."""
+    from hsrwalk.robot.model import RobotModel
+    from hsrwalk.spec import load_robot
+
+    from .conftest import ROBOT_YAML
+
+    nominal = load_robot(ROBOT_YAML)
+    offsets = tuple(0.001 * (i + 1) * (-1) ** i for i in range(12))
+    turned = nominal.model_copy(update={"joint_zero_offsets": offsets})
+    a, b = RobotModel(turned), RobotModel(nominal)
+    q = np.array([0.05, -0.02, -0.4, 0.8, -0.4, 0.02] * 2)
+    for side in ("left", "right"):
+        pa, ra = a.sole_pose(q, side)
+        pb, rb = b.sole_pose(q + np.array(offsets), side)
+        np.testing.assert_allclose(pa, pb, atol=1e-12)
+        np.testing.assert_allclose(ra, rb, atol=1e-12)
+    with pytest.raises(ValueError, match="joint_zero_offsets must hold 0 or 12 offsets, got 3"):
+        type(nominal).model_validate({**nominal.model_dump(), "joint_zero_offsets": (0.0,) * 3})
+
+
+@pytest.mark.parametrize("engine", ["pybullet", "mujoco"])
+def test_the_controller_keeps_the_nominal_model(walk, engine):
+    """A model replicate's plant is the draw, its controller the nominal robot: the engine's
+    mass is the drawn robot's, the IK's spec and COM model the nominal's; with
+    ``controller_model: drawn`` the IK is the draw's (the behaviour before the two were apart)."""
+    from hsrwalk.robot.model import RobotModel
+    from hsrwalk.sim.engines.world import make_world
+
+    sim = SimSpec(engine=engine)
+    for controller in ("nominal", "drawn"):
+        spec = ReplicateSpec(n=3, kind="model", seed=5, controller_model=controller)
+        w = perturbed(walk, replicate(spec, 2))
+        assert (w.controller_robot is None) == (controller == "drawn")
+        with make_world(w.robot, sim, controller=w.controller_robot) as world:
+            believed = walk.robot if controller == "nominal" else w.robot
+            assert world.robot_spec == w.robot and world.controller_spec == believed
+            assert world.mass == pytest.approx(w.robot.mass, rel=1e-9)
+            assert world.ik.spec == believed and w.robot.mass != walk.robot.mass
+            q = world.nominal.q
+            np.testing.assert_allclose(
+                world.ik.model.com_local(q), RobotModel(believed).com_local(q), atol=1e-15
+            )
+            # the plant stands on its own soles: its lower sole at z = 0 in the stance
+            low = min(world.model.sole_pose(q, s)[0][2] for s in ("left", "right"))
+            assert world.stance[2] + low == pytest.approx(0.0, abs=1e-12)
+
+
+def test_the_controller_model_needs_model_replicates():
+    """controller_model: drawn on micro-perturbed replicates is refused in one line."""
+    with pytest.raises(SpecError) as err:
+        validate(
+            ReplicateSpec, {"kind": "seeded", "controller_model": "drawn"}, prefix="replicates"
+        )
+    assert str(err.value) == (
+        "replicates: controller_model: only model replicates draw a robot, got kind 'seeded'"
+    )

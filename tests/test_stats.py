@@ -69,6 +69,55 @@ def test_verdicts(low, high, side, expected):
     assert verdict(Interval((low + high) / 2, low, high, 8, math.nan), side) == expected
 
 
+@pytest.mark.parametrize(
+    ("low", "high", "side", "expected"),
+    [
+        (1.005, 1.015, ">", "no material effect"),  # inside [1/1.02, 1.02], though it excludes 1
+        (0.985, 1.015, "<", "no material effect"),
+        (0.99, 1.05, ">", "inconclusive"),  # contains 1, leaves the band
+        (1.01, 1.05, ">", "small effect"),  # excludes 1, reaches into the band
+        (0.95, 0.99, "<", "small effect"),
+        (1.021, 1.05, ">", "reproduced"),  # beyond the band on the paper's side
+        (1.021, 1.05, "<", "contradicted"),
+        (0.95, 0.97, "<", "reproduced"),  # 0.97 < 1/1.02 = 0.98039
+        (0.95, 0.981, "<", "small effect"),  # 0.981 > 1/1.02
+    ],
+)
+def test_margin_verdicts(low, high, side, expected):
+    """With the default margin m = 0.02: no material effect inside the band [1/(1+m), 1+m],
+    small effect when 1 is excluded but not the band, reproduced or contradicted beyond it."""
+    assert verdict(Interval((low + high) / 2, low, high, 16, math.nan), side) == expected
+
+
+def test_a_zero_width_interval_gives_no_verdict():
+    """Identical replicates (an interval that is a point), an interval narrower than min_spread
+    (1e-4 of the ratio: MuJoCo's micro-perturbed walks differ by ~1e-6) and a single pair are
+    "no spread", however far from 1; with min_spread 0 and margin 0 the plain test of 1 returns."""
+    point = ratio_interval([2.0] * 8, [1.0] * 8)
+    assert (point.low, point.high) == (2.0, 2.0) and verdict(point, ">") == "no spread"
+    narrow = Interval(1.5, 1.5 - 1e-5, 1.5 + 1e-5, 8, math.nan)
+    assert (
+        verdict(narrow, ">") == "no spread"
+        and verdict(narrow, ">", min_spread=1e-6) == "reproduced"
+    )
+    assert verdict(ratio_interval([3.0], [1.0]), ">") == "no spread"
+    assert verdict(point, ">", margin=0.0, min_spread=0.0) == "reproduced"
+    assert verdict(Interval(1.01, 1.005, 1.015, 8, math.nan), ">", margin=0.0) == "reproduced"
+
+
+@given(st.floats(0.2, 5.0), st.floats(1e-3, 0.5), st.sampled_from([">", "<"]), st.floats(0.0, 0.2))
+def test_verdicts_partition_by_the_band(centre, rel, side, margin):
+    """Every interval with spread gets exactly one verdict, and a claimed effect (reproduced or
+    contradicted) always lies wholly beyond the band: a verdict can come out either way."""
+    iv = Interval(centre, centre * (1 - rel), centre * (1 + rel), 8, math.nan)
+    v = verdict(iv, side, margin=margin)
+    if v in ("reproduced", "contradicted"):
+        assert iv.low > 1 + margin or iv.high < 1 / (1 + margin)
+    if v == "no material effect":
+        assert 1 / (1 + margin) <= iv.low and iv.high <= 1 + margin
+    assert v != "no spread" and v != "no data"
+
+
 def test_no_data():
     """No pairs: no verdict."""
     assert verdict(ratio_interval([], []), ">") == "no data"

@@ -27,6 +27,8 @@ from hsrwalk.errors import ArgumentError
 if TYPE_CHECKING:
     import pandas as pd
 
+    from hsrwalk.spec.experiment import ExperimentSpec
+
 ExperimentArg = Annotated[
     Path | None, typer.Argument(help="Experiment spec (default experiments/paper.yaml).")
 ]
@@ -89,23 +91,27 @@ def run_experiment_cmd(
         resumable(f"hsrwalk run-experiment ... --out {target}"),
     ):
         table = run_experiment(spec, target, progress=shown, force=force)
-    _print_experiment(target, table, spec.replicates.seed)
+    _print_experiment(target, table, spec)
 
 
-def _print_experiment(target: Path, table: pd.DataFrame, seed: int) -> None:
+def _print_experiment(target: Path, table: pd.DataFrame, spec: ExperimentSpec) -> None:
     """Print an experiment's means, findings and (if any) robustness tables."""
     from hsrwalk.experiment.findings import findings
-    from hsrwalk.report.report import means, model_sensitivity, phase_means
+    from hsrwalk.report.report import means, model_sensitivity, phase_means, spread_note
     from hsrwalk.report.tables import print_report
 
-    sens = model_sensitivity(target, table)
-    print_report(means(table, seed), findings(table, seed), sens, phase_means(table))
+    seed, sens = spec.replicates.seed, model_sensitivity(target, table)
+    found = findings(table, seed, spec.findings)
+    print_report(means(table, seed), found, sens, phase_means(table))
+    note = spread_note(found["verdict"], spec.replicates.kind)
+    if note:
+        typer.echo(note)
     if (target / "robustness.csv").exists():
-        _print_robustness(target, seed)
+        _print_robustness(target, spec)
     typer.echo(f"run directory: {target}   (next: hsrwalk report {target})")
 
 
-def _print_robustness(run_dir: Path, seed: int) -> None:
+def _print_robustness(run_dir: Path, spec: ExperimentSpec) -> None:
     """Print the robustness protocol's tables (80 columns at most)."""
     import pandas as pd
 
@@ -113,7 +119,8 @@ def _print_robustness(run_dir: Path, seed: int) -> None:
     from hsrwalk.report.tables import print_tables, robustness_tables
 
     table = pd.read_csv(run_dir / "robustness.csv")
-    found = robustness_findings(table, seed)
+    seed = spec.replicates.seed
+    found = robustness_findings(table, seed, spec.findings)
     print_tables(robustness_tables(robustness_summary(table, seed), found), width=80)
 
 

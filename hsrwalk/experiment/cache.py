@@ -18,7 +18,8 @@ from hsrwalk.spec.walk import WalkSpec
 
 def walk_key(spec: WalkSpec, kind: str) -> str:
     """A stable key of a walk (spec JSON plus ``kind``); an undisturbed walk's leaves out its
-    ``disturbances`` (its key is what it was before walks could be disturbed)."""
+    ``disturbances`` (its key is what it was before walks could be disturbed; fields added since,
+    such as ``controller_robot``, leave the dump when they hold their default)."""
     plain = {"disturbances"} if spec.disturbances.none else None
     payload = spec.model_dump_json(exclude=plain) + "|" + kind
     return hashlib.sha256(payload.encode()).hexdigest()[:20]

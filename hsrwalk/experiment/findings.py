@@ -17,6 +17,7 @@ import numpy as np
 import pandas as pd
 
 from hsrwalk.paper import PAPER
+from hsrwalk.spec.experiment import FindingsSpec
 from hsrwalk.stats import mean_interval, ratio_interval, verdict
 
 #: Metrics summarised per condition (the maximum step is the replicates' own, from the search).
@@ -25,6 +26,10 @@ SUMMARY_COLUMNS = ("protocol", "condition", "metric", "n", "mean", "std", "ci_lo
 FINDING_COLUMNS = (
     "finding", "protocol", "paper_ratio", "ratio", "ci_low", "ci_high", "verdict", "n",
 )  # fmt: skip
+
+
+#: The verdict rule of a call given none (the spec's defaults).
+DEFAULT_RULE = FindingsSpec()
 
 
 class Finding(NamedTuple):
@@ -112,9 +117,9 @@ def _protocols(table: pd.DataFrame, f: Finding) -> list[tuple[str, str]]:
             if p in here]  # fmt: skip
 
 
-def findings(table: pd.DataFrame, seed: int = 0) -> pd.DataFrame:
+def findings(table: pd.DataFrame, seed: int = 0, rule: FindingsSpec = DEFAULT_RULE) -> pd.DataFrame:
     """Every finding of :data:`FINDINGS` per protocol: the paired ratio of means, its interval and
-    verdict (the maximum step once, as protocol ``search``)."""
+    verdict under ``rule`` (margin and spread; the maximum step once, as protocol ``search``)."""
     rows = []
     for f in FINDINGS:
         for protocol, shown in _protocols(table, f):
@@ -122,7 +127,7 @@ def findings(table: pd.DataFrame, seed: int = 0) -> pd.DataFrame:
             rows.append(
                 {"finding": f.name, "protocol": shown,
                  "paper_ratio": f.paper, "ratio": iv.value, "ci_low": iv.low, "ci_high": iv.high,
-                 "verdict": verdict(iv, f.side), "n": iv.n}
+                 "verdict": verdict(iv, f.side, rule.margin, rule.min_spread), "n": iv.n}
             )  # fmt: skip
     return pd.DataFrame(rows, columns=list(FINDING_COLUMNS))
 
@@ -132,9 +137,15 @@ def findings(table: pd.DataFrame, seed: int = 0) -> pd.DataFrame:
 #: change and their left-right difference, since 16 replicates cannot resolve 13 factors).
 FACTORS = (
     "com_dx_m", "com_dy_m", "mass_total_kg", "mass_left_minus_right_kg", "pad_stiffness",
-    "pad_damping", "servo_gain", "friction", "fsr_noise_N",
+    "pad_damping", "servo_gain", "friction", "fsr_noise_N", "thigh_length_dm", "shank_length_dm",
+    "hip_spacing_dm", "ankle_height_dm", "foot_length_dm", "foot_width_dm",
+    "joint_offset_rms_rad",
 )  # fmt: skip
-SENSITIVITY_COLUMNS = ("finding", "protocol", "factor", "r", "share", "ratio_sd", "n")
+SENSITIVITY_COLUMNS = (
+    "finding", "protocol", "factor", "r", "share", "p", "exploratory", "ratio_sd", "n",
+)  # fmt: skip
+#: Permutations of the test of each share, and the level below which a share is not exploratory.
+PERMUTATIONS, LEVEL = 4999, 0.05
 
 
 def sensitivity(table: pd.DataFrame, draws: pd.DataFrame) -> pd.DataFrame:
@@ -143,7 +154,9 @@ def sensitivity(table: pd.DataFrame, draws: pd.DataFrame) -> pd.DataFrame:
     Per finding and protocol, each pair's ratio (num / den of one perturbation and replicate) is
     regressed on each factor of :data:`FACTORS` alone; ``share`` is that regression's R^2 (the
     squared correlation ``r``), the fraction of the ratio's variance the factor explains to first
-    order. The factors are drawn independently, so the shares estimate first-order (linear) Sobol
+    order; ``p`` is a permutation test's p-value of that share (the ratios shuffled over the
+    replicates, :data:`PERMUTATIONS` times, seeded), and a share is ``exploratory`` unless
+    ``p < 0.05`` (at 16 pairs a share of 1 / 15 arises by chance alone). The factors are drawn independently, so the shares estimate first-order (linear) Sobol
     indices; with n pairs an irrelevant factor's share is about 1 / (n - 1) by chance alone. A
     factor that was not drawn (no spread), or a ratio without spread, has share NaN.
 
@@ -161,11 +174,13 @@ def sensitivity(table: pd.DataFrame, draws: pd.DataFrame) -> pd.DataFrame:
             a, b = _paired(table, protocol, f)
             ratio = (a / b).replace([math.inf, -math.inf], math.nan).dropna()
             x = by_rep.reindex(ratio.index.get_level_values("replicate"))
-            for factor in FACTORS:
-                r = _correlation(x[factor].to_numpy(float), ratio.to_numpy(float))
+            for factor in (c for c in FACTORS if c in x.columns):
+                xs, ys = x[factor].to_numpy(float), ratio.to_numpy(float)
+                r, pv = _correlation(xs, ys), permutation_p(xs, ys)
                 rows.append(
                     {"finding": f.name, "protocol": shown, "factor": factor, "r": r,
-                     "share": r * r, "ratio_sd": float(ratio.std(ddof=1)), "n": len(ratio)}
+                     "share": r * r, "p": pv, "exploratory": not pv < LEVEL,
+                     "ratio_sd": float(ratio.std(ddof=1)), "n": len(ratio)}
                 )  # fmt: skip
     return pd.DataFrame(rows, columns=list(SENSITIVITY_COLUMNS))
 
@@ -175,3 +190,18 @@ def _correlation(x: np.ndarray, y: np.ndarray) -> float:
     if len(x) < 3 or np.ptp(x) == 0 or np.ptp(y) == 0:
         return math.nan
     return float(np.corrcoef(x, y)[0, 1])
+
+
+def permutation_p(x: np.ndarray, y: np.ndarray, seed: int = 0) -> float:
+    """The permutation test's p-value of |r(x, y)|: the share of :data:`PERMUTATIONS` shuffles
+    of ``y`` whose |r| is at least the observed one, counting the observed (so p > 0); NaN when
+    the correlation is undefined."""
+    r = _correlation(x, y)
+    if math.isnan(r):
+        return math.nan
+    rng = np.random.default_rng(seed)
+    xc = (x - x.mean()) / np.linalg.norm(x - x.mean())
+    perms = np.array([rng.permutation(y) for _ in range(PERMUTATIONS)])
+    yc = perms - perms.mean(axis=1, keepdims=True)
+    rs = np.abs(yc @ xc) / np.linalg.norm(yc, axis=1)
+    return float((1 + np.sum(rs >= abs(r) - 1e-12)) / (PERMUTATIONS + 1))

@@ -16,7 +16,7 @@ from scipy import special
 
 from hsrwalk.spec.imported import ImportedRobotSpec
 from hsrwalk.spec.replicate import ModelSpread, ReplicateSpec
-from hsrwalk.spec.robot import LegLinkMasses, RobotSpec
+from hsrwalk.spec.robot import LegLinkMasses, LegSpec, RobotSpec
 from hsrwalk.spec.sim import SimSpec
 from hsrwalk.spec.walk import WalkSpec
 
@@ -26,6 +26,13 @@ N_JOINTS = 12
 LEG_LINKS: tuple[str, ...] = tuple(LegLinkMasses.model_fields)
 #: Every link whose mass a model replicate draws, in the order of :attr:`ModelDraw.mass_scale`.
 MASS_LINKS: tuple[str, ...] = ("torso", *(f"{s}_{k}" for s in "lr" for k in LEG_LINKS))
+#: The drawn lengths, in the order of :attr:`ModelDraw.geometry`: (ModelSpread field, where in
+#: the robot spec's ``legs`` it goes).
+GEOMETRY: tuple[tuple[str, str], ...] = (
+    ("thigh_length", "thigh_length"), ("shank_length", "shank_length"),
+    ("hip_spacing", "hip_spacing"), ("ankle_height", "ankle_height"),
+    ("foot_length", "foot.length"), ("foot_width", "foot.width"),
+)  # fmt: skip
 #: A truncated normal draw is N(0, 1) cut at +-this many standard deviations (then halved).
 NORMAL_CUT = 2.0
 
@@ -40,6 +47,9 @@ class ModelDraw(NamedTuple):
         servo_gain: Factor of the position-servo gain Kp [1].
         friction: Factor of the floor friction coefficient [1].
         fsr_noise: FSR noise added to the spec's, per reading [N].
+        geometry: Changes of :data:`GEOMETRY` (thigh, shank, hip spacing, ankle height, sole
+            length and width) [m].
+        joint_offsets: The 12 joints' encoder zero offsets, URDF order [rad].
     """
 
     mass_scale: tuple[float, ...]
@@ -48,6 +58,8 @@ class ModelDraw(NamedTuple):
     servo_gain: float
     friction: float
     fsr_noise: float
+    geometry: tuple[float, ...] = (0.0,) * 6
+    joint_offsets: tuple[float, ...] = ()
 
 
 class Replicate(NamedTuple):
@@ -59,6 +71,8 @@ class Replicate(NamedTuple):
         com_dy: Torso COM lateral offset [m].
         posture: Initial joint-angle offsets [rad], empty for none.
         model: The drawn robot and world of a model replicate, None for the others.
+        controller: What a model replicate's controller believes: ``"nominal"`` (the nominal
+            robot) or ``"drawn"`` (the draw; see :attr:`ReplicateSpec.controller_model`).
     """
 
     number: int
@@ -66,6 +80,7 @@ class Replicate(NamedTuple):
     com_dy: float
     posture: tuple[float, ...]
     model: ModelDraw | None = None
+    controller: str = "nominal"
 
 
 def unit_draws(spread: ModelSpread, rng: np.random.Generator, n: int) -> np.ndarray:
@@ -84,17 +99,21 @@ def unit_draws(spread: ModelSpread, rng: np.random.Generator, n: int) -> np.ndar
 def model_replicate(spec: ReplicateSpec, i: int) -> Replicate:
     """Model replicate ``i >= 1`` of ``spec``: every factor drawn, seeded by (seed, i)."""
     m = spec.spread
-    t = unit_draws(m, np.random.default_rng([spec.seed, i]), 7 + len(MASS_LINKS))
+    first = 7 + len(MASS_LINKS)  # the factors drawn before the geometry existed come first
+    t = unit_draws(m, np.random.default_rng([spec.seed, i]), first + len(GEOMETRY) + N_JOINTS)
     dx, dy, k, c, kp, mu, noise = (float(v) for v in t[:7])
+    geo = t[first : first + len(GEOMETRY)]
     draw = ModelDraw(
-        mass_scale=tuple(float(1.0 + m.link_mass * v) for v in t[7:]),
+        mass_scale=tuple(float(1.0 + m.link_mass * v) for v in t[7:first]),
         pad_stiffness=1.0 + m.pad_stiffness * k,
         pad_damping=1.0 + m.pad_damping * c,
         servo_gain=1.0 + m.servo_gain * kp,
         friction=1.0 + m.friction * mu,
         fsr_noise=m.fsr_noise * abs(noise),
+        geometry=tuple(float(getattr(m, f) * v) for (f, _), v in zip(GEOMETRY, geo, strict=True)),
+        joint_offsets=tuple(float(m.joint_offset * v) for v in t[first + len(GEOMETRY) :]),
     )
-    return Replicate(i, m.com_offset * dx, m.com_offset * dy, (), draw)
+    return Replicate(i, m.com_offset * dx, m.com_offset * dy, (), draw, spec.controller_model)
 
 
 def replicate(spec: ReplicateSpec, i: int) -> Replicate:
@@ -118,10 +137,15 @@ def replicates(spec: ReplicateSpec) -> list[Replicate]:
 
 def perturbed(walk: WalkSpec, r: Replicate) -> WalkSpec:
     """``walk`` with replicate ``r`` applied: its torso COM and posture offsets, and a model
-    replicate's drawn robot and world (:func:`drawn_robot`, :func:`drawn_sim`)."""
+    replicate's drawn robot and world (:func:`drawn_robot`, :func:`drawn_sim`).
+
+    A model replicate's drawn robot is the plant; with ``r.controller`` ``"nominal"`` the
+    controller keeps ``walk``'s robot (``controller_robot``), with ``"drawn"`` it believes the draw.
+    """
     if r.number == 0:
         return walk
     robot = walk.robot
+    believed = walk.robot if r.model is not None and r.controller == "nominal" else None
     if (
         r.model is not None
     ):  # a parametric robot's (the spec refuses model draws of an imported one)
@@ -130,8 +154,11 @@ def perturbed(walk: WalkSpec, r: Replicate) -> WalkSpec:
     robot = shifted(robot, r.com_dx, r.com_dy)
     sim = walk.sim if r.model is None else drawn_sim(walk, r.model)
     return walk.model_copy(
-        update={"robot": robot, "sim": sim, "posture_offsets": r.posture, "replicate": r.number}
-    )
+        update={
+            "robot": robot, "controller_robot": believed, "sim": sim,
+            "posture_offsets": r.posture, "replicate": r.number,
+        }
+    )  # fmt: skip
 
 
 def shifted(
@@ -155,13 +182,33 @@ def link_masses(robot: RobotSpec) -> tuple[float, ...]:
 
 
 def drawn_robot(robot: RobotSpec, d: ModelDraw) -> RobotSpec:
-    """``robot`` with each link's mass scaled by the draw; the total mass is the scaled links'
-    sum (the torso mass, derived from it, is then the scaled torso)."""
+    """``robot`` with each link's mass scaled by the draw (the total mass is the scaled links'
+    sum, so the torso mass derived from it is the scaled torso), its leg and sole lengths changed
+    by the draw (the height by the legs' change, so the torso keeps its own) and its joints'
+    encoder zeros offset."""
     scaled = dict(zip(MASS_LINKS, np.multiply(link_masses(robot), d.mass_scale), strict=True))
     left, right = (LegLinkMasses(**{k: float(scaled[f"{s}_{k}"]) for k in LEG_LINKS}) for s in "lr")
     legs = robot.legs.model_copy(update={"masses": left, "right_masses": right})
     mass = float(scaled["torso"]) + left.total() + right.total()
-    return robot.model_copy(update={"legs": legs, "mass": mass})
+    legs, height = _drawn_lengths(legs, d.geometry), robot.height
+    height += (legs.thigh_length + legs.shank_length + legs.ankle_height) - robot.leg_length
+    update = {"legs": legs, "mass": mass, "height": height}
+    if any(d.joint_offsets):
+        update["joint_zero_offsets"] = d.joint_offsets
+    return robot.model_copy(update=update)
+
+
+def _drawn_lengths(legs: LegSpec, geometry: tuple[float, ...]) -> LegSpec:
+    """``legs`` with each length of :data:`GEOMETRY` changed by the drawn amount [m]."""
+    foot = legs.foot
+    changes: dict[str, float] = {}
+    for (_, where), delta in zip(GEOMETRY, geometry, strict=True):
+        if where.startswith("foot."):
+            name = where.split(".")[1]
+            foot = foot.model_copy(update={name: getattr(foot, name) + delta})
+        else:
+            changes[where] = getattr(legs, where) + delta
+    return legs.model_copy(update={**changes, "foot": foot})
 
 
 def drawn_sim(walk: WalkSpec, d: ModelDraw) -> SimSpec:
@@ -192,6 +239,7 @@ def drawn_sim(walk: WalkSpec, d: ModelDraw) -> SimSpec:
 DRAW_COLUMNS = (
     "replicate", "com_dx_m", "com_dy_m", "mass_total_kg", "mass_left_minus_right_kg",
     "pad_stiffness", "pad_damping", "servo_gain", "friction", "fsr_noise_N",
+    *(f"{name}_dm" for name, _ in GEOMETRY), "joint_offset_rms_rad", "controller",
 )  # fmt: skip
 
 
@@ -213,6 +261,10 @@ def draws_table(reps: list[Replicate], robot: RobotSpec) -> pd.DataFrame:
              "mass_left_minus_right_kg": float(delta[1:1 + half].sum() - delta[1 + half:].sum()),
              "pad_stiffness": d.pad_stiffness, "pad_damping": d.pad_damping,
              "servo_gain": d.servo_gain, "friction": d.friction, "fsr_noise_N": d.fsr_noise,
+             **{f"{name}_dm": g for (name, _), g in zip(GEOMETRY, d.geometry, strict=True)},
+             "joint_offset_rms_rad": float(np.sqrt(np.mean(np.square(d.joint_offsets))))
+             if d.joint_offsets else 0.0,
+             "controller": r.controller if r.model is not None else "same",
              **{f"mass_{k}": s for k, s in zip(MASS_LINKS, d.mass_scale, strict=True)}}
         )  # fmt: skip
     return pd.DataFrame(rows)

@@ -24,12 +24,13 @@ from typing import Any
 
 import pandas as pd
 
+from hsrwalk.experiment.findings import DEFAULT_RULE
 from hsrwalk.experiment.max_step import GridSearch, ReplicatedSearch, worked
 from hsrwalk.gait.tape import PatternRecorder
 from hsrwalk.io import atomic_write
 from hsrwalk.progress import SILENT, Progress
 from hsrwalk.sim.walk.setup import make_pattern, max_samples
-from hsrwalk.spec.experiment import ExperimentSpec
+from hsrwalk.spec.experiment import ExperimentSpec, FindingsSpec
 from hsrwalk.spec.robustness import RobustnessSpec, RobustnessTest
 from hsrwalk.spec.walk import WalkSpec
 from hsrwalk.stats import mean_interval, ratio_interval, verdict
@@ -181,9 +182,11 @@ def _monotone_share(t: pd.DataFrame, conditions: tuple[str, str]) -> float:
     return float(rows["monotone"].mean()) if len(rows) else math.nan
 
 
-def robustness_findings(table: pd.DataFrame, seed: int = 0) -> pd.DataFrame:
-    """Per test, the ratios of :data:`COMPARISONS` with paired intervals, verdicts (the claim:
-    the ratio is above 1) and their precision."""
+def robustness_findings(
+    table: pd.DataFrame, seed: int = 0, rule: FindingsSpec = DEFAULT_RULE
+) -> pd.DataFrame:
+    """Per test, the ratios of :data:`COMPARISONS` with paired intervals, verdicts under ``rule``
+    (the claim: the ratio is above 1) and their precision."""
     rows = []
     for test, t in table.groupby("test", sort=False):
         for num, den in COMPARISONS:
@@ -193,14 +196,16 @@ def robustness_findings(table: pd.DataFrame, seed: int = 0) -> pd.DataFrame:
             rows.append(
                 {"finding": f"max {test} {num}/{den} > 1", "test": test, "ratio": iv.value,
                  "ci_low": iv.low, "ci_high": iv.high, "half_width": half,
-                 "verdict": verdict(iv, ">"), "precise": why == "",
+                 "verdict": verdict(iv, ">", rule.margin, rule.min_spread), "precise": why == "",
                  "reason": why,
                  "monotone": _monotone_share(t, (num, den)), "n": iv.n}
             )  # fmt: skip
     return pd.DataFrame(rows, columns=list(FINDING_COLUMNS))
 
 
-def write_robustness(out: Path, table: pd.DataFrame, seed: int = 0) -> dict[str, Any]:
+def write_robustness(
+    out: Path, table: pd.DataFrame, seed: int = 0, rule: FindingsSpec = DEFAULT_RULE
+) -> dict[str, Any]:
     """Write robustness.csv, robustness_summary.csv and robustness_findings.csv (atomically).
 
     Returns:
@@ -209,7 +214,7 @@ def write_robustness(out: Path, table: pd.DataFrame, seed: int = 0) -> dict[str,
     tables = {
         "robustness": table,
         "robustness_summary": robustness_summary(table, seed),
-        "robustness_findings": robustness_findings(table, seed),
+        "robustness_findings": robustness_findings(table, seed, rule),
     }
     for stem, frame in tables.items():
         _write_csv(out / f"{stem}.csv", frame)

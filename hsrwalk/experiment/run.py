@@ -312,7 +312,7 @@ def run_robustness(
         lambda m: survives(m, planned),
     )
     table = robustness_table(rob, searches)
-    write_robustness(out, table, spec.replicates.seed)
+    write_robustness(out, table, spec.replicates.seed, spec.findings)
     return table
 
 
@@ -447,7 +447,7 @@ def write_results(
     atomic_write(out / "results.csv", lambda tmp: table.to_csv(tmp, index=False))
     atomic_write(out / "results.parquet", lambda tmp: table.to_parquet(tmp, index=False))
     seed = spec.replicates.seed
-    s, f = summary(table, seed), findings(table, seed)
+    s, f = summary(table, seed), findings(table, seed, spec.findings)
     atomic_write(out / "summary.csv", lambda tmp: s.to_csv(tmp, index=False))
     atomic_write(out / "findings.csv", lambda tmp: f.to_csv(tmp, index=False))
     draws = draws_table(replicates(spec.replicates), robot_spec(spec.robot))

@@ -19,7 +19,7 @@ from hsrwalk.report import figures
 from hsrwalk.report.tables import main_factors, sensitivity_wide
 from hsrwalk.robot.inputs import robot_spec
 from hsrwalk.spec.base import load_yaml, validate
-from hsrwalk.spec.experiment import ExperimentSpec
+from hsrwalk.spec.experiment import ExperimentSpec, FindingsSpec
 
 REQUIRED = (
     "perturbation", "replicate", "condition", "protocol", "step_length_cm", "f_N",
@@ -94,6 +94,34 @@ def markdown_table(df: pd.DataFrame, floatfmt: str = ".3f") -> str:
     return "\n".join(lines)
 
 
+def run_rule(run_dir: Path) -> FindingsSpec:
+    """The verdict rule of a run (its spec's ``findings``; the defaults without a resolved spec)."""
+    spec = run_spec(run_dir)
+    return spec.findings if spec is not None else FindingsSpec()
+
+
+#: What the verdicts mean (the report's and the CLI's legend).
+VERDICTS = (
+    "Verdicts (margin m, `findings.margin`): `reproduced` when the interval lies beyond "
+    "[1/(1+m), 1+m] on the paper's side of 1, `contradicted` beyond it on the other side, "
+    "`small effect` when it excludes 1 but reaches into that band, `no material effect` when it "
+    "lies inside the band, `inconclusive` when it contains 1; `no spread`: the replicates did not "
+    "vary the outcome (an interval narrower than `findings.min_spread` of the ratio), no verdict."
+)
+
+
+def spread_note(verdicts: pd.Series, kind: str | None) -> str:
+    """Which replicate kind would give the "no spread" findings an interval ("" if none)."""
+    if not (verdicts == "no spread").any():
+        return ""
+    if kind == "model":
+        return ("`no spread` here: the drawn robots do not vary these outcomes; more replicates or "
+                "wider model ranges (`replicates.model`) would show whether anything does.")  # fmt: skip
+    return (f"`no spread` here: the {kind or 'micro-perturbed'} replicates do not vary these "
+            "outcomes (a walk that is not chaotic moves by about 1e-6 under 1 um perturbations); "
+            "model replicates (`replicates.kind: model`) would give an interval.")  # fmt: skip
+
+
 def run_seed(run_dir: Path) -> int:
     """The seed of a run's intervals (its replicates' seed; 0 without a resolved spec)."""
     spec = run_spec(run_dir)
@@ -121,7 +149,7 @@ def make_report(run_dir: Path, history: Path | None = None) -> dict[str, object]
     model replicates, ``sensitivity.csv``; returns them and the results table."""
     table = load_results(run_dir)
     seed = run_seed(run_dir)
-    m, f = means(table, seed), findings(table, seed)
+    m, f = means(table, seed), findings(table, seed, run_rule(run_dir))
     atomic_write(run_dir / "report.csv", lambda tmp: m.to_csv(tmp, index=False))
     atomic_write(run_dir / "findings.csv", lambda tmp: f.to_csv(tmp, index=False))
     sens = model_sensitivity(run_dir, table)
@@ -157,13 +185,18 @@ def robustness_section(run_dir: Path) -> tuple[str, Path] | None:
             "",
             markdown_table(robustness_summary(table, seed), ".4f"),
             "",
-            markdown_table(robustness_findings(table, seed)),
+            markdown_table(robustness_findings(table, seed, run_rule(run_dir))),
             "",
             f"![{fig.stem}](figures/{fig.name})",
             "",
         ]
     )
     return text, fig
+
+
+def _kind(run_dir: Path) -> str | None:
+    spec = run_spec(run_dir)
+    return spec.replicates.kind if spec is not None else None
 
 
 def _sensitivity_markdown(sens: pd.DataFrame | None) -> list[str]:
@@ -175,7 +208,8 @@ def _sensitivity_markdown(sens: pd.DataFrame | None) -> list[str]:
         "",
         "Per finding, the standard deviation of the pairs' ratios over the model replicates and "
         "the share of its variance each drawn factor explains alone (R^2 of the ratio regressed "
-        "on the factor: a first-order sensitivity; about 1 / (n - 1) by chance alone).",
+        "on the factor: a first-order sensitivity; about 1 / (n - 1) by chance alone); "
+        "`p <factor>` is its permutation test's p-value: a share with p >= 0.05 is exploratory.",
         "",
         markdown_table(sensitivity_wide(sens), ".3f"),
         "",
@@ -207,10 +241,11 @@ def _markdown(
             "",
             "## The paper's findings",
             "",
-            "Paired ratios of means with 95 % bootstrap intervals; `reproduced` when the interval "
-            "lies on the paper's side of 1, `contradicted` on the other, `inconclusive` across it.",
+            "Paired ratios of means with 95 % bootstrap intervals. " + VERDICTS,
             "",
             markdown_table(f),
+            "",
+            spread_note(f["verdict"], _kind(run_dir)),
             "",
             "## f by gait phase",
             "",

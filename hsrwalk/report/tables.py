@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any
 
 import pandas as pd
 
-from hsrwalk.experiment.findings import FACTORS
+from hsrwalk.experiment.findings import FACTORS, LEVEL
 
 if TYPE_CHECKING:
     from hsrwalk.cpg.analysis import CpgAnalysis
@@ -125,7 +125,8 @@ def phase_table(pm: pd.DataFrame) -> Any:
 #: Short names of the drawn factors (:data:`~hsrwalk.experiment.findings.FACTORS`) in tables.
 FACTOR_LABELS = dict(
     zip(FACTORS, ("COM x", "COM y", "mass", "mass L-R", "pad k", "pad c", "servo Kp", "friction",
-                  "FSR noise"), strict=True)
+                  "FSR noise", "thigh", "shank", "hips", "ankle h", "sole L", "sole W", "zeros"),
+        strict=True)
 )  # fmt: skip
 
 
@@ -138,27 +139,32 @@ def sensitivity_wide(sens: pd.DataFrame) -> pd.DataFrame:
     rows = []
     for (finding, protocol), g in sens.groupby(["finding", "protocol"], sort=False):
         shares = dict(zip(g["factor"], g["share"], strict=True))
+        ps = dict(zip(g["factor"], g["p"] if "p" in g else [math.nan] * len(g), strict=True))
         rows.append(
             {"finding": finding, "protocol": protocol, "n": int(g["n"].iloc[0]),
              "ratio_sd": float(g["ratio_sd"].iloc[0]),
-             **{FACTOR_LABELS[k]: shares.get(k, math.nan) for k in FACTORS}}
+             **{FACTOR_LABELS[k]: shares.get(k, math.nan) for k in FACTORS},
+             **{f"p {FACTOR_LABELS[k]}": ps.get(k, math.nan) for k in FACTORS}}
         )  # fmt: skip
     return pd.DataFrame(rows)
 
 
 def main_factors(row: pd.Series) -> str:
     """A :func:`sensitivity_wide` row in words: the ratio's sd and the factors explaining at least
-    :data:`SHARE_SHOWN` of its variance, largest first (e.g. ``sd 0.123: pad c 0.61``)."""
+    :data:`SHARE_SHOWN` of its variance, largest first (e.g. ``sd 0.123: pad c 0.61``), each
+    marked ``?`` when its permutation test does not put it below p = 0.05 (exploratory)."""
     shares = row[list(FACTOR_LABELS.values())].astype(float)
     top = shares[shares >= SHARE_SHOWN].sort_values(ascending=False)
-    named = ", ".join(f"{k} {v:.2f}" for k, v in top.items())
+    sure = {k: float(row.get(f"p {k}", math.nan)) < LEVEL for k in top.index}
+    named = ", ".join(f"{k} {v:.2f}{'' if sure[k] else '?'}" for k, v in top.items())
     return f"sd {row['ratio_sd']:.3f}: " + (named or f"none >= {SHARE_SHOWN:g}")
 
 
 def shares_table(wide: pd.DataFrame) -> Any:
     """Model replicates: per finding, the ratio's spread (sd) and the drawn factors that explain
     most of its variance (see :func:`main_factors`)."""
-    t = _table("which uncertainty matters (first-order shares of each finding's variance)",
+    t = _table("which uncertainty matters (first-order shares of each finding's variance; "
+               "?: exploratory, permutation p >= 0.05)",
                ["finding", "protocol", "n", "sd and main factors"], 2)  # fmt: skip
     for _, r in wide.iterrows():
         t.add_row(short(str(r["finding"])), str(r["protocol"]), str(r["n"]), main_factors(r))

@@ -122,7 +122,8 @@ def _leg(spec: RobotSpec, side: str, sign: float) -> list[str]:
             origin = (0.0, sign * legs.hip_spacing / 2, 0.0)
         else:
             origin = (0.0, 0.0, -offsets.get(joint, 0.0))
-        out.append(_joint(spec, f"{side}_{joint}", joint, parent, child, origin))
+        turn = _zero_offset(spec, side, joint)
+        out.append(_joint(spec, f"{side}_{joint}", joint, parent, child, origin, turn))
         out.append(f'  <link name="{child}">\n')
         if _CHILD[joint] == "foot":
             out.append(_inertial(masses.foot, sole_xyz, sole_size))
@@ -137,6 +138,14 @@ def _leg(spec: RobotSpec, side: str, sign: float) -> list[str]:
     return out
 
 
+def _zero_offset(spec: RobotSpec, side: str, joint: JointName) -> float:
+    """The encoder zero offset of ``side``'s ``joint`` [rad] (0 without offsets)."""
+    if not spec.joint_zero_offsets:
+        return 0.0
+    i = JOINT_ORDER.index(joint) + (0 if side == "l" else len(JOINT_ORDER))
+    return spec.joint_zero_offsets[i]
+
+
 def _joint(
     spec: RobotSpec,
     name: str,
@@ -144,13 +153,16 @@ def _joint(
     parent: str,
     child: str,
     origin: tuple[float, float, float],
+    turn: float = 0.0,
 ) -> str:
-    """A revolute joint element: origin [m] in the parent link, axis, limits (spec.joints)."""
+    """A revolute joint element: origin [m] in the parent link, its frame turned by ``turn`` [rad]
+    about the joint's axis (an encoder zero offset), axis, limits (spec.joints)."""
     lim = spec.joints.of(joint)
+    rpy = "0 0 0" if turn == 0.0 else " ".join(_f(turn * float(a)) for a in _AXES[joint].split())
     return (
         f'  <joint name="{name}" type="revolute">'
         f'<parent link="{parent}"/><child link="{child}"/>'
-        f'<origin xyz="{" ".join(map(_f, origin))}" rpy="0 0 0"/>'
+        f'<origin xyz="{" ".join(map(_f, origin))}" rpy="{rpy}"/>'
         f'<axis xyz="{_AXES[joint]}"/>'
         f'<limit lower="{_f(lim.lower)}" upper="{_f(lim.upper)}" '
         f'effort="{_f(lim.torque)}" velocity="{_f(lim.velocity)}"/>'

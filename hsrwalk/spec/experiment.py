@@ -18,6 +18,26 @@ from hsrwalk.spec.sim import SimSpec
 from hsrwalk.spec.walk import Condition, MetricsSpec
 
 
+class FindingsSpec(SpecModel):
+    """How a paired ratio's interval becomes a verdict (:func:`hsrwalk.stats.verdict`).
+
+    A change smaller than the margin is no effect anyone would call one: an interval wholly inside
+    [1/(1 + margin), 1 + margin] is "no material effect", one that excludes 1 but reaches into
+    that band a "small effect"; only an interval beyond the band reproduces or contradicts a
+    claim. An interval narrower than ``min_spread`` of its ratio is "no spread" (the replicates
+    could not vary the outcome) and gives no verdict.
+    """
+
+    margin: float = field(
+        "Margin of 'no material effect': ratios within [1/(1+m), 1+m]", "1", default=0.02, ge=0,
+        le=1,
+    )  # fmt: skip
+    min_spread: float = field(
+        "Relative half-width below which an interval has no spread (no verdict)", "1",
+        default=1e-4, ge=0, le=0.1,
+    )  # fmt: skip
+
+
 class MaxStepSpec(SpecModel):
     """The paper's maximum step length: raise S until the knee-stretch singularity or a fall."""
 
@@ -104,6 +124,10 @@ class ExperimentSpec(SpecModel):
         default_factory=ReplicateSpec,
     )
     metrics: MetricsSpec = field("Scoring", default_factory=MetricsSpec)
+    findings: FindingsSpec = field(
+        "How the paired ratios' intervals become verdicts (margin, spread)",
+        default_factory=FindingsSpec,
+    )
     disturbances: DisturbanceSpec = field(
         "Terrain and pushes that disturb every walk (default: flat ground, no push)",
         default_factory=DisturbanceSpec,

@@ -45,6 +45,18 @@ class ModelSpread(SpecModel):
     mass, stiffness, gain or friction reaches 0. Every factor is drawn whatever its half-width, so
     that setting one to 0 leaves the others' draws as they were.
 
+    The geometry is the reconstruction's least certain part (the paper gives the height, the mass
+    and the foot's outline, not the links; see the README's reconstructions): the thigh and
+    shank lengths, the hip spacing and the ankle height are drawn within +-2 mm each (a link
+    measured off a photograph and the published height to about 1 %), the sole's length and width
+    within +-5 mm (the foot plate's outline against its rubber pads), and each of the 12 joints'
+    encoder zero within +-0.5 deg (0.0087 rad: the zeroing of a servo horn by eye, a few encoder
+    counts of a 12-bit encoder being 0.09 deg each). A longer leg keeps the torso: the robot's
+    height grows by the legs' change. A zero offset turns the joint's zero about its axis: the
+    servo holds the commanded angle, the link sits that much beside it. These absolute
+    half-widths are drawn after the others, so that adding them left the earlier factors' draws
+    of every seed as they were.
+
     ``distribution: uniform`` (default) draws x uniformly within +- the half-width: a factor known
     only to lie in a range, no value preferred, which is what a reconstruction is. ``normal`` draws
     it from a normal of standard deviation half-width / 2 truncated at +- the half-width (values
@@ -66,6 +78,26 @@ class ModelSpread(SpecModel):
     pad_damping: float = _relative("Sole pads' damping (their viscosity)", 0.25)
     servo_gain: float = _relative("Position-servo gain Kp (sim.position_gain)", 0.20)
     friction: float = _relative("Floor friction coefficient (sim.contact.lateral_friction)", 0.20)
+    thigh_length: float = field(
+        "Thigh length (hip pitch to knee axis, both legs): half-width of the drawn change", "m",
+        default=0.002, ge=0, le=0.02,
+    )  # fmt: skip
+    shank_length: float = field(
+        "Shank length (knee to ankle axis, both legs): half-width", "m", default=0.002, ge=0,
+        le=0.02,
+    )  # fmt: skip
+    hip_spacing: float = field(
+        "Lateral distance of the hip joints: half-width", "m", default=0.002, ge=0, le=0.02
+    )
+    ankle_height: float = field(
+        "Ankle axis to the sole's bottom: half-width", "m", default=0.002, ge=0, le=0.01
+    )
+    foot_length: float = field("Sole length: half-width", "m", default=0.005, ge=0, le=0.03)
+    foot_width: float = field("Sole width: half-width", "m", default=0.005, ge=0, le=0.03)
+    joint_offset: float = field(
+        "Each joint's encoder zero offset (12 drawn): half-width", "rad", default=0.0087266,
+        ge=0, le=0.05,
+    )  # fmt: skip
     fsr_noise: float = field(
         "Largest FSR noise: each replicate's standard deviation per reading is drawn in [0, this] "
         "and added to sim.fsr.noise (0: the FSRs as the spec has them)",
@@ -84,7 +116,9 @@ class ReplicateSpec(SpecModel):
     N(0, posture_offset^2), with a generator seeded by (seed, i). ``kind: ladder`` moves the torso
     COM sideways by i * com_offset and nothing else (the sensitivity probe of k micrometres).
     ``kind: model`` draws each replicate's robot and world from ``model`` (model uncertainty; see
-    :class:`ModelSpread`; ``com_offset`` and ``posture_offset`` are not used).
+    :class:`ModelSpread`; ``com_offset`` and ``posture_offset`` are not used): the drawn robot is
+    the plant, simulated; the controller keeps the nominal robot (``controller_model: nominal``)
+    unless told it knows the draw (``drawn``, the behaviour before the two were told apart).
     """
 
     n: int = field("Replicates of every walk", "1", default=8, ge=1, le=10_000)
@@ -109,6 +143,12 @@ class ReplicateSpec(SpecModel):
         le=1e-2,
     )
     seed: int = field("Seed of the seeded offsets and of the model draws", "1", default=0, ge=0)
+    controller_model: Literal["nominal", "drawn"] = field(
+        "Model replicates: what the controller (pattern, IK, COM, CPG height) believes: 'nominal' "
+        "(default; the drawn robot is model error it does not know) or 'drawn' (it knows each "
+        "drawn robot exactly: a family of robots, not model error)",
+        default="nominal",
+    )
     model: ModelSpread | None = field(
         "The ranges of model error (kind 'model'; default the ModelSpread defaults)", default=None
     )
@@ -117,6 +157,10 @@ class ReplicateSpec(SpecModel):
     def _model_needs_kind(self) -> ReplicateSpec:
         if self.model is not None and self.kind != "model":
             raise ValueError(f"model ranges need kind 'model', got kind {self.kind!r}")
+        if self.controller_model != "nominal" and self.kind != "model":
+            raise ValueError(
+                f"controller_model: only model replicates draw a robot, got kind {self.kind!r}"
+            )
         return self
 
     @property

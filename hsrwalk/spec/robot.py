@@ -156,9 +156,25 @@ class RobotSpec(SpecModel):
         default=0.002,
         ge=0,
     )
+    joint_zero_offsets: tuple[float, ...] = field(
+        "Encoder zero offsets of the simulated robot, in URDF joint order (left hip yaw to ankle"
+        " roll, then the right): each joint's zero turned about its axis by this, the servo"
+        " holding the commanded angle beside it (a model replicate's draw); empty: none",
+        "rad",
+        default=(),
+        exclude_if=lambda v: len(v) == 0,  # dumps (and cache keys) as they were without it
+    )
 
     @model_validator(mode="after")
     def _derived_positive(self) -> RobotSpec:
+        if len(self.joint_zero_offsets) not in (0, 12):
+            raise ValueError(
+                f"joint_zero_offsets must hold 0 or 12 offsets, got {len(self.joint_zero_offsets)}"
+            )
+        if any(abs(x) > 0.1 for x in self.joint_zero_offsets):
+            raise ValueError(
+                f"joint_zero_offsets must lie within +-0.1 rad, got {self.joint_zero_offsets}"
+            )
         if self.torso_height <= 0:
             raise ValueError(
                 f"height must exceed the leg stack of {self.leg_length:.4f} m, got {self.height}"

@@ -43,6 +43,12 @@ class WalkSpec(SpecModel):
         "The robot, parametric or imported (kind: imported), or a path to its YAML (relative to this "
         "file; an imported spec's own paths are relative to its YAML)"
     )
+    controller_robot: AnyRobotSpec | None = field(
+        "The robot the controller believes (its pattern, IK, COM and CPG height) when it is not the"
+        " simulated one (model error the controller does not know); none: the simulated robot",
+        default=None,
+        exclude_if=lambda v: v is None,  # dumps (and cache keys) as they were without it
+    )
     sim: SimSpec = field(
         "Physics settings (engine, time step, contact, FSRs)", default_factory=SimSpec
     )
@@ -86,6 +92,11 @@ class WalkSpec(SpecModel):
         default=0,
         ge=0,
     )
+
+    @property
+    def controller(self) -> AnyRobotSpec:
+        """The robot the controller believes: ``controller_robot``, else the simulated one."""
+        return self.robot if self.controller_robot is None else self.controller_robot
 
     @model_validator(mode="after")
     def _cpg_needed(self) -> WalkSpec:

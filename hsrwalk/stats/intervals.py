@@ -106,18 +106,50 @@ def ratio_interval(
     return Interval(ratio, lo, hi, n, math.nan)
 
 
-Verdict = Literal["reproduced", "contradicted", "inconclusive", "no data"]
+Verdict = Literal[
+    "reproduced", "contradicted", "small effect", "no material effect", "inconclusive",
+    "no spread", "no data",
+]  # fmt: skip
+#: A finding's default margin: a ratio within [1/(1 + m), 1 + m] is no material effect.
+MARGIN = 0.02
+#: The default relative half-width below which an interval counts as having no spread.
+MIN_SPREAD = 1e-4
 
 
-def verdict(interval: Interval, paper_side: Literal[">", "<"]) -> Verdict:
+def verdict(
+    interval: Interval,
+    paper_side: Literal[">", "<"],
+    margin: float = MARGIN,
+    min_spread: float = MIN_SPREAD,
+) -> Verdict:
     """What a ratio's interval says of a paper's claim that the ratio is above (">") or below 1.
 
-    ``reproduced`` when the whole interval lies on the paper's side of 1, ``contradicted`` when it
-    lies on the other side, ``inconclusive`` when it contains 1.
+    The margin band is [1/(1 + margin), 1 + margin]: a change smaller than the margin is no effect
+    that anyone would call one. In order:
+
+    - ``no data``: no pairs, or no finite interval;
+    - ``no spread``: fewer than two pairs, or an interval narrower than ``min_spread`` of the ratio
+      (its relative half-width): the replicates could not vary the outcome (micro-perturbations
+      of 1 um in a walk that is not chaotic move a ratio by about 1e-6), so the interval measures
+      the perturbation, not the finding's uncertainty, and gives no verdict;
+    - ``no material effect``: the whole interval lies inside the band;
+    - ``inconclusive``: the interval contains 1 (and leaves the band);
+    - ``small effect``: the interval excludes 1 but reaches into the band;
+    - ``reproduced`` / ``contradicted``: the interval excludes 1 and lies beyond the band, on the
+      paper's side of 1 or on the other.
+
+    With ``margin = 0`` and ``min_spread = 0`` this is the plain test of 1 (no band).
     """
-    if interval.n == 0 or not math.isfinite(interval.low):
+    if interval.n == 0 or not (math.isfinite(interval.low) and math.isfinite(interval.high)):
         return "no data"
+    if interval.n < 2 or not interval.half_width >= min_spread:
+        return "no spread"
+    band_low, band_high = 1.0 / (1.0 + margin), 1.0 + margin
+    if margin > 0 and band_low <= interval.low and interval.high <= band_high:
+        return "no material effect"
     above, below = interval.low > 1.0, interval.high < 1.0
     if not (above or below):
         return "inconclusive"
+    if not (interval.low > band_high if above else interval.high < band_low):
+        return "small effect"
     return "reproduced" if above == (paper_side == ">") else "contradicted"

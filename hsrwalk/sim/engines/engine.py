@@ -71,6 +71,14 @@ def nominal_posture(spec: RobotSpec, ik: ComTrackingIK) -> BodySolution:
         ) from None
 
 
+def plant_stance(model: RobotModel, nominal: BodySolution) -> Vec:
+    """The torso origin [m] at which the plant (``model``), in the controller's nominal joint
+    angles, stands on flat ground: the nominal torso's x and y, its height such that the lower
+    of the plant's two soles is at z = 0 (its legs may be longer or shorter than believed)."""
+    lowest = min(float(model.sole_pose(nominal.q, side)[0][2]) for side in ("left", "right"))
+    return np.array([nominal.p_torso[0], nominal.p_torso[1], -lowest])
+
+
 class StartPose(NamedTuple):
     """Where the robot stands at rest on a terrain: the nominal posture turned by ``rotation``
     about ``pivot`` (on the sole plane, under the stance's centre) and raised by ``rise``, so that
@@ -151,6 +159,9 @@ class Engine(abc.ABC):
         sim: Simulation spec.
         model: Its pinocchio model (built from ``robot`` if not given).
         terrain: The ground's heights (:mod:`hsrwalk.sim.engines.terrain`); None for the flat plane.
+        controller: The spec and model the controller believes (its IK, COM and nominal
+            posture), when they are not the simulated robot's: the plant is ``robot``, drawn
+            within model error, the controller keeps the nominal (None: the plant's own).
 
     Attributes:
         robot_spec: The robot spec.
@@ -158,9 +169,12 @@ class Engine(abc.ABC):
         start: Where :meth:`reset` puts the robot on the terrain (None on flat ground: the
             nominal posture).
         sim: The simulation spec.
-        model: The pinocchio model (COM, inertias, kinematics).
-        ik: The COM-tracking IK of the model.
-        nominal: The nominal standing posture.
+        model: The plant's pinocchio model (COM, inertias, kinematics).
+        controller_spec: The robot spec the controller believes (``robot_spec`` by default).
+        ik: The COM-tracking IK of the controller's model.
+        nominal: The nominal standing posture, as the controller solves it.
+        stance: Where the plant's torso origin stands in the nominal posture [m] (the nominal
+            one, or lowered or raised so that the plant's lower sole touches the ground).
         fsr: The FSR lag/noise/ADC model, or None for ideal sensors.
         mass: Total mass in the engine [kg] (set by the subclass).
         time: Simulated time since the last reset [s].
@@ -172,14 +186,19 @@ class Engine(abc.ABC):
         sim: SimSpec,
         model: RobotModel | None = None,
         terrain: HeightGrid | None = None,
+        controller: tuple[RobotSpec, RobotModel] | None = None,
     ) -> None:
         self.robot_spec = robot
         self.terrain = terrain
         self.start = None if terrain is None else start_pose(robot, terrain)
         self.sim = sim
         self.model = model or RobotModel(robot)
-        self.ik = ComTrackingIK(robot, self.model)
-        self.nominal = nominal_posture(robot, self.ik)
+        self.controller_spec, controller_model = controller or (robot, self.model)
+        self.ik = ComTrackingIK(self.controller_spec, controller_model)
+        self.nominal = nominal_posture(self.controller_spec, self.ik)
+        self.stance = (
+            self.nominal.p_torso if controller is None else plant_stance(self.model, self.nominal)
+        )
         legs = robot.legs
         self.fsr = (
             None

@@ -235,12 +235,13 @@ class MujocoEngine(Engine):
         model: RobotModel | None = None,
         free: bool = True,
         terrain: HeightGrid | None = None,
+        controller: tuple[RobotSpec, RobotModel] | None = None,
     ) -> None:
         if sim.gui:
             raise SpecError(
                 "sim.gui: the mujoco engine has no GUI (use engine: pybullet), got true"
             )
-        super().__init__(robot, sim, model, terrain)
+        super().__init__(robot, sim, model, terrain, controller)
         self.mj = build_model(robot, sim, free, self.model.urdf, terrain)
         m = self.mj.model
         self.mjmodel = m
@@ -266,7 +267,7 @@ class MujocoEngine(Engine):
         self._pushed = False  # whether xfrc_applied holds a push
         if not free:
             # where reset() will hold it: the nominal torso pose
-            m.body_pos[self.mj.torso] = self.nominal.p_torso
+            m.body_pos[self.mj.torso] = self.stance
         self.reset()
         d = self.data
         self._servo = ServoArgs(
@@ -305,7 +306,7 @@ class MujocoEngine(Engine):
         if self.fsr is not None:
             self.fsr.reset(fsr_seed)
         q = self.nominal.q if q is None else q
-        p = self.nominal.p_torso if p_torso is None else p_torso
+        p = self.stance if p_torso is None else p_torso
         m, d = self.mjmodel, self.data
         mujoco.mj_resetData(m, d)  # xfrc_applied too
         self._pushed = False

@@ -63,8 +63,9 @@ class PybulletEngine(Engine):
         sim: SimSpec,
         model: RobotModel | None = None,
         terrain: HeightGrid | None = None,
+        controller: tuple[RobotSpec, RobotModel] | None = None,
     ) -> None:
-        super().__init__(robot, sim, model, terrain)
+        super().__init__(robot, sim, model, terrain, controller)
         # PyBullet places a base by its inertial frame, not its link frame
         t = robot.torso
         self._com_offset = np.array([t.com_x, t.com_y, t.com_height])
@@ -93,7 +94,7 @@ class PybulletEngine(Engine):
             urdf.write_text(self.model.urdf, encoding="utf-8")
             self.body = c.loadURDF(
                 str(urdf),
-                basePosition=(self.nominal.p_torso + self._com_offset).tolist(),
+                basePosition=(self.stance + self._com_offset).tolist(),
                 flags=pybullet.URDF_USE_INERTIA_FROM_FILE,
             )
         names = {
@@ -184,7 +185,7 @@ class PybulletEngine(Engine):
         if self.fsr is not None:
             self.fsr.reset(fsr_seed)
         q = self.nominal.q if q is None else q
-        p = self.nominal.p_torso if p_torso is None else p_torso
+        p = self.stance if p_torso is None else p_torso
         c = self.client
         if self.start is None:
             c.resetBasePositionAndOrientation(

@@ -16,17 +16,20 @@ def make_world(
     sim: SimSpec,
     model: RobotModel | None = None,
     terrain: HeightGrid | None = None,
+    controller: RobotSpec | ImportedRobotSpec | None = None,
 ) -> Engine:
     """The engine that ``sim.engine`` names (``pybullet`` or ``mujoco``), holding ``robot`` on
     ``terrain`` (None: the flat plane). An imported ``robot`` (or any, without ``model``) is
     simulated by its :func:`~hsrwalk.robot.inputs.robot_inputs`; a parametric one with ``model``
-    by that model."""
+    by that model. ``controller``: the robot the controller believes, when it is not the simulated
+    one (model error the controller does not know); None: the plant's own."""
     if model is None or not isinstance(robot, RobotSpec):
         robot, model = robot_inputs(robot)
+    believed = None if controller is None else robot_inputs(controller)
     if sim.engine == "mujoco":
         from hsrwalk.sim.engines.mujoco_engine import MujocoEngine
 
-        return MujocoEngine(robot, sim, model, terrain=terrain)
+        return MujocoEngine(robot, sim, model, terrain=terrain, controller=believed)
     from hsrwalk.sim.engines.pybullet_engine import PybulletEngine
 
-    return PybulletEngine(robot, sim, model, terrain=terrain)
+    return PybulletEngine(robot, sim, model, terrain=terrain, controller=believed)

@@ -86,7 +86,12 @@ def rollout(spec: WalkSpec, keep_trace: bool = True, world: Engine | None = None
         The metrics, trace and command events.
     """
     own = world is None
-    w = world or make_world(spec.robot, spec.sim, terrain=height_grid(spec.disturbances))
+    w = world or make_world(
+        spec.robot,
+        spec.sim,
+        terrain=height_grid(spec.disturbances),
+        controller=spec.controller_robot,
+    )
     try:
         handle = compiled.compiled_handle(spec, w, keep_trace)
         if handle is not None:
@@ -101,9 +106,7 @@ def rollout(spec: WalkSpec, keep_trace: bool = True, world: Engine | None = None
 
 def _with_advance(result: Rollout, world: Engine) -> Rollout:
     """``result`` with the torso's advance along x since it was put down [m]."""
-    start = (
-        world.nominal.p_torso if world.start is None else world.start.place(world.nominal.p_torso)
-    )
+    start = world.stance if world.start is None else world.start.place(world.stance)
     advance = float(world.sense().base_pos[0] - start[0])
     result.metrics = dataclasses.replace(result.metrics, advance_m=advance)
     return result

@@ -17,12 +17,14 @@ from hsrwalk.spec.walk import WalkSpec
 def command_of(spec: WalkSpec) -> Command:
     """The initial MWPG command from the gait spec (L defaults to the robot's foot spacing)."""
     c = spec.gait.command
-    return Command(c.step_length, robot_spec(spec.robot).foot_spacing, c.turn, 0.0, 0.0).updated(c)
+    return Command(
+        c.step_length, robot_spec(spec.controller).foot_spacing, c.turn, 0.0, 0.0
+    ).updated(c)
 
 
 def make_pattern(spec: WalkSpec, vertical: Callable[[float], float] | None = None) -> Mwpg:
     """The MWPG for a walk spec (``vertical``: the swing lift, default the cycloid)."""
-    g, robot = spec.gait, robot_spec(spec.robot)
+    g, robot = spec.gait, robot_spec(spec.controller)
     foot = robot.legs.foot
     return Mwpg(
         command_of(spec),

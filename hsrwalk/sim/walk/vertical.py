@@ -97,7 +97,7 @@ def height_constants(spec: WalkSpec) -> HeightConstants:
     return HeightConstants(
         cpg=cpg,
         dt=spec.sim.control_period,
-        zc=robot_spec(spec.robot).nominal.com_height,
+        zc=robot_spec(spec.controller).nominal.com_height,
         start_time=g.start_time,
         stop_time=g.stop_time,
         touchdown_time=g.touchdown_time,
