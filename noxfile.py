@@ -46,7 +46,7 @@ def bench(session: nox.Session) -> None:
 
 @nox.session
 def viewer(session: nox.Session) -> None:
-    """Screenshots of a walk in the rerun viewer, headless, into runs/viewer (and docs/viewer.png).
+    """Screenshots of a walk in the rerun viewer, headless, into runs/viewer (and docs/figures/viewer.png).
 
     Needs a virtual X server and software Vulkan: apt-get install -y xvfb xauth mesa-vulkan-drivers.
     Arguments go to tools/viewer_screenshots.py, e.g. ``nox -s viewer -- --times 2.6``.
@@ -56,7 +56,7 @@ def viewer(session: nox.Session) -> None:
     if shutil.which("xvfb-run") is None:
         session.error("xvfb-run not found: apt-get install -y xvfb xauth mesa-vulkan-drivers")
     session.install("-e", ".")
-    args = session.posargs or ["--out", "runs/viewer", "--readme", "docs/viewer.png"]
+    args = session.posargs or ["--out", "runs/viewer", "--readme", "docs/figures/viewer.png"]
     screen = "-screen 0 1600x2000x24"  # taller than the window: the pointer rests below it
     session.run(
         "xvfb-run", "-a", "-s", screen, "python", "tools/viewer_screenshots.py", *args,
