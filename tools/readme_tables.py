@@ -1,10 +1,26 @@
-"""Markdown tables for the README, made from run directories' files (nothing typed by hand).
+"""Markdown tables for the README and the docs, made from run directories' files (nothing typed by
+hand).
+
+Every generated table in README.md and docs/**/*.md sits in a marked region that names the command
+that makes it, paths relative to the repository's root::
+
+    <!-- table: robustness data/runs/robustness-mujoco -->
+    | test | constant | ... |
+    <!-- /table -->
+
+python tools/readme_tables.py --write [--root DIR] [FILE ...]  # rebuild every region in place
+python tools/readme_tables.py --check [--root DIR] [FILE ...]  # exit 1, naming each stale region
+
+Without FILE: README.md and every docs/**/*.md under the root. One table to stdout (paths relative
+to the working directory):
 
 python tools/readme_tables.py experiment RUN_DIR     # means and findings (summary/findings.csv)
+python tools/readme_tables.py means RUN_DIR          # the means alone
+python tools/readme_tables.py findings RUN_DIR       # the findings alone
 python tools/readme_tables.py fidelity SWEEP_DIR     # one row per case of a sweep with cases
 python tools/readme_tables.py feedback SWEEP_DIR     # paired cpg-feedback / cpg per case
 python tools/readme_tables.py engines [LABEL=]RUN ...  # the findings of several runs side by side
-python tools/readme_tables.py gainmap SWEEP_DIR      # the best point of each gain map, and Table 3's
+python tools/readme_tables.py gainmap SWEEP_DIR|CSV  # the best point of each gain map, and Table 3's
 python tools/readme_tables.py phases RUN_DIR         # f by gait phase and the CPG's lag, per condition
 python tools/readme_tables.py shares [LABEL=]RUN ...   # model runs: each finding's main factors
 python tools/readme_tables.py holds UM_RUN [LABEL=]MODEL_RUN ...  # um verdicts against model ones
@@ -14,7 +30,11 @@ python tools/readme_tables.py robustness-engines [LABEL=]RUN ...  # robustness f
 
 from __future__ import annotations
 
+import argparse
+import re
+import shlex
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
 import pandas as pd
@@ -33,9 +53,9 @@ def _pm(mean: float, low: float, high: float, nd: int) -> str:
     return f"{mean:.{nd}f} ± {(high - low) / 2:.{nd}f}"
 
 
-def experiment(run: Path) -> str:
+def means(run: Path) -> str:
+    """Per protocol and condition: the means (± half the 95 % interval) beside the paper's."""
     s = pd.read_csv(run / "summary.csv")
-    f = pd.read_csv(run / "findings.csv")
     rows = []
     for (protocol, cond), g in s.groupby(["protocol", "condition"], sort=False):
         m = g.set_index("metric")
@@ -47,11 +67,22 @@ def experiment(run: Path) -> str:
                      f"{PAPER[cond]['max_step_cm']:.1f}"])  # fmt: skip
     head = ["protocol", "condition", "n", "f [N]", "paper f [N]", "ZMP var x [cm²]",
             "ZMP var y [cm²]", "max step [cm]", "paper [cm]"]  # fmt: skip
+    return _md(rows, head)
+
+
+def findings(run: Path) -> str:
+    """The paper's findings: paired ratio, 95 % interval, verdict and pairs."""
+    f = pd.read_csv(run / "findings.csv")
     frows = [[r.finding, r.protocol, "-" if pd.isna(r.paper_ratio) else f"{r.paper_ratio:.2f}",
               f"{r.ratio:.3f}", f"{r.ci_low:.3f} to {r.ci_high:.3f}", f"**{r.verdict}**", str(r.n)]
              for r in f.itertuples()]  # fmt: skip
     fhead = ["finding", "protocol", "paper", "ours", "95 % interval", "verdict", "pairs"]
-    return _md(rows, head) + "\n\n" + _md(frows, fhead)
+    return _md(frows, fhead)
+
+
+def experiment(run: Path) -> str:
+    """The means, then the findings."""
+    return means(run) + "\n\n" + findings(run)
 
 
 def fidelity(sweep: Path) -> str:
@@ -108,8 +139,9 @@ def engines(*runs: str) -> str:
 
 def gainmap(sweep: Path) -> str:
     """Per map (law, engine): the best point whose walks all completed, Table 3's point and the
-    largest ratio, each f with feedback / f without (95 % interval)."""
-    g = pd.read_csv(sweep / "gain-map.csv")
+    largest ratio, each f with feedback / f without (95 % interval). ``sweep`` is a sweep's
+    directory (its ``gain-map.csv``) or such a CSV file (``data/feedback/gain-map-*.csv``)."""
+    g = pd.read_csv(sweep if sweep.is_file() else sweep / "gain-map.csv")
     keys = [c for c in ("sim.engine", "cpg.feedback.law") if c in g.columns]
     rows = []
     for key, m in g.groupby(keys, sort=False):
@@ -220,13 +252,89 @@ def robustness_engines(*runs: str) -> str:
     return _md(rows, head)
 
 
+#: The tables of one run or sweep (one path argument).
+ONE: dict[str, Callable[[Path], str]] = {
+    "experiment": experiment, "means": means, "findings": findings, "fidelity": fidelity,
+    "feedback": feedback, "gainmap": gainmap, "phases": phases, "robustness": robustness,
+}  # fmt: skip
+#: The tables of several runs (``[LABEL=]DIR`` arguments).
+MANY: dict[str, Callable[..., str]] = {
+    "engines": engines, "shares": shares, "holds": holds, "robustness-engines": robustness_engines,
+}  # fmt: skip
+
+
+def render(kind: str, args: list[str], root: Path | None = None) -> str:
+    """The table ``kind`` of ``args``; with ``root``, each path (after any ``LABEL=``) is taken
+    relative to it."""
+    if root is not None:
+        args = [
+            f"{label}{eq}{root / path}" for label, eq, path in (a.rpartition("=") for a in args)
+        ]
+    if kind in MANY:
+        return MANY[kind](*args)
+    if kind in ONE:
+        if len(args) != 1:
+            raise ValueError(f"{kind} takes one run directory, got {len(args)} arguments")
+        return ONE[kind](Path(args[0]))
+    raise ValueError(f"unknown table {kind!r} (one of {', '.join([*ONE, *MANY])})")
+
+
+#: A marked region: the opening comment names the table, the closing one ends it.
+REGION = re.compile(
+    r"^<!-- table: (?P<command>.+?) -->\n(?P<body>.*?)^<!-- /table -->$", re.M | re.S
+)
+
+
+def rebuild(text: str, root: Path) -> tuple[str, list[tuple[int, str]]]:
+    """``text`` with every region rebuilt, and the (line, command) of each region that changed."""
+    out, stale, at = [], [], 0
+    for m in REGION.finditer(text):
+        parts = shlex.split(m["command"])
+        table = render(parts[0], parts[1:], root)
+        if m["body"].strip() != table.strip():
+            stale.append((text.count("\n", 0, m.start()) + 1, m["command"]))
+        out += [text[at : m.start("body")], f"\n{table}\n\n"]
+        at = m.end("body")
+    return "".join([*out, text[at:]]), stale
+
+
+def pages(root: Path) -> list[Path]:
+    """README.md and every Markdown page under docs/."""
+    return [p for p in [root / "README.md", *sorted((root / "docs").rglob("*.md"))] if p.is_file()]
+
+
+def main(argv: list[str]) -> int:
+    if argv and argv[0] in (*ONE, *MANY):
+        print(render(argv[0], argv[1:]))
+        return 0
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    mode = ap.add_mutually_exclusive_group(required=True)
+    mode.add_argument("--write", action="store_true", help="rebuild every region in place")
+    mode.add_argument("--check", action="store_true", help="exit 1 if a region is not rebuilt")
+    ap.add_argument("--root", type=Path, default=Path(__file__).resolve().parent.parent,
+                    help="the repository (region paths are relative to it; default: this one)")  # fmt: skip
+    ap.add_argument("files", nargs="*", type=Path, help="pages (default: README.md, docs/**/*.md)")
+    args = ap.parse_args(argv)
+    root = args.root.resolve()
+    failed = 0
+    for page in args.files or pages(root):
+        text = page.read_text(encoding="utf-8")
+        try:
+            new, stale = rebuild(text, root)
+        except (ValueError, OSError, KeyError) as e:
+            print(f"{page}: {e}", file=sys.stderr)
+            return 2
+        name = page.relative_to(root) if page.resolve().is_relative_to(root) else page
+        if args.write and new != text:
+            page.write_text(new, encoding="utf-8")
+            print(f"{name}: rewrote {len(stale)} table(s)")
+        elif args.check:
+            for line, command in stale:
+                print(f"{name}:{line}: table `{command}` differs from the shipped data "
+                      "(python tools/readme_tables.py --write)", file=sys.stderr)  # fmt: skip
+                failed += 1
+    return 1 if failed else 0
+
+
 if __name__ == "__main__":
-    kind = sys.argv[1]
-    if kind in ("engines", "shares", "holds", "robustness-engines"):
-        many = {"engines": engines, "shares": shares, "holds": holds,
-                "robustness-engines": robustness_engines}  # fmt: skip
-        print(many[kind](*sys.argv[2:]))
-    else:
-        tables = {"experiment": experiment, "fidelity": fidelity, "feedback": feedback,
-                  "gainmap": gainmap, "phases": phases, "robustness": robustness}  # fmt: skip
-        print(tables[kind](Path(sys.argv[2])))
+    sys.exit(main(sys.argv[1:]))
