@@ -1,4 +1,4 @@
-"""Developer sessions: tests, lint (ruff + mypy), bench, viewer (screenshots; not run by default)."""
+"""Developer sessions: tests, lint (ruff + mypy), docs, bench, viewer (screenshots, not default)."""
 
 from __future__ import annotations
 
@@ -24,6 +24,13 @@ def lint(session: nox.Session) -> None:
     session.run("mypy", "hsrwalk")
 
 
+@nox.session
+def docs(session: nox.Session) -> None:
+    """The documentation site (mkdocs.yml, docs/) into site/, warnings as errors (.ci/run too)."""
+    session.install("-e", ".[docs]")
+    session.run("mkdocs", "build", "--strict", *session.posargs, env={"NO_MKDOCS_2_WARNING": "1"})
+
+
 #: The lowest MuJoCo that pyproject.toml admits (the highest is what a plain install takes).
 MUJOCO_LOWEST = "4.0.0"
 #: The tests that touch MuJoCo's library and mjData (the compiled physics and its fallback).
@@ -46,7 +53,8 @@ def bench(session: nox.Session) -> None:
 
 @nox.session
 def viewer(session: nox.Session) -> None:
-    """Screenshots of a walk in the rerun viewer, headless, into runs/viewer (and docs/figures/viewer.png).
+    """Screenshots of a walk in the rerun viewer, headless, into runs/viewer (and into
+    docs/figures/viewer.png).
 
     Needs a virtual X server and software Vulkan: apt-get install -y xvfb xauth mesa-vulkan-drivers.
     Arguments go to tools/viewer_screenshots.py, e.g. ``nox -s viewer -- --times 2.6``.

@@ -129,7 +129,7 @@ def hermite_into(p0, v0, p1, v1, duration, t, pos, vel) -> None:
 
 @njit(cache=True)
 def cycloid(height: float, s: float) -> float:
-    """Cycloid lift ``H (1 - cos(2 pi s)) / 2`` at progress ``s`` clamped to [0, 1] [m]."""
+    """Cycloid lift ``H (1 - cos(2 pi s)) / 2`` [m] at progress ``s`` clamped to [0, 1]."""
     return height * (1.0 - math.cos(2.0 * math.pi * pymin(pymax(s, 0.0), 1.0))) / 2.0
 
 
