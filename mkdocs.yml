@@ -33,6 +33,9 @@ markdown_extensions:
   - pymdownx.highlight
   - pymdownx.superfences
 
+hooks:
+  - tools/mkdocs_hooks.py
+
 plugins:
   - search
   - mkdocstrings:
@@ -85,3 +88,4 @@ nav:
       - hsrwalk.record: api/record.md
       - hsrwalk.experiment: api/experiment.md
       - hsrwalk.report: api/report.md
+      - hsrwalk.cli: api/cli.md

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import importlib.util
 import re
+import shlex
 import shutil
 from pathlib import Path
 
@@ -28,12 +29,19 @@ TOOL = _tool()
 
 @pytest.fixture
 def copy(tmp_path: Path) -> Path:
-    """A copy of the README, the docs pages and the shipped data under ``tmp_path``."""
+    """A copy of the README, the docs pages and every file their tables are made from, under
+    ``tmp_path``."""
+    sources = set()
     for page in TOOL.pages(ROOT):
         dst = tmp_path / page.relative_to(ROOT)
         dst.parent.mkdir(parents=True, exist_ok=True)
         shutil.copy(page, dst)
-    shutil.copytree(ROOT / "data", tmp_path / "data")
+        for command in TOOL.REGION.findall(page.read_text()):
+            sources |= {a.rpartition("=")[2] for a in shlex.split(command[0])[1:]}
+    for source in sorted(sources):
+        (tmp_path / source).parent.mkdir(parents=True, exist_ok=True)
+        put = shutil.copytree if (ROOT / source).is_dir() else shutil.copy
+        put(ROOT / source, tmp_path / source)
     return tmp_path
 
 

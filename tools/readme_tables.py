@@ -26,11 +26,13 @@ python tools/readme_tables.py shares [LABEL=]RUN ...   # model runs: each findin
 python tools/readme_tables.py holds UM_RUN [LABEL=]MODEL_RUN ...  # um verdicts against model ones
 python tools/readme_tables.py robustness RUN_DIR     # largest survived disturbance, and the findings
 python tools/readme_tables.py robustness-engines [LABEL=]RUN ...  # robustness findings side by side
+python tools/readme_tables.py layers tests/test_architecture.py  # the package's layers (LAYERS)
 """
 
 from __future__ import annotations
 
 import argparse
+import ast
 import re
 import shlex
 import sys
@@ -252,10 +254,29 @@ def robustness_engines(*runs: str) -> str:
     return _md(rows, head)
 
 
+def layers(test: Path) -> str:
+    """The package's layers, lowest first, as ``LAYERS`` of ``test`` (tests/test_architecture.py,
+    read without importing it) orders them: a module imports only its own layer or a lower one."""
+    tree = ast.parse(test.read_text(encoding="utf-8"))
+    found = [n.value for n in ast.walk(tree) if isinstance(n, ast.AnnAssign | ast.Assign)
+             and any(isinstance(t, ast.Name) and t.id == "LAYERS"
+                     for t in (n.targets if isinstance(n, ast.Assign) else [n.target]))]  # fmt: skip
+    if not found or found[0] is None:
+        raise ValueError(f"{test}: no LAYERS")
+    table: list[set[str]] = ast.literal_eval(found[0])
+    last = len(table) - 1
+    rows = []
+    for i, names in enumerate(table):
+        may = "its own" if i == 0 else "everything" if i == last else f"layers 0 to {i}"
+        rows.append([str(i), ", ".join(f"`{n}`" for n in sorted(names)), may])
+    return _md(rows, ["layer", "sub-packages and modules", "may import"])
+
+
 #: The tables of one run or sweep (one path argument).
 ONE: dict[str, Callable[[Path], str]] = {
     "experiment": experiment, "means": means, "findings": findings, "fidelity": fidelity,
     "feedback": feedback, "gainmap": gainmap, "phases": phases, "robustness": robustness,
+    "layers": layers,
 }  # fmt: skip
 #: The tables of several runs (``[LABEL=]DIR`` arguments).
 MANY: dict[str, Callable[..., str]] = {
