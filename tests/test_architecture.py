@@ -1,5 +1,5 @@
 """The package's shape: no import cycles, no import from a higher layer, no reads of another
-module's private attributes (the properties the layering of the README's module map promises)."""
+module's private attributes (the properties the layering of docs/architecture.md promises)."""
 
 from __future__ import annotations
 

@@ -67,7 +67,7 @@ thin equality manifolds; :data:`OPTIONS_ISSUE15` turns both off):
 
 With the defaults, on the 15-problem suite at 100,000 evaluations, TPEP reaches the published optimum
 on 14 problems in one of two seeds (12 with :data:`OPTIONS_ISSUE15`, 5 with :data:`OPTIONS_1997`);
-see the README.
+see docs/tpep.md (TPEP on constrained benchmarks).
 
 Reproducibility: generation k draws all its random numbers from ``numpy.random.default_rng([seed, k])``
 and a population is evaluated as a whole, its results placed by index, so that the result is
