@@ -351,7 +351,7 @@ def main(argv: list[str]) -> int:
             print(f"{name}: rewrote {len(stale)} table(s)")
         elif args.check:
             for line, command in stale:
-                print(f"{name}:{line}: table `{command}` differs from the shipped data "
+                print(f"{name}:{line}: table `{command}` differs from what its sources make "
                       "(python tools/readme_tables.py --write)", file=sys.stderr)  # fmt: skip
                 failed += 1
     return 1 if failed else 0
