@@ -1,4 +1,4 @@
-"""Developer sessions: tests, lint (ruff + mypy), bench, viewer (screenshots; not run by default)."""
+"""Developer sessions: tests, lint (ruff + mypy), docs, bench, viewer (screenshots, not default)."""
 
 from __future__ import annotations
 
@@ -24,6 +24,13 @@ def lint(session: nox.Session) -> None:
     session.run("mypy", "hsrwalk")
 
 
+@nox.session
+def docs(session: nox.Session) -> None:
+    """The documentation site (mkdocs.yml, docs/) into site/, warnings as errors (.ci/run too)."""
+    session.install("-e", ".[docs]")
+    session.run("mkdocs", "build", "--strict", *session.posargs, env={"NO_MKDOCS_2_WARNING": "1"})
+
+
 #: The lowest MuJoCo that pyproject.toml admits (the highest is what a plain install takes).
 MUJOCO_LOWEST = "4.0.0"
 #: The tests that touch MuJoCo's library and mjData (the compiled physics and its fallback).
@@ -46,7 +53,8 @@ def bench(session: nox.Session) -> None:
 
 @nox.session
 def viewer(session: nox.Session) -> None:
-    """Screenshots of a walk in the rerun viewer, headless, into runs/viewer (and docs/viewer.png).
+    """Screenshots of a walk in the rerun viewer, headless, into runs/viewer (and into
+    docs/figures/viewer.png).
 
     Needs a virtual X server and software Vulkan: apt-get install -y xvfb xauth mesa-vulkan-drivers.
     Arguments go to tools/viewer_screenshots.py, e.g. ``nox -s viewer -- --times 2.6``.
@@ -56,7 +64,7 @@ def viewer(session: nox.Session) -> None:
     if shutil.which("xvfb-run") is None:
         session.error("xvfb-run not found: apt-get install -y xvfb xauth mesa-vulkan-drivers")
     session.install("-e", ".")
-    args = session.posargs or ["--out", "runs/viewer", "--readme", "docs/viewer.png"]
+    args = session.posargs or ["--out", "runs/viewer", "--readme", "docs/figures/viewer.png"]
     screen = "-screen 0 1600x2000x24"  # taller than the window: the pointer rests below it
     session.run(
         "xvfb-run", "-a", "-s", screen, "python", "tools/viewer_screenshots.py", *args,
