@@ -35,7 +35,7 @@ def test_pipeline(tmp_path):
     v = result["validation"]  # the optimum of 8 candidates may fall; Table 3 walks
     assert v["replicates"] == 2 and len(v["optimum"]["walks"]) == 2 and v["base"]["n"] == 2
     assert v["base"]["ci_low"] <= v["base"]["f_N"] <= v["base"]["ci_high"]
-    assert v["optimum"]["n"] == sum(f == f for f in v["optimum"]["walks"])  # NaN: not completed
+    assert v["optimum"]["n"] == sum(f is not None for f in v["optimum"]["walks"])  # null: fell
     history = pd.read_parquet(tmp_path / "opt" / "history.parquet")
     assert list(history["n_evals"]) == [4, 8]
     params = validate(CpgParams, load_yaml(tmp_path / "opt" / "cpg.optimized.yaml"))

@@ -13,6 +13,7 @@ from hsrwalk.experiment.findings import findings, summary
 from hsrwalk.paper import PAPER
 from hsrwalk.report.report import load_results, make_report, means, phase_means
 from hsrwalk.report.tables import findings_table, means_tables, phase_table, print_tables
+from hsrwalk.spec.experiment import FindingsSpec
 
 #: f per condition, and how each replicate scales it (the same in every condition: paired).
 F = {"constant": 1000.0, "cpg": 1300.0, "cpg-feedback": 900.0}
@@ -46,8 +47,11 @@ def test_summary_means_and_intervals():
 
 def test_findings_exact_for_proportional_pairs():
     """Every replicate scales all conditions alike, so each paired ratio is exact (a point
-    interval) and its verdict follows from the ratio's side of 1."""
-    f = findings(_table()).set_index(["finding", "protocol"])
+    interval): no spread, no verdict; without the spread floor and the margin its verdict
+    follows from the ratio's side of 1."""
+    assert set(findings(_table())["verdict"]) <= {"no spread", "inconclusive"}
+    plain = FindingsSpec(margin=0.0, min_spread=0.0)
+    f = findings(_table(), rule=plain).set_index(["finding", "protocol"])
     row = f.loc[("f cpg/constant > 1", "paper")]
     assert row["ratio"] == pytest.approx(1.3)
     assert row["ci_low"] == pytest.approx(1.3) and row["ci_high"] == pytest.approx(1.3)

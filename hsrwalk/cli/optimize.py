@@ -107,7 +107,7 @@ def _run_tpep(spec: OptimizeSpec, target: Path, resume: bool, force: bool) -> Tp
         total = spec.tpep.max_evals
 
         def show(row: dict[str, Any]) -> None:
-            shown.stage(_tpep_status(row))
+            shown.note(_tpep_status(row))
             shown.walks(int(row["n_evals"]), total)
 
         return run_optimize(spec, target, resume=resume, callback=show, force=force)
@@ -155,11 +155,18 @@ def _print_validation(run_dir: Path) -> None:
     for key, name in (("optimum", "optimum"), ("base", "base (cpg:)")):
         d = v[key]
         typer.echo(
-            f"{name}: f = {d['f_N']:.1f} N [{d['ci_low']:.1f}, {d['ci_high']:.1f}] "
+            f"{name}: f = {_num(d['f_N'], 1)} N [{_num(d['ci_low'], 1)}, {_num(d['ci_high'], 1)}] "
             f"over {d['n']} replicates"
         )
     r = v["ratio_optimum_over_base"]
-    typer.echo(f"optimum / base: {r['ratio']:.3f} [{r['ci_low']:.3f}, {r['ci_high']:.3f}]")
+    typer.echo(
+        f"optimum / base: {_num(r['ratio'], 3)} [{_num(r['ci_low'], 3)}, {_num(r['ci_high'], 3)}]"
+    )
+
+
+def _num(value: float | None, digits: int) -> str:
+    """A number of a strict JSON file (null: not a number) with ``digits`` decimals."""
+    return "nan" if value is None else f"{value:.{digits}f}"
 
 
 @app.command()

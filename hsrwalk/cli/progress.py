@@ -82,6 +82,10 @@ class Display(Progress):
         if self.bar is not None:
             self._show()
 
+    def note(self, text: str) -> None:
+        """Change the stage's text, its counts going on (e.g. a TPEP generation's best f)."""
+        self.text = text
+
     def walks(self, done: int, total: int) -> None:
         """``done`` of the batch's ``total`` walks are finished."""
         if total != self.total or done < self.done:  # a new batch within the stage

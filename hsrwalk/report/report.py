@@ -144,17 +144,40 @@ def model_sensitivity(run_dir: Path, table: pd.DataFrame) -> pd.DataFrame | None
     return sensitivity(table, pd.read_csv(draws))
 
 
-def make_report(run_dir: Path, history: Path | None = None) -> dict[str, object]:
-    """Write ``report.md``, ``report.csv`` (means), ``findings.csv``, ``figures/*.png`` and, for
-    model replicates, ``sensitivity.csv``; returns them and the results table."""
-    table = load_results(run_dir)
-    seed = run_seed(run_dir)
-    m, f = means(table, seed), findings(table, seed, run_rule(run_dir))
-    atomic_write(run_dir / "report.csv", lambda tmp: m.to_csv(tmp, index=False))
+def rewrite_findings(
+    run_dir: Path, table: pd.DataFrame | None = None
+) -> tuple[pd.DataFrame, pd.DataFrame | None]:
+    """Recompute a run's verdicts from its files, no walk: ``findings.csv`` (under the run's
+    :class:`~hsrwalk.spec.experiment.FindingsSpec`), for model replicates ``sensitivity.csv``,
+    and with a ``robustness.csv`` its ``robustness_findings.csv``; returns the first two."""
+    table = load_results(run_dir) if table is None else table
+    seed, rule = run_seed(run_dir), run_rule(run_dir)
+    f = findings(table, seed, rule)
     atomic_write(run_dir / "findings.csv", lambda tmp: f.to_csv(tmp, index=False))
     sens = model_sensitivity(run_dir, table)
     if sens is not None:
         atomic_write(run_dir / "sensitivity.csv", lambda tmp: sens.to_csv(tmp, index=False))
+    rewrite_robustness_findings(run_dir)
+    return f, sens
+
+
+def rewrite_robustness_findings(run_dir: Path) -> None:
+    """Recompute ``robustness_findings.csv`` from ``robustness.csv`` (if any), no walk."""
+    path = run_dir / "robustness.csv"
+    if path.exists():
+        found = robustness_findings(pd.read_csv(path), run_seed(run_dir), run_rule(run_dir))
+        atomic_write(
+            run_dir / "robustness_findings.csv", lambda tmp: found.to_csv(tmp, index=False)
+        )
+
+
+def make_report(run_dir: Path, history: Path | None = None) -> dict[str, object]:
+    """Write ``report.md``, ``report.csv`` (means), ``findings.csv``, ``figures/*.png`` and, for
+    model replicates, ``sensitivity.csv``; returns them and the results table."""
+    table = load_results(run_dir)
+    m = means(table, run_seed(run_dir))
+    atomic_write(run_dir / "report.csv", lambda tmp: m.to_csv(tmp, index=False))
+    f, sens = rewrite_findings(run_dir, table)
     figs = _figures(run_dir, table, history)
     text = _markdown(run_dir, table, m, f, figs, sens)
     robust = robustness_section(run_dir)
