@@ -19,7 +19,7 @@ from hsrwalk.robot.importing.discover import Discovered, Forward, discover
 from hsrwalk.spec.imported import PACKAGE_URL, ImportedRobotSpec
 
 #: The imported spec's JSON Schema in the source tree (``hsrwalk schema imported``).
-SCHEMA = Path(__file__).resolve().parents[2] / "docs" / "schemas" / "imported.json"
+SCHEMA = Path(__file__).resolve().parents[3] / "docs" / "schemas" / "imported.json"
 
 
 def import_file(

@@ -49,6 +49,9 @@ from hsrwalk.spec.robot import RobotSpec
 
 Vec = NDArray[np.float64]
 
+#: The probe stance's hip height as a fraction of the leg length (:meth:`ComTrackingIK.probe_height`).
+PROBE_REACH = 0.92
+
 
 class LegSolution(NamedTuple):
     """One leg's IK result.
@@ -280,6 +283,15 @@ class ComTrackingIK:
         self._gain = np.ones(3)
         self._gain = self._sensitivity()
 
+    def probe_height(self) -> float:
+        """The torso origin's height [m] of the probe stance: the hips (their real place below
+        the torso origin, the chains' hip centres) at :data:`PROBE_REACH` of the leg length above
+        the soles. A torso origin above the hips (Romeo's ``body``, 0.2 m) is raised by as much."""
+        hip_z = (
+            max(float(self.leg.chains[s].hip_base[2]) for s in SIDES) if self.leg.chains else 0.0
+        )
+        return self.spec.leg_length * PROBE_REACH - hip_z
+
     @property
     def args(self) -> IkArgs:
         """What the compiled COM tracking reads (:class:`IkArgs`)."""
@@ -303,8 +315,10 @@ class ComTrackingIK:
         return p_torso + mat_vec(R_torso, self.model.com_local(q))
 
     def _sensitivity(self) -> Vec:
+        """The torso move per COM move, per axis [1], by finite differences about the probe
+        stance (:meth:`probe_height`)."""
         feet = standing_feet(self.spec)
-        z = self.spec.leg_length * 0.92
+        z = self.probe_height()
         h = 1e-4
         gain = np.empty(3)
         for axis in range(3):
