@@ -29,10 +29,12 @@ def robot_inputs(robot: RobotSpec | ImportedRobotSpec) -> tuple[RobotSpec, Robot
         return robot, RobotModel(robot)
     key = robot.model_dump_json()
     if key not in _IMPORTED:
-        from hsrwalk.robot.importing.equivalent import engine_inputs
+        from hsrwalk.robot.importing.equivalent import check_walkable, engine_inputs
         from hsrwalk.robot.importing.imported import import_robot
 
-        _IMPORTED[key] = engine_inputs(import_robot(robot))
+        pair = engine_inputs(import_robot(robot))
+        check_walkable(*pair)
+        _IMPORTED[key] = pair
     return _IMPORTED[key]
 
 

@@ -153,3 +153,32 @@ def _nominal(robot: ImportedRobot) -> dict[str, float]:
     height = robot.spec.posture.com_height or float(left.actInv(com)[2])
     spacing = float(np.linalg.norm(left.actInv(right.translation)[:2]))
     return {"com_height": height, "foot_spacing": spacing}
+
+
+def check_walkable(spec: RobotSpec, model: RobotModel) -> None:
+    """The checks the walk's set-up runs, before any walk: the COM-tracking IK's start-up probe
+    (the hips at :data:`~hsrwalk.robot.kinematics.ik.PROBE_REACH` of the leg length above the
+    soles) and its solution at the nominal COM in the nominal stance.
+
+    Raises:
+        RobotImportError: One line naming the step, the leg and what to edit.
+    """
+    from hsrwalk.errors import HsrwalkError
+    from hsrwalk.robot.kinematics.ik import ComTrackingIK, standing_feet
+
+    fix = "edit posture.joints (or posture.srdf/state) or the leg joints' limits in the file"
+    try:
+        ik = ComTrackingIK(spec, model)
+    except HsrwalkError as exc:
+        raise RobotImportError(
+            f"robot: the walk's IK probe (hips at 92% of the leg length) fails: {exc}: {fix}"
+        ) from None
+    com = np.array([0.0, 0.0, spec.nominal.com_height])
+    try:
+        ik.solve(com, np.eye(3), standing_feet(spec))
+    except HsrwalkError as exc:
+        raise RobotImportError(
+            f"robot.posture.com_height: the walk's IK cannot hold the COM at "
+            f"{spec.nominal.com_height:.4f} m in the nominal stance: {exc}: edit "
+            "posture.com_height or posture.joints"
+        ) from None

@@ -69,7 +69,9 @@ def import_file(
         angles = bent_posture(spec)
         data["posture"] = {"joints": angles}
         spec = ImportedRobotSpec.model_validate(data).resolved(out.resolve().parent)
-    import_robot(spec)
+    from hsrwalk.robot.importing.equivalent import check_walkable, engine_inputs
+
+    check_walkable(*engine_inputs(import_robot(spec)))
     schema = os.path.relpath(SCHEMA, out.resolve().parent)
     atomic_write_text(out, render(Discovered(data, found.notes), description, schema))
     return spec

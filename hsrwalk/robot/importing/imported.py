@@ -17,6 +17,7 @@ from __future__ import annotations
 import importlib.util
 import math
 import sys
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -26,6 +27,7 @@ from numpy.typing import NDArray
 
 from hsrwalk.errors import LegChainError, RobotImportError
 from hsrwalk.geometry import convex_hull, distance_outside
+from hsrwalk.robot.importing.physics import check_body, check_physics
 from hsrwalk.robot.kinematics.chain import LegChain, leg_chain
 from hsrwalk.robot.sides import SIDES, Side, prefix
 from hsrwalk.spec.imported import PACKAGE_URL, ImportedLeg, ImportedRobotSpec
@@ -102,6 +104,7 @@ def import_robot(spec: ImportedRobotSpec) -> ImportedRobot:
     locked = [j for j in range(2, full.njoints) if full.names[j] not in legs]
     reduced = pin.buildReducedModel(full, locked, q_full)
     _shift_base_com(reduced, base, spec.base_com_offset)
+    check_bodies(reduced)
     chains = {side: _chain(reduced, side, joints[side], soles[side], spec) for side in SIDES}
     q_stand = np.array(
         [q_full[full.joints[full.getJointId(n)].idx_q] for side in SIDES for n in joints[side]]
@@ -109,6 +112,21 @@ def import_robot(spec: ImportedRobotSpec) -> ImportedRobot:
     robot = ImportedRobot(spec, full, reduced, joints, soles, q_full, q_stand, base, chains)
     check_stands(robot)
     return robot
+
+
+def check_bodies(reduced: pin.Model) -> None:
+    """Every body the engines simulate (:func:`~hsrwalk.robot.importing.physics.check_body`),
+    named by its link.
+
+    Raises:
+        RobotImportError: A body's mass or inertia is impossible.
+    """
+    names = {
+        f.parentJoint: str(f.name) for f in reversed(reduced.frames) if f.type == pin.FrameType.BODY
+    }
+    for j in range(1, reduced.njoints):
+        inertia = reduced.inertias[j]
+        check_body(names.get(j, reduced.names[j]), float(inertia.mass), np.asarray(inertia.inertia))
 
 
 def walking_turn(model: pin.Model, q: Vec, soles: dict[Side, str], base: pin.SE3) -> pin.SE3:
@@ -154,18 +172,36 @@ def load_description(spec: ImportedRobotSpec) -> pin.Model:
     what = "MJCF" if spec.is_mjcf else "URDF"
     if not path.is_file():
         raise RobotImportError(f"robot.description: no such file {path}")
+    check_physics(path, spec.is_mjcf)
     try:
         if not spec.is_mjcf:
             return pin.buildModelFromUrdf(str(path), pin.JointModelFreeFlyer())
-        model = pin.buildModelFromMJCF(str(path))
-        if model.njoints < 2 or model.joints[1].shortname() != "JointModelFreeFlyer":
-            model = pin.buildModelFromMJCF(str(path), pin.JointModelFreeFlyer())
-        return model
-    except (RuntimeError, ValueError, IndexError) as exc:
+        return mjcf_model(str(path))
+    except (RuntimeError, ValueError, IndexError, TypeError) as exc:
         first = (str(exc).strip().splitlines() or ["no message"])[0]
         raise RobotImportError(
             f"robot.description: {path} does not parse as {what}: {first}"
         ) from None
+
+
+def mjcf_model(path: str) -> pin.Model:
+    """An MJCF file's pinocchio model, its root a free flyer: the file's own (``<freejoint/>``,
+    ``<joint type="free">``) or one added (pinocchio 4 takes a root joint with its name and returns
+    the model with the file's constraints; pinocchio 3 took the root joint alone).
+
+    Raises:
+        RuntimeError, ValueError: The file does not parse (pinocchio's message).
+    """
+    model = pin.buildModelFromMJCF(path)
+    if model.njoints >= 2 and model.joints[1].shortname() == "JointModelFreeFlyer":
+        return model
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
+        try:
+            built = pin.buildModelFromMJCF(path, pin.JointModelFreeFlyer(), "root_joint")
+        except TypeError:  # Boost.Python.ArgumentError: pinocchio 3's signature
+            built = pin.buildModelFromMJCF(path, pin.JointModelFreeFlyer())
+    return built[0] if isinstance(built, tuple) else built
 
 
 def locate(path: str, package_dirs: tuple[str, ...], field: str) -> Path:

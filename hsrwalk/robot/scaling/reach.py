@@ -10,11 +10,16 @@ a height the walk plans in double support, solved by the walk's COM-tracking IK.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import NDArray
 
 from hsrwalk.errors import HsrwalkError
 from hsrwalk.robot.kinematics.ik import ComTrackingIK
+from hsrwalk.robot.kinematics.rotations import Mat3
 from hsrwalk.robot.model import RobotModel
+from hsrwalk.robot.sides import Side
 from hsrwalk.spec.robot import RobotSpec
+
+Vec = NDArray[np.float64]
 
 #: The bisection's resolution on the step length [m].
 RESOLUTION = 1e-4
@@ -23,7 +28,7 @@ RESOLUTION = 1e-4
 def stance_error(ik: ComTrackingIK, step: float, lateral: float, height: float) -> str | None:
     """Why the legs cannot stand with the soles ``step`` [m] apart along x and ``lateral`` [m]
     across, the COM midway at ``height`` [m]; None where they can."""
-    feet = {
+    feet: dict[Side, tuple[Vec, Mat3]] = {
         "left": (np.array([0.0, lateral / 2, 0.0]), np.eye(3)),
         "right": (np.array([step, -lateral / 2, 0.0]), np.eye(3)),
     }
