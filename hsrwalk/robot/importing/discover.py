@@ -190,20 +190,36 @@ def _base_link(model: pin.Model, chains: list[list[int]]) -> str:
     return str(parent.name)
 
 
-def _geometry(model: pin.Model, spec: ImportedRobotSpec) -> pin.GeometryModel | None:
-    """The file's collision geometry (meshes read by coal), or None where it cannot be read."""
+def _geometry(model: pin.Model, spec: ImportedRobotSpec) -> dict[int, list[Vec]]:
+    """Per joint, the corners of the collision shapes it moves, in its frame [m]: every link fused
+    into it (fixed joints followed down) counts. A URDF is read link by link
+    (:func:`~hsrwalk.robot.importing.links.link_points`: an unreadable mesh costs its own link
+    only); an MJCF by pinocchio, whole (none where it cannot be read)."""
     from hsrwalk.robot.importing.imported import locate
+    from hsrwalk.robot.importing.links import link_points
 
     path = locate(spec.description, spec.package_dirs, "robot.description")
-    try:
-        if spec.is_mjcf:
-            return pin.buildGeomFromMJCF(model, str(path), pin.GeometryType.COLLISION)
+    out: dict[int, list[Vec]] = {}
+    if not spec.is_mjcf:
         dirs = list(spec.package_dirs) + _package_dirs(path, spec.package_dirs)
-        return pin.buildGeomFromUrdf(
-            model, str(path), pin.GeometryType.COLLISION, package_dirs=dirs
-        )
+        for link, points in link_points(path, dirs).items():
+            if model.existBodyName(link):
+                frame = model.frames[model.getBodyId(link)]
+                out.setdefault(frame.parentJoint, []).extend(frame.placement.act(p) for p in points)
+        return out
+    try:
+        geometry = pin.buildGeomFromMJCF(model, str(path), pin.GeometryType.COLLISION)
     except (RuntimeError, ValueError, IndexError):
-        return None
+        return out
+    for obj in geometry.geometryObjects:
+        shape = obj.geometry
+        shape.computeLocalAABB()
+        lo, hi = np.asarray(shape.aabb_local.min_), np.asarray(shape.aabb_local.max_)
+        scale = np.asarray(getattr(obj, "meshScale", np.ones(3)))
+        out.setdefault(obj.parentJoint, []).extend(
+            obj.placement.act(c * scale) for c in _corners(lo, hi)
+        )
+    return out
 
 
 def _package_dirs(path: Path, given: tuple[str, ...]) -> list[str]:
@@ -221,7 +237,7 @@ def _package_dirs(path: Path, given: tuple[str, ...]) -> list[str]:
 
 
 def _find_leg(
-    model: pin.Model, data: pin.Data, geometry: pin.GeometryModel | None, chain: list[int]
+    model: pin.Model, data: pin.Data, geometry: dict[int, list[Vec]], chain: list[int]
 ) -> _Leg:
     """One leg's joints and sole (a named frame, else the foot geometry's bottom face)."""
     last = chain[-1]
@@ -295,22 +311,11 @@ def _link(model: pin.Model, joint: int) -> str:
 
 
 def _foot_box(
-    model: pin.Model, data: pin.Data, geometry: pin.GeometryModel | None, joint: int
+    model: pin.Model, data: pin.Data, geometry: dict[int, list[Vec]], joint: int
 ) -> tuple[Vec, Vec] | None:
     """The world-axis bounding box (at the neutral configuration) of the collision geometry on
-    ``joint``, or None where it has none."""
-    if geometry is None:
-        return None
-    points = []
-    for obj in geometry.geometryObjects:
-        if obj.parentJoint != joint:
-            continue
-        shape = obj.geometry
-        shape.computeLocalAABB()
-        lo, hi = np.asarray(shape.aabb_local.min_), np.asarray(shape.aabb_local.max_)
-        scale = np.asarray(getattr(obj, "meshScale", np.ones(3)))
-        place = data.oMi[joint] * obj.placement
-        points += [place.act(c * scale) for c in _corners(lo, hi)]
+    ``joint`` (every link fused into it), or None where it has none."""
+    points = [data.oMi[joint].act(p) for p in geometry.get(joint, [])]
     if not points:
         return None
     stacked = np.array(points)
