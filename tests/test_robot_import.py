@@ -113,9 +113,10 @@ def test_robot_check_accepts_the_imported_spec_in_pybullet(imported, name):
     assert "stood" in result.output
 
 
-def _jvrc_mjcf(tmp: Path) -> Path:
+def _jvrc_mjcf(tmp: Path, free: bool = True) -> Path:
     """JVRC-1 as MJCF: MuJoCo's own URDF conversion (meshes dropped, as MuJoCo reads no .dae; a
-    box of the foot mesh's bounding box on each ankle link), a free joint on the root body."""
+    box of the foot mesh's bounding box on each ankle link), a free joint on the root body (or
+    none, as MuJoCo writes it)."""
     import mujoco
 
     urdf = Path(imported_robots.jvrc().description).read_text()
@@ -128,7 +129,8 @@ def _jvrc_mjcf(tmp: Path) -> Path:
         urdf = urdf.replace(f'<link name="{s}_ANKLE_P_S">', f'<link name="{s}_ANKLE_P_S">{box}')
     urdf = urdf.replace("</robot>", '<mujoco><compiler fusestatic="false"/></mujoco></robot>')
     spec = mujoco.MjSpec.from_string(urdf)
-    spec.body("base_link").add_freejoint(name="root")
+    if free:
+        spec.body("base_link").add_freejoint(name="root")
     model = spec.compile()
     mujoco.MjData(model)
     path = tmp / "jvrc1.xml"
@@ -149,6 +151,20 @@ def test_an_mjcf_imports_and_stands(tmp_path):
         ["robot", "check", str(tmp_path / "jvrc1.yaml"), "--seconds", "2", "--engine", "mujoco"],
     )
     assert result.exit_code == 0 and "stood" in result.output, result.output
+
+
+def test_an_mjcf_without_a_free_joint_imports_as_the_urdf(tmp_path):
+    """MuJoCo's conversion of JVRC-1's URDF has no free joint (pinocchio 4's root-joint signature
+    adds one): its equivalent spec's legs, soles, mass and nominal COM are the URDF's."""
+    mjcf = _jvrc_mjcf(tmp_path, free=False)
+    assert "freejoint" not in mjcf.read_text() and 'type="free"' not in mjcf.read_text()
+    spec = import_file(str(mjcf), tmp_path / "jvrc1.yaml")
+    urdf = import_file(JVRC_URL, tmp_path / "jvrc1-urdf.yaml")
+    ours, theirs = (engine_inputs(import_robot(s))[0] for s in (spec, urdf))
+    assert import_robot(spec).joints == import_robot(urdf).joints
+    assert ours.mass == pytest.approx(theirs.mass, rel=1e-6)
+    assert ours.legs.hip_spacing == pytest.approx(theirs.legs.hip_spacing, abs=1e-6)
+    assert ours.nominal.com_height == pytest.approx(theirs.nominal.com_height, abs=2e-3)
 
 
 def test_forward_and_left_overrides():
@@ -186,8 +202,8 @@ def test_no_two_leg_chains(tmp_path):
     one = tmp_path / "one.urdf"
     one.write_text('<robot name="r"><link name="a"/></robot>')
     message = (
-        f"robot.legs: 0 chains of six revolute joints from the root to a foot in {one}, a biped "
-        "needs 2"
+        f"robot.legs: 0 chains of six revolute joints from the root (or a waist) to a foot in {one}, "
+        "a biped needs 2"
     )
     _fails([str(one)], tmp_path / "r.yaml", message)
 

@@ -88,6 +88,11 @@ class ImportedLegs(SpecModel):
 
     left: ImportedLeg = field("The left leg (on +y of the base)")
     right: ImportedLeg = field("The right leg")
+    root: str | None = field(
+        "The link both hips hang on where it is below a waist (the joints between the base and it "
+        "are locked at the posture, like the arms); none: the base link",
+        default=None,
+    )
 
     @model_validator(mode="after")
     def _disjoint(self) -> ImportedLegs:

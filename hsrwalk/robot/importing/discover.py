@@ -115,7 +115,7 @@ def discover(
 
     draft = _draft(description, package_dirs)
     model = load_description(draft)
-    chains = _leg_chains(model, description)
+    chains, top = _leg_chains(model, description)
     data = model.createData()
     pin.framesForwardKinematics(model, data, pin.neutral(model))
     geometry = _geometry(model, draft)
@@ -128,9 +128,15 @@ def discover(
         "kind": "imported",
         "name": name or Path(description.removeprefix(PACKAGE_URL)).stem,
         "description": description,
-        "base_link": _base_link(model, chains),
-        "legs": {},
+        "base_link": _base_link(model, chains) if top == 1 else _link(model, 1),
+        "legs": {} if top == 1 else {"root": _link(model, top)},
     }
+    if top > 1:
+        notes["legs.root"] = (
+            f"the link both legs' last six revolute joints hang on, below a waist: the chains "
+            f"from the root are longer than six; joints above {_link(model, top)} locked"
+        )
+        notes["base_link"] = "the root link (the legs hang below a waist)"
     if package_dirs:
         out["package_dirs"] = list(package_dirs)
     for side, leg in zip(SIDES, (legs[left], legs[1 - left]), strict=True):
@@ -150,10 +156,44 @@ def _draft(description: str, package_dirs: tuple[str, ...]) -> ImportedRobotSpec
     )  # fmt: skip
 
 
-def _leg_chains(model: pin.Model, description: str) -> list[list[int]]:
-    """The joint ids of each leg, hip to ankle: six revolute joints from the root to a leaf."""
+def _leg_chains(model: pin.Model, description: str) -> tuple[list[list[int]], int]:
+    """The joint ids of each leg, hip to ankle, and the joint the hips hang on (1: the root):
+    six revolute joints from the root to a leaf; where fewer than two such chains exist, the last
+    six revolute joints above two leaves that hang on one joint below the root (a waist)."""
+    leaves = _leaf_paths(model)
+    chains = [p for p in leaves if len(p) == 6 and all(_revolute(model, i) for i in p)]
+    top = 1
+    if len(chains) < 2:
+        tails = [p[-6:] for p in leaves if len(p) > 6 and all(_revolute(model, i) for i in p[-6:])]
+        by_top: dict[int, list[list[int]]] = {}
+        for tail in tails:
+            by_top.setdefault(int(model.parents[tail[0]]), []).append(tail)
+        shared = [t for t, group in by_top.items() if len(group) >= 2]
+        if shared:
+            top = min(shared, key=lambda t: _height(model, by_top[t][0][-1]))
+            chains = by_top[top]
+    if len(chains) < 2:
+        composite = any(
+            model.joints[j].shortname() == "JointModelComposite" for j in range(model.njoints)
+        )
+        hint = (
+            " (its bodies of several joints are composite joints: give each leg joint a body)"
+            if composite
+            else ""
+        )
+        raise RobotImportError(
+            f"robot.legs: {len(chains)} chains of six revolute joints from the root (or a waist) "
+            f"to a foot in {description}, a biped needs 2{hint}"
+        )
+    if len(chains) > 2:  # the two lowest (arms, tails and such hang higher)
+        chains.sort(key=lambda c: _height(model, c[-1]))
+    return chains[:2], top
+
+
+def _leaf_paths(model: pin.Model) -> list[list[int]]:
+    """Each leaf joint's path of joints from the root, root side first."""
     children = {model.parents[j] for j in range(2, model.njoints)}
-    chains = []
+    paths = []
     for j in range(2, model.njoints):
         if j in children:
             continue
@@ -162,18 +202,15 @@ def _leg_chains(model: pin.Model, description: str) -> list[list[int]]:
         while k > 1:
             path.insert(0, k)
             k = model.parents[k]
-        if len(path) == 6 and all(_revolute(model, i) for i in path):
-            chains.append(path)
-    if len(chains) < 2:
-        raise RobotImportError(
-            f"robot.legs: {len(chains)} chains of six revolute joints from the root to a foot in "
-            f"{description}, a biped needs 2"
-        )
-    if len(chains) > 2:  # the two lowest (arms, tails and such hang higher)
-        data = model.createData()
-        pin.forwardKinematics(model, data, pin.neutral(model))
-        chains.sort(key=lambda c: float(data.oMi[c[-1]].translation[2]))
-    return chains[:2]
+        paths.append(path)
+    return paths
+
+
+def _height(model: pin.Model, joint: int) -> float:
+    """A joint's height at the neutral configuration [m]."""
+    data = model.createData()
+    pin.forwardKinematics(model, data, pin.neutral(model))
+    return float(data.oMi[joint].translation[2])
 
 
 def _revolute(model: pin.Model, j: int) -> bool:

@@ -100,6 +100,9 @@ def render(found: Discovered, source: str, schema: str) -> str:
             note = notes.get(key)
             lines.append(_flow(key, data[key]) + (f"   # {note}" if note else ""))
     lines.append("legs:")
+    if "root" in data["legs"]:  # type: ignore[operator]
+        root = data["legs"]["root"]  # type: ignore[index]
+        lines.append("  " + _flow("root", root) + f"   # {notes['legs.root']}")
     for side in ("left", "right"):
         leg = data["legs"][side]  # type: ignore[index]
         lines += [f"  {side}:", "    " + _flow("joints", leg["joints"])]

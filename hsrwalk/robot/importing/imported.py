@@ -97,7 +97,10 @@ def import_robot(spec: ImportedRobotSpec) -> ImportedRobot:
     full = load_description(spec)
     base = _base_placement(full, spec.base_link)
     soles = {side: add_sole(full, side, _leg(spec, side)) for side in SIDES}
-    joints = {side: _leg_joints(full, side, _leg(spec, side), soles[side]) for side in SIDES}
+    joints = {
+        side: _leg_joints(full, side, _leg(spec, side), soles[side], spec.legs.root)
+        for side in SIDES
+    }
     q_full = posture(full, spec)
     base = base * walking_turn(full, q_full, soles, base)
     legs = {name for side in SIDES for name in joints[side]}
@@ -271,23 +274,34 @@ def add_sole(model: pin.Model, side: Side, leg: ImportedLeg) -> str:
     return name
 
 
-def _leg_joints(model: pin.Model, side: Side, leg: ImportedLeg, sole: str) -> tuple[str, ...]:
-    """The leg's six joints: the spec's, or the joints from the root down to the sole frame."""
+def _root_joint(model: pin.Model, root: str) -> int:
+    """The joint that moves the legs' root link ``root``."""
+    if not model.existBodyName(root):
+        raise RobotImportError(f"robot.legs.root: no link {root} in the file")
+    return int(model.frames[model.getBodyId(root)].parentJoint)
+
+
+def _leg_joints(
+    model: pin.Model, side: Side, leg: ImportedLeg, sole: str, root: str | None
+) -> tuple[str, ...]:
+    """The leg's six joints: the spec's, or the joints from the legs' root (the base, else
+    ``legs.root``) down to the sole frame."""
     field = f"robot.legs.{side}.joints"
     if leg.joints is not None:
         for name in leg.joints:
             if not model.existJointName(name) or model.getJointId(name) < 2:
                 raise RobotImportError(f"{field}: no joint {name} in the file")
         return leg.joints
+    top = 1 if root is None else _root_joint(model, root)
     path: list[str] = []
     j = model.frames[model.getFrameId(sole)].parentJoint
-    while j > 1:
+    while j > top:
         path.insert(0, model.names[j])
         j = model.parents[j]
-    if len(path) != 6:
+    if len(path) != 6 or j != top:
         raise RobotImportError(
-            f"{field}: {len(path)} joints from the base to the sole ({', '.join(path)}), "
-            "a 6-DoF leg needs 6: name them"
+            f"{field}: {len(path)} joints from the legs' root to the sole ({', '.join(path)}), "
+            "a 6-DoF leg needs 6: name them, or the link they hang on (legs.root)"
         )
     return tuple(path)
 
