@@ -115,7 +115,7 @@ def discover(
 
     draft = _draft(description, package_dirs)
     model = load_description(draft)
-    chains = _leg_chains(model, description)
+    chains, top = _leg_chains(model, description)
     data = model.createData()
     pin.framesForwardKinematics(model, data, pin.neutral(model))
     geometry = _geometry(model, draft)
@@ -128,9 +128,15 @@ def discover(
         "kind": "imported",
         "name": name or Path(description.removeprefix(PACKAGE_URL)).stem,
         "description": description,
-        "base_link": _base_link(model, chains),
-        "legs": {},
+        "base_link": _base_link(model, chains) if top == 1 else _link(model, 1),
+        "legs": {} if top == 1 else {"root": _link(model, top)},
     }
+    if top > 1:
+        notes["legs.root"] = (
+            f"the link both legs' last six revolute joints hang on, below a waist: the chains "
+            f"from the root are longer than six; joints above {_link(model, top)} locked"
+        )
+        notes["base_link"] = "the root link (the legs hang below a waist)"
     if package_dirs:
         out["package_dirs"] = list(package_dirs)
     for side, leg in zip(SIDES, (legs[left], legs[1 - left]), strict=True):
@@ -150,10 +156,44 @@ def _draft(description: str, package_dirs: tuple[str, ...]) -> ImportedRobotSpec
     )  # fmt: skip
 
 
-def _leg_chains(model: pin.Model, description: str) -> list[list[int]]:
-    """The joint ids of each leg, hip to ankle: six revolute joints from the root to a leaf."""
+def _leg_chains(model: pin.Model, description: str) -> tuple[list[list[int]], int]:
+    """The joint ids of each leg, hip to ankle, and the joint the hips hang on (1: the root):
+    six revolute joints from the root to a leaf; where fewer than two such chains exist, the last
+    six revolute joints above two leaves that hang on one joint below the root (a waist)."""
+    leaves = _leaf_paths(model)
+    chains = [p for p in leaves if len(p) == 6 and all(_revolute(model, i) for i in p)]
+    top = 1
+    if len(chains) < 2:
+        tails = [p[-6:] for p in leaves if len(p) > 6 and all(_revolute(model, i) for i in p[-6:])]
+        by_top: dict[int, list[list[int]]] = {}
+        for tail in tails:
+            by_top.setdefault(int(model.parents[tail[0]]), []).append(tail)
+        shared = [t for t, group in by_top.items() if len(group) >= 2]
+        if shared:
+            top = min(shared, key=lambda t: _height(model, by_top[t][0][-1]))
+            chains = by_top[top]
+    if len(chains) < 2:
+        composite = any(
+            model.joints[j].shortname() == "JointModelComposite" for j in range(model.njoints)
+        )
+        hint = (
+            " (its bodies of several joints are composite joints: give each leg joint a body)"
+            if composite
+            else ""
+        )
+        raise RobotImportError(
+            f"robot.legs: {len(chains)} chains of six revolute joints from the root (or a waist) "
+            f"to a foot in {description}, a biped needs 2{hint}"
+        )
+    if len(chains) > 2:  # the two lowest (arms, tails and such hang higher)
+        chains.sort(key=lambda c: _height(model, c[-1]))
+    return chains[:2], top
+
+
+def _leaf_paths(model: pin.Model) -> list[list[int]]:
+    """Each leaf joint's path of joints from the root, root side first."""
     children = {model.parents[j] for j in range(2, model.njoints)}
-    chains = []
+    paths = []
     for j in range(2, model.njoints):
         if j in children:
             continue
@@ -162,18 +202,15 @@ def _leg_chains(model: pin.Model, description: str) -> list[list[int]]:
         while k > 1:
             path.insert(0, k)
             k = model.parents[k]
-        if len(path) == 6 and all(_revolute(model, i) for i in path):
-            chains.append(path)
-    if len(chains) < 2:
-        raise RobotImportError(
-            f"robot.legs: {len(chains)} chains of six revolute joints from the root to a foot in "
-            f"{description}, a biped needs 2"
-        )
-    if len(chains) > 2:  # the two lowest (arms, tails and such hang higher)
-        data = model.createData()
-        pin.forwardKinematics(model, data, pin.neutral(model))
-        chains.sort(key=lambda c: float(data.oMi[c[-1]].translation[2]))
-    return chains[:2]
+        paths.append(path)
+    return paths
+
+
+def _height(model: pin.Model, joint: int) -> float:
+    """A joint's height at the neutral configuration [m]."""
+    data = model.createData()
+    pin.forwardKinematics(model, data, pin.neutral(model))
+    return float(data.oMi[joint].translation[2])
 
 
 def _revolute(model: pin.Model, j: int) -> bool:
@@ -190,20 +227,36 @@ def _base_link(model: pin.Model, chains: list[list[int]]) -> str:
     return str(parent.name)
 
 
-def _geometry(model: pin.Model, spec: ImportedRobotSpec) -> pin.GeometryModel | None:
-    """The file's collision geometry (meshes read by coal), or None where it cannot be read."""
+def _geometry(model: pin.Model, spec: ImportedRobotSpec) -> dict[int, list[Vec]]:
+    """Per joint, the corners of the collision shapes it moves, in its frame [m]: every link fused
+    into it (fixed joints followed down) counts. A URDF is read link by link
+    (:func:`~hsrwalk.robot.importing.links.link_points`: an unreadable mesh costs its own link
+    only); an MJCF by pinocchio, whole (none where it cannot be read)."""
     from hsrwalk.robot.importing.imported import locate
+    from hsrwalk.robot.importing.links import link_points
 
     path = locate(spec.description, spec.package_dirs, "robot.description")
-    try:
-        if spec.is_mjcf:
-            return pin.buildGeomFromMJCF(model, str(path), pin.GeometryType.COLLISION)
+    out: dict[int, list[Vec]] = {}
+    if not spec.is_mjcf:
         dirs = list(spec.package_dirs) + _package_dirs(path, spec.package_dirs)
-        return pin.buildGeomFromUrdf(
-            model, str(path), pin.GeometryType.COLLISION, package_dirs=dirs
-        )
+        for link, points in link_points(path, dirs).items():
+            if model.existBodyName(link):
+                frame = model.frames[model.getBodyId(link)]
+                out.setdefault(frame.parentJoint, []).extend(frame.placement.act(p) for p in points)
+        return out
+    try:
+        geometry = pin.buildGeomFromMJCF(model, str(path), pin.GeometryType.COLLISION)
     except (RuntimeError, ValueError, IndexError):
-        return None
+        return out
+    for obj in geometry.geometryObjects:
+        shape = obj.geometry
+        shape.computeLocalAABB()
+        lo, hi = np.asarray(shape.aabb_local.min_), np.asarray(shape.aabb_local.max_)
+        scale = np.asarray(getattr(obj, "meshScale", np.ones(3)))
+        out.setdefault(obj.parentJoint, []).extend(
+            obj.placement.act(c * scale) for c in _corners(lo, hi)
+        )
+    return out
 
 
 def _package_dirs(path: Path, given: tuple[str, ...]) -> list[str]:
@@ -221,7 +274,7 @@ def _package_dirs(path: Path, given: tuple[str, ...]) -> list[str]:
 
 
 def _find_leg(
-    model: pin.Model, data: pin.Data, geometry: pin.GeometryModel | None, chain: list[int]
+    model: pin.Model, data: pin.Data, geometry: dict[int, list[Vec]], chain: list[int]
 ) -> _Leg:
     """One leg's joints and sole (a named frame, else the foot geometry's bottom face)."""
     last = chain[-1]
@@ -295,22 +348,11 @@ def _link(model: pin.Model, joint: int) -> str:
 
 
 def _foot_box(
-    model: pin.Model, data: pin.Data, geometry: pin.GeometryModel | None, joint: int
+    model: pin.Model, data: pin.Data, geometry: dict[int, list[Vec]], joint: int
 ) -> tuple[Vec, Vec] | None:
     """The world-axis bounding box (at the neutral configuration) of the collision geometry on
-    ``joint``, or None where it has none."""
-    if geometry is None:
-        return None
-    points = []
-    for obj in geometry.geometryObjects:
-        if obj.parentJoint != joint:
-            continue
-        shape = obj.geometry
-        shape.computeLocalAABB()
-        lo, hi = np.asarray(shape.aabb_local.min_), np.asarray(shape.aabb_local.max_)
-        scale = np.asarray(getattr(obj, "meshScale", np.ones(3)))
-        place = data.oMi[joint] * obj.placement
-        points += [place.act(c * scale) for c in _corners(lo, hi)]
+    ``joint`` (every link fused into it), or None where it has none."""
+    points = [data.oMi[joint].act(p) for p in geometry.get(joint, [])]
     if not points:
         return None
     stacked = np.array(points)

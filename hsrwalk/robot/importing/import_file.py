@@ -19,7 +19,7 @@ from hsrwalk.robot.importing.discover import Discovered, Forward, discover
 from hsrwalk.spec.imported import PACKAGE_URL, ImportedRobotSpec
 
 #: The imported spec's JSON Schema in the source tree (``hsrwalk schema imported``).
-SCHEMA = Path(__file__).resolve().parents[2] / "docs" / "schemas" / "imported.json"
+SCHEMA = Path(__file__).resolve().parents[3] / "docs" / "schemas" / "imported.json"
 
 
 def import_file(
@@ -69,7 +69,9 @@ def import_file(
         angles = bent_posture(spec)
         data["posture"] = {"joints": angles}
         spec = ImportedRobotSpec.model_validate(data).resolved(out.resolve().parent)
-    import_robot(spec)
+    from hsrwalk.robot.importing.equivalent import check_walkable, engine_inputs
+
+    check_walkable(*engine_inputs(import_robot(spec)))
     schema = os.path.relpath(SCHEMA, out.resolve().parent)
     atomic_write_text(out, render(Discovered(data, found.notes), description, schema))
     return spec
@@ -98,6 +100,9 @@ def render(found: Discovered, source: str, schema: str) -> str:
             note = notes.get(key)
             lines.append(_flow(key, data[key]) + (f"   # {note}" if note else ""))
     lines.append("legs:")
+    if "root" in data["legs"]:  # type: ignore[operator]
+        root = data["legs"]["root"]  # type: ignore[index]
+        lines.append("  " + _flow("root", root) + f"   # {notes['legs.root']}")
     for side in ("left", "right"):
         leg = data["legs"][side]  # type: ignore[index]
         lines += [f"  {side}:", "    " + _flow("joints", leg["joints"])]

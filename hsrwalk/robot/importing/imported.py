@@ -17,6 +17,7 @@ from __future__ import annotations
 import importlib.util
 import math
 import sys
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -26,6 +27,7 @@ from numpy.typing import NDArray
 
 from hsrwalk.errors import LegChainError, RobotImportError
 from hsrwalk.geometry import convex_hull, distance_outside
+from hsrwalk.robot.importing.physics import check_body, check_physics
 from hsrwalk.robot.kinematics.chain import LegChain, leg_chain
 from hsrwalk.robot.sides import SIDES, Side, prefix
 from hsrwalk.spec.imported import PACKAGE_URL, ImportedLeg, ImportedRobotSpec
@@ -95,13 +97,17 @@ def import_robot(spec: ImportedRobotSpec) -> ImportedRobot:
     full = load_description(spec)
     base = _base_placement(full, spec.base_link)
     soles = {side: add_sole(full, side, _leg(spec, side)) for side in SIDES}
-    joints = {side: _leg_joints(full, side, _leg(spec, side), soles[side]) for side in SIDES}
+    joints = {
+        side: _leg_joints(full, side, _leg(spec, side), soles[side], spec.legs.root)
+        for side in SIDES
+    }
     q_full = posture(full, spec)
     base = base * walking_turn(full, q_full, soles, base)
     legs = {name for side in SIDES for name in joints[side]}
     locked = [j for j in range(2, full.njoints) if full.names[j] not in legs]
     reduced = pin.buildReducedModel(full, locked, q_full)
     _shift_base_com(reduced, base, spec.base_com_offset)
+    check_bodies(reduced)
     chains = {side: _chain(reduced, side, joints[side], soles[side], spec) for side in SIDES}
     q_stand = np.array(
         [q_full[full.joints[full.getJointId(n)].idx_q] for side in SIDES for n in joints[side]]
@@ -109,6 +115,21 @@ def import_robot(spec: ImportedRobotSpec) -> ImportedRobot:
     robot = ImportedRobot(spec, full, reduced, joints, soles, q_full, q_stand, base, chains)
     check_stands(robot)
     return robot
+
+
+def check_bodies(reduced: pin.Model) -> None:
+    """Every body the engines simulate (:func:`~hsrwalk.robot.importing.physics.check_body`),
+    named by its link.
+
+    Raises:
+        RobotImportError: A body's mass or inertia is impossible.
+    """
+    names = {
+        f.parentJoint: str(f.name) for f in reversed(reduced.frames) if f.type == pin.FrameType.BODY
+    }
+    for j in range(1, reduced.njoints):
+        inertia = reduced.inertias[j]
+        check_body(names.get(j, reduced.names[j]), float(inertia.mass), np.asarray(inertia.inertia))
 
 
 def walking_turn(model: pin.Model, q: Vec, soles: dict[Side, str], base: pin.SE3) -> pin.SE3:
@@ -154,18 +175,36 @@ def load_description(spec: ImportedRobotSpec) -> pin.Model:
     what = "MJCF" if spec.is_mjcf else "URDF"
     if not path.is_file():
         raise RobotImportError(f"robot.description: no such file {path}")
+    check_physics(path, spec.is_mjcf)
     try:
         if not spec.is_mjcf:
             return pin.buildModelFromUrdf(str(path), pin.JointModelFreeFlyer())
-        model = pin.buildModelFromMJCF(str(path))
-        if model.njoints < 2 or model.joints[1].shortname() != "JointModelFreeFlyer":
-            model = pin.buildModelFromMJCF(str(path), pin.JointModelFreeFlyer())
-        return model
-    except (RuntimeError, ValueError, IndexError) as exc:
+        return mjcf_model(str(path))
+    except (RuntimeError, ValueError, IndexError, TypeError) as exc:
         first = (str(exc).strip().splitlines() or ["no message"])[0]
         raise RobotImportError(
             f"robot.description: {path} does not parse as {what}: {first}"
         ) from None
+
+
+def mjcf_model(path: str) -> pin.Model:
+    """An MJCF file's pinocchio model, its root a free flyer: the file's own (``<freejoint/>``,
+    ``<joint type="free">``) or one added (pinocchio 4 takes a root joint with its name and returns
+    the model with the file's constraints; pinocchio 3 took the root joint alone).
+
+    Raises:
+        RuntimeError, ValueError: The file does not parse (pinocchio's message).
+    """
+    model = pin.buildModelFromMJCF(path)
+    if model.njoints >= 2 and model.joints[1].shortname() == "JointModelFreeFlyer":
+        return model
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
+        try:
+            built = pin.buildModelFromMJCF(path, pin.JointModelFreeFlyer(), "root_joint")
+        except TypeError:  # Boost.Python.ArgumentError: pinocchio 3's signature
+            built = pin.buildModelFromMJCF(path, pin.JointModelFreeFlyer())
+    return built[0] if isinstance(built, tuple) else built
 
 
 def locate(path: str, package_dirs: tuple[str, ...], field: str) -> Path:
@@ -235,23 +274,34 @@ def add_sole(model: pin.Model, side: Side, leg: ImportedLeg) -> str:
     return name
 
 
-def _leg_joints(model: pin.Model, side: Side, leg: ImportedLeg, sole: str) -> tuple[str, ...]:
-    """The leg's six joints: the spec's, or the joints from the root down to the sole frame."""
+def _root_joint(model: pin.Model, root: str) -> int:
+    """The joint that moves the legs' root link ``root``."""
+    if not model.existBodyName(root):
+        raise RobotImportError(f"robot.legs.root: no link {root} in the file")
+    return int(model.frames[model.getBodyId(root)].parentJoint)
+
+
+def _leg_joints(
+    model: pin.Model, side: Side, leg: ImportedLeg, sole: str, root: str | None
+) -> tuple[str, ...]:
+    """The leg's six joints: the spec's, or the joints from the legs' root (the base, else
+    ``legs.root``) down to the sole frame."""
     field = f"robot.legs.{side}.joints"
     if leg.joints is not None:
         for name in leg.joints:
             if not model.existJointName(name) or model.getJointId(name) < 2:
                 raise RobotImportError(f"{field}: no joint {name} in the file")
         return leg.joints
+    top = 1 if root is None else _root_joint(model, root)
     path: list[str] = []
     j = model.frames[model.getFrameId(sole)].parentJoint
-    while j > 1:
+    while j > top:
         path.insert(0, model.names[j])
         j = model.parents[j]
-    if len(path) != 6:
+    if len(path) != 6 or j != top:
         raise RobotImportError(
-            f"{field}: {len(path)} joints from the base to the sole ({', '.join(path)}), "
-            "a 6-DoF leg needs 6: name them"
+            f"{field}: {len(path)} joints from the legs' root to the sole ({', '.join(path)}), "
+            "a 6-DoF leg needs 6: name them, or the link they hang on (legs.root)"
         )
     return tuple(path)
 
