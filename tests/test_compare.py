@@ -16,9 +16,12 @@ def runs(tmp_path):
     a, b = tmp_path / "bullet", tmp_path / "other"
     a.mkdir()
     b.mkdir()
-    _table().to_csv(a / "results.csv", index=False)
     t = _table()
     fb = t["condition"] == "cpg-feedback"
+    # +-1 % of replicate-to-replicate spread in the feedback walks, so that the intervals are
+    # not points (which give no verdict)
+    t.loc[fb, "f_N"] = t.loc[fb, "f_N"] * (1.0 + 0.01 * (-1.0) ** t.loc[fb, "replicate"])
+    t.to_csv(a / "results.csv", index=False)
     t.loc[fb, "f_N"] = t.loc[fb, "f_N"] * 1400.0 / 900.0  # feedback now raises f over cpg's 1300
     t.to_csv(b / "results.csv", index=False)
     return a, b
@@ -32,14 +35,14 @@ def test_findings_side_by_side_with_agreement(runs):
     assert c["labels"] == ("bullet", "other") == run_labels(a, b)
     f = c["findings"].set_index(["finding", "protocol"])
     row = f.loc[("f cpg-feedback/cpg < 1", "paper")]
-    assert row["ratio_bullet"] == pytest.approx(900.0 / 1300.0)
-    assert row["ratio_other"] == pytest.approx(1400.0 / 1300.0)
+    assert row["ratio_bullet"] == pytest.approx(900.0 / 1300.0, rel=0.01)
+    assert row["ratio_other"] == pytest.approx(1400.0 / 1300.0, rel=0.01)
     assert (row["verdict_bullet"], row["verdict_other"]) == ("reproduced", "contradicted")
     assert not row["agree"]
     assert bool(f.loc[("f cpg/constant > 1", "paper"), "agree"])
     m = c["means"].set_index(["protocol", "condition", "metric"])
     assert m.loc[("paper", "cpg-feedback", "f_N"), "mean_other"] == pytest.approx(
-        1400.0 * sum(pd.Series([1.0, 1.1, 0.95, 1.05, 0.9, 1.02])) / 6
+        1400.0 * sum(pd.Series([1.0, 1.1, 0.95, 1.05, 0.9, 1.02])) / 6, rel=0.01
     )
     for name in ("compare-other.md", "compare-other.csv", "compare-other-means.csv"):
         assert (a / name).exists()

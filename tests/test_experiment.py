@@ -69,7 +69,10 @@ def test_results_table(done):
     findings = pd.read_csv(out / "findings.csv")
     assert list(findings.columns) == ["finding", "protocol", "paper_ratio", "ratio", "ci_low",
                                       "ci_high", "verdict", "n"]  # fmt: skip
-    assert set(findings["verdict"]) <= {"reproduced", "contradicted", "inconclusive"}
+    assert set(findings["verdict"]) <= {
+        "reproduced", "contradicted", "inconclusive", "small effect", "no material effect",
+        "no spread",
+    }  # fmt: skip
 
 
 def test_replicates_are_paired_and_distinct(spec, done):

@@ -89,8 +89,9 @@ def test_five_joints_found_from_the_sole(hsrix):
     """Joints found from a sole on the ankle link: five, named, the count refused."""
     sole = hsrix.legs.left.sole.model_copy(update={"parent": "l_ankle"})
     assert _err(_leg(hsrix, "left", joints=None, sole=sole)) == (
-        "robot.legs.left.joints: 5 joints from the base to the sole (l_hip_yaw, l_hip_roll, "
-        "l_hip_pitch, l_knee, l_ankle_pitch), a 6-DoF leg needs 6: name them"
+        "robot.legs.left.joints: 5 joints from the legs' root to the sole (l_hip_yaw, l_hip_roll, "
+        "l_hip_pitch, l_knee, l_ankle_pitch), a 6-DoF leg needs 6: name them, or the link they "
+        "hang on (legs.root)"
     )
 
 

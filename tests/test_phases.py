@@ -47,21 +47,33 @@ def test_samples_into_phase_counts_each_run():
 
 
 @pytest.mark.parametrize("condition", ["constant", "cpg", "cpg-feedback"])
-def test_the_parts_add_up_to_f_on_a_walk(condition):
-    """On a whole MuJoCo walk the five parts add up to f bit for bit, each is non-negative, and
-    the touchdown and lift-off windows carry f of their samples."""
+def test_f_is_the_sum_of_the_traced_grf_errors(condition):
+    """On a whole MuJoCo walk, f (eq. 8) recomputed from the trace alone, without the scoring
+    code: the sum over the single- and double-support samples (the default window) of
+    |F_l + F_r - m g|, m the engine's total mass; the touchdown part likewise from the first
+    0.05 s (10 samples) of each double support. Both agree with the metrics to 1e-9, and the
+    parts are non-negative with nothing scored outside the two supports."""
+    from hsrwalk.sim.engines.world import make_world
+
     spec = load_walk(ROOT / "experiments" / "walk.yaml", {"condition": condition,
                      "sim.engine": "mujoco", "gait.n_steps": 3})  # fmt: skip
     spec = spec.model_copy(update={"robot": load_robot(ROOT / "data/robots/hsrix-calibrated.yaml")})
-    m = rollout(spec, keep_trace=False).metrics
+    r = rollout(spec, keep_trace=True)
+    with make_world(spec.robot, spec.sim) as w:
+        mg = w.mass * spec.sim.gravity
+    tr, m = r.trace, r.metrics
+    err = (tr["F_l"] + tr["F_r"] - mg).abs().to_numpy()
+    phase = tr["phase"].to_numpy()
+    walking = np.isin(phase, (SINGLE_SUPPORT, DOUBLE_SUPPORT))
+    assert m.outcome == "completed" and m.samples_scored == int(walking.sum())
+    assert m.f_N == pytest.approx(float(err[walking].sum()), rel=1e-9)
+    starts = np.flatnonzero((phase == DOUBLE_SUPPORT) & (np.roll(phase, 1) != DOUBLE_SUPPORT))
+    touchdown = sum(
+        float(err[k : k + 10][phase[k : k + 10] == DOUBLE_SUPPORT].sum()) for k in starts
+    )
+    assert m.f_touchdown_N == pytest.approx(touchdown, rel=1e-9)
     parts = [m.f_touchdown_N, m.f_liftoff_N, m.f_single_N, m.f_double_N, m.f_other_N]
-    total = 0.0
-    for v in parts:
-        assert v >= 0.0
-        total += v
-    assert m.f_N == total and m.f_N > 0
-    assert m.f_other_N == 0.0  # the default window scores single and double supports only
-    assert m.outcome == "completed"
+    assert min(parts) >= 0.0 and m.f_other_N == 0.0
 
 
 def test_the_lag_of_a_shifted_oscillation():

@@ -82,14 +82,21 @@ def _table(values: dict[str, list[float]], capped: bool = False) -> pd.DataFrame
 
 
 def test_findings_are_paired_ratios_with_reasons():
-    """The ratio is the ratio of the paired means; a tight interval above 1 is reproduced and
-    precise; a wide one says why; a zero denominator has no ratio."""
+    """The ratio is the ratio of the paired means; a tight interval above 1 and beyond the margin
+    is reproduced and precise; a point interval (every pair the same ratio) has no spread; a wide
+    one says why; a zero denominator has no ratio."""
     base = [1.0, 1.1, 0.9, 1.0, 1.05, 0.95, 1.0, 1.02]
-    table = _table({"constant": [0.0] * 8, "cpg": base, "cpg-feedback": [1.2 * v for v in base]})
+    spread = [1.2 * v * (1.0 + 0.01 * (-1) ** i) for i, v in enumerate(base)]
+    table = _table({"constant": [0.0] * 8, "cpg": base, "cpg-feedback": spread})
     f = robustness_findings(table).set_index("finding")
     fb = f.loc["max lateral-push cpg-feedback/cpg > 1"]
-    assert fb["ratio"] == pytest.approx(1.2)
-    assert fb["ci_low"] == pytest.approx(1.2) and fb["verdict"] == "reproduced"
+    assert fb["ratio"] == pytest.approx(1.2, rel=0.01)
+    assert 1.02 < fb["ci_low"] < fb["ratio"] and fb["verdict"] == "reproduced"
+    point = _table({"cpg": base, "cpg-feedback": [1.2 * v for v in base]})
+    exact = (
+        robustness_findings(point).set_index("finding").loc["max lateral-push cpg-feedback/cpg > 1"]
+    )
+    assert exact["ci_low"] == pytest.approx(1.2) and exact["verdict"] == "no spread"
     assert bool(fb["precise"]) and fb["reason"] == "" and fb["n"] == 8
     assert fb["monotone"] == 1.0
     cc = f.loc["max lateral-push cpg/constant > 1"]
