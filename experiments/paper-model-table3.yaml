@@ -23,6 +23,7 @@ perturbations:
 backend: pool
 replicates:
   kind: model     # each replicate a robot and world drawn from the ranges below; replicate 0 nominal
+  controller_model: nominal   # the drawn robot is the plant; the controller keeps the nominal model
   n: 18      # 18 drawn robots: one (replicate 11) meets the knee singularity, so n >= 16 pairs
   seed: 0
   model:
@@ -33,4 +34,11 @@ replicates:
     pad_damping: 0.25       # sole pads' viscosity, +-25 %
     servo_gain: 0.20        # position-servo gain Kp, +-20 %
     friction: 0.20          # floor friction coefficient, +-20 %
-    fsr_noise: 0.0          # N; the calibrated 4.32 N would make f 98 % noise (see the README)
+    thigh_length: 0.002     # m, both legs' thigh, +-2 mm (the legs' lengths are reconstructed)
+    shank_length: 0.002     # m, both legs' shank, +-2 mm
+    hip_spacing: 0.002      # m, +-2 mm
+    ankle_height: 0.002     # m, +-2 mm
+    foot_length: 0.005      # m, the sole's length, +-5 mm
+    foot_width: 0.005       # m, the sole's width, +-5 mm
+    joint_offset: 0.0087266 # rad, each joint's encoder zero, +-0.5 deg
+    fsr_noise: 0.0          # N; the calibrated 4.32 N would make f 98 % noise (see the docs)

@@ -1,7 +1,9 @@
 # yaml-language-server: $schema=../docs/schemas/experiment.json
 # Model uncertainty: experiments/paper.yaml (the shipped optimised CPG with Table 3's gains) with 18 replicates whose
 # robot and world are drawn from stated ranges of model error (replicates.kind: model): the torso
-# COM, every link mass, the pads, the servo gain and the floor friction. Replicate 0 is the nominal
+# COM, every link mass, the pads, the servo gain, the floor friction, the legs' and soles' lengths
+# and the joints' encoder zeros. The drawn robot is the plant; the controller keeps the nominal
+# model (controller_model: nominal), so the draws are model error it does not know. Replicate 0 is the nominal
 # robot; the draws are written to the run directory (replicates.csv), and sensitivity.csv says
 # which factor each finding's spread comes from.
 # Hong & Lee 2016, section 3: the three walking experiments on the HanSaRam-IX-like robot.
@@ -26,6 +28,7 @@ perturbations:
 backend: pool
 replicates:
   kind: model     # each replicate a robot and world drawn from the ranges below; replicate 0 nominal
+  controller_model: nominal   # the drawn robot is the plant; the controller keeps the nominal model
   n: 18      # 18 drawn robots: one (replicate 11) meets the knee singularity, so n >= 16 pairs
   seed: 0
   model:
@@ -36,4 +39,11 @@ replicates:
     pad_damping: 0.25       # sole pads' viscosity, +-25 %
     servo_gain: 0.20        # position-servo gain Kp, +-20 %
     friction: 0.20          # floor friction coefficient, +-20 %
-    fsr_noise: 0.0          # N; the calibrated 4.32 N would make f 98 % noise (see the README)
+    thigh_length: 0.002     # m, both legs' thigh, +-2 mm (the legs' lengths are reconstructed)
+    shank_length: 0.002     # m, both legs' shank, +-2 mm
+    hip_spacing: 0.002      # m, +-2 mm
+    ankle_height: 0.002     # m, +-2 mm
+    foot_length: 0.005      # m, the sole's length, +-5 mm
+    foot_width: 0.005       # m, the sole's width, +-5 mm
+    joint_offset: 0.0087266 # rad, each joint's encoder zero, +-0.5 deg
+    fsr_noise: 0.0          # N; the calibrated 4.32 N would make f 98 % noise (see the docs)
