@@ -20,7 +20,7 @@ from hsrwalk.cli.common import (
     engine_override,
     handles_errors,
     resumable,
-)  # fmt: skip
+)
 from hsrwalk.cli.progress import Display
 from hsrwalk.errors import ArgumentError
 
@@ -40,6 +40,15 @@ KindOpt = Annotated[
 OffsetOpt = Annotated[
     float, typer.Option(help="Perturbation scale [um] (and [urad] for seeded postures).")
 ]
+ResumedOutOpt = Annotated[
+    Path | None, typer.Option(help="Run directory; an existing one of the same spec is resumed.")
+]
+SensitivityOutOpt = Annotated[
+    Path | None, typer.Option(help="Run directory (default: runs/<time>-sensitivity).")
+]
+SweepArg = Annotated[
+    Path, typer.Argument(help="Sweep spec YAML, e.g. experiments/sweep-fidelity.yaml.")
+]
 OneStepOpt = Annotated[
     float | None, typer.Option("--step-length", help="One step length for all conditions [cm].")
 ]
@@ -49,10 +58,7 @@ OneStepOpt = Annotated[
 @handles_errors
 def run_experiment_cmd(
     spec_file: ExperimentArg = None,
-    out: Annotated[
-        Path | None,
-        typer.Option(help="Run directory; an existing one of the same spec is resumed."),
-    ] = None,
+    out: ResumedOutOpt = None,
     backend: BackendOpt = None,
     workers: WorkersOpt = None,
     ray_address: RayAddressOpt = None,
@@ -132,9 +138,7 @@ def sensitivity(
     kind: KindOpt = "ladder",
     offset: OffsetOpt = 1.0,
     step_length: OneStepOpt = None,
-    out: Annotated[
-        Path | None, typer.Option(help="Run directory (default: runs/<time>-sensitivity).")
-    ] = None,
+    out: SensitivityOutOpt = None,
     backend: BackendOpt = None,
     workers: WorkersOpt = None,
     engine: EngineOpt = None,
@@ -191,12 +195,8 @@ def _replicate_family(n: int, kind: str, offset: float) -> Any:
 @app.command()
 @handles_errors
 def sweep(
-    spec_file: Annotated[
-        Path, typer.Argument(help="Sweep spec YAML, e.g. experiments/sweep-fidelity.yaml.")
-    ],
-    out: Annotated[
-        Path | None, typer.Option(help="Run directory; an existing one is resumed.")
-    ] = None,
+    spec_file: SweepArg,
+    out: ResumedOutOpt = None,
     backend: BackendOpt = None,
     workers: WorkersOpt = None,
     engine: EngineOpt = None,

@@ -9,19 +9,8 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
+from hsrwalk.cli import common
 from hsrwalk.cli.app import app
-from hsrwalk.cli.common import (
-    ROOT,
-    BackendOpt,
-    EngineOpt,
-    ForceOpt,
-    RayAddressOpt,
-    WorkersOpt,
-    backend_overrides,
-    engine_override,
-    handles_errors,
-    resumable,
-)  # fmt: skip
 from hsrwalk.cli.progress import Display
 from hsrwalk.errors import ArgumentError
 
@@ -45,7 +34,7 @@ MaxEvalsOpt = Annotated[
 
 
 @app.command(short_help="Tune the CPG with TPEP: minimise the GRF oscillation under c1..c12.")
-@handles_errors
+@common.handles_errors
 def optimize(
     spec_file: Annotated[
         Path | None, typer.Argument(help="Optimisation spec (default experiments/optimize.yaml).")
@@ -58,12 +47,12 @@ def optimize(
     ] = None,
     quick: QuickOpt = False,
     robot: RobotOpt = None,
-    backend: BackendOpt = None,
-    workers: WorkersOpt = None,
+    backend: common.BackendOpt = None,
+    workers: common.WorkersOpt = None,
     max_evals: MaxEvalsOpt = None,
-    ray_address: RayAddressOpt = None,
-    engine: EngineOpt = None,
-    force: ForceOpt = False,
+    ray_address: common.RayAddressOpt = None,
+    engine: common.EngineOpt = None,
+    force: common.ForceOpt = False,
 ) -> None:
     """Tune the CPG with TPEP (paper eq. 8): minimise the GRF oscillation under c1..c12.
 
@@ -81,7 +70,9 @@ def optimize(
 
       hsrwalk optimize --ray-address auto      # on a Ray cluster
     """
-    overrides = engine_override(backend_overrides(backend, workers, ray_address), engine)
+    overrides = common.engine_override(
+        common.backend_overrides(backend, workers, ray_address), engine
+    )
     if max_evals is not None:
         overrides["tpep.max_evals"] = max_evals
     spec, target = _optimize_spec(spec_file, out, resume, quick, overrides, robot)
@@ -102,7 +93,7 @@ def _run_tpep(spec: OptimizeSpec, target: Path, resume: bool, force: bool) -> Tp
 
     with (
         Display("optimize", "candidates") as shown,
-        resumable(f"hsrwalk optimize --resume {target}"),
+        common.resumable(f"hsrwalk optimize --resume {target}"),
     ):
         total = spec.tpep.max_evals
 
@@ -130,7 +121,7 @@ def _optimize_spec(
 
     if resume is not None:
         return load_run_spec(resume, overrides), resume
-    default = ROOT / "experiments" / ("optimize-quick.yaml" if quick else "optimize.yaml")
+    default = common.ROOT / "experiments" / ("optimize-quick.yaml" if quick else "optimize.yaml")
     source = spec_file or default
     if robot is not None:
         spec = load_scaled("optimize", source, robot, overrides)
@@ -170,7 +161,7 @@ def _num(value: float | None, digits: int) -> str:
 
 
 @app.command()
-@handles_errors
+@common.handles_errors
 def calibrate(
     spec_file: Annotated[
         Path | None,
@@ -185,8 +176,8 @@ def calibrate(
     run_dir: Annotated[
         Path | None, typer.Option(help="Where the calibration's walks are kept.")
     ] = None,
-    backend: BackendOpt = None,
-    workers: WorkersOpt = None,
+    backend: common.BackendOpt = None,
+    workers: common.WorkersOpt = None,
     fsr_noise: Annotated[
         bool,
         typer.Option(
@@ -198,8 +189,8 @@ def calibrate(
     target_f: Annotated[
         float, typer.Option(help="With --fsr-noise: the f to match [N] (paper: 15341.43).")
     ] = 15341.43,
-    ray_address: RayAddressOpt = None,
-    force: ForceOpt = False,
+    ray_address: common.RayAddressOpt = None,
+    force: common.ForceOpt = False,
 ) -> None:
     """Scale the (unknown) leg length so that the constant-height maximum step is the paper's.
 
@@ -213,9 +204,9 @@ def calibrate(
       hsrwalk calibrate --fsr-noise --run-dir runs/noise
     """
     if fsr_noise:
-        _calibrate_noise(spec_file, target_f, run_dir, backend_overrides(backend, workers))
+        _calibrate_noise(spec_file, target_f, run_dir, common.backend_overrides(backend, workers))
     else:
-        overrides = backend_overrides(backend, workers, ray_address)
+        overrides = common.backend_overrides(backend, workers, ray_address)
         _calibrate_legs(spec_file, target_cm, out, run_dir, overrides, force)
 
 
@@ -234,7 +225,9 @@ def _calibrate_legs(
 
     if not target_cm > 0:
         raise ArgumentError(f"--target-cm: must be > 0 cm, got {target_cm:g}")
-    spec = load_experiment(spec_file or ROOT / "experiments" / "paper-uncalibrated.yaml", overrides)
+    spec = load_experiment(
+        spec_file or common.ROOT / "experiments" / "paper-uncalibrated.yaml", overrides
+    )
     where = run_dir or default_run_dir("calibrate")
     source = str(spec_file or "experiments/paper-uncalibrated.yaml")
     with Display("calibrate") as shown:
@@ -256,7 +249,7 @@ def _calibrate_noise(
 
     if not target > 0:
         raise ArgumentError(f"--target-f: must be > 0 N, got {target:g}")
-    spec = load_experiment(spec_file or ROOT / "experiments" / "paper.yaml", overrides)
+    spec = load_experiment(spec_file or common.ROOT / "experiments" / "paper.yaml", overrides)
     where = run_dir or default_run_dir("calibrate-noise")
     with Display("calibrate --fsr-noise"):
         result = run_noise_calibration(spec, where, target)

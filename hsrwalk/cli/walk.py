@@ -111,15 +111,19 @@ def simulate(
     typer.echo(f"run directory: {target}")
 
 
+RunDirArg = Annotated[
+    Path, typer.Argument(help="A run directory (simulate, optimize or run-experiment).")
+]
+OnlyConditionOpt = Annotated[
+    str | None, typer.Option(help="Only this condition's walks (run-experiment directories).")
+]
+
+
 @app.command()
 @handles_errors
 def view(
-    run_dir: Annotated[
-        Path, typer.Argument(help="A run directory (simulate, optimize or run-experiment).")
-    ],
-    condition: Annotated[
-        str | None, typer.Option(help="Only this condition's walks (run-experiment directories).")
-    ] = None,
+    run_dir: RunDirArg,
+    condition: OnlyConditionOpt = None,
     dry_run: Annotated[
         bool, typer.Option(help="Print the viewer command instead of starting it.")
     ] = False,
