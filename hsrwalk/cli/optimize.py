@@ -77,6 +77,11 @@ def optimize(
         overrides["tpep.max_evals"] = max_evals
     spec, target = _optimize_spec(spec_file, out, resume, quick, overrides, robot)
     result = _run_tpep(spec, target, resume is not None, force)
+    _print_result(spec, result, target)
+
+
+def _print_result(spec: OptimizeSpec, result: TpepResult, target: Path) -> None:
+    """The best candidate's f and constraints, its validation, and where the files are."""
     k = spec.replicates.n
     typer.echo(
         f"best mean f over {k} replicates = {result.fun:.3f} N, max |c| = "
