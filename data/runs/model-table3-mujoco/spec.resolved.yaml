@@ -164,6 +164,7 @@ replicates:
   com_offset: 1.0e-06
   posture_offset: 1.0e-06
   seed: 0
+  controller_model: nominal
   model:
     distribution: uniform
     com_offset: 0.003
@@ -172,10 +173,25 @@ replicates:
     pad_damping: 0.25
     servo_gain: 0.2
     friction: 0.2
+    thigh_length: 0.002
+    shank_length: 0.002
+    hip_spacing: 0.002
+    ankle_height: 0.002
+    foot_length: 0.005
+    foot_width: 0.005
+    joint_offset: 0.0087266
     fsr_noise: 0.0
 metrics:
   window: steps
   transition_window: 0.05
+findings:
+  margin: 0.02
+  min_spread: 0.0001
+disturbances:
+  terrain:
+    kind: flat
+  pushes: []
+robustness: null
 backend: pool
 workers: null
 ray_address: null
