@@ -12,6 +12,7 @@ import typer
 from hsrwalk.cli.app import app
 from hsrwalk.cli.common import EngineOpt, engine_override, handles_errors
 from hsrwalk.errors import ArgumentError
+from hsrwalk.io import strict_json
 
 
 @app.command()
@@ -57,7 +58,7 @@ def cpg(
 
         plot_fig9(trace, params, com_height, t_ss, plot)
     if as_json:
-        typer.echo(json.dumps(result.to_dict(), indent=2))
+        typer.echo(json.dumps(strict_json(result.to_dict()), indent=2, allow_nan=False))
         return
     print_tables([cpg_table(result, duration, t_ss, t_ds)])
     typer.echo(constraints_line(result))
