@@ -189,8 +189,8 @@ def load_description(spec: ImportedRobotSpec) -> pin.Model:
 
 def mjcf_model(path: str) -> pin.Model:
     """An MJCF file's pinocchio model, its root a free flyer: the file's own (``<freejoint/>``,
-    ``<joint type="free">``) or one added (pinocchio 4 takes a root joint with its name and returns
-    the model with the file's constraints; pinocchio 3 took the root joint alone).
+    ``<joint type="free">``) or one added (pinocchio 4.1, the one the project admits, takes a root
+    joint with its name and returns the model with the file's constraints).
 
     Raises:
         RuntimeError, ValueError: The file does not parse (pinocchio's message).
@@ -200,10 +200,7 @@ def mjcf_model(path: str) -> pin.Model:
         return model
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", DeprecationWarning)
-        try:
-            built = pin.buildModelFromMJCF(path, pin.JointModelFreeFlyer(), "root_joint")
-        except TypeError:  # Boost.Python.ArgumentError: pinocchio 3's signature
-            built = pin.buildModelFromMJCF(path, pin.JointModelFreeFlyer())
+        built = pin.buildModelFromMJCF(path, pin.JointModelFreeFlyer(), "root_joint")
     return built[0] if isinstance(built, tuple) else built
 
 
