@@ -175,10 +175,14 @@ replicates:
   com_offset: 1.0e-06
   posture_offset: 1.0e-06
   seed: 0
+  controller_model: nominal
   model: null
 metrics:
   window: steps
   transition_window: 0.0832409588
+findings:
+  margin: 0.02
+  min_spread: 0.0001
 disturbances:
   terrain:
     kind: flat
