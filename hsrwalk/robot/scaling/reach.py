@@ -42,8 +42,9 @@ def stance_error(ik: ComTrackingIK, step: float, lateral: float, height: float) 
 def longest_step(
     robot: RobotSpec, model: RobotModel, high: float, lateral: float, heights: tuple[float, ...]
 ) -> float:
-    """The longest step in [0, ``high``] [m] the stance admits at every COM height of ``heights``
-    [m] (``high`` itself where it passes; 0 where no step does), to :data:`RESOLUTION`."""
+    """The longest step [m] in 0 to ``high`` that the stance admits at every COM height of
+    ``heights`` [m] (``high`` itself where it passes; 0 where no step does), to
+    :data:`RESOLUTION`."""
     ik = ComTrackingIK(robot, model)
 
     def ok(step: float) -> bool:
