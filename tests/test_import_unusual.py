@@ -54,7 +54,7 @@ def test_a_base_above_the_hips_imports_and_its_probe_puts_the_hips_at_reach(tmp_
     link, stand at PROBE_REACH of the leg length (the old probe folded such legs to a limit)."""
     path = _urdf(tmp_path, "raised", _raised())
     assert f"{-RAISE}" in path.read_text()
-    spec = import_file(str(path), tmp_path / "raised.yaml")
+    spec = import_file(str(path), tmp_path / "raised.yaml").spec
     robot, model = engine_inputs(import_robot(spec))
     ik = ComTrackingIK(robot, model)
     hip_z = float(model.leg_chains()["left"].hip_base[2])
@@ -86,7 +86,7 @@ def test_legs_below_a_waist_are_found_and_the_waist_locked(tmp_path):
     found = discover(str(path))
     assert found.data["legs"]["root"] == "pelvis"  # type: ignore[index]
     assert "longer than six" in found.notes["legs.root"]
-    spec = import_file(str(path), tmp_path / "waist.yaml")
+    spec = import_file(str(path), tmp_path / "waist.yaml").spec
     assert spec.legs.root == "pelvis"
     assert "root: pelvis   # the link both legs' last six" in (tmp_path / "waist.yaml").read_text()
     robot = import_robot(spec)

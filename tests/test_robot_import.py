@@ -142,7 +142,7 @@ def test_an_mjcf_imports_and_stands(tmp_path):
     """JVRC-1's MJCF (MuJoCo's conversion) imports to the URDF's legs and soles, and stands 2 s
     in MuJoCo within 1 % of m g."""
     mjcf = _jvrc_mjcf(tmp_path)
-    spec = import_file(str(mjcf), tmp_path / "jvrc1.yaml")
+    spec = import_file(str(mjcf), tmp_path / "jvrc1.yaml").spec
     robot = import_robot(spec)
     assert robot.joints["left"][0] == "L_HIP_P" and robot.joints["right"][3] == "R_KNEE"
     assert spec.legs.left.sole.xyz == pytest.approx(imported_robots.JVRC_SOLE, abs=1e-3)
@@ -158,8 +158,8 @@ def test_an_mjcf_without_a_free_joint_imports_as_the_urdf(tmp_path):
     adds one): its equivalent spec's legs, soles, mass and nominal COM are the URDF's."""
     mjcf = _jvrc_mjcf(tmp_path, free=False)
     assert "freejoint" not in mjcf.read_text() and 'type="free"' not in mjcf.read_text()
-    spec = import_file(str(mjcf), tmp_path / "jvrc1.yaml")
-    urdf = import_file(JVRC_URL, tmp_path / "jvrc1-urdf.yaml")
+    spec = import_file(str(mjcf), tmp_path / "jvrc1.yaml").spec
+    urdf = import_file(JVRC_URL, tmp_path / "jvrc1-urdf.yaml").spec
     ours, theirs = (engine_inputs(import_robot(s))[0] for s in (spec, urdf))
     assert import_robot(spec).joints == import_robot(urdf).joints
     assert ours.mass == pytest.approx(theirs.mass, rel=1e-6)
@@ -259,7 +259,24 @@ def test_package_dirs_are_written_relative_to_the_spec(tmp_path):
     pkg = Path(imported_robots.jvrc().description).parents[2]
     out = tmp_path / "specs" / "jvrc1.yaml"
     out.parent.mkdir()
-    spec = import_file(JVRC_URL, out, package_dirs=(str(pkg),))
+    spec = import_file(JVRC_URL, out, package_dirs=(str(pkg),)).spec
     written = yaml.safe_load(out.read_text())
     assert written["package_dirs"] == [os.path.relpath(pkg, out.parent)]
     assert load_any_robot(out).package_dirs == spec.package_dirs == (str(pkg.resolve()),)
+
+
+def test_the_import_summary_names_every_guess_within_80_columns(tmp_path):
+    """After an import: the robot's mass, COM height, reach, spacing and soles, then every guessed
+    value with how it was guessed (the YAML's comments), no line over 80 columns."""
+    from hsrwalk.robot.importing.import_file import import_summary
+
+    out = tmp_path / "jvrc1.yaml"
+    found = import_file(JVRC_URL, out)
+    text = import_summary(found, out)
+    lines = text.splitlines()
+    assert max(len(line) for line in lines) <= 80
+    assert lines[0] == f"wrote {out}" and lines[1].startswith("mass 62.")
+    assert "guessed, and how:" in lines
+    for key, note in found.notes.items():
+        assert f"  {key}: " in text and note.split()[0] in text
+    assert {"base_link", "forward", "legs.left.sole", "posture"} <= set(found.notes)

@@ -19,7 +19,7 @@ def test_romeo_imports_and_stands(tmp_path):
     MuJoCo with its weight on the soles to 1e-6 N and its ZMP inside the feet; its mass is the
     file's 40.53 kg and its base link the one both hips hang on."""
     out = tmp_path / "romeo.yaml"
-    spec = import_file(ROMEO, out)
+    spec = import_file(ROMEO, out).spec
     again = load_any_robot(out)
     assert again == spec and spec.base_link == "body"
     robot, model = robot_inputs(again)

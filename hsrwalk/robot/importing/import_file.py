@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
+from typing import NamedTuple
 
 import yaml
 
@@ -33,14 +34,14 @@ def import_file(
     state: str | None = None,
     keyframe: str | None = None,
     name: str | None = None,
-) -> ImportedRobotSpec:
+) -> Imported:
     """Find the robot in ``description`` (a path or ``package://``), check it, write its spec.
 
     Args are those of :func:`~hsrwalk.robot.importing.discover.discover`; relative paths are taken from the
     working directory and written relative to ``out``'s directory.
 
     Returns:
-        The written spec (its paths absolute).
+        The written spec (its paths absolute) and how each guessed value was found.
 
     Raises:
         ArgumentError: ``out``'s directory does not exist.
@@ -74,7 +75,43 @@ def import_file(
     check_walkable(*engine_inputs(import_robot(spec)))
     schema = os.path.relpath(SCHEMA, out.resolve().parent)
     atomic_write_text(out, render(Discovered(data, found.notes), description, schema))
-    return spec
+    return Imported(spec, dict(found.notes))
+
+
+class Imported(NamedTuple):
+    """What :func:`import_file` wrote.
+
+    Attributes:
+        spec: The robot spec (its paths absolute).
+        notes: Dotted spec key -> how its value was guessed (the YAML's comments).
+    """
+
+    spec: ImportedRobotSpec
+    notes: dict[str, str]
+
+
+def import_summary(found: Imported, out: Path, width: int = 80) -> str:
+    """The imported robot's numbers to check the guesses against, and each guessed value with how
+    it was guessed, wrapped at ``width`` columns."""
+    import textwrap
+
+    from hsrwalk.robot.inputs import robot_inputs
+
+    robot, model = robot_inputs(found.spec)
+    chain, foot = model.leg_chains()["left"], robot.legs.foot
+    lines = [
+        f"wrote {out}",
+        f"mass {robot.mass:.3f} kg, COM {100 * robot.nominal.com_height:.1f} cm above the soles "
+        f"at the posture",
+        f"leg reach (hip-ankle) {100 * chain.reach:.1f} cm, hip spacing "
+        f"{100 * robot.legs.hip_spacing:.1f} cm, foot spacing {100 * robot.foot_spacing:.1f} cm",
+        f"soles {1e3 * foot.length:.0f} x {1e3 * foot.width:.0f} mm each, ankle "
+        f"{1e3 * foot.ankle_x_offset:+.0f} mm from the sole centre along x",
+        "guessed, and how:",
+        *(f"  {key}: {note}" for key, note in sorted(found.notes.items())),
+    ]
+    wrap = textwrap.TextWrapper(width, subsequent_indent="      ")
+    return "\n".join(wrap.fill(line) if len(line) > width else line for line in lines)
 
 
 def _relative(path: str, out: Path) -> str:
