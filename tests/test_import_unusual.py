@@ -222,3 +222,37 @@ def test_pybullet_data_mjcfs_fail_in_one_line(tmp_path, name):
     assert result.exit_code == 2, result.output
     assert result.output.startswith("error: robot.legs: 0 chains of six revolute joints")
     assert result.output.count("\n") == 1
+
+
+def test_an_mjcf_with_includes_and_default_classes_imports_as_the_flat_one(tmp_path):
+    """HSR-IX's MJCF rewritten as users write theirs: its bodies in an ``<include>``d file, the
+    pitch joints' axis and the soles' box type given by ``<default>`` classes. It imports to the
+    flat file's spec: the same joints, soles, mass and nominal COM (a class ignored would turn the
+    pitch joints about z and the soles into spheres)."""
+    from hsrwalk.robot.importing.equivalent import engine_inputs
+    from hsrwalk.robot.importing.import_file import import_file
+
+    flat = imported_robots.hsrix_mjcf(tmp_path)
+    text = Path(flat.description).read_text()
+    text = re.sub(r"<keyframe>.*?</keyframe>", "", text, flags=re.S).replace('<size nkey="1"/>', "")
+    body = re.search(r"<worldbody>.*</worldbody>", text, re.S).group(0)  # type: ignore[union-attr]
+    classed = body.replace('axis="0 1 0"', 'class="pitch"').replace(
+        'pos="0 0 -0.025" type="box"', 'pos="0 0 -0.025" class="sole"'
+    )
+    assert classed.count('class="pitch"') == 6 and classed.count('class="sole"') == 2
+    (tmp_path / "parts").mkdir()
+    (tmp_path / "parts" / "body.xml").write_text(f"<mujoco>{classed}</mujoco>")
+    defaults = (
+        '<default><default class="pitch"><joint axis="0 1 0"/></default>'
+        '<default class="sole"><geom type="box"/></default></default>'
+    )
+    main = text.replace(body, f'{defaults}<include file="parts/body.xml"/>')
+    (tmp_path / "main.xml").write_text(main)
+    (tmp_path / "flat.xml").write_text(text)
+    ours = import_file(str(tmp_path / "main.xml"), tmp_path / "main.yaml").spec
+    theirs = import_file(str(tmp_path / "flat.xml"), tmp_path / "flat.yaml").spec
+    assert ours.legs == theirs.legs and ours.posture == theirs.posture
+    a, b = (engine_inputs(import_robot(s))[0] for s in (ours, theirs))
+    assert a.mass == pytest.approx(b.mass, rel=1e-12)
+    assert a.nominal.com_height == pytest.approx(b.nominal.com_height, abs=1e-9)
+    assert a.legs.foot == b.legs.foot

@@ -280,3 +280,26 @@ def test_the_import_summary_names_every_guess_within_80_columns(tmp_path):
     for key, note in found.notes.items():
         assert f"  {key}: " in text and note.split()[0] in text
     assert {"base_link", "forward", "legs.left.sole", "posture"} <= set(found.notes)
+
+
+def test_an_mjcf_without_a_free_joint_walks_like_the_urdf(tmp_path):
+    """JVRC-1 imported from MuJoCo's MJCF conversion of its URDF (no free joint) walks its scaled
+    experiment's constant-height walk (3 steps of 15 cm, MuJoCo) like the URDF's import: both
+    complete, f within 1e-5 of each other (the conversion rounds the inertias)."""
+    from hsrwalk.experiment.run import walk_spec
+    from hsrwalk.sim.walk.rollout import rollout
+    from hsrwalk.spec.experiment import load_experiment
+
+    mjcf = import_file(str(_jvrc_mjcf(tmp_path, free=False)), tmp_path / "m.yaml").spec
+    urdf = import_file(JVRC_URL, tmp_path / "u.yaml").spec
+    exp = load_experiment(
+        Path(__file__).parents[1] / "experiments" / "jvrc1.yaml",
+        {"sim.engine": "mujoco", "gait.n_steps": 3},
+    )
+    f = []
+    for robot in (mjcf, urdf):
+        one = exp.model_copy(update={"robot": robot})
+        m = rollout(walk_spec(one, exp.perturbations[0], "constant", 0.15, None), False).metrics
+        assert m.outcome == "completed"
+        f.append(m.f_N)
+    assert f[0] == pytest.approx(f[1], rel=1e-5)

@@ -232,10 +232,10 @@ def _geometry(model: pin.Model, spec: ImportedRobotSpec) -> dict[int, list[Vec]]
     into it (fixed joints followed down) counts. A URDF is read link by link
     (:func:`~hsrwalk.robot.importing.links.link_points`: an unreadable mesh costs its own link
     only); an MJCF by pinocchio, whole (none where it cannot be read)."""
-    from hsrwalk.robot.importing.imported import locate
+    from hsrwalk.robot.importing.imported import description_file
     from hsrwalk.robot.importing.links import link_points
 
-    path = locate(spec.description, spec.package_dirs, "robot.description")
+    path = description_file(spec)
     out: dict[int, list[Vec]] = {}
     if not spec.is_mjcf:
         dirs = list(spec.package_dirs) + _package_dirs(path, spec.package_dirs)
@@ -451,9 +451,9 @@ def _posture_source(
 
 def _first_keyframe(spec: ImportedRobotSpec) -> str | None:
     """The name of the MJCF file's first named keyframe, if any."""
-    from hsrwalk.robot.importing.imported import locate
+    from hsrwalk.robot.importing.imported import description_file
 
-    root = ET.parse(locate(spec.description, spec.package_dirs, "robot.description")).getroot()
+    root = ET.parse(description_file(spec)).getroot()
     for key in root.iter("key"):
         if key.get("name"):
             return str(key.get("name"))

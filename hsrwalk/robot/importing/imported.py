@@ -171,7 +171,7 @@ def load_description(spec: ImportedRobotSpec) -> pin.Model:
     Raises:
         RobotImportError: The file is missing or does not parse.
     """
-    path = locate(spec.description, spec.package_dirs, "robot.description")
+    path = description_file(spec)
     what = "MJCF" if spec.is_mjcf else "URDF"
     if not path.is_file():
         raise RobotImportError(f"robot.description: no such file {path}")
@@ -185,6 +185,43 @@ def load_description(spec: ImportedRobotSpec) -> pin.Model:
         raise RobotImportError(
             f"robot.description: {path} does not parse as {what}: {first}"
         ) from None
+
+
+def description_file(spec: ImportedRobotSpec) -> Path:
+    """The file every reader parses: the description itself, or for an MJCF with ``<include>``s
+    (which pinocchio's parser does not expand) MuJoCo's own flattening of it: includes expanded,
+    ``<default>`` classes kept, the mesh and texture directories made absolute, written once per
+    content under the temporary directory.
+
+    Raises:
+        RobotImportError: MuJoCo cannot load the MJCF (its message, one line).
+    """
+    path = locate(spec.description, spec.package_dirs, "robot.description")
+    if not (spec.is_mjcf and path.is_file()) or "<include" not in path.read_text(errors="replace"):
+        return path
+    import hashlib
+    import tempfile
+
+    import mujoco
+
+    try:
+        mj = mujoco.MjSpec.from_file(str(path))
+        for attr in ("meshdir", "texturedir"):
+            setattr(mj, attr, str((path.parent / getattr(mj, attr)).resolve()))
+        xml = mj.to_xml()
+    except (ValueError, RuntimeError) as exc:
+        first = (str(exc).strip().splitlines() or ["no message"])[0]
+        raise RobotImportError(f"robot.description: MuJoCo cannot load {path}: {first}") from None
+    flat = (
+        Path(tempfile.gettempdir())
+        / "hsrwalk-mjcf"
+        / (f"{path.stem}-{hashlib.sha256(xml.encode()).hexdigest()[:16]}.xml")
+    )
+    if not flat.exists():
+        from hsrwalk.io import atomic_write_text
+
+        atomic_write_text(flat, xml)
+    return flat
 
 
 def mjcf_model(path: str) -> pin.Model:
