@@ -37,6 +37,7 @@ robot:
         length: 0.2
         width: 0.1
         thickness: 0.01
+    root: null
   posture:
     srdf: package://example-robot-data/robots/talos_data/srdf/talos.srdf
     state: half_sitting
@@ -150,10 +151,14 @@ replicates:
   com_offset: 1.0e-06
   posture_offset: 1.0e-06
   seed: 0
+  controller_model: nominal
   model: null
 metrics:
   window: steps
   transition_window: 0.05
+findings:
+  margin: 0.02
+  min_spread: 0.0001
 disturbances:
   terrain:
     kind: flat
