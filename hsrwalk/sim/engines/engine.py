@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 from hsrwalk.errors import HsrwalkError, SpecError
 from hsrwalk.robot.kinematics.ik import BodySolution, ComTrackingIK, standing_feet
 from hsrwalk.robot.model import RobotModel
+from hsrwalk.robot.sides import SIDES
 from hsrwalk.sim.engines.fsr import FsrModel
 from hsrwalk.sim.engines.sensors import Floats, FootReading, sole_readings
 from hsrwalk.sim.engines.terrain import HeightGrid, ground_plane
@@ -75,7 +76,7 @@ def plant_stance(model: RobotModel, nominal: BodySolution) -> Vec:
     """The torso origin [m] at which the plant (``model``), in the controller's nominal joint
     angles, stands on flat ground: the nominal torso's x and y, its height such that the lower
     of the plant's two soles is at z = 0 (its legs may be longer or shorter than believed)."""
-    lowest = min(float(model.sole_pose(nominal.q, side)[0][2]) for side in ("left", "right"))
+    lowest = min(float(model.sole_pose(nominal.q, side)[0][2]) for side in SIDES)
     return np.array([nominal.p_torso[0], nominal.p_torso[1], -lowest])
 
 
