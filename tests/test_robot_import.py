@@ -266,15 +266,16 @@ def test_package_dirs_are_written_relative_to_the_spec(tmp_path):
 
 
 def test_the_import_summary_names_every_guess_within_80_columns(tmp_path):
-    """After an import: the robot's mass, COM height, reach, spacing and soles, then every guessed
-    value with how it was guessed (the YAML's comments), no line over 80 columns."""
+    """After an import: the file written, the robot's mass, COM height, reach, spacing and soles,
+    then every guessed value with how it was guessed (the YAML's comments), no line but the
+    file's path over 80 columns."""
     from hsrwalk.robot.importing.import_file import import_summary
 
     out = tmp_path / "jvrc1.yaml"
     found = import_file(JVRC_URL, out)
     text = import_summary(found, out)
     lines = text.splitlines()
-    assert max(len(line) for line in lines) <= 80
+    assert max(len(line) for line in lines[1:]) <= 80
     assert lines[0] == f"wrote {out}" and lines[1].startswith("mass 62.")
     assert "guessed, and how:" in lines
     for key, note in found.notes.items():

@@ -17,7 +17,9 @@ import yaml
 from hsrwalk.errors import ArgumentError
 from hsrwalk.io import atomic_write_text
 from hsrwalk.robot.importing.discover import Discovered, Forward, discover
+from hsrwalk.robot.model import RobotModel
 from hsrwalk.spec.imported import PACKAGE_URL, ImportedRobotSpec
+from hsrwalk.spec.robot import RobotSpec
 
 #: The imported spec's JSON Schema in the source tree (``hsrwalk schema imported``).
 SCHEMA = Path(__file__).resolve().parents[3] / "docs" / "schemas" / "imported.json"
@@ -72,10 +74,11 @@ def import_file(
         spec = ImportedRobotSpec.model_validate(data).resolved(out.resolve().parent)
     from hsrwalk.robot.importing.equivalent import check_walkable, engine_inputs
 
-    check_walkable(*engine_inputs(import_robot(spec)))
+    inputs = engine_inputs(import_robot(spec))
+    check_walkable(*inputs)
     schema = os.path.relpath(SCHEMA, out.resolve().parent)
     atomic_write_text(out, render(Discovered(data, found.notes), description, schema))
-    return Imported(spec, dict(found.notes))
+    return Imported(spec, dict(found.notes), inputs)
 
 
 class Imported(NamedTuple):
@@ -84,23 +87,23 @@ class Imported(NamedTuple):
     Attributes:
         spec: The robot spec (its paths absolute).
         notes: Dotted spec key -> how its value was guessed (the YAML's comments).
+        inputs: What the engines simulate it by: its equivalent parametric spec and its model
+            (:func:`~hsrwalk.robot.importing.equivalent.engine_inputs`).
     """
 
     spec: ImportedRobotSpec
     notes: dict[str, str]
+    inputs: tuple[RobotSpec, RobotModel]
 
 
 def import_summary(found: Imported, out: Path, width: int = 80) -> str:
     """The imported robot's numbers to check the guesses against, and each guessed value with how
-    it was guessed, wrapped at ``width`` columns."""
+    it was guessed, wrapped at ``width`` columns (below the line naming the file written)."""
     import textwrap
 
-    from hsrwalk.robot.inputs import robot_inputs
-
-    robot, model = robot_inputs(found.spec)
+    robot, model = found.inputs
     chain, foot = model.leg_chains()["left"], robot.legs.foot
     lines = [
-        f"wrote {out}",
         f"mass {robot.mass:.3f} kg, COM {100 * robot.nominal.com_height:.1f} cm above the soles "
         f"at the posture",
         f"leg reach (hip-ankle) {100 * chain.reach:.1f} cm, hip spacing "
@@ -111,7 +114,8 @@ def import_summary(found: Imported, out: Path, width: int = 80) -> str:
         *(f"  {key}: {note}" for key, note in sorted(found.notes.items())),
     ]
     wrap = textwrap.TextWrapper(width, subsequent_indent="      ")
-    return "\n".join(wrap.fill(line) if len(line) > width else line for line in lines)
+    body = (wrap.fill(line) if len(line) > width else line for line in lines)
+    return "\n".join([f"wrote {out}", *body])  # a path is not wrapped
 
 
 def _relative(path: str, out: Path) -> str:
