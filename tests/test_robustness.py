@@ -306,6 +306,23 @@ VALUE_CASES = {
         "disturbances.terrain.angle_deg: the robot cannot stand on a lateral slope steeper than "
         "15.2 deg, got 25.0",
     ),
+    "robustness push of no direction": (
+        "experiments/paper-robustness.yaml",
+        {
+            "robustness.tests": [
+                {
+                    "name": "still",
+                    "kind": "push",
+                    "direction": [0, 0, 0],
+                    "low": 0,
+                    "high": 1,
+                    "resolution": 0.1,
+                }
+            ]
+        },
+        "robustness.tests.0: test still: a push's direction must not be zero, got [0.0, 0.0, 0.0]"
+        " (and 1 more errors)",
+    ),
     "robustness push past the last step": (
         "experiments/paper-robustness.yaml",
         {

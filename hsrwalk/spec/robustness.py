@@ -17,6 +17,7 @@ survives (:mod:`hsrwalk.experiment.robustness`).
 
 from __future__ import annotations
 
+import math
 from typing import Literal
 
 from pydantic import model_validator
@@ -64,6 +65,10 @@ class RobustnessTest(SpecModel):
         check_order(self.low, self.high, ("low", "high"))
         if self.resolution > self.high - self.low:
             raise ValueError(f"resolution must be <= high - low, got {self.resolution}")
+        if self.kind == "push" and math.hypot(*self.direction) < 1e-9:
+            raise ValueError(
+                f"test {self.name}: a push's direction must not be zero, got {list(self.direction)}"
+            )
         if self.kind != "push" and self.high > MAX_TERRAIN_HEIGHT:
             raise ValueError(
                 f"high must be <= {MAX_TERRAIN_HEIGHT} m for a terrain, got {self.high}"
