@@ -121,7 +121,7 @@ def _print_robustness(run_dir: Path, spec: ExperimentSpec) -> None:
     """Print the robustness protocol's tables (80 columns at most)."""
     import pandas as pd
 
-    from hsrwalk.experiment.robustness import robustness_findings, robustness_summary
+    from hsrwalk.experiment.survival import robustness_findings, robustness_summary
     from hsrwalk.report.tables import print_tables, robustness_tables
 
     table = pd.read_csv(run_dir / "robustness.csv")

@@ -69,6 +69,32 @@ FINDINGS = (
 )
 
 
+#: What the CPG's advantage comes from [hsrwalk's, not the paper's]: *cpg* against the
+#: height-matched controls (constant height at the cpg walk's mean and lowest COM height), and the
+#: ablations (the CPG's COM alone, its foot alone) against *constant*; each metric of the paper's
+#: cpg / constant claims, the same side. Reported when the run has both conditions.
+CONTROL_PAIRS = (
+    ("cpg", "constant-mean"), ("cpg", "constant-low"), ("cpg-com", "constant"),
+    ("cpg-foot", "constant"),
+)  # fmt: skip
+_CONTROL_METRICS = (
+    ("f", "f_N"), ("ZMP var x", "zmp_var_x_cm2"), ("ZMP var y", "zmp_var_y_cm2"),
+    ("max step", "replicate_max_step_cm"),
+)  # fmt: skip
+CONTROLS = tuple(
+    _finding(f"{label} {num}/{den} > 1", metric, num, den, ">")
+    for num, den in CONTROL_PAIRS
+    for label, metric in _CONTROL_METRICS
+)
+
+
+def reported(table: pd.DataFrame) -> tuple[Finding, ...]:
+    """The findings a results table is tested on: the paper's, and the controls whose two
+    conditions it has."""
+    here = set(table["condition"])
+    return FINDINGS + tuple(f for f in CONTROLS if {f.num, f.den} <= here)
+
+
 def _scored(table: pd.DataFrame) -> pd.DataFrame:
     """The walks that count: completed ones (a fall's f and variances are not comparable)."""
     return table[table["outcome"] == "completed"]
@@ -118,10 +144,10 @@ def _protocols(table: pd.DataFrame, f: Finding) -> list[tuple[str, str]]:
 
 
 def findings(table: pd.DataFrame, seed: int = 0, rule: FindingsSpec = DEFAULT_RULE) -> pd.DataFrame:
-    """Every finding of :data:`FINDINGS` per protocol: the paired ratio of means, its interval and
+    """Every finding of :func:`reported` per protocol: the paired ratio of means, its interval and
     verdict under ``rule`` (margin and spread; the maximum step once, as protocol ``search``)."""
     rows = []
-    for f in FINDINGS:
+    for f in reported(table):
         for protocol, shown in _protocols(table, f):
             iv = ratio_interval(*_pairs(table, protocol, f), seed=seed)
             rows.append(

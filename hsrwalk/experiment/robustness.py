@@ -1,31 +1,45 @@
-"""The robustness protocol: the largest disturbance each condition survives, per replicate.
+"""The robustness protocol: how each condition survives disturbances of growing magnitude.
 
-For every named perturbation, condition and test of ``robustness.tests`` (a push's impulse, a rough
-ground's amplitude, a height step), the grid of magnitudes is searched as the maximum step is
-(:class:`~hsrwalk.experiment.max_step.ReplicatedSearch`: bisection on replicate 0, then the window
-every replicate walks; monotone outcomes assumed, and a replicate whose outcomes are not monotone
-is flagged). A walk survives when it completes all its steps without a fall and without the
-singularity. All searches advance together, one parallel round per proposal.
+For every named perturbation, condition, test of ``robustness.tests`` (a push's impulse, a rough
+ground's amplitude, a height step) and replicate, the test's grid of magnitudes
+(``low + k * resolution`` up to ``high``) is walked (``robustness.search``):
 
-Outputs: ``robustness.csv`` (one row per perturbation, condition, test and replicate: the largest
-survived magnitude), ``robustness_summary.csv`` (means with intervals) and
-``robustness_findings.csv``: per test, the paired ratios of the largest survived magnitudes
-*cpg-feedback / cpg* (the paper's "feedback enhanced stability") and *cpg / constant*, with their
-interval, verdict, whether the interval's half-width is within :data:`PRECISION` of the ratio
-(else the reason), and the share of the replicates whose outcomes were monotone.
+- ``grid`` (default): every magnitude of the grid, for every unit. Nothing is assumed of the
+  outcomes: a walk that falls at 8 mm of rough ground and survives 9 mm is seen as such. Push
+  walks of one unit share their start, and are branched from one walk at the push
+  (:func:`~hsrwalk.experiment.tasks.run_branched`) where the engine allows;
+- ``bisect``: bisection on replicate 0, then the window every replicate walks
+  (:class:`~hsrwalk.experiment.max_step.ReplicatedSearch`). It **assumes monotone outcomes** (a
+  walk that survives a magnitude survives every smaller one), which pushes and rough ground are
+  known to break; its findings say so.
+
+A walk survives when it completes all its steps without a fall and without the singularity, and
+its torso advances at least :data:`ADVANCE_FRACTION` of the plan's. Every walk is a row of
+``robustness_walks.csv``; the units, survival curves and findings are computed from it
+(:mod:`hsrwalk.experiment.survival`) into ``robustness.csv``, ``robustness_survival.csv``,
+``robustness_summary.csv`` and ``robustness_findings.csv``.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import pandas as pd
 
-from hsrwalk.experiment.findings import DEFAULT_RULE
 from hsrwalk.experiment.max_step import GridSearch, ReplicatedSearch, worked
+from hsrwalk.experiment.survival import (
+    CONTEXT_COLUMNS,
+    WALK_COLUMNS,
+    robustness_findings,
+    robustness_summary,
+    survival_table,
+    unit_table,
+    why_failed,
+)
 from hsrwalk.gait.tape import PatternRecorder
 from hsrwalk.io import atomic_write
 from hsrwalk.progress import SILENT, Progress
@@ -33,31 +47,31 @@ from hsrwalk.sim.walk.setup import make_pattern, max_samples
 from hsrwalk.spec.experiment import ExperimentSpec, FindingsSpec
 from hsrwalk.spec.robustness import RobustnessSpec, RobustnessTest
 from hsrwalk.spec.walk import WalkSpec
-from hsrwalk.stats import mean_interval, ratio_interval, verdict
 
 #: Key of one search: (perturbation name, condition, test name).
 Key = tuple[str, str, str]
-ROBUSTNESS_COLUMNS = (
-    "perturbation", "condition", "test", "kind", "unit", "replicate", "max_survived",
-    "pooled_max_survived", "capped", "monotone",
-)  # fmt: skip
-SUMMARY_COLUMNS = ("test", "condition", "unit", "n", "mean", "std", "ci_low", "ci_high")
-FINDING_COLUMNS = (
-    "finding", "test", "ratio", "ci_low", "ci_high", "half_width", "verdict", "precise", "reason",
-    "monotone", "n",
-)  # fmt: skip
-#: A finding is precise when its interval's half-width is at most this fraction of its ratio.
-PRECISION = 0.10
-#: The paired comparisons (numerator, denominator): feedback / no feedback, CPG / constant height.
-COMPARISONS = (("cpg-feedback", "cpg"), ("cpg", "constant"))
 
 
-#: Makes the walk of one search key, magnitude (N*s or m) and replicate index.
-DisturbedMaker = Callable[[Key, RobustnessTest, float, int], WalkSpec]
-#: Walks specs (no directories) and gives their metrics, in order.
-Walks = Callable[[list[WalkSpec]], list[dict[str, Any]]]
+@dataclass(frozen=True)
+class Trial:
+    """One robustness walk: a unit (key, replicate, ground) at one magnitude (N*s or m)."""
+
+    key: Key
+    replicate: int
+    ground: int
+    magnitude: float
+
+    @property
+    def unit(self) -> tuple[Key, int, int]:
+        """The unit the trial belongs to."""
+        return self.key, self.replicate, self.ground
 
 
+#: Makes the walk of a trial under its test.
+TrialMaker = Callable[[Trial, RobustnessTest], WalkSpec]
+#: Walks groups of specs (each group one unit's walks, branched where it can be) and gives their
+#: metrics, in order.
+Walks = Callable[[list[list[WalkSpec]]], list[list[dict[str, Any]]]]
 #: A walk survives when it completes and its torso advances at least this share of the plan's.
 ADVANCE_FRACTION = 0.5
 
@@ -80,141 +94,151 @@ def survives(metrics: dict[str, Any], planned: float) -> bool:
     return worked(metrics) and ok
 
 
-def search_robustness(
-    spec: ExperimentSpec,
-    walks: Walks,
-    make: DisturbedMaker,
-    n: int,
-    progress: Progress = SILENT,
-    survived: Callable[[dict[str, Any]], bool] = worked,
-) -> dict[Key, ReplicatedSearch]:
-    """Every (perturbation, condition, test)'s search over ``n`` replicates, in lockstep rounds.
+def grid_of(test: RobustnessTest) -> GridSearch:
+    """The test's grid of magnitudes (N*s or m)."""
+    return GridSearch(test.low, test.high, test.resolution, "bisect")
 
-    Args:
-        spec: The experiment (its ``robustness`` set).
-        walks: Runs a round's walks.
-        make: The walk of a key, test, magnitude and replicate.
-        n: Replicates.
-        progress: Called with a status line per round.
-        survived: Whether a walk's metrics count as surviving (see :func:`survives`).
-    """
+
+def units_of(spec: ExperimentSpec, n: int) -> list[tuple[Key, int, int]]:
+    """Every unit (key, replicate, ground) of the experiment's robustness tests, ``n``
+    replicates."""
     rob = spec.robustness
     assert rob is not None
-    tests = {t.name: t for t in rob.tests}
-    searches: dict[Key, ReplicatedSearch] = {
-        (p.name, str(c), t.name): ReplicatedSearch(
-            GridSearch(t.low, t.high, t.resolution, "bisect"), n, rob.fraction
-        )
+    return [
+        ((p.name, str(c), t.name), r, g)
         for p in spec.perturbations
         for c in spec.conditions
         for t in rob.tests
+        for r in range(n)
+        for g in range(grounds(t))
+    ]
+
+
+def grounds(test: RobustnessTest) -> int:
+    """How many grounds a replicate walks the test on (several rough grounds; 1 otherwise)."""
+    return int(getattr(test, "seeds", 1)) if test.kind == "rough" else 1
+
+
+def grid_trials(spec: ExperimentSpec, n: int) -> list[list[Trial]]:
+    """Every unit's trials at every magnitude of its test's grid, one list per unit."""
+    rob = spec.robustness
+    assert rob is not None
+    tests = {t.name: t for t in rob.tests}
+    out = []
+    for key, r, g in units_of(spec, n):
+        grid = grid_of(tests[key[2]])
+        out.append([Trial(key, r, g, grid.point(k)) for k in range(grid.n + 1)])
+    return out
+
+
+def walk_grid(
+    spec: ExperimentSpec, walks: Walks, make: TrialMaker, n: int, progress: Progress = SILENT
+) -> list[tuple[Trial, dict[str, Any]]]:
+    """Walk every trial of :func:`grid_trials` (one group per unit); each trial with its
+    metrics."""
+    rob = spec.robustness
+    assert rob is not None
+    tests = {t.name: t for t in rob.tests}
+    groups = grid_trials(spec, n)
+    progress.stage(f"robustness grid ({sum(map(len, groups))} walks, {len(groups)} units)")
+    metrics = walks([[make(t, tests[t.key[2]]) for t in g] for g in groups])
+    return [
+        (t, m) for g, ms in zip(groups, metrics, strict=True) for t, m in zip(g, ms, strict=True)
+    ]
+
+
+def walk_bisect(
+    spec: ExperimentSpec,
+    walks: Walks,
+    make: TrialMaker,
+    n: int,
+    progress: Progress = SILENT,
+    survived: Callable[[dict[str, Any]], bool] = worked,
+) -> list[tuple[Trial, dict[str, Any]]]:
+    """Every (perturbation, condition, test, ground)'s replicated bisection, in lockstep rounds
+    (monotone outcomes assumed); each walked trial with its metrics."""
+    rob = spec.robustness
+    assert rob is not None
+    tests = {t.name: t for t in rob.tests}
+    searches = {
+        (key, g): ReplicatedSearch(grid_of(tests[key[2]]), n, rob.fraction)
+        for key, r, g in units_of(spec, 1)
     }
+    done: list[tuple[Trial, dict[str, Any]]] = []
     rounds = 0
-    while asks := [(k, v, r) for k, s in searches.items() for v, r in (s.propose() or [])]:
+    while asks := [
+        Trial(k, r, g, v) for (k, g), s in searches.items() for v, r in s.propose() or []
+    ]:
         rounds += 1
         progress.stage(f"robustness search, round {rounds} ({len(asks)} walks)")
-        metrics = walks([make(k, tests[k[2]], v, r) for k, v, r in asks])
-        for (k, v, r), m in zip(asks, metrics, strict=True):
-            searches[k].tell(v, r, survived(m))
-    return searches
+        metrics = walks([[make(t, tests[t.key[2]])] for t in asks])
+        for t, (m,) in zip(asks, metrics, strict=True):
+            searches[(t.key, t.ground)].tell(t.magnitude, t.replicate, survived(m))
+            done.append((t, m))
+    return done
 
 
-def robustness_table(rob: RobustnessSpec, searches: dict[Key, ReplicatedSearch]) -> pd.DataFrame:
-    """One row per perturbation, condition, test and replicate (:data:`ROBUSTNESS_COLUMNS`)."""
+def walks_table(
+    rob: RobustnessSpec,
+    walked: list[tuple[Trial, dict[str, Any]]],
+    survived: Callable[[dict[str, Any]], bool],
+    seeds: Callable[[Trial], int],
+) -> pd.DataFrame:
+    """One row per walk (:data:`~hsrwalk.experiment.survival.WALK_COLUMNS` and the context
+    columns the walks' metrics have), from the trials and their metrics.
+
+    Args:
+        rob: The robustness spec.
+        walked: Each trial with its walk's metrics.
+        survived: Whether a walk's metrics count as surviving.
+        seeds: The rough ground's seed of a trial (-1 for the other tests).
+    """
     tests = {t.name: t for t in rob.tests}
     rows = []
-    for (pert, cond, name), s in searches.items():
-        t, odd = tests[name], set(s.non_monotone())
-        for r, value in enumerate(s.per_replicate()):
-            top = s.nominal.point(s.nominal.n)
-            rows.append(
-                {"perturbation": pert, "condition": cond, "test": name, "kind": t.kind,
-                 "unit": t.unit, "replicate": r, "max_survived": value,
-                 "pooled_max_survived": s.result, "capped": bool(value >= top),
-                 "monotone": r not in odd}
-            )  # fmt: skip
-    return pd.DataFrame(rows, columns=list(ROBUSTNESS_COLUMNS))
-
-
-def robustness_summary(table: pd.DataFrame, seed: int = 0) -> pd.DataFrame:
-    """Per test and condition: the mean largest survived magnitude with its 95 % interval."""
-    rows = []
-    for (test, cond), g in table.groupby(["test", "condition"], sort=False):
-        iv = mean_interval(g["max_survived"].astype(float).tolist(), seed)
+    for t, m in walked:
+        test, ok = tests[t.key[2]], survived(m)
         rows.append(
-            {"test": test, "condition": cond, "unit": g["unit"].iloc[0], "n": iv.n,
-             "mean": iv.value, "std": iv.std, "ci_low": iv.low, "ci_high": iv.high}
+            {"perturbation": t.key[0], "condition": t.key[1], "test": test.name,
+             "kind": test.kind, "unit": test.unit, "search": rob.search,
+             "replicate": t.replicate, "ground": t.ground, "terrain_seed": seeds(t),
+             "magnitude": t.magnitude, "survived": ok, "why": why_failed(m, ok),
+             "advance_m": m.get("advance_m", math.nan),
+             **{c: m[c] for c in CONTEXT_COLUMNS if c in m}}
         )  # fmt: skip
-    return pd.DataFrame(rows, columns=list(SUMMARY_COLUMNS))
+    return pd.DataFrame(rows, columns=[*WALK_COLUMNS, *_context(rows)])
 
 
-def _pairs(t: pd.DataFrame, num: str, den: str) -> tuple[list[float], list[float]]:
-    """The paired (same perturbation and replicate) largest survived magnitudes of two conditions."""
-    keyed = t.set_index(["perturbation", "replicate", "condition"])["max_survived"]
-    conds = set(t["condition"])
-    if num not in conds or den not in conds:
-        return [], []
-    a, b = keyed.xs(num, level="condition"), keyed.xs(den, level="condition")
-    both = a.index.intersection(b.index)
-    return a.loc[both].astype(float).tolist(), b.loc[both].astype(float).tolist()
+def _context(rows: list[dict[str, Any]]) -> list[str]:
+    """The context columns some row has, in :data:`CONTEXT_COLUMNS`' order."""
+    have = set().union(*(r.keys() for r in rows)) if rows else set()
+    return [c for c in CONTEXT_COLUMNS if c in have]
 
 
-def _reason(t: pd.DataFrame, n: int, half: float) -> str:
-    """Why a finding's interval is not a ratio within :data:`PRECISION` ('' when it is): a
-    replicate that survives the largest magnitude searched bounds the ratio, it does not give it."""
-    if n == 0:
-        return "no paired replicates survived the smallest magnitude"
-    if bool(t["capped"].any()):
-        return "a replicate survives the largest magnitude searched (raise high)"
-    if not math.isfinite(half):
-        return "the ratio is 0 or undefined"
-    if half <= PRECISION:
-        return ""
-    if not bool(t["monotone"].all()):
-        return "some replicates' outcomes are not monotone in the magnitude"
-    return f"the replicates' spread gives a half-width of {100 * half:.0f} % (more replicates)"
-
-
-def _monotone_share(t: pd.DataFrame, conditions: tuple[str, str]) -> float:
-    """The share of the two conditions' replicates whose outcomes were monotone in the magnitude
-    (below 1: their largest survived magnitudes are the largest of a non-monotone set)."""
-    rows = t[t["condition"].isin(conditions)]
-    return float(rows["monotone"].mean()) if len(rows) else math.nan
-
-
-def robustness_findings(
-    table: pd.DataFrame, seed: int = 0, rule: FindingsSpec = DEFAULT_RULE
-) -> pd.DataFrame:
-    """Per test, the ratios of :data:`COMPARISONS` with paired intervals, verdicts under ``rule``
-    (the claim: the ratio is above 1) and their precision."""
-    rows = []
-    for test, t in table.groupby("test", sort=False):
-        for num, den in COMPARISONS:
-            pair = t[t["condition"].isin((num, den))]
-            iv = ratio_interval(*_pairs(t, num, den), seed=seed)
-            half, why = iv.half_width, _reason(pair, iv.n, iv.half_width)
-            rows.append(
-                {"finding": f"max {test} {num}/{den} > 1", "test": test, "ratio": iv.value,
-                 "ci_low": iv.low, "ci_high": iv.high, "half_width": half,
-                 "verdict": verdict(iv, ">", rule.margin, rule.min_spread), "precise": why == "",
-                 "reason": why,
-                 "monotone": _monotone_share(t, (num, den)), "n": iv.n}
-            )  # fmt: skip
-    return pd.DataFrame(rows, columns=list(FINDING_COLUMNS))
+def grids(rob: RobustnessSpec) -> dict[str, dict[str, float]]:
+    """Each test's grid (low, high, resolution; N*s or m)."""
+    return {t.name: {"low": t.low, "high": t.high, "resolution": t.resolution} for t in rob.tests}
 
 
 def write_robustness(
-    out: Path, table: pd.DataFrame, seed: int = 0, rule: FindingsSpec = DEFAULT_RULE
-) -> dict[str, Any]:
-    """Write robustness.csv, robustness_summary.csv and robustness_findings.csv (atomically).
+    out: Path,
+    rob: RobustnessSpec,
+    walks: pd.DataFrame,
+    seed: int = 0,
+    rule: FindingsSpec | None = None,
+) -> dict[str, pd.DataFrame]:
+    """Write robustness_walks.csv and the tables computed from it (robustness.csv: the units;
+    robustness_survival.csv, robustness_summary.csv, robustness_findings.csv), atomically.
 
     Returns:
         The written tables by file stem.
     """
+    units = unit_table(walks, grids(rob))
     tables = {
-        "robustness": table,
-        "robustness_summary": robustness_summary(table, seed),
-        "robustness_findings": robustness_findings(table, seed, rule),
+        "robustness_walks": walks,
+        "robustness": units,
+        "robustness_survival": survival_table(walks),
+        "robustness_summary": robustness_summary(units, seed),
+        "robustness_findings": robustness_findings(units, seed, rule),
     }
     for stem, frame in tables.items():
         _write_csv(out / f"{stem}.csv", frame)

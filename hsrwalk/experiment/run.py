@@ -27,16 +27,19 @@ from typing import Any
 import pandas as pd
 
 from hsrwalk.experiment.cache import RolloutCache, walk_key
+from hsrwalk.experiment.controls import height_matched
 from hsrwalk.experiment.layout import walk_dir_name
 from hsrwalk.experiment.lock import claim_run_dir
 from hsrwalk.experiment.max_step import GridSearch, ReplicatedSearch, worked
 from hsrwalk.experiment.replicates import Replicate, draws_table, perturbed, replicates
 from hsrwalk.experiment.robustness import (
     Key,
+    Trial,
     planned_advance,
-    robustness_table,
-    search_robustness,
     survives,
+    walk_bisect,
+    walk_grid,
+    walks_table,
     write_robustness,
 )
 from hsrwalk.experiment.tasks import run_walks
@@ -45,7 +48,7 @@ from hsrwalk.io import atomic_write, atomic_write_json
 from hsrwalk.optim.evaluators import Evaluator, make_evaluator
 from hsrwalk.progress import SILENT, Progress
 from hsrwalk.robot.inputs import robot_spec
-from hsrwalk.spec.experiment import ExperimentSpec, MaxStepSpec, Perturbation
+from hsrwalk.spec.experiment import HEIGHT_MATCHED, ExperimentSpec, MaxStepSpec, Perturbation
 from hsrwalk.spec.robot import RobotSpec
 from hsrwalk.spec.robustness import RobustnessTest
 from hsrwalk.spec.walk import WalkSpec
@@ -72,7 +75,11 @@ def walk_spec(
     step: float,
     rep: Replicate | None = None,
 ) -> WalkSpec:
-    """The walk of one condition, named perturbation and replicate at step length ``step`` [m]."""
+    """The walk of one condition, named perturbation and replicate at step length ``step`` [m]
+    (a height-matched control: the constant-height walk at the heights of the ``cpg`` walk of
+    the same perturbation, replicate and step, :mod:`hsrwalk.experiment.controls`)."""
+    if condition in HEIGHT_MATCHED:
+        return height_matched(walk_spec(spec, pert, "cpg", step, rep), condition)
     robot = spec.robot  # an imported robot's perturbations set no torso COM (the spec refuses it)
     if isinstance(robot, RobotSpec):
         torso = robot.torso.model_copy(
@@ -162,6 +169,16 @@ class Runner:
                 self.cache.put(keys[i], m)
             results[i] = m
         return [r for r in results if r is not None]
+
+    def groups(self, groups: list[list[WalkSpec]]) -> list[list[dict[str, Any]]]:
+        """Metrics of each group's walks (one unit of a robustness grid each), in order; no
+        directories written."""
+        flat = self.walks([s for g in groups for s in g], [None] * sum(map(len, groups)))
+        out, i = [], 0
+        for g in groups:
+            out.append(flat[i : i + len(g)])
+            i += len(g)
+        return out
 
 
 def search_max_steps(
@@ -298,22 +315,31 @@ def run_robustness(
     progress: Progress,
 ) -> pd.DataFrame:
     """The robustness protocol (:mod:`hsrwalk.experiment.robustness`) into ``out``; returns
-    ``robustness.csv``'s table."""
+    ``robustness_walks.csv``'s table."""
     rob = spec.robustness
     assert rob is not None
     first = (spec.perturbations[0].name, spec.conditions[0], rob.tests[0].name)
     planned = planned_advance(disturbed_walk(spec, first, rob.tests[0], 0.0, reps[0]))
-    searches = search_robustness(
-        spec,
-        lambda specs: runner.walks(specs, [None] * len(specs)),
-        lambda key, test, value, r: disturbed_walk(spec, key, test, value, reps[r]),
-        len(reps),
-        progress,
-        lambda m: survives(m, planned),
-    )
-    table = robustness_table(rob, searches)
-    write_robustness(out, table, spec.replicates.seed, spec.findings)
+
+    def make(t: Trial, test: RobustnessTest) -> WalkSpec:
+        return disturbed_walk(spec, t.key, test, t.magnitude, reps[t.replicate])
+
+    def ok(m: dict[str, Any]) -> bool:
+        return survives(m, planned)
+
+    if rob.search == "grid":
+        walked = walk_grid(spec, runner.groups, make, len(reps), progress)
+    else:
+        walked = walk_bisect(spec, runner.groups, make, len(reps), progress, ok)
+    tests = {t.name: t for t in rob.tests}
+    table = walks_table(rob, walked, ok, lambda t: terrain_seed(tests[t.key[2]]))
+    write_robustness(out, rob, table, spec.replicates.seed, spec.findings)
     return table
+
+
+def terrain_seed(test: RobustnessTest) -> int:
+    """The rough ground's seed of a test's walks (-1 for the other tests)."""
+    return test.seed if test.kind == "rough" else -1
 
 
 def _plan(

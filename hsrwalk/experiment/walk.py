@@ -38,7 +38,7 @@ def check_reachable(spec: WalkSpec) -> None:
     robot, model = robot_inputs(spec.robot)
     check_slope_of(spec)
     z = robot.nominal.com_height
-    if spec.condition != "constant" and spec.cpg is not None:
+    if spec.condition not in ("constant", "cpg-foot") and spec.cpg is not None:
         z -= spec.cpg.a_com * (2.0 if spec.cpg.com_reading == "dip" else 1.0)
     ik = ComTrackingIK(robot, model)
     half = cmd.lateral_step / 2

@@ -11,8 +11,7 @@ import pandas as pd
 from hsrwalk.geometry import sole_corners
 from hsrwalk.plotting import finish, save, subplots
 from hsrwalk.report.tables import LABELS, SHORT
-
-CONDITIONS = ("constant", "cpg", "cpg-feedback")
+from hsrwalk.spec.experiment import ORDER as CONDITIONS
 
 
 def _walking(tr: pd.DataFrame) -> pd.DataFrame:
@@ -303,35 +302,55 @@ def f_phases_figure(table: pd.DataFrame, path: Path) -> Path:
     return finish(fig, path)
 
 
-def survival_curves(table: pd.DataFrame) -> dict[str, dict[str, tuple[np.ndarray, np.ndarray]]]:
-    """Per test and condition, the fraction of replicates surviving each magnitude: (the sorted
-    largest survived magnitudes, the fraction surviving at least each), from ``robustness.csv``'s
-    table (a replicate that survived nothing counts as surviving no magnitude)."""
-    out: dict[str, dict[str, tuple[np.ndarray, np.ndarray]]] = {}
-    for (test, cond), g in table.groupby(["test", "condition"], sort=False):
-        values = np.sort(g["max_survived"].to_numpy(float))
-        n = len(values)
-        finite = values[np.isfinite(values)]
-        fraction = (len(finite) - np.arange(len(finite))) / n
-        out.setdefault(str(test), {})[str(cond)] = (finite, fraction)
-    return out
+def survival_figure(survival: pd.DataFrame, units: pd.DataFrame, path: Path) -> Path:
+    """Survival against the disturbance's magnitude, one column per test.
+
+    Top: per condition, the share of the walks that survive each magnitude of the grid (from the
+    walks, ``robustness_survival.csv``) with Wilson's 95 % band. Bottom: each unit's first
+    failure (``robustness.csv``), one row of dots per condition; a unit that survives the whole
+    grid is drawn as an open circle past its end.
+    """
+    tests = list(dict.fromkeys(survival["test"]))
+    conds = [c for c in CONDITIONS if c in set(survival["condition"])]
+    units_of = dict(zip(survival["test"], survival["unit"], strict=False))
+    fig, axes = subplots(2, len(tests), figsize=(3.3 * len(tests), 5.6), squeeze=False,
+                         gridspec_kw={"height_ratios": [2.2, 1]})  # fmt: skip
+    for j, test in enumerate(tests):
+        top, bottom = axes[0, j], axes[1, j]
+        for i, cond in enumerate(conds):
+            s = survival[(survival["test"] == test) & (survival["condition"] == cond)]
+            s = s.groupby("magnitude", sort=True)[["survived", "n"]].sum()
+            x, p = s.index.to_numpy(float), (s["survived"] / s["n"]).to_numpy(float)
+            lo, hi = _wilson(s["survived"].to_numpy(int), s["n"].to_numpy(int))
+            top.step(x, p, where="mid", color=f"C{i}", label=SHORT.get(cond, cond), lw=1.3)
+            top.fill_between(x, lo, hi, step="mid", color=f"C{i}", alpha=0.15, lw=0)
+            _first_failures(bottom, units, test, cond, i)
+        top.set_title(test, fontsize=9)
+        top.set_ylabel("share of walks surviving")
+        top.set_ylim(-0.03, 1.03)
+        top.legend(fontsize=7)
+        bottom.set_yticks(range(len(conds)), [SHORT.get(c, c) for c in conds], fontsize=7)
+        bottom.set_ylim(-0.6, len(conds) - 0.4)
+        bottom.set_xlim(top.get_xlim())
+        bottom.set_xlabel(f"magnitude [{units_of.get(test, '')}]")
+        if j == 0:
+            bottom.set_title("first failure per unit", fontsize=8, loc="left")
+    return finish(fig, path, "survival over the grid (95 % Wilson band), and each unit's first failure")
 
 
-def survival_figure(table: pd.DataFrame, path: Path) -> Path:
-    """The fraction of replicates surviving a disturbance against its magnitude, one panel per
-    test and one line per condition (a step down at each replicate's largest survived value)."""
-    curves = survival_curves(table)
-    units = dict(zip(table["test"], table["unit"], strict=False))
-    fig, axes = subplots(1, len(curves), figsize=(3.2 * len(curves), 3.2), squeeze=False)
-    for ax, (test, by_cond) in zip(axes[0], curves.items(), strict=True):
-        for cond, (x, frac) in by_cond.items():
-            xs = np.concatenate([[0.0], np.repeat(x, 2)])
-            ys = np.concatenate([[frac[0] if len(frac) else 0.0], *[[a, b] for a, b in
-                                 zip(frac, [*frac[1:], 0.0], strict=True)]])  # fmt: skip
-            ax.plot(xs, ys, label=SHORT.get(cond, cond))
-        ax.set_title(test, fontsize=9)
-        ax.set_xlabel(f"magnitude [{units.get(test, '')}]")
-        ax.set_ylabel("fraction surviving")
-        ax.set_ylim(-0.03, 1.03)
-        ax.legend(fontsize=7)
-    return finish(fig, path, "largest disturbance survived, over the replicates")
+def _wilson(k: np.ndarray, n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Wilson's 95 % interval of each ``k / n``."""
+    from hsrwalk.stats import proportion_interval
+
+    ivs = [proportion_interval(int(a), int(b)) for a, b in zip(k, n, strict=True)]
+    return np.array([v.low for v in ivs]), np.array([v.high for v in ivs])
+
+
+def _first_failures(ax: Any, units: pd.DataFrame, test: str, cond: str, row: int) -> None:
+    """One condition's first failures as a row of dots (open circles past the grid: capped)."""
+    u = units[(units["test"] == test) & (units["condition"] == cond)]
+    capped = u["capped"].astype(bool).to_numpy()
+    x = np.where(capped, u["high"] + u["resolution"], u["first_failure"]).astype(float)
+    jitter = np.linspace(-0.25, 0.25, len(x)) if len(x) > 1 else np.zeros(len(x))
+    ax.plot(x[~capped], row + jitter[~capped], "o", ms=3, color=f"C{row}", alpha=0.8)
+    ax.plot(x[capped], row + jitter[capped], "o", ms=4, mfc="none", color=f"C{row}")

@@ -10,8 +10,8 @@ import pandas as pd
 
 from hsrwalk.errors import RunDirError
 from hsrwalk.experiment.findings import findings, sensitivity, summary
-from hsrwalk.experiment.robustness import robustness_findings, robustness_summary
 from hsrwalk.experiment.run import PHASE_COLUMNS
+from hsrwalk.experiment.survival import robustness_findings, robustness_summary
 from hsrwalk.io import atomic_write, atomic_write_text
 from hsrwalk.paper import PAPER
 from hsrwalk.record.trace import read_trace
@@ -189,26 +189,29 @@ def make_report(run_dir: Path, history: Path | None = None) -> dict[str, object]
 
 
 def robustness_section(run_dir: Path) -> tuple[str, Path] | None:
-    """The report's robustness section (markdown) and its survival-curve figure, when the run
-    has a ``robustness.csv``."""
+    """The report's robustness section (markdown) and its survival figure, when the run has a
+    ``robustness.csv``."""
     path = run_dir / "robustness.csv"
     if not path.exists():
         return None
-    table = pd.read_csv(path)
+    units = pd.read_csv(path)
+    survival = pd.read_csv(run_dir / "robustness_survival.csv")
     seed = run_seed(run_dir)
-    fig = figures.survival_figure(table, run_dir / "figures" / "survival.png")
+    fig = figures.survival_figure(survival, units, run_dir / "figures" / "survival.png")
     text = "\n".join(
         [
             "## Stability under disturbance",
             "",
-            "Per test, condition and replicate, the largest disturbance the walk survives "
-            "(completes all its steps, no fall, no singularity); means with 95 % intervals, and "
-            "the paired ratios between conditions (`precise` when the interval's half-width is "
-            "within 10 % of the ratio, else the `reason`).",
+            "Per test and condition, over the units (replicate and ground), the first failure "
+            "(the smallest magnitude that fails), the largest survived with every smaller one "
+            "surviving, the largest survived and the area under the survival curve; means with "
+            "95 % intervals. Then the paired ratios between conditions (`precise` when the "
+            "interval's half-width is within 10 % of the ratio, else the `reason`; `monotone`: "
+            "the share of the pairs' units whose outcomes never survive above a failure).",
             "",
-            markdown_table(robustness_summary(table, seed), ".4f"),
+            markdown_table(robustness_summary(units, seed), ".4f"),
             "",
-            markdown_table(robustness_findings(table, seed, run_rule(run_dir))),
+            markdown_table(robustness_findings(units, seed, run_rule(run_dir))),
             "",
             f"![{fig.stem}](figures/{fig.name})",
             "",

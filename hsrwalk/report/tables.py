@@ -19,6 +19,10 @@ LABELS = {
     "constant": "constant COM height, cycloid foot",
     "cpg": "CPG vertical COM + foot, no feedback",
     "cpg-feedback": "CPG vertical COM + foot, with feedback",
+    "constant-mean": "constant COM height at the CPG walk's mean",
+    "constant-low": "constant COM height at the CPG walk's lowest",
+    "cpg-com": "CPG vertical COM, cycloid foot (ablation)",
+    "cpg-foot": "constant COM height, CPG foot (ablation)",
 }
 
 
@@ -31,7 +35,10 @@ def _fmt(x: object, nd: int = 2) -> str:
 
 
 #: Short condition names, so that tables fit 80 columns (the legend under each table says so).
-SHORT = {"constant": "const", "cpg": "cpg", "cpg-feedback": "cpg-fb"}
+SHORT = {
+    "constant": "const", "cpg": "cpg", "cpg-feedback": "cpg-fb", "constant-mean": "const-mean",
+    "constant-low": "const-low", "cpg-com": "cpg-com", "cpg-foot": "cpg-foot",
+}  # fmt: skip
 LEGEND = "const: constant COM height; cpg: CPG, no feedback; cpg-fb: CPG with feedback"
 
 
@@ -393,19 +400,26 @@ def compare_means_table(m: pd.DataFrame, labels: tuple[str, str]) -> Any:
     return t
 
 
+#: How the robustness tables name the summary's measures.
+MEASURE_SHORT = {"first_failure": "first fail", "last_survived": "last ok",
+                 "max_survived": "max ok", "area": "area"}  # fmt: skip
+
+
 def robustness_tables(summary: pd.DataFrame, found: pd.DataFrame) -> list[Any]:
-    """The robustness protocol's largest survived disturbances (means with 95 % intervals) and
-    its findings (paired ratios), as two tables that fit 80 columns."""
-    t1 = _table("largest disturbance survived (means over the replicates, +- 95 % interval)",
-                ["test", "cond", "unit", "n", "mean", "+-"], 3)  # fmt: skip
+    """The robustness protocol's measures per test and condition (means with 95 % intervals)
+    and its findings (paired ratios), as two tables that fit 80 columns."""
+    t1 = _table("disturbance survived (means over the units, +- 95 % interval)",
+                ["test", "cond", "measure", "unit", "n", "mean", "+-"], 4)  # fmt: skip
     for _, r in summary.iterrows():
         half = (r["ci_high"] - r["ci_low"]) / 2
         t1.add_row(str(r["test"]), SHORT.get(str(r["condition"]), str(r["condition"])),
-                   str(r["unit"]), str(r["n"]), _fmt(r["mean"], 4), _fmt(half, 4))  # fmt: skip
-    t2 = _table("robustness findings: the largest survived, paired ratios (claim: > 1)",
-                ["test, ratio", "ratio", "95 % CI", "+-%", "verdict"], 1)  # fmt: skip
+                   MEASURE_SHORT.get(str(r["measure"]), str(r["measure"])), str(r["unit"]),
+                   str(r["n"]), _fmt(r["mean"], 4), _fmt(half, 4))  # fmt: skip
+    t2 = _table("robustness findings: paired ratios (claim: > 1)",
+                ["measure, test, ratio", "ratio", "95 % CI", "+-%", "verdict"], 1)  # fmt: skip
     for _, r in found.iterrows():
-        name = short(str(r["finding"])).removeprefix("max ").removesuffix(" > 1")
+        name = short(str(r["finding"])).removesuffix(" > 1")
+        name = name.replace(" (bisect: assumes monotone outcomes)", " (bisect)")
         ci = f"{_fmt(r['ci_low'], 3)}-{_fmt(r['ci_high'], 3)}"
         half = _fmt(100 * r["half_width"], 0) if math.isfinite(r["half_width"]) else "-"
         t2.add_row(name, _fmt(r["ratio"], 3), ci, half, str(r["verdict"]))

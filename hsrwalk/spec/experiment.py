@@ -17,6 +17,15 @@ from hsrwalk.spec.robustness import RobustnessSpec
 from hsrwalk.spec.sim import SimSpec
 from hsrwalk.spec.walk import Condition, MetricsSpec
 
+#: The height-matched controls: ``constant`` at the ``cpg`` walk's mean and at its lowest COM
+#: height (:mod:`hsrwalk.experiment.controls`).
+HEIGHT_MATCHED: tuple[str, ...] = ("constant-mean", "constant-low")
+ExperimentCondition = Condition | Literal["constant-mean", "constant-low"]
+#: Every condition, in the order tables and figures show them.
+ORDER: tuple[str, ...] = (
+    "constant", "constant-mean", "constant-low", "cpg-foot", "cpg-com", "cpg", "cpg-feedback",
+)  # fmt: skip
+
 
 class FindingsSpec(SpecModel):
     """How a paired ratio's interval becomes a verdict (:func:`hsrwalk.stats.verdict`).
@@ -98,8 +107,13 @@ class ExperimentSpec(SpecModel):
         "CPG parameters (or a path): the shipped optimised ones, or data/cpg/paper-table3.yaml"
     )
     cpg_warmup: float = field("Open-loop CPG time before each walk", "s", default=3.6, ge=0)
-    conditions: tuple[Condition, ...] = field(
-        "Conditions to run", default=("constant", "cpg", "cpg-feedback"), min_length=1
+    conditions: tuple[ExperimentCondition, ...] = field(
+        "Conditions to run: the paper's constant, cpg and cpg-feedback; the ablations cpg-com"
+        " (CPG COM height, cycloid foot) and cpg-foot (constant COM height, CPG foot); the"
+        " height-matched controls constant-mean and constant-low (constant COM height at the"
+        " cpg walk's mean and lowest commanded height)",
+        default=("constant", "cpg", "cpg-feedback"),
+        min_length=1,
     )
     max_step: MaxStepSpec = field("Maximum-step search", default_factory=MaxStepSpec)
     feedback_step: Literal["same-as-cpg", "own"] = field(

@@ -11,8 +11,8 @@ Example::
         - {name: step-up, kind: step, distance: 0.2, low: 0, high: 0.03, resolution: 0.001}  # m
 
 Each test is a grid of disturbance magnitudes (a push's impulse [N s], a rough ground's amplitude
-[m] or a step's height [m]) searched, per condition and replicate, for the largest that the walk
-survives (:mod:`hsrwalk.experiment.robustness`).
+[m] or a step's height [m]) walked, per condition and replicate, whole (``search: grid``) or by
+bisection (``search: bisect``, monotone outcomes assumed; :mod:`hsrwalk.experiment.robustness`).
 """
 
 from __future__ import annotations
@@ -100,14 +100,21 @@ class RobustnessTest(SpecModel):
 
 
 class RobustnessSpec(SpecModel):
-    """The robustness protocol: per condition and replicate, each test's largest survived
-    magnitude (a walk survives when it completes all its steps: no fall, no singularity)."""
+    """The robustness protocol: per condition and replicate, each test's grid of magnitudes
+    walked (a walk survives when it completes all its steps: no fall, no singularity)."""
 
     step_length: float | None = field(
         "Step length of every robustness walk; None: the gait's", "m", default=None, gt=0
     )
+    search: Literal["grid", "bisect"] = field(
+        "'grid' walks every magnitude of every test's grid for every condition and replicate"
+        " (nothing assumed); 'bisect' bisects on replicate 0, then grows the window every"
+        " replicate walks (assumes that surviving a magnitude means surviving every smaller one)",
+        default="grid",
+    )
     fraction: float = field(
-        "A magnitude passes for a condition when at least this fraction of the replicates survive",
+        "bisect only: a magnitude passes for a condition when at least this fraction of the"
+        " replicates survive",
         "1",
         default=0.9,
         gt=0,

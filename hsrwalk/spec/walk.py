@@ -14,8 +14,11 @@ from hsrwalk.spec.gait import GaitSpec
 from hsrwalk.spec.imported import ROBOT_PATHS, AnyRobotSpec
 from hsrwalk.spec.sim import SimSpec
 
-Condition = Literal["constant", "cpg", "cpg-feedback"]
+Condition = Literal["constant", "cpg", "cpg-feedback", "cpg-com", "cpg-foot"]
 CONDITIONS: tuple[str, ...] = ("constant", "cpg", "cpg-feedback")
+#: The ablations of ``cpg``: the CPG's COM height with the cycloid foot, and the constant COM
+#: height with the CPG's foot (which of the two motions a difference comes from).
+ABLATIONS: tuple[str, ...] = ("cpg-com", "cpg-foot")
 
 
 class MetricsSpec(SpecModel):
@@ -57,7 +60,9 @@ class WalkSpec(SpecModel):
     )
     condition: Condition = field(
         "'constant' (constant COM height, cycloid foot), 'cpg' (CPG vertical COM and foot, no "
-        "feedback), 'cpg-feedback' (with the GRF feedback of eq. 7)",
+        "feedback), 'cpg-feedback' (with the GRF feedback of eq. 7); the ablations 'cpg-com' "
+        "(the CPG's COM height, the cycloid foot) and 'cpg-foot' (constant COM height, the "
+        "CPG's foot), both without feedback",
         default="constant",
     )
     cpg: CpgParams | None = field(

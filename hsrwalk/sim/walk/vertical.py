@@ -56,7 +56,10 @@ class HeightConstants(NamedTuple):
     """What the height kernels read of the walk spec.
 
     Attributes:
-        cpg: Whether the CPG makes the heights (else Zc and the cycloid).
+        cpg: Whether the CPG runs (every condition but ``constant``).
+        com: Whether the CPG makes the COM height (else Zc; the ``cpg-foot`` ablation keeps Zc).
+        foot: Whether the CPG lifts the swing foot (else the cycloid; the ``cpg-com`` ablation
+            keeps the cycloid).
         dt: Control period [s].
         zc: Nominal COM height Zc [m].
         start_time: Weight-shift duration [s].
@@ -73,6 +76,8 @@ class HeightConstants(NamedTuple):
     """
 
     cpg: bool
+    com: bool
+    foot: bool
     dt: float
     zc: float
     start_time: float
@@ -96,6 +101,8 @@ def height_constants(spec: WalkSpec) -> HeightConstants:
     feedback = spec.condition == "cpg-feedback"
     return HeightConstants(
         cpg=cpg,
+        com=cpg and spec.condition != "cpg-foot",
+        foot=cpg and spec.condition != "cpg-com",
         dt=spec.sim.control_period,
         zc=robot_spec(spec.controller).nominal.com_height,
         start_time=g.start_time,
@@ -152,7 +159,7 @@ def height_at(c, phase: int, t: float, h, z_init: Vec, z_final: Vec) -> float:
     """The COM height of a sample [m]: Zc, or the weight-shift quintic, the CPG's z_com (eq. 5)
     or the closing quintic; NaN when the closing quintic is due but not made
     (:func:`closing_quintic`)."""
-    if not c.cpg:
+    if not c.com:
         return c.zc
     if phase == INIT:
         return quintic_at(z_init, t)[0]
@@ -169,7 +176,7 @@ def height_at(c, phase: int, t: float, h, z_init: Vec, z_final: Vec) -> float:
 @njit(cache=True)
 def swing_lift(c, progress: float, h) -> float:
     """The swing sole's height [m]: the CPG's z_foot, or the cycloid at the phase's progress."""
-    if c.cpg:
+    if c.foot:
         return h.lift
     return cycloid(c.foot_height, progress)
 
@@ -261,7 +268,8 @@ class VerticalSchedule:
             start = cpg_start_state(spec.cpg, spec.cpg_warmup, c.dt)
             probe = MatsuokaCpg(spec.cpg, c.dt, start)
             self.coef, self.cpg = probe.coef, probe.state
-            self.z_init = self._weight_shift(probe)
+            if c.com:
+                self.z_init = self._weight_shift(probe)
 
     def _weight_shift(self, probe: MatsuokaCpg) -> Vec:
         """The quintic from Zc at rest to the CPG's first height and vertical speed."""
@@ -280,9 +288,13 @@ class VerticalSchedule:
 
     def advance(self, pattern: Mwpg, sensed: Sensing, mg: float) -> None:
         """One CPG step before the pattern's next sample (:func:`cpg_advance`), if any."""
+        self.step(pattern, sensed.left.force + sensed.right.force, mg)
+
+    def step(self, pattern: Mwpg, force: float, mg: float) -> None:
+        """One CPG step before the pattern's next sample, fed by ``force`` = F_l + F_r [N]
+        against the weight ``mg`` [N] (eq. 7), if the CPG runs."""
         if not self.constants.cpg:
             return
-        force = sensed.left.force + sensed.right.force
         if cpg_advance(
             self.constants, _before(pattern), force, mg, self.coef, self.cpg, self.state
         ):
@@ -303,7 +315,7 @@ class VerticalSchedule:
 
     def foot_lift(self, smp: Sample) -> float:
         """The swing sole's height of this sample [m] (0 in double support)."""
-        if self.constants.cpg:
+        if self.constants.foot:
             return float(self.state["lift"])
         if smp.swing is None:
             return 0.0
