@@ -194,7 +194,8 @@ def test_every_json_file_of_a_walk_is_strict(tmp_path):
     [
         (
             ["--condition", "fly"],
-            "error: condition: input should be 'constant', 'cpg' or 'cpg-feedback', got 'fly'\n",
+            "error: condition: input should be 'constant', 'cpg', 'cpg-feedback', 'cpg-com' or"
+            " 'cpg-foot', got 'fly'\n",
         ),
         (["--step-length", "-1"], "error: --step-length: must be >= 0 cm, got -1\n"),
         (

@@ -104,7 +104,8 @@ def test_bad_pipeline_inputs(tmp_path):
     assert r.exit_code == 2
     assert (
         r.output.strip()
-        == "error: conditions.1: input should be 'constant', 'cpg' or 'cpg-feedback', got 'jump'"
+        == "error: conditions.1: input should be 'constant', 'cpg', 'cpg-feedback', 'cpg-com',"
+        " 'cpg-foot', 'constant-mean' or 'constant-low', got 'jump'"
     )
     assert not (tmp_path / "x").exists()
     r = runner.invoke(app, ["report", str(tmp_path)])

@@ -232,7 +232,7 @@ VALUE_CASES = {
     "unknown condition": (
         "experiments/walk.yaml",
         {"condition": "run"},
-        "condition: input should be 'constant', 'cpg' or 'cpg-feedback', got 'run'",
+        "condition: input should be 'constant', 'cpg', 'cpg-feedback', 'cpg-com' or 'cpg-foot', got 'run'",
     ),
     "bounds low > high": (
         "experiments/optimize.yaml",

@@ -1,7 +1,7 @@
 """The robustness protocol: a test's magnitude disturbs the walk as stated, the replicated search
-flags a replicate whose outcomes are not monotone, the findings are paired ratios of the largest
-survived magnitudes with the reason when they are imprecise, and a small run writes one row per
-condition, test and replicate on the test's grid."""
+flags a replicate whose outcomes are not monotone and says what ended each replicate's search, a
+small grid run walks every magnitude and its units are what its walks say, and a bisection run
+says that it assumes monotone outcomes."""
 
 from __future__ import annotations
 
@@ -11,12 +11,6 @@ import pandas as pd
 import pytest
 
 from hsrwalk.experiment.max_step import GridSearch, ReplicatedSearch
-from hsrwalk.experiment.robustness import (
-    PRECISION,
-    ROBUSTNESS_COLUMNS,
-    robustness_findings,
-    robustness_summary,
-)
 from hsrwalk.spec.disturbance import DisturbanceSpec, RoughTerrain, StepTerrain
 from hsrwalk.spec.robustness import RobustnessTest
 
@@ -63,6 +57,18 @@ def test_monotone_search_finds_each_replicates_limit():
     assert s.non_monotone() == []
 
 
+def test_bound_by_names_what_ended_each_replicate():
+    """Each replicate's search ends at the outcome of its walk one grid step above its maximum:
+    the one told for that walk; a replicate that reaches the grid's end is capped."""
+    limits = [0.5, 0.3, 1.0]
+    s = ReplicatedSearch(GridSearch(0.0, 1.0, 0.1), 3, 1.0)
+    while (asks := s.propose()) is not None:
+        for v, r in asks:
+            ok = v <= limits[r] + 1e-9
+            s.tell(v, r, ok, "completed" if ok else ("singular" if r == 0 else "fall"))
+    assert s.bound_by() == ["singular", "fall", "capped"]
+
+
 def test_non_monotone_replicate_is_flagged():
     """A replicate that fails a magnitude below one it survives is flagged, the others not."""
     s = _search([0.5, 0.6, 0.5], odd={1: {2}})
@@ -70,52 +76,7 @@ def test_non_monotone_replicate_is_flagged():
     assert s.non_monotone() == [1]
 
 
-def _table(values: dict[str, list[float]], capped: bool = False) -> pd.DataFrame:
-    rows = [
-        {"perturbation": "nominal", "condition": c, "test": "lateral-push", "kind": "push",
-         "unit": "N*s", "replicate": r, "max_survived": v, "pooled_max_survived": min(vs),
-         "capped": capped, "monotone": True}
-        for c, vs in values.items()
-        for r, v in enumerate(vs)
-    ]  # fmt: skip
-    return pd.DataFrame(rows, columns=list(ROBUSTNESS_COLUMNS))
-
-
-def test_findings_are_paired_ratios_with_reasons():
-    """The ratio is the ratio of the paired means; a tight interval above 1 and beyond the margin
-    is reproduced and precise; a point interval (every pair the same ratio) has no spread; a wide
-    one says why; a zero denominator has no ratio."""
-    base = [1.0, 1.1, 0.9, 1.0, 1.05, 0.95, 1.0, 1.02]
-    spread = [1.2 * v * (1.0 + 0.01 * (-1) ** i) for i, v in enumerate(base)]
-    table = _table({"constant": [0.0] * 8, "cpg": base, "cpg-feedback": spread})
-    f = robustness_findings(table).set_index("finding")
-    fb = f.loc["max lateral-push cpg-feedback/cpg > 1"]
-    assert fb["ratio"] == pytest.approx(1.2, rel=0.01)
-    assert 1.02 < fb["ci_low"] < fb["ratio"] and fb["verdict"] == "reproduced"
-    point = _table({"cpg": base, "cpg-feedback": [1.2 * v for v in base]})
-    exact = (
-        robustness_findings(point).set_index("finding").loc["max lateral-push cpg-feedback/cpg > 1"]
-    )
-    assert exact["ci_low"] == pytest.approx(1.2) and exact["verdict"] == "no spread"
-    assert bool(fb["precise"]) and fb["reason"] == "" and fb["n"] == 8
-    assert fb["monotone"] == 1.0
-    cc = f.loc["max lateral-push cpg/constant > 1"]
-    assert math.isnan(cc["ratio"]) and cc["verdict"] == "no data"
-    assert cc["reason"] == "the ratio is 0 or undefined"
-    noisy = _table({"cpg": [1, 3, 1, 3], "cpg-feedback": [3, 1, 3, 1]}, capped=True)
-    g = robustness_findings(noisy).set_index("finding").loc["max lateral-push cpg-feedback/cpg > 1"]
-    assert g["half_width"] > PRECISION and not bool(g["precise"])
-    assert g["reason"] == "a replicate survives the largest magnitude searched (raise high)"
-    s = robustness_summary(table).set_index("condition")
-    assert s.loc["cpg", "mean"] == pytest.approx(sum(base) / 8) and s.loc["cpg", "n"] == 8
-
-
-def test_small_run_writes_a_row_per_condition_test_and_replicate(tmp_path):
-    """Two steps, two replicates, a coarse lateral-push grid and a rough-ground grid in MuJoCo:
-    robustness.csv has a row per condition, test and replicate, every value on its grid, and
-    the findings file a row per test and comparison."""
-    from hsrwalk.experiment.run import run_experiment
-    from hsrwalk.optim.evaluators import SerialEvaluator
+def _small_spec(search: str, conditions: list[str] | None = None):
     from hsrwalk.spec.experiment import load_experiment
 
     tests = [
@@ -123,38 +84,65 @@ def test_small_run_writes_a_row_per_condition_test_and_replicate(tmp_path):
          "resolution": 0.25},
         {"name": "rough", "kind": "rough", "low": 0.0, "high": 0.02, "resolution": 0.005},
     ]  # fmt: skip
-    spec = load_experiment(
+    more = {"conditions": conditions} if conditions else {}
+    return tests, load_experiment(
         ROOT / "experiments" / "paper-robustness.yaml",
         {"gait.n_steps": 2, "max_step.low": 0.02, "max_step.high": 0.06,
-         "max_step.resolution": 0.02, "replicates": 2, "robustness.tests": tests},
+         "max_step.resolution": 0.02, "replicates": 2, "robustness.tests": tests,
+         "robustness.search": search, **more},
     )  # fmt: skip
+
+
+def test_small_grid_run_walks_every_magnitude(tmp_path):
+    """Two steps, two replicates, a coarse lateral-push grid and a rough-ground grid in MuJoCo,
+    searched on the whole grid: robustness_walks.csv has one row per condition, test, replicate
+    and grid magnitude; each unit of robustness.csv is what its walks say (first failure, last
+    survived, largest survived, area); the survival table counts the walks; the findings have a
+    row per test, measure and comparison."""
+    from hsrwalk.experiment.run import run_experiment
+    from hsrwalk.optim.evaluators import SerialEvaluator
+
+    tests, spec = _small_spec("grid")
     run_experiment(spec, tmp_path, evaluator=SerialEvaluator())
-    table = pd.read_csv(tmp_path / "robustness.csv")
-    assert len(table) == 3 * 2 * 2
-    assert set(table["test"]) == {"lateral-push", "rough"}
-    for t in tests:
-        values = table.loc[table["test"] == t["name"], "max_survived"].dropna()
-        steps = values / t["resolution"]
-        assert (steps - steps.round()).abs().max() < 1e-6
-        assert values.between(t["low"], t["high"]).all()
-    assert len(pd.read_csv(tmp_path / "robustness_findings.csv")) == 2 * 2
+    walks = pd.read_csv(tmp_path / "robustness_walks.csv")
+    points = {t["name"]: round((t["high"] - t["low"]) / t["resolution"]) + 1 for t in tests}
+    assert len(walks) == 3 * 2 * sum(points.values())
+    units = pd.read_csv(tmp_path / "robustness.csv")
+    assert len(units) == 3 * 2 * 2
+    for _, u in units.iterrows():
+        w = walks[(walks["condition"] == u["condition"]) & (walks["test"] == u["test"])
+                  & (walks["replicate"] == u["replicate"])].sort_values("magnitude")  # fmt: skip
+        assert len(w) == points[u["test"]] == u["walks"]
+        failed = w.loc[~w["survived"], "magnitude"]
+        if len(failed):
+            assert u["first_failure"] == failed.min() and not u["capped"]
+            assert bool(u["monotone"]) == (
+                not w.loc[w["magnitude"] > failed.min(), "survived"].any()
+            )
+        else:
+            assert math.isnan(u["first_failure"]) and u["capped"]
+        assert u["area"] == pytest.approx(u["resolution"] * w["survived"].sum())
+    survival = pd.read_csv(tmp_path / "robustness_survival.csv")
+    assert (survival["n"] == 2).all() and len(survival) == 3 * sum(points.values())
+    found = pd.read_csv(tmp_path / "robustness_findings.csv")
+    assert len(found) == 2 * 2 * 2 and set(found["measure"]) == {"first_failure", "area"}
 
 
-def test_survival_curves_and_tables(tmp_path):
-    """The survival curve falls by 1/n at each replicate's largest survived magnitude (a replicate
-    that survived nothing never counts); the figure is written; the tables fit 80 columns."""
-    from hsrwalk.report.figures import survival_curves, survival_figure
-    from hsrwalk.report.tables import print_tables, robustness_tables
+def test_small_bisect_run_says_it_assumes_monotone_outcomes(tmp_path):
+    """The same run by bisection walks fewer magnitudes, and its findings compare the largest
+    survived under a name that says the search assumes monotone outcomes."""
+    from hsrwalk.experiment.run import run_experiment
+    from hsrwalk.optim.evaluators import SerialEvaluator
 
-    table = _table({"cpg": [0.5, 0.2, math.nan, 0.9], "cpg-feedback": [1.0, 1.1, 0.9, 1.2]})
-    x, frac = survival_curves(table)["lateral-push"]["cpg"]
-    assert list(x) == [0.2, 0.5, 0.9] and list(frac) == [0.75, 0.5, 0.25]
-    assert survival_figure(table, tmp_path / "survival.png").stat().st_size > 0
-    text = print_tables(
-        robustness_tables(robustness_summary(table), robustness_findings(table)), width=80
-    )
-    assert "cpg-fb/cpg" in text and "lateral-push" in text
-    assert max(len(line) for line in text.splitlines()) <= 80
+    _, spec = _small_spec("bisect", ["cpg", "cpg-feedback"])
+    run_experiment(spec, tmp_path, evaluator=SerialEvaluator())
+    walks = pd.read_csv(tmp_path / "robustness_walks.csv")
+    assert set(walks["search"]) == {"bisect"} and len(walks) < 2 * 2 * (9 + 5)
+    found = pd.read_csv(tmp_path / "robustness_findings.csv")
+    assert list(found["finding"]) == [
+        "max survived (bisect: assumes monotone outcomes) lateral-push cpg-feedback/cpg > 1",
+        "max survived (bisect: assumes monotone outcomes) rough cpg-feedback/cpg > 1",
+    ]
 
 
 def test_survival_needs_the_advance():

@@ -123,8 +123,10 @@ def _paired(table: pd.DataFrame, protocol: str, f: Finding) -> tuple[pd.Series, 
     if f.metric != "replicate_max_step_cm":
         t = _scored(t)
     keyed = t.set_index(["perturbation", "replicate", "condition"])[f.metric]
-    a = keyed.xs(f.num, level="condition") if f.num in t["condition"].values else keyed.iloc[:0]
-    b = keyed.xs(f.den, level="condition") if f.den in t["condition"].values else keyed.iloc[:0]
+    if not {f.num, f.den} <= set(t["condition"]):
+        keyed = keyed.iloc[:0]
+        return keyed.droplevel("condition"), keyed.droplevel("condition")
+    a, b = keyed.xs(f.num, level="condition"), keyed.xs(f.den, level="condition")
     both = a.index.intersection(b.index)
     return a.loc[both].astype(float), b.loc[both].astype(float)
 
@@ -156,6 +158,29 @@ def findings(table: pd.DataFrame, seed: int = 0, rule: FindingsSpec = DEFAULT_RU
                  "verdict": verdict(iv, f.side, rule.margin, rule.min_spread), "n": iv.n}
             )  # fmt: skip
     return pd.DataFrame(rows, columns=list(FINDING_COLUMNS))
+
+
+#: What ended the replicates' maximum-step searches (:meth:`ReplicatedSearch.bound_by`).
+BOUND_COLUMNS = ("perturbation", "condition", "n", "singular", "fall", "capped", "other")
+
+
+def max_step_bounds(table: pd.DataFrame) -> pd.DataFrame:
+    """Per perturbation and condition, how many replicates' maximum step was ended by the
+    knee-stretch singularity (then the maximum step is a property of the planned motion's
+    kinematics, not of balance), by a fall, by the grid's end (capped), or otherwise (an error,
+    a blow-up); empty for a results table without ``max_step_bound_by``."""
+    if "max_step_bound_by" not in table.columns:
+        return pd.DataFrame(columns=list(BOUND_COLUMNS))
+    rows = []
+    once = table[table["protocol"] == "paper"].drop_duplicates(
+        ["perturbation", "condition", "replicate"]
+    )
+    for (pert, cond), g in once.groupby(["perturbation", "condition"], sort=False):
+        why = g["max_step_bound_by"].fillna("").astype(str)
+        named = {k: int((why == k).sum()) for k in ("singular", "fall", "capped")}
+        rows.append({"perturbation": pert, "condition": cond, "n": len(g), **named,
+                     "other": len(g) - sum(named.values())})  # fmt: skip
+    return pd.DataFrame(rows, columns=list(BOUND_COLUMNS))
 
 
 #: The drawn factors a finding's spread is regressed on (columns of the draws table, see

@@ -96,12 +96,15 @@ class ReplicatedSearch:
         fraction: Completed fraction a step needs.
         completed: Per tested grid index, the replicates that completed it (index -> replicate ->
             completed).
+        outcomes: Per tested grid index, each replicate's walk outcome (index -> replicate ->
+            ``completed``, ``fall``, ``singular``, ...; as told).
     """
 
     nominal: GridSearch
     n: int
     fraction: float = 0.9
     completed: dict[int, dict[int, bool]] = field(default_factory=dict)
+    outcomes: dict[int, dict[int, str]] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         self._lo: int | None = None  # lowest and highest grid index walked by every replicate
@@ -141,9 +144,11 @@ class ReplicatedSearch:
         self._lo = k if self._lo is None else min(self._lo, k)
         self._hi = max(self._hi, k)
 
-    def tell(self, step: float, replicate: int, worked: bool) -> None:
-        """Record one walk's outcome (tell every walk of a proposal, then propose again)."""
+    def tell(self, step: float, replicate: int, worked: bool, outcome: str = "") -> None:
+        """Record one walk's outcome (tell every walk of a proposal, then propose again);
+        ``outcome`` says how it ended (see :meth:`bound_by`)."""
         k = self._index(step)
+        self.outcomes.setdefault(k, {})[replicate] = outcome
         bisecting = self.nominal.propose() is not None
         if bisecting:
             self.nominal.tell(step, worked)
@@ -178,6 +183,20 @@ class ReplicatedSearch:
         for r in range(self.n):
             ks = [k for k, d in self.completed.items() if d.get(r) and len(d) == self.n]
             out.append(self.nominal.point(max(ks)) if ks else math.nan)
+        return out
+
+    def bound_by(self) -> list[str]:
+        """What ends each replicate's maximum step: the outcome of its walk one grid step above
+        it (``singular``: the knee-stretch singularity, a property of the planned motion's
+        kinematics; ``fall``: the robot's balance), ``capped`` when its maximum is the grid's
+        last step, '' when that walk was not told its outcome."""
+        out = []
+        for r, best in enumerate(self.per_replicate()):
+            if best == self.nominal.point(self.nominal.n):
+                out.append("capped")
+                continue
+            k = 0 if math.isnan(best) else self._index(best) + 1
+            out.append(self.outcomes.get(k, {}).get(r, ""))
         return out
 
     def fractions(self) -> dict[float, float]:

@@ -61,7 +61,7 @@ PHASE_COLUMNS = (
 RESULT_COLUMNS = (
     "perturbation", "replicate", "seed", "condition", "protocol", "step_length_cm", "f_N",
     "zmp_var_x_cm2", "zmp_var_y_cm2", *PHASE_COLUMNS, "max_step_cm", "replicate_max_step_cm",
-    "max_step_capped", "fell", "outcome", "n_steps", "walk_dir",
+    "max_step_capped", "max_step_bound_by", "fell", "outcome", "n_steps", "walk_dir",
 )  # fmt: skip
 
 #: Makes the walk of one search key at (step length [m], replicate index).
@@ -203,7 +203,7 @@ def search_max_steps(
         progress.stage(f"max-step search, round {rounds} ({len(asks)} walks)")
         specs = [makers[key](st, r) for key, st, r in asks]
         for (key, st, r), m in zip(asks, runner.walks(specs, [None] * len(specs)), strict=True):
-            searches[key].tell(st, r, worked(m))
+            searches[key].tell(st, r, worked(m), str(m.get("outcome", "")))
 
 
 def run_experiment(
@@ -436,7 +436,7 @@ def result_table(
     rows = []
     for pname, c, protocol, step in plan:
         s = searches[(pname, c)]
-        own = s.per_replicate()
+        own, bound = s.per_replicate(), s.bound_by()
         for r in range(spec.replicates.n):
             w = FinalWalk(pname, c, step, r)
             m = done.get(w, {"outcome": "no-step", "fell": False})
@@ -448,7 +448,8 @@ def result_table(
                     "zmp_var_y_cm2": m.get("zmp_var_y_cm2", math.nan),
                     **{col: m.get(col, math.nan) for col in PHASE_COLUMNS},
                     "max_step_cm": 100 * s.result, "replicate_max_step_cm": 100 * own[r],
-                    "max_step_capped": s.capped, "fell": bool(m.get("fell", False)),
+                    "max_step_capped": s.capped, "max_step_bound_by": bound[r],
+                    "fell": bool(m.get("fell", False)),
                     "outcome": m.get("outcome"), "n_steps": m.get("n_steps", 0),
                     "walk_dir": dirs.get(w, ""),
                 }
@@ -459,8 +460,9 @@ def result_table(
 def write_results(
     out: Path, spec: ExperimentSpec, table: pd.DataFrame, searches: dict[Any, ReplicatedSearch]
 ) -> None:
-    """Writing: results.csv/.parquet, summary.csv, findings.csv, replicates.csv (what each
-    replicate changes), max_step.json and, for model replicates, sensitivity.csv, atomically.
+    """Writing: results.csv/.parquet, summary.csv, findings.csv, max_step_bounds.csv (what ended
+    each maximum-step search), replicates.csv (what each replicate changes), max_step.json and,
+    for model replicates, sensitivity.csv, atomically.
 
     Args:
         out: The run directory.
@@ -468,7 +470,7 @@ def write_results(
         table: The results table (see :func:`result_table`).
         searches: The maximum-step searches by (perturbation name, condition).
     """
-    from hsrwalk.experiment.findings import findings, sensitivity, summary
+    from hsrwalk.experiment.findings import findings, max_step_bounds, sensitivity, summary
 
     atomic_write(out / "results.csv", lambda tmp: table.to_csv(tmp, index=False))
     atomic_write(out / "results.parquet", lambda tmp: table.to_parquet(tmp, index=False))
@@ -476,6 +478,8 @@ def write_results(
     s, f = summary(table, seed), findings(table, seed, spec.findings)
     atomic_write(out / "summary.csv", lambda tmp: s.to_csv(tmp, index=False))
     atomic_write(out / "findings.csv", lambda tmp: f.to_csv(tmp, index=False))
+    bounds = max_step_bounds(table)
+    atomic_write(out / "max_step_bounds.csv", lambda tmp: bounds.to_csv(tmp, index=False))
     draws = draws_table(replicates(spec.replicates), robot_spec(spec.robot))
     atomic_write(out / "replicates.csv", lambda tmp: draws.to_csv(tmp, index=False))
     if spec.replicates.kind == "model":
@@ -490,6 +494,7 @@ def write_results(
                 "fraction": g.fraction,
                 "completed_fraction": {f"{100 * k:.1f}": v for k, v in g.fractions().items()},
                 "replicate_max_step_cm": [100 * v for v in g.per_replicate()],
+                "replicate_bound_by": g.bound_by(),
                 "nominal_trials_cm": [[100 * a, b] for a, b in g.nominal.trials],
             }
             for (pn, c), g in searches.items()

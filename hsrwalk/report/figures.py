@@ -335,7 +335,9 @@ def survival_figure(survival: pd.DataFrame, units: pd.DataFrame, path: Path) -> 
         bottom.set_xlabel(f"magnitude [{units_of.get(test, '')}]")
         if j == 0:
             bottom.set_title("first failure per unit", fontsize=8, loc="left")
-    return finish(fig, path, "survival over the grid (95 % Wilson band), and each unit's first failure")
+    return finish(
+        fig, path, "survival over the grid (95 % Wilson band), and each unit's first failure"
+    )
 
 
 def _wilson(k: np.ndarray, n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -9,7 +9,7 @@ from pathlib import Path
 import pandas as pd
 
 from hsrwalk.errors import RunDirError
-from hsrwalk.experiment.findings import findings, sensitivity, summary
+from hsrwalk.experiment.findings import findings, max_step_bounds, sensitivity, summary
 from hsrwalk.experiment.run import PHASE_COLUMNS
 from hsrwalk.experiment.survival import robustness_findings, robustness_summary
 from hsrwalk.io import atomic_write, atomic_write_text
@@ -242,6 +242,30 @@ def _sensitivity_markdown(sens: pd.DataFrame | None) -> list[str]:
     ]
 
 
+def _bounds_markdown(table: pd.DataFrame) -> list[str]:
+    """The report's section on what ended each maximum-step search (none without the column)."""
+    bounds = max_step_bounds(table)
+    if bounds.empty:
+        return []
+    singular = bool((bounds["singular"] == bounds["n"]).all())
+    return [
+        "## What ends the maximum step",
+        "",
+        "Per condition, how many replicates' maximum step was ended by the knee-stretch "
+        "singularity, by a fall, or by the grid's end (capped). "
+        + (
+            "Every search ends at the singularity: the maximum step is a property of the "
+            "planned motion's kinematics (the leg's reach at the pattern's COM height), not of "
+            "balance."
+            if singular
+            else "Where a fall ends it, balance binds the step."
+        ),
+        "",
+        markdown_table(bounds),
+        "",
+    ]
+
+
 def _markdown(
     run_dir: Path,
     table: pd.DataFrame,
@@ -273,6 +297,7 @@ def _markdown(
             "",
             spread_note(f["verdict"], _kind(run_dir)),
             "",
+            *_bounds_markdown(table),
             "## f by gait phase",
             "",
             "Means over the completed walks: f's parts in the touchdown and lift-off windows, the "

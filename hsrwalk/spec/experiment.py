@@ -15,12 +15,14 @@ from hsrwalk.spec.imported import ROBOT_PATHS, AnyRobotSpec, ImportedRobotSpec, 
 from hsrwalk.spec.replicate import ReplicateSpec
 from hsrwalk.spec.robustness import RobustnessSpec
 from hsrwalk.spec.sim import SimSpec
-from hsrwalk.spec.walk import Condition, MetricsSpec
+from hsrwalk.spec.walk import MetricsSpec
 
 #: The height-matched controls: ``constant`` at the ``cpg`` walk's mean and at its lowest COM
 #: height (:mod:`hsrwalk.experiment.controls`).
 HEIGHT_MATCHED: tuple[str, ...] = ("constant-mean", "constant-low")
-ExperimentCondition = Condition | Literal["constant-mean", "constant-low"]
+ExperimentCondition = Literal[
+    "constant", "cpg", "cpg-feedback", "cpg-com", "cpg-foot", "constant-mean", "constant-low"
+]
 #: Every condition, in the order tables and figures show them.
 ORDER: tuple[str, ...] = (
     "constant", "constant-mean", "constant-low", "cpg-foot", "cpg-com", "cpg", "cpg-feedback",
