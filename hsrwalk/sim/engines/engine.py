@@ -249,6 +249,17 @@ class Engine(abc.ABC):
             force: The force (3,) [N], or None.
         """
 
+    @abc.abstractmethod
+    def snapshot(self) -> object:
+        """The engine's whole state between two control samples (physics, targets, clock, FSR
+        model), for :meth:`restore` on this engine (a walk branched there:
+        :mod:`hsrwalk.sim.walk.branch`)."""
+
+    @abc.abstractmethod
+    def restore(self, snapshot: object) -> None:
+        """Put the engine back in the state of a :meth:`snapshot` of it: it then steps on bit for
+        bit as it did from there."""
+
     @property
     @abc.abstractmethod
     def q_target(self) -> Vec:

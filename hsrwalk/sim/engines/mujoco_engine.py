@@ -39,6 +39,7 @@ What differs from PyBullet: see :mod:`hsrwalk.sim.engines.mjcf`; also ``sim.gui`
 
 from __future__ import annotations
 
+import copy
 import logging
 import math
 from typing import NamedTuple
@@ -52,6 +53,7 @@ from hsrwalk.errors import SpecError
 from hsrwalk.robot.model import RobotModel
 from hsrwalk.robot.sides import SIDES
 from hsrwalk.sim.engines.engine import Engine, Sensing
+from hsrwalk.sim.engines.fsr import FsrModel
 from hsrwalk.sim.engines.mjcf import build_model
 from hsrwalk.sim.engines.mjnative import (
     NativeLayerError,
@@ -139,6 +141,19 @@ class SenseArgs(NamedTuple):
     foot: Vec
     soles: Vec
     zmp: Vec
+
+
+class MujocoSnapshot(NamedTuple):
+    """A :meth:`MujocoEngine.snapshot`: a copy of ``mjData``, of the engine's own arrays
+    (:meth:`MujocoEngine._own_arrays`), the last limited step's (time [s], torques [N*m]),
+    whether a push is on, the clock [s] and the FSR model."""
+
+    data: mujoco.MjData
+    arrays: tuple[Vec, ...]
+    limited: tuple[float, Vec] | None
+    pushed: bool
+    time: float
+    fsr: FsrModel | None
 
 
 class NativeHandle(NamedTuple):
@@ -341,6 +356,34 @@ class MujocoEngine(Engine):
         if self._native is None or wrapped or self.fsr is not None or not self.mj.free:
             return None
         return NativeHandle(self._native, self._sense_args(np.empty((2, 8)), np.empty(3)))
+
+    def snapshot(self) -> MujocoSnapshot:
+        """The engine's whole state (see :meth:`Engine.snapshot`): a copy of ``mjData``
+        (``mj_copyData``: every field, the solver's warm start included), the servo targets
+        (``eq_data``, in the model), the engine's own arrays, its clock and its FSR model."""
+        data = mujoco.MjData(self.mjmodel)
+        mujoco.mj_copyData(data, self.mjmodel, self.data)
+        arrays = tuple(a.copy() for a in self._own_arrays())
+        limited = None if self._limited is None else (self._limited[0], self._limited[1].copy())
+        fsr = copy.deepcopy(self.fsr)
+        return MujocoSnapshot(data, arrays, limited, self._pushed, self.time, fsr)
+
+    def restore(self, snapshot: object) -> None:
+        """Put the engine back in a :meth:`snapshot`'s state, in place (views and handles of
+        ``mjData`` and of the engine's arrays stay valid)."""
+        assert isinstance(snapshot, MujocoSnapshot)
+        mujoco.mj_copyData(self.data, self.mjmodel, snapshot.data)
+        for a, saved in zip(self._own_arrays(), snapshot.arrays, strict=True):
+            a[...] = saved
+        limited = snapshot.limited
+        self._limited = None if limited is None else (limited[0], limited[1].copy())
+        self._pushed, self.time = snapshot.pushed, snapshot.time
+        self.fsr = copy.deepcopy(snapshot.fsr)
+
+    def _own_arrays(self) -> tuple[Vec, ...]:
+        """The arrays outside ``mjData`` that a step writes: the servo targets, the targets
+        reached, the limited torques, the pads' rows and the feet's frames."""
+        return self._goal, self._target, self._torque, self._rows, self._frames
 
     def push(self, force: Vec | None) -> None:
         """Apply ``force`` [N] at the torso's COM through the next :meth:`step` (``xfrc_applied``,

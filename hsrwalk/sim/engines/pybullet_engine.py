@@ -8,9 +8,11 @@ every physics step: a target that jumps once per 5 ms makes GRF spikes that swam
 from __future__ import annotations
 
 import contextlib
+import copy
 import math
 import tempfile
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -25,6 +27,7 @@ from hsrwalk.robot.model import RobotModel
 from hsrwalk.robot.sides import SIDES, prefix
 from hsrwalk.robot.urdf import joint_names
 from hsrwalk.sim.engines.engine import Engine, Sensing
+from hsrwalk.sim.engines.fsr import FsrModel
 from hsrwalk.sim.engines.sensors import FootReading
 from hsrwalk.sim.engines.terrain import HeightGrid
 from hsrwalk.spec.robot import JOINT_ORDER, RobotSpec
@@ -45,6 +48,16 @@ TERRAIN_BREAKING_THRESHOLD = 0.001
 #: (one per process, not per client), so every engine sets its own: left at a terrain walk's, it
 #: would change the flat walks that follow in the same process.
 DEFAULT_BREAKING_THRESHOLD = 0.02
+
+
+class PybulletSnapshot(NamedTuple):
+    """A :meth:`PybulletEngine.snapshot`: Bullet's saved state's id, the targets reached [rad],
+    the clock [s] and the FSR model."""
+
+    state: int
+    target: list[float]
+    time: float
+    fsr: FsrModel | None
 
 
 class PybulletEngine(Engine):
@@ -208,6 +221,20 @@ class PybulletEngine(Engine):
         :meth:`Engine.push`); Bullet clears external forces after every physics step, so the step
         applies it again before each."""
         self._push = None if force is None else [float(v) for v in force]
+
+    def snapshot(self) -> PybulletSnapshot:
+        """The engine's whole state (see :meth:`Engine.snapshot`): Bullet's in-memory state
+        (``saveState``: bodies, joints, and the contact points, restored with
+        ``deterministicOverlappingPairs``), the targets reached, the clock and the FSR model."""
+        state = self.client.saveState()
+        return PybulletSnapshot(state, list(self._target), self.time, copy.deepcopy(self.fsr))
+
+    def restore(self, snapshot: object) -> None:
+        """Put the engine back in a :meth:`snapshot`'s state (``restoreState``)."""
+        assert isinstance(snapshot, PybulletSnapshot)
+        self.client.restoreState(stateId=snapshot.state)
+        self._target, self.time = list(snapshot.target), snapshot.time
+        self._push, self.fsr = None, copy.deepcopy(snapshot.fsr)
 
     def _apply_push(self) -> None:
         """The push at the torso's COM (the base's inertial frame, in the world frame)."""
