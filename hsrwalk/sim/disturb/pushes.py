@@ -150,6 +150,16 @@ class PushPlacer:
         what = f"time {p.time}" if p.time is not None else f"step {p.step}"
         raise SpecError(f"disturbances.pushes.{i}: the walk never reaches its anchor, got {what}")
 
+    def rebranched(self, spec: WalkSpec) -> PushPlacer:
+        """The placer of ``spec``, a walk whose pushes are this one's but for the impulse of the
+        last, with the pushes placed as here so far (a walk branched at that push's first sample:
+        :mod:`hsrwalk.sim.walk.branch`)."""
+        placer = PushPlacer(spec)
+        n = len(placer.pushes)  # this one's, or one fewer: the last push is of zero impulse
+        placer.schedule.start[:] = self.schedule.start[:n]
+        placer.unplaced = [i for i in self.unplaced if i < n]
+        return placer
+
 
 _FIELDS = ("t", "phase", "step", "progress")
 

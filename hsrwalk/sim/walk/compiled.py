@@ -18,12 +18,15 @@ ideal FSRs; :func:`compiled_handle`), :func:`walk_compiled` drives the same kern
 
 The loop itself only drives. It hands back to Python for what is rare or needs Python: the next
 chunk of the pattern, the closing quintic of the COM height (once a walk), an IK failure or a
-pattern that cannot be planned (their exceptions). Tests hold the metrics, CPG rows, events and
+pattern that cannot be planned (their exceptions), and a branch point (:meth:`_Walk.run` pauses
+before a push's first sample; :meth:`_Walk.fork` copies the paused walk to walk on at another
+impulse: :mod:`hsrwalk.sim.walk.branch`). Tests hold the metrics, CPG rows, events and
 final engine state equal to the Python loop's, bit for bit.
 """
 
 from __future__ import annotations
 
+import copy
 import math
 from typing import NamedTuple
 
@@ -57,7 +60,7 @@ from hsrwalk.spec.walk import WalkSpec
 Vec = NDArray[np.float64]
 
 # why the loop returned
-DONE, FELL, BLEW_UP, IK_FAILED, CLOSING, UNPLANNED, MORE = range(7)
+DONE, FELL, BLEW_UP, IK_FAILED, CLOSING, UNPLANNED, MORE, PAUSED = range(8)
 #: Pattern samples recorded at a time.
 CHUNK = 128
 # where a sample resumes
@@ -67,13 +70,13 @@ START, HEIGHT, SENSE = range(3)
 #: resumes (START, HEIGHT or SENSE); the last torque-limited physics step of the last sample (or
 #: -1); the pattern samples recorded, whether the pattern has ended and whether its last sample
 #: failed; an IK failure's status, leg side and hip-ankle distance [m]; F_l + F_r sensed after
-#: the last sample [N].
+#: the last sample [N]; the sample before which the loop pauses (a branch point), or -1.
 LOOP = np.dtype(
     [
         ("sample", np.int64), ("cpg_rows", np.int64), ("resume", np.int64),
         ("limited", np.int64), ("recorded", np.int64), ("pattern_done", np.bool_),
         ("pattern_failed", np.bool_), ("ik_status", np.int64), ("ik_side", np.int64),
-        ("ik_distance", np.float64), ("force", np.float64),
+        ("ik_distance", np.float64), ("force", np.float64), ("stop", np.int64),
     ]
 )  # fmt: skip
 
@@ -200,6 +203,8 @@ def walk_loop(tape, c, cpg, h, loop, ik, tracker, b, native, push, score) -> int
         k = loop.sample
         if k >= loop.recorded:
             return DONE if loop.pattern_done else MORE
+        if k == loop.stop and loop.resume == START:
+            return PAUSED
         row = samples[k]
         if loop.resume == START:
             if c.height.cpg:
@@ -231,8 +236,24 @@ def compiled_handle(spec: WalkSpec, world: Engine, keep_trace: bool) -> NativeHa
     return world.native_handle()
 
 
+def _sensing(handle: NativeHandle) -> tuple[Vec, ...]:
+    """The handle's own sensing arrays (the rest are ``mjData``'s and the engine's)."""
+    s = handle.sense
+    return s.q, s.base, s.quat, s.soles, s.zmp
+
+
+#: What a finished compiled walk hands back: the scorer, how it ended, the pattern's state at
+#: the end, and the CPG rows (t [s], o1, o2).
+Walked = tuple[WalkScorer, WalkEnd, PatternEnd, Vec]
+
+
 class _Walk:
     """The records :func:`walk_loop` works on, and the Python it hands back to."""
+
+    #: The handle's sensing (:func:`_sensing`) when :meth:`run` paused at a branch point.
+    sensed: tuple[Vec, ...] = ()
+    #: Why :meth:`run` last returned.
+    why: int = MORE
 
     def __init__(
         self,
@@ -253,14 +274,17 @@ class _Walk:
         self.cpg = CpgArrays(height.coef, height.cpg, rows, height.z_init, height.z_final)
         self.h = height.state
         self.loop = np.zeros(1, LOOP)[0]
+        self.loop["stop"] = -1
         s = world.sense()
         self.loop["force"] = s.left.force + s.right.force
         handle.sense.quat[:] = s.base_quat  # what a push of sample 0 turns with
         self.ik: IkArgs = world.ik.args
         self.tracker, self.b = new_tracker(world)
 
-    def run(self) -> int:
-        """The loop to its end, handing the pattern's chunks and the closing quintic to Python."""
+    def run(self, branch: int | None = None) -> int:
+        """The loop from its next sample to its end, handing the pattern's chunks and the closing
+        quintic to Python; with ``branch`` (a push's row in the schedule), until the first sample
+        of that push (PAUSED before it)."""
         while True:
             why = walk_loop(
                 (self.tape.before, self.tape.samples), self.c, self.cpg, self.h, self.loop,
@@ -277,10 +301,28 @@ class _Walk:
                     self.placer.observe_rows(tape.samples, first, tape.n)
                 self.loop["recorded"], self.loop["pattern_done"] = tape.n, tape.complete
                 self.loop["pattern_failed"] = tape.failed is not None
+                if branch is not None:
+                    self.loop["stop"] = self.placer.schedule.start[branch]
             else:
                 if why == DONE:
                     self.placer.check_reached()
+                if why == PAUSED:
+                    self.sensed = tuple(a.copy() for a in _sensing(self.handle))
+                self.why = why
                 return why
+
+    def fork(self, spec: WalkSpec) -> _Walk:
+        """A copy of this walk paused at a branch point (the engine and the handle shared, not
+        copied) that walks on as ``spec``, whose pushes are this walk's but for the impulse of
+        the last."""
+        shared = (self.world, self.handle, self.push.xfrc, self.ik, self.spec)
+        walk = copy.deepcopy(self, {id(x): x for x in shared})
+        walk.spec, walk.placer = spec, self.placer.rebranched(spec)
+        walk.push = PushArgs(walk.placer.schedule, self.push.xfrc, self.push.torso, np.zeros(3))
+        walk.loop["stop"] = -1
+        for a, saved in zip(_sensing(self.handle), self.sensed, strict=True):
+            a[...] = saved  # what the handle sensed at the pause: a push turns with its quat
+        return walk
 
     def end(self, why: int) -> tuple[WalkEnd, PatternEnd]:
         """How the walk ended and the pattern's state then."""
@@ -306,7 +348,7 @@ class _Walk:
         smp = tape.samples[row]
         return end, PatternEnd(PHASES[int(smp["phase"])], int(smp["step"]))
 
-    def finish(self, why: int) -> tuple[WalkScorer, WalkEnd, PatternEnd, Vec]:
+    def finish(self, why: int) -> Walked:
         """The scorer, the end, and the CPG rows; the engine's clock moved on."""
         k = int(self.loop["sample"])
         self.scorer.k = k
@@ -316,9 +358,7 @@ class _Walk:
         return self.scorer, end, pattern, self.cpg.rows[:n].copy()
 
 
-def walk_compiled(
-    spec: WalkSpec, world: MujocoEngine, handle: NativeHandle
-) -> tuple[WalkScorer, WalkEnd, PatternEnd, Vec]:
+def walk_compiled(spec: WalkSpec, world: MujocoEngine, handle: NativeHandle) -> Walked:
     """Settle, then walk ``spec`` in the compiled loop (``handle``: :func:`compiled_handle`),
     pushed by the spec's pushes, placed on the walk's own tape as it is recorded
     (:class:`~hsrwalk.sim.disturb.pushes.PushPlacer`).
@@ -327,8 +367,13 @@ def walk_compiled(
         The scorer (its metrics are the walk's), how it ended, the pattern's state at the end, and
         the CPG rows (t [s], o1, o2).
     """
+    walk = start_compiled(spec, world, handle)
+    return walk.finish(walk.run())
+
+
+def start_compiled(spec: WalkSpec, world: MujocoEngine, handle: NativeHandle) -> _Walk:
+    """Settle ``world`` and set up the compiled walk of ``spec`` before its first sample."""
     settle(spec, world)
     pattern = make_pattern(spec, lambda s: 0.0)
     tape = PatternRecorder(pattern, max_samples(spec, pattern))
-    walk = _Walk(spec, world, handle, tape)
-    return walk.finish(walk.run())
+    return _Walk(spec, world, handle, tape)

@@ -8,7 +8,9 @@ come only from the pattern and the IK: there is no stabiliser that the paper doe
 
 A MuJoCo walk that keeps no trace (an optimisation's, a replicate's, a search's) runs the same loop
 compiled with its physics (:mod:`hsrwalk.sim.walk.compiled`, bit for bit this one, tested); everything
-else runs :func:`_walk`.
+else runs :func:`_walk`. Both loops walk in three parts, the set-up (:func:`start_walk`), the samples
+from the next one to the end (:func:`walk_on`) and the result (:func:`finish_walk`), so that a walk
+paused at a push can be copied and walked on at other impulses (:mod:`hsrwalk.sim.walk.branch`).
 
 The sagittal and lateral COM come from the MWPG at the constant Zc; the COM height and the swing
 foot's lift come from the condition's schedule (:mod:`hsrwalk.sim.walk.vertical`). The mismatch is the
@@ -17,6 +19,7 @@ disturbance that the feedback compensates, and it is not hidden.
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 from dataclasses import dataclass, field
 
@@ -25,7 +28,8 @@ import pandas as pd
 from numpy.typing import NDArray
 
 from hsrwalk.errors import HsrwalkError, InfeasibleCommandError, WorkspaceBoundaryError
-from hsrwalk.gait.mwpg import PHASES, CommandEvent, Mwpg
+from hsrwalk.gait.mwpg import PHASES, CommandEvent, Mwpg, Sample
+from hsrwalk.robot.kinematics.ik import BodySolution
 from hsrwalk.sim.disturb.pushes import PushPlacer, PushSchedule, push_force
 from hsrwalk.sim.engines.engine import Engine, Sensing
 from hsrwalk.sim.engines.terrain import height_grid
@@ -35,7 +39,7 @@ from hsrwalk.sim.walk.body import BodyTracker
 from hsrwalk.sim.walk.scoring import WalkEnd, WalkMetrics, WalkScorer
 from hsrwalk.sim.walk.setup import make_pattern, max_samples, settle
 from hsrwalk.sim.walk.tracing import TraceWriter
-from hsrwalk.sim.walk.vertical import vertical_schedule
+from hsrwalk.sim.walk.vertical import VerticalSchedule, vertical_schedule
 from hsrwalk.spec.gait import CommandChange
 from hsrwalk.spec.walk import WalkSpec
 
@@ -86,22 +90,33 @@ def rollout(spec: WalkSpec, keep_trace: bool = True, world: Engine | None = None
         The metrics, trace and command events.
     """
     own = world is None
-    w = world or make_world(
+    w = world or new_world(spec)
+    try:
+        handle = compiled.compiled_handle(spec, w, keep_trace)
+        if handle is not None:
+            assert isinstance(w, compiled.MujocoEngine)
+            return compiled_result(compiled.walk_compiled(spec, w, handle), w)
+        return _walk(spec, w, keep_trace)
+    finally:
+        if own:
+            w.close()
+
+
+def new_world(spec: WalkSpec) -> Engine:
+    """A new engine of ``spec.sim.engine`` for the walk's robot, sim spec and ground."""
+    return make_world(
         spec.robot,
         spec.sim,
         terrain=height_grid(spec.disturbances),
         controller=spec.controller_robot,
     )
-    try:
-        handle = compiled.compiled_handle(spec, w, keep_trace)
-        if handle is not None:
-            assert isinstance(w, compiled.MujocoEngine)
-            scorer, end, pattern, rows = compiled.walk_compiled(spec, w, handle)
-            return _with_advance(Rollout(scorer.metrics(pattern, end, rows), None, [], rows), w)
-        return _walk(spec, w, keep_trace)
-    finally:
-        if own:
-            w.close()
+
+
+def compiled_result(walked: compiled.Walked, world: Engine) -> Rollout:
+    """The result of a compiled walk in ``world`` (:func:`~hsrwalk.sim.walk.compiled.walk_compiled`'s
+    scorer, end, pattern state and CPG rows)."""
+    scorer, end, pattern, rows = walked
+    return _with_advance(Rollout(scorer.metrics(pattern, end, rows), None, [], rows), world)
 
 
 def _with_advance(result: Rollout, world: Engine) -> Rollout:
@@ -127,54 +142,136 @@ class Pusher:
 
 
 def _walk(spec: WalkSpec, world: Engine, keep_trace: bool) -> Rollout:
+    state = start_walk(spec, world, keep_trace)
+    walk_on(state)
+    return finish_walk(state)
+
+
+@dataclass
+class WalkState:
+    """A walk of the Python loop between two of its steps: the controller, the engine it drives
+    and the last sensing (:func:`start_walk`, :func:`walk_on`, :func:`finish_walk`).
+
+    Attributes:
+        pending: A sample planned (pattern, CPG, IK and push placement done) but not yet walked:
+            (pattern sample, COM [m], IK solution); None between samples.
+    """
+
+    spec: WalkSpec
+    world: Engine
+    mg: float
+    height: VerticalSchedule
+    pattern: Mwpg
+    commands: CommandSchedule
+    n_max: int
+    scorer: WalkScorer
+    trace: TraceWriter | None
+    body: BodyTracker
+    placer: PushPlacer
+    pusher: Pusher
+    sensed: Sensing
+    end: WalkEnd = field(default_factory=WalkEnd)
+    pending: tuple[Sample, Vec, BodySolution] | None = None
+
+    def fork(self, spec: WalkSpec) -> WalkState:
+        """A copy of this walk (its engine shared, not copied) that walks on as ``spec``, whose
+        pushes are this walk's but for the impulse of the last (placed as here so far)."""
+        state = copy.deepcopy(self, {id(x): x for x in (self.world, self.spec)})
+        state.spec, state.placer = spec, state.placer.rebranched(spec)
+        state.pusher = Pusher(state.placer.schedule)
+        return state
+
+
+def start_walk(spec: WalkSpec, world: Engine, keep_trace: bool) -> WalkState:
+    """Settle ``world`` and set up the walk of ``spec`` before its first sample."""
     settle(spec, world)
     mg = world.mass * spec.sim.gravity
     height = vertical_schedule(spec)
     pattern = make_pattern(spec, height.lift)
-    commands = CommandSchedule(list(spec.gait.changes))
     n_max = max_samples(spec, pattern)
-    scorer = WalkScorer(spec, n_max, mg)
-    trace = TraceWriter(n_max) if keep_trace else None
-    body = BodyTracker(world)
     placer = PushPlacer(spec)
-    pusher = Pusher(placer.schedule)
-    sensed = world.sense()
-    end = WalkEnd()
-    while not pattern.done and scorer.k < n_max:
-        commands.apply(pattern)
-        height.advance(pattern, sensed, mg)
-        try:
-            smp = pattern.next()
-            com = np.array([smp.com[0], smp.com[1], height.com_height(smp)])
-            sol = body.solve(pattern.row, com)
-        except InfeasibleCommandError as exc:
-            end.error = str(exc)
-            break
-        except WorkspaceBoundaryError as exc:
-            end.singular = {"time_s": smp.t, "step": smp.step, "leg": exc.leg, "phase": smp.phase}
-            break
-        except HsrwalkError as exc:
-            end.error = str(exc)
-            break
-        if placer.unplaced:
-            placer.observe(scorer.k, smp.t, PHASES.index(smp.phase), smp.step, smp.progress)
-        pushed = pusher.apply(scorer.k, world, sensed)
-        world.step(sol.q)
-        sensed = world.sense()
-        grf_error = scorer.add(pattern.row, sensed)
-        if trace is not None:
-            lift = (float(com[2]), height.foot_lift(smp))
-            trace.add(smp, com, sensed, sol, height.outputs, lift, grf_error, pushed)
-        end.outcome = world.outcome(sensed)
-        if end.outcome is not None:
-            break
-    if pattern.done:
-        placer.check_reached()
-    rows = height.trace()
+    return WalkState(
+        spec, world, mg, height, pattern, CommandSchedule(list(spec.gait.changes)), n_max,
+        WalkScorer(spec, n_max, mg), TraceWriter(n_max) if keep_trace else None,
+        BodyTracker(world), placer, Pusher(placer.schedule), world.sense(),
+    )  # fmt: skip
+
+
+def walk_on(state: WalkState, branch: int | None = None) -> bool:
+    """Walk ``state`` on from its next sample to the walk's end.
+
+    Args:
+        state: The walk, advanced in place.
+        branch: A push's row in the schedule: pause once it is placed on the sample about to be
+            walked (that sample planned, kept in ``state.pending``, its physics not run).
+
+    Returns:
+        Whether it paused at ``branch`` (else the walk ended).
+    """
+    while True:
+        if state.pending is None:
+            if state.pattern.done or state.scorer.k >= state.n_max:
+                return False
+            state.pending = _plan(state)
+            if state.pending is None:
+                return False
+            if branch is not None and state.placer.schedule.start[branch] == state.scorer.k:
+                return True
+        smp, com, sol = state.pending
+        state.pending = None
+        if not _act(state, smp, com, sol):
+            return False
+
+
+def _plan(state: WalkState) -> tuple[Sample, Vec, BodySolution] | None:
+    """The next sample's command changes, CPG step, pattern sample, COM, IK and push placement;
+    None when the walk ends there (kept in ``state.end``)."""
+    pattern, height, end = state.pattern, state.height, state.end
+    state.commands.apply(pattern)
+    height.advance(pattern, state.sensed, state.mg)
+    try:
+        smp = pattern.next()
+        com = np.array([smp.com[0], smp.com[1], height.com_height(smp)])
+        sol = state.body.solve(pattern.row, com)
+    except InfeasibleCommandError as exc:
+        end.error = str(exc)
+        return None
+    except WorkspaceBoundaryError as exc:
+        end.singular = {"time_s": smp.t, "step": smp.step, "leg": exc.leg, "phase": smp.phase}
+        return None
+    except HsrwalkError as exc:
+        end.error = str(exc)
+        return None
+    if state.placer.unplaced:
+        state.placer.observe(state.scorer.k, smp.t, PHASES.index(smp.phase), smp.step, smp.progress)
+    return smp, com, sol
+
+
+def _act(state: WalkState, smp: Sample, com: Vec, sol: BodySolution) -> bool:
+    """A planned sample's push, physics, sensing, scoring and trace row; False when the robot
+    fell or blew up (kept in ``state.end``)."""
+    world, scorer = state.world, state.scorer
+    pushed = state.pusher.apply(scorer.k, world, state.sensed)
+    world.step(sol.q)
+    state.sensed = sensed = world.sense()
+    grf_error = scorer.add(state.pattern.row, sensed)
+    if state.trace is not None:
+        lift = (float(com[2]), state.height.foot_lift(smp))
+        state.trace.add(smp, com, sensed, sol, state.height.outputs, lift, grf_error, pushed)
+    state.end.outcome = world.outcome(sensed)
+    return state.end.outcome is None
+
+
+def finish_walk(state: WalkState) -> Rollout:
+    """The result of a walk that :func:`walk_on` walked to its end."""
+    if state.pattern.done:
+        state.placer.check_reached()
+    rows = state.height.trace()
+    trace = state.trace
     result = Rollout(
-        scorer.metrics(pattern, end, rows),
-        trace.frame(world.model) if trace is not None else None,
-        list(pattern.events),
+        state.scorer.metrics(state.pattern, state.end, rows),
+        trace.frame(state.world.model) if trace is not None else None,
+        list(state.pattern.events),
         rows,
     )
-    return _with_advance(result, world)
+    return _with_advance(result, state.world)
