@@ -1,7 +1,9 @@
 """Walks as tasks for the evaluation backends (so that experiments scale out like optimisations).
 
 A :class:`WalkTasks` is a picklable batch "problem" whose decision vector is the index of a walk: the
-backends' ordering, retry and failure handling then apply to experiments unchanged.
+backends' ordering, retry and failure handling then apply to experiments unchanged. A
+:class:`BranchTasks` is the same for groups of walks branched at a push
+(:mod:`hsrwalk.sim.walk.branch`): one task per group.
 """
 
 from __future__ import annotations
@@ -67,11 +69,55 @@ def run_walks(
     )
     tasks = WalkTasks(tuple(specs), where, tuple(recs))
     results = evaluator.evaluate(tasks, [np.array([float(i)]) for i in range(len(specs))], done)
-    out = []
-    for spec, e in zip(specs, results, strict=True):
-        if e.failed is not None:
-            out.append({"outcome": "error", "error": e.failed, "fell": False, "f_N": float("nan"),
-                        "step_length_cm": 100 * spec.gait.command.step_length, "condition": spec.condition})  # fmt: skip
-        else:
-            out.append(e.info)
+    return [
+        e.info if e.failed is None else _error(spec, e.failed)
+        for spec, e in zip(specs, results, strict=True)
+    ]
+
+
+def _error(spec: WalkSpec, why: str) -> dict[str, object]:
+    """The metrics of a walk whose task failed (twice) for ``why``."""
+    return {"outcome": "error", "error": why, "fell": False, "f_N": float("nan"),
+            "step_length_cm": 100 * spec.gait.command.step_length, "condition": spec.condition}  # fmt: skip
+
+
+@dataclass(frozen=True)
+class BranchTasks:
+    """Walk ``groups[i]`` branched at its last push (:func:`~hsrwalk.sim.walk.branch.rollout_branches`,
+    which walks a group that does not branch walk by walk); the metrics dicts in ``info["walks"]``."""
+
+    groups: tuple[tuple[WalkSpec, ...], ...]
+    n_eq: int = 0
+    n_ineq: int = 0
+
+    def evaluate(self, x: Vec) -> Evaluation:
+        from hsrwalk.sim.walk.branch import rollout_branches
+
+        walks = [m.to_dict() for m in rollout_branches(self.groups[int(x[0])])]
+        return Evaluation(0.0, info={"walks": walks})
+
+
+def run_branched(
+    evaluator: Evaluator,
+    groups: list[list[WalkSpec]],
+    done: Callable[[], None] | None = None,
+) -> list[list[dict[str, object]]]:
+    """Metrics of each group's walks, in order, each group one task branched at its last push
+    (the same metrics as :func:`run_walks` of the walks); a group whose task failed twice gets
+    ``{"outcome": "error", ...}`` for each of its walks.
+
+    Args:
+        evaluator: Where the groups run.
+        groups: The walks, grouped (a group: one walk at several impulses of its last push).
+        done: Called once per group as it ends (not per walk).
+    """
+    if not groups:
+        return []
+    tasks = BranchTasks(tuple(tuple(g) for g in groups))
+    results = evaluator.evaluate(tasks, [np.array([float(i)]) for i in range(len(groups))], done)
+    out: list[list[dict[str, object]]] = []
+    for group, e in zip(groups, results, strict=True):
+        walks = e.info.get("walks") if e.failed is None else None
+        assert walks is None or isinstance(walks, list)
+        out.append(walks if walks is not None else [_error(s, str(e.failed)) for s in group])
     return out
