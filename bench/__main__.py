@@ -34,6 +34,7 @@ HEADLINE = (
     "ray_cluster_speedup",
     "mujoco_walk_speedup",
     "mujoco_rollout_overhead",
+    "robustness_branch_ratio",
 )
 #: Suites that run only when named with --only (they take many minutes).
 ON_REQUEST = ("optimizers-comparison", "walk-optimizers")
@@ -59,12 +60,13 @@ def main() -> None:
         "optimizers-comparison": optimizers.run_comparison,
     }
     try:
-        from . import engines, performance, sensitivity, walk_comparison
+        from . import branching, engines, performance, sensitivity, walk_comparison
 
         suites.update(performance.SUITES)
         suites.update(engines.SUITES)
         suites.update(sensitivity.SUITES)
         suites.update(walk_comparison.SUITES)
+        suites.update(branching.SUITES)
     except ImportError:
         pass
     try:
