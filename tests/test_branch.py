@@ -76,6 +76,19 @@ def test_python_loop_branches_are_the_whole_walks(experiment, monkeypatch):
     assert _dumps(rollout_branches(specs)) == _whole(specs)
 
 
+def test_fsr_model_branches_are_the_whole_walks(experiment):
+    """A noisy, lagging FSR model (MuJoCo, Python loop): its noise generator and filter state are
+    part of the engine's snapshot, and branches equal whole walks."""
+    fsr = {"noise": 2.0, "bandwidth": 30.0}
+    specs = [
+        s.model_copy(
+            update={"sim": s.sim.model_copy(update={"fsr": s.sim.fsr.model_copy(update=fsr)})}
+        )
+        for s in _grid(experiment, 0, (0.0, 6.0, 0.5))
+    ]
+    assert _dumps(rollout_branches(specs)) == _whole(specs)
+
+
 def test_pybullet_branches_are_the_whole_walks(experiment):
     """PyBullet (saveState/restoreState): branches equal whole walks, a fall among them."""
     specs = _grid(experiment, 0, (0.0, 6.0, 0.5), engine="pybullet")
