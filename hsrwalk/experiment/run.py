@@ -42,7 +42,7 @@ from hsrwalk.experiment.robustness import (
     walks_table,
     write_robustness,
 )
-from hsrwalk.experiment.tasks import run_walks
+from hsrwalk.experiment.tasks import run_branched, run_walks
 from hsrwalk.experiment.walk import check_slope_of
 from hsrwalk.io import atomic_write, atomic_write_json
 from hsrwalk.optim.evaluators import Evaluator, make_evaluator
@@ -171,14 +171,30 @@ class Runner:
         return [r for r in results if r is not None]
 
     def groups(self, groups: list[list[WalkSpec]]) -> list[list[dict[str, Any]]]:
-        """Metrics of each group's walks (one unit of a robustness grid each), in order; no
-        directories written."""
-        flat = self.walks([s for g in groups for s in g], [None] * sum(map(len, groups)))
-        out, i = [], 0
-        for g in groups:
-            out.append(flat[i : i + len(g)])
-            i += len(g)
-        return out
+        """Metrics of each group's walks (one unit of a robustness grid each), in order, every
+        walk cached; a group's walks still to do are one task, branched at their push where
+        they can be (:func:`~hsrwalk.experiment.tasks.run_branched`). No directories written;
+        the progress counts groups."""
+        keys = [[walk_key(s, "metrics") for s in g] for g in groups]
+        results = [[self.cache.get(k) for k in ks] for ks in keys]
+        todo = [i for i, rs in enumerate(results) if any(r is None for r in rs)]
+        count = [len(groups) - len(todo)]
+        self.progress.walks(count[0], len(groups))
+
+        def tick() -> None:
+            count[0] += 1
+            self.progress.walks(count[0], len(groups))
+
+        missing = [[j for j, r in enumerate(results[i]) if r is None] for i in todo]
+        fresh = run_branched(
+            self.ev, [[groups[i][j] for j in js] for i, js in zip(todo, missing, strict=True)], tick
+        )
+        for i, js, ms in zip(todo, missing, fresh, strict=True):
+            for j, m in zip(js, ms, strict=True):
+                if m.get("outcome") != "error":
+                    self.cache.put(keys[i][j], m)
+                results[i][j] = m
+        return [[r for r in rs if r is not None] for rs in results]
 
 
 def search_max_steps(
