@@ -24,7 +24,8 @@ python tools/readme_tables.py gainmap SWEEP_DIR|CSV  # the best point of each ga
 python tools/readme_tables.py phases RUN_DIR         # f by gait phase and the CPG's lag, per condition
 python tools/readme_tables.py shares [LABEL=]RUN ...   # model runs: each finding's main factors
 python tools/readme_tables.py holds UM_RUN [LABEL=]MODEL_RUN ...  # um verdicts against model ones
-python tools/readme_tables.py robustness RUN_DIR     # largest survived disturbance, and the findings
+python tools/readme_tables.py robustness RUN_DIR     # each condition's mean first failure per test
+python tools/readme_tables.py robustness-findings RUN_DIR  # the main robustness comparisons per test
 python tools/readme_tables.py robustness-engines [LABEL=]RUN ...  # robustness findings side by side
 python tools/readme_tables.py layers tests/test_architecture.py  # the package's layers (LAYERS)
 """
@@ -211,9 +212,16 @@ def shares(*runs: str) -> str:
 
 
 #: Row labels of the robustness tests of experiments/paper-robustness.yaml, and their display scale.
-_TESTS = {"lateral-push": ("lateral push [N s]", 1.0, 3), "forward-push": ("forward push [N s]", 1.0, 3),
-          "backward-push": ("backward push [N s]", 1.0, 3), "rough": ("rough ground [mm]", 1e3, 1),
-          "step-up": ("step up at 10 cm [mm]", 1e3, 1)}  # fmt: skip
+_TESTS = {"inward-push": ("inward push [N s]", 1.0, 3), "outward-push": ("outward push [N s]", 1.0, 3),
+          "forward-push": ("forward push [N s]", 1.0, 3), "backward-push": ("backward push [N s]", 1.0, 3),
+          "rough": ("rough ground [mm]", 1e3, 1), "step-up": ("step up [mm]", 1e3, 1)}  # fmt: skip
+#: The conditions of the robustness tables, in order, when the run has them.
+_ROBUST_CONDITIONS = ("constant", "constant-mean", "constant-low", "cpg-foot", "cpg-com", "cpg",
+                      "cpg-feedback")  # fmt: skip
+#: The comparisons of the robustness findings table, and their column heads.
+_ROBUST_COMPARISONS = {"cpg/constant": "CPG / constant", "cpg/constant-mean": "CPG / constant at its mean height",
+                       "cpg/constant-low": "CPG / constant at its lowest height",
+                       "cpg-feedback/cpg": "feedback / no feedback"}  # fmt: skip
 
 
 def _ratio(r: pd.Series) -> str:
@@ -221,20 +229,38 @@ def _ratio(r: pd.Series) -> str:
 
 
 def robustness(run: Path) -> str:
-    """Per test: each condition's mean largest survived magnitude (95 % interval) and the two
-    paired ratios with their verdicts."""
-    s = pd.read_csv(run / "robustness_summary.csv").set_index(["test", "condition"])
-    f = pd.read_csv(run / "robustness_findings.csv")
+    """Per test: each condition's mean first failure (95 % interval) over the units; a mean with
+    a capped unit (surviving the whole grid) is marked ≥."""
+    s = pd.read_csv(run / "robustness_summary.csv")
+    s = s[s["measure"] == "first_failure"].set_index(["test", "condition"])
+    units = pd.read_csv(run / "robustness.csv")
+    capped = units.groupby(["test", "condition"])["capped"].any()
+    conds = [c for c in _ROBUST_CONDITIONS if c in set(units["condition"])]
     rows = []
-    for test, g in f.groupby("test", sort=False):
+    for test in dict.fromkeys(units["test"]):
         label, scale, nd = _TESTS.get(str(test), (str(test), 1.0, 3))
         cells = []
-        for cond in ("constant", "cpg", "cpg-feedback"):
+        for cond in conds:
             m = s.loc[(test, cond), ["mean", "ci_low", "ci_high"]].astype(float) * scale
-            cells.append(f"{m['mean']:.{nd}f} ({m.ci_low:.{nd}f} to {m.ci_high:.{nd}f})")
-        rows.append([label, *cells, *(_ratio(r) for _, r in g.iterrows())])
-    head = ["test", "constant", "cpg", "cpg-feedback", "feedback / no feedback", "CPG / constant"]
-    return _md(rows, head)
+            bound = "≥ " if capped.loc[(test, cond)] else ""
+            cells.append(f"{bound}{m['mean']:.{nd}f} ({m.ci_low:.{nd}f} to {m.ci_high:.{nd}f})")
+        rows.append([label, *cells])
+    return _md(rows, ["first failure", *conds])
+
+
+def robustness_findings(run: Path) -> str:
+    """Per test and measure (first failure, survival area): the paired ratios of the main
+    comparisons with their intervals and verdicts."""
+    f = pd.read_csv(run / "robustness_findings.csv")
+    f["pair"] = f["finding"].str.extract(r" (\S+/\S+) > 1$")[0]
+    cols = [c for c in _ROBUST_COMPARISONS if c in set(f["pair"])]
+    rows = []
+    for (test, measure), g in f.groupby(["test", "measure"], sort=False):
+        label = _TESTS.get(str(test), (str(test),))[0].split(" [")[0]
+        by = g.set_index("pair")
+        rows.append([f"{label}, {str(measure).replace('_', ' ')}",
+                     *(_ratio(by.loc[c]) if c in by.index else "" for c in cols)])  # fmt: skip
+    return _md(rows, ["test, measure", *(_ROBUST_COMPARISONS[c] for c in cols)])
 
 
 def robustness_engines(*runs: str) -> str:
@@ -276,7 +302,7 @@ def layers(test: Path) -> str:
 ONE: dict[str, Callable[[Path], str]] = {
     "experiment": experiment, "means": means, "findings": findings, "fidelity": fidelity,
     "feedback": feedback, "gainmap": gainmap, "phases": phases, "robustness": robustness,
-    "layers": layers,
+    "robustness-findings": robustness_findings, "layers": layers,
 }  # fmt: skip
 #: The tables of several runs (``[LABEL=]DIR`` arguments).
 MANY: dict[str, Callable[..., str]] = {

@@ -323,14 +323,17 @@ def survival_figure(survival: pd.DataFrame, units: pd.DataFrame, path: Path) -> 
             x, p = s.index.to_numpy(float), (s["survived"] / s["n"]).to_numpy(float)
             lo, hi = _wilson(s["survived"].to_numpy(int), s["n"].to_numpy(int))
             top.step(x, p, where="mid", color=f"C{i}", label=SHORT.get(cond, cond), lw=1.3)
-            top.fill_between(x, lo, hi, step="mid", color=f"C{i}", alpha=0.15, lw=0)
+            top.fill_between(x, lo, hi, step="mid", color=f"C{i}", alpha=0.12, lw=0)
             _first_failures(bottom, units, test, cond, i)
         top.set_title(test, fontsize=9)
         top.set_ylabel("share of walks surviving")
         top.set_ylim(-0.03, 1.03)
-        top.legend(fontsize=7)
+        top.legend(fontsize=6, loc="lower left")
         bottom.set_yticks(range(len(conds)), [SHORT.get(c, c) for c in conds], fontsize=7)
         bottom.set_ylim(-0.6, len(conds) - 0.4)
+        u = units[units["test"] == test]
+        right = float((u["high"] + 1.5 * u["resolution"]).max()) if len(u) else top.get_xlim()[1]
+        top.set_xlim(top.get_xlim()[0], max(top.get_xlim()[1], right))
         bottom.set_xlim(top.get_xlim())
         bottom.set_xlabel(f"magnitude [{units_of.get(test, '')}]")
         if j == 0:
