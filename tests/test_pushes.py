@@ -77,7 +77,7 @@ def test_torso_frame_push_turns_with_the_torso():
     push does not turn; the force acts on samples [start, start + span) only."""
     s = PushSchedule(
         np.array([3, 3]), np.array([2, 2]), np.array([[2.0, 0, 0], [0, 0, 1.0]]),
-        np.array([True, False]),
+        np.array([True, False]), np.array([False, False]), np.full((2, 3), np.nan),
     )  # fmt: skip
     yaw = np.array([0.0, 0.0, math.sin(math.pi / 4), math.cos(math.pi / 4)])
     out = np.zeros(3)

@@ -13,7 +13,7 @@ from hsrwalk.record.trace import write_trace
 from hsrwalk.robot.inputs import robot_inputs
 from hsrwalk.robot.kinematics.ik import ComTrackingIK
 from hsrwalk.robot.sides import Side
-from hsrwalk.sim.engines.terrain import height_grid
+from hsrwalk.sim.walk.footholds import walk_terrain
 from hsrwalk.sim.walk.rollout import Rollout, rollout
 from hsrwalk.sim.walk.setup import command_of
 from hsrwalk.spec.disturbance import check_disturbances
@@ -97,7 +97,7 @@ def run_walk(spec: WalkSpec, out: Path, record: bool = True) -> Rollout:
             name=out.name,
             cpg=spec.condition != "constant",
             mg=robot.mass * spec.sim.gravity,
-            terrain=height_grid(spec.disturbances),
+            terrain=walk_terrain(spec),
         )
     atomic_write_json(out / "metrics.json", metrics)
     return result

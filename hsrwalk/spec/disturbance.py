@@ -6,13 +6,14 @@ Example::
       terrain: {kind: rough, amplitude: 0.004, correlation_length: 0.05, seed: 0}
       # or {kind: slope, angle_deg: 3, axis: sagittal} or {kind: step, height: 0.01, distance: 0.2}
       pushes:
-        - {step: 3, phase: 0.5, support: single, direction: [0, 1, 0], frame: world,
-           impulse: 0.5, duration: 0.1}        # N s, s
+        - {step: 3, phase: 0.5, support: single, direction: inward, point: body_com,
+           impulse: 0.5, duration: 0.1}        # N s, s  (or direction: [0, 1, 0], frame: world)
 
 The MWPG still plans for flat ground: the terrain is the disturbance. Every non-flat terrain is a
 grid of heights over a rectangle of the ground (:class:`GridSpec`), the same grid in both engines
 (:mod:`hsrwalk.sim.engines.terrain`). A push is a constant force ``impulse / duration`` along ``direction``
-on the torso's COM, anchored to the gait (a step's single or double support, at a fraction of it)
+(a vector, or a name relative to the support foot: :data:`DIRECTIONS`) at the whole body's COM
+(``point: body_com``) or at the torso link's (``torso_com``), anchored to the gait (a step's single or double support, at a fraction of it)
 or to the walk's clock; it acts for whole control samples (:mod:`hsrwalk.sim.disturb.pushes`).
 """
 
@@ -30,6 +31,12 @@ from hsrwalk.spec.sim import SimSpec
 
 #: The most heights a terrain grid may hold (PyBullet and MuJoCo both copy it per world).
 MAX_GRID_POINTS = 1 << 20
+#: The push directions named relative to the support foot: lateral ones (``inward`` toward the
+#: swing foot, i.e. the midline; ``outward`` away from it, over the support foot's outer edge) and
+#: sagittal ones (``forward`` +x, ``backward`` -x). Each resolves to a unit vector in ``frame``
+#: (the world's x is the walking direction of a straight walk) where the push is placed.
+DIRECTIONS = ("inward", "outward", "forward", "backward")
+Direction = tuple[float, float, float] | Literal["inward", "outward", "forward", "backward"]
 #: The largest terrain height (rough amplitude, step height) [m]: a third of the COM height.
 MAX_TERRAIN_HEIGHT = 0.08
 
@@ -63,7 +70,10 @@ class FlatTerrain(SpecModel):
 
 class RoughTerrain(GridSpec):
     """Seeded rough ground: white noise smoothed by a Gaussian of ``correlation_length``, scaled so
-    that its largest height magnitude is ``amplitude`` (heights within +- amplitude)."""
+    that a largest height magnitude is ``amplitude``: with ``amplitude_of: footholds`` (default)
+    the largest |h| under the soles the MWPG plans (:mod:`hsrwalk.sim.walk.footholds`; elsewhere
+    on the grid heights may exceed it), with ``amplitude_of: grid`` the whole grid's (heights
+    within +- amplitude)."""
 
     kind: Literal["rough"] = field("Rough ground")
     amplitude: float = field("Largest height magnitude", "m", ge=0, le=MAX_TERRAIN_HEIGHT)
@@ -71,6 +81,11 @@ class RoughTerrain(GridSpec):
         "Standard deviation of the Gaussian that smooths the noise", "m", gt=0, le=1.0
     )
     seed: int = field("Seed of the noise", "1", default=0, ge=0)
+    amplitude_of: Literal["footholds", "grid"] = field(
+        "What ``amplitude`` bounds: the largest |h| under the planned soles ('footholds') or "
+        "over the whole grid ('grid')",
+        default="footholds",
+    )
 
 
 class SlopeTerrain(GridSpec):
@@ -101,13 +116,14 @@ Terrain = Annotated[
 
 
 class PushSpec(SpecModel):
-    """A force pulse on the torso's COM: ``impulse / duration`` along ``direction``.
+    """A force pulse ``impulse / duration`` along ``direction`` at the body's or the torso's COM.
 
     Anchored to the gait (``step``, ``support``, ``phase``: the first control sample of that
     step's single or double support at least ``phase`` of the way through it; step 0 is the first
     single support) or, with ``time``, to the walk's clock. It acts over whole control samples:
     ``duration`` rounded to the nearest (at least one), with the force set so that the impulse is
-    exactly ``impulse``.
+    exactly ``impulse``. A named direction (:data:`DIRECTIONS`) is resolved against the support
+    foot of the push's first sample; a lateral name needs a single support.
     """
 
     step: int | None = field("Index of the step (single support) the push is anchored to", "1",
@@ -119,9 +135,16 @@ class PushSpec(SpecModel):
     )
     time: float | None = field("Start time since the walk began (instead of a step)", "s",
                                default=None, ge=0)  # fmt: skip
-    direction: tuple[float, float, float] = field("Direction of the force (normalised)", "1")
+    direction: Direction = field(
+        "Direction of the force (normalised): a vector, or inward/outward (lateral, toward or"
+        " away from the swing foot) or forward/backward (+x/-x)",
+        "1",
+    )
     frame: Literal["world", "torso"] = field(
         "Frame of ``direction``: the world's, or the torso's (turning with it)", default="world"
+    )
+    point: Literal["body_com", "torso_com"] = field(
+        "Where the force acts: the whole body's COM, or the torso link's", default="body_com"
     )
     impulse: float = field("Impulse of the push", "N*s", ge=0, le=100)
     duration: float = field("How long the force acts", "s", gt=0, le=2)
@@ -132,16 +155,61 @@ class PushSpec(SpecModel):
             raise ValueError(
                 f"a push needs exactly one of step and time, got step={self.step}, time={self.time}"
             )
-        if math.hypot(*self.direction) < 1e-9:
-            raise ValueError(f"direction must not be zero, got {list(self.direction)}")
+        check_direction(self.direction, self.support if self.step is not None else None)
         return self
 
     @property
     def unit(self) -> tuple[float, float, float]:
-        """``direction`` normalised [1]."""
-        n = math.hypot(*self.direction)
-        x, y, z = self.direction
+        """``direction`` normalised [1] (a vector direction's; see :meth:`unit_at`)."""
+        return self.unit_at(SUPPORT_NONE)
+
+    def unit_at(self, support: int) -> tuple[float, float, float]:
+        """``direction`` as a unit vector [1] when ``support`` (0 left, 1 right, 2 both) supports.
+
+        Raises:
+            ValueError: A lateral name (``inward``, ``outward``) and no single support.
+        """
+        return direction_unit(self.direction, support)
+
+
+#: Support codes of a pattern sample: the left foot, the right foot, both (or neither).
+SUPPORT_LEFT, SUPPORT_RIGHT, SUPPORT_NONE = 0, 1, 2
+
+
+def check_direction(direction: Direction, support: str | None, name: str = "direction") -> None:
+    """Raise the one-line error of a zero vector, or of a lateral name in a double support."""
+    if isinstance(direction, str):
+        if direction in ("inward", "outward") and support == "double":
+            raise ValueError(
+                f"{name}: a lateral direction is relative to the support foot and needs a single "
+                f"support (support: single), got {direction} with support: double"
+            )
+    elif math.hypot(*direction) < 1e-9:
+        raise ValueError(f"{name} must not be zero, got {list(direction)}")
+
+
+def direction_unit(direction: Direction, support: int) -> tuple[float, float, float]:
+    """A direction (a vector or a :data:`DIRECTIONS` name) as a unit vector [1] given the support
+    foot (0 left, 1 right, 2 both): inward is +y over the right foot, -y over the left.
+
+    Raises:
+        ValueError: A lateral name without a single support.
+    """
+    if not isinstance(direction, str):
+        n = math.hypot(*direction)
+        x, y, z = direction
         return (x / n, y / n, z / n)
+    if direction == "forward":
+        return (1.0, 0.0, 0.0)
+    if direction == "backward":
+        return (-1.0, 0.0, 0.0)
+    if support not in (SUPPORT_LEFT, SUPPORT_RIGHT):
+        raise ValueError(
+            f"direction: {direction} is relative to the support foot, but the push starts in a "
+            f"double support, got {direction}"
+        )
+    inward = 1.0 if support == SUPPORT_RIGHT else -1.0
+    return (0.0, inward if direction == "inward" else -inward, 0.0)
 
 
 class DisturbanceSpec(SpecModel):

@@ -241,12 +241,14 @@ class Engine(abc.ABC):
         """Release the engine's resources."""
 
     @abc.abstractmethod
-    def push(self, force: Vec | None) -> None:
-        """Apply ``force`` [N] (world frame) at the torso's COM on every physics step of the next
-        :meth:`step` (None: no force; the default after every step).
+    def push(self, force: Vec | None, torque: Vec | None = None) -> None:
+        """Apply ``force`` [N] (world frame) at the torso's COM, and ``torque`` [N m] (world frame)
+        about it, on every physics step of the next :meth:`step` (None: no force, no torque; the
+        default after every step).
 
         Args:
             force: The force (3,) [N], or None.
+            torque: The torque (3,) [N m], or None (none).
         """
 
     @abc.abstractmethod
@@ -259,6 +261,11 @@ class Engine(abc.ABC):
     def restore(self, snapshot: object) -> None:
         """Put the engine back in the state of a :meth:`snapshot` of it: it then steps on bit for
         bit as it did from there."""
+
+    @abc.abstractmethod
+    def com_points(self) -> tuple[Vec, Vec]:
+        """The torso link's COM and the whole body's COM now, world frame [m] (where a push
+        acts, :mod:`hsrwalk.sim.disturb.pushes`)."""
 
     @property
     @abc.abstractmethod

@@ -385,17 +385,27 @@ class MujocoEngine(Engine):
         reached, the limited torques, the pads' rows and the feet's frames."""
         return self._goal, self._target, self._torque, self._rows, self._frames
 
-    def push(self, force: Vec | None) -> None:
-        """Apply ``force`` [N] at the torso's COM through the next :meth:`step` (``xfrc_applied``,
-        which MuJoCo applies at the body's COM; see :meth:`Engine.push`)."""
+    def push(self, force: Vec | None, torque: Vec | None = None) -> None:
+        """Apply ``force`` [N] at the torso's COM and ``torque`` [N m] about it through the next
+        :meth:`step` (``xfrc_applied``, which MuJoCo applies at the body's COM; see
+        :meth:`Engine.push`)."""
         if force is not None:
             self.data.xfrc_applied[self.mj.torso, 0:3] = force
             self._pushed = True
+        if torque is not None:
+            self.data.xfrc_applied[self.mj.torso, 3:6] = torque
+            self._pushed = True
+
+    def com_points(self) -> tuple[Vec, Vec]:
+        """The torso's COM (``xipos``) and the whole body's (the torso's ``subtree_com``) as the
+        last forward pass computed them [m] (what the compiled loop reads too)."""
+        torso = self.mj.torso
+        return self.data.xipos[torso].copy(), self.data.subtree_com[torso].copy()
 
     def _unpush(self) -> None:
         """Clear a push after the step it acted on."""
         if self._pushed:
-            self.data.xfrc_applied[self.mj.torso, 0:3] = 0.0
+            self.data.xfrc_applied[self.mj.torso, 0:6] = 0.0
             self._pushed = False
 
     def advance_clock(self, samples: int, last_limited: int) -> None:

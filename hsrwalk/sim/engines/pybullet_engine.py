@@ -102,6 +102,7 @@ class PybulletEngine(Engine):
         c.setPhysicsEngineParameter(contactBreakingThreshold=threshold)
         self.plane = self._ground() if terrain is not None else self._plane()
         self._push: list[float] | None = None
+        self._torque: list[float] | None = None
         with tempfile.TemporaryDirectory(prefix="hsrwalk-") as tmp:
             urdf = Path(tmp) / f"{robot.name}.urdf"
             urdf.write_text(self.model.urdf, encoding="utf-8")
@@ -216,11 +217,28 @@ class PybulletEngine(Engine):
         self._target = [float(v) for v in q]
         self.time = 0.0
 
-    def push(self, force: Vec | None) -> None:
-        """Apply ``force`` [N] at the torso's COM through the next :meth:`step` (see
-        :meth:`Engine.push`); Bullet clears external forces after every physics step, so the step
-        applies it again before each."""
+    def push(self, force: Vec | None, torque: Vec | None = None) -> None:
+        """Apply ``force`` [N] at the torso's COM and ``torque`` [N m] about it through the next
+        :meth:`step` (see :meth:`Engine.push`); Bullet clears external forces after every physics
+        step, so the step applies them again before each."""
         self._push = None if force is None else [float(v) for v in force]
+        self._torque = None if torque is None else [float(v) for v in torque]
+
+    def com_points(self) -> tuple[Vec, Vec]:
+        """The torso's COM (the base's inertial frame) and the whole body's (the links' COMs
+        weighted by their masses) now [m]."""
+        c, body = self.cid, self.body
+        base = np.array(pybullet.getBasePositionAndOrientation(body, physicsClientId=c)[0])
+        masses = [pybullet.getDynamicsInfo(body, -1, physicsClientId=c)[0]]
+        points = [base]
+        n = pybullet.getNumJoints(body, physicsClientId=c)
+        for link, state in enumerate(
+            pybullet.getLinkStates(body, list(range(n)), physicsClientId=c)
+        ):
+            masses.append(pybullet.getDynamicsInfo(body, link, physicsClientId=c)[0])
+            points.append(np.array(state[0]))
+        m = np.array(masses)
+        return base, (m[:, None] * np.array(points)).sum(axis=0) / m.sum()
 
     def snapshot(self) -> PybulletSnapshot:
         """The engine's whole state (see :meth:`Engine.snapshot`): Bullet's in-memory state
@@ -237,11 +255,16 @@ class PybulletEngine(Engine):
         self._push, self.fsr = None, copy.deepcopy(snapshot.fsr)
 
     def _apply_push(self) -> None:
-        """The push at the torso's COM (the base's inertial frame, in the world frame)."""
+        """The push at the torso's COM (the base's inertial frame, in the world frame), and its
+        torque (world frame)."""
         pos, _ = pybullet.getBasePositionAndOrientation(self.body, physicsClientId=self.cid)
         pybullet.applyExternalForce(
             self.body, -1, self._push, pos, pybullet.WORLD_FRAME, physicsClientId=self.cid
         )
+        if self._torque is not None:
+            pybullet.applyExternalTorque(
+                self.body, -1, self._torque, pybullet.WORLD_FRAME, physicsClientId=self.cid
+            )
 
     @property
     def q_target(self) -> Vec:
@@ -286,7 +309,7 @@ class PybulletEngine(Engine):
             if self._push is not None:
                 self._apply_push()
             step(physicsClientId=cid)
-        self._push = None
+        self._push = self._torque = None
         self._target = end
         self.time += n * self.sim.time_step
 

@@ -40,11 +40,12 @@ from hsrwalk.gait.tape import PatternRecorder
 from hsrwalk.robot.kinematics import kernels
 from hsrwalk.robot.kinematics.ik import IkArgs
 from hsrwalk.robot.sides import SIDES
-from hsrwalk.sim.disturb.pushes import PushPlacer, PushSchedule, push_force
+from hsrwalk.sim.disturb.pushes import NO_PUSH, WRENCH, PushPlacer, PushSchedule, push_wrench
 from hsrwalk.sim.engines.engine import BLOWUP, FALL, Engine, FallConstants, fall_test
 from hsrwalk.sim.engines.mjnative import native_step
 from hsrwalk.sim.engines.mujoco_engine import MujocoEngine, NativeHandle, read_state
 from hsrwalk.sim.walk.body import new_tracker, track_sample
+from hsrwalk.sim.walk.footholds import disturbance_metrics
 from hsrwalk.sim.walk.scoring import ScoreConstants, WalkEnd, WalkScorer, score_sample
 from hsrwalk.sim.walk.setup import make_pattern, max_samples, settle
 from hsrwalk.sim.walk.vertical import (
@@ -114,12 +115,16 @@ class ScoreArrays(NamedTuple):
 
 class PushArgs(NamedTuple):
     """The walk's pushes (:class:`~hsrwalk.sim.disturb.pushes.PushSchedule`), the ``xfrc_applied`` view
-    they are written into, the torso's body id, and the force of the sample (3,) [N]."""
+    they are written into, the torso's body id, the force (3,) [N] and torque (3,) [N m] of the
+    sample, and the ``xipos`` and ``subtree_com`` views (the torso's and the body's COMs)."""
 
     schedule: PushSchedule
     xfrc: Vec
     torso: int
     force: Vec
+    torque: Vec
+    xipos: Vec
+    subtree_com: Vec
 
 
 class PatternEnd(NamedTuple):
@@ -141,14 +146,20 @@ def _cpg_step(k, before, c, cpg, h, loop) -> None:
 @njit(cache=True)
 def _physics(k, b, native, push, loop) -> None:
     """Sample ``k``'s physics, pushed (``xfrc_applied`` on the torso) if a push acts on it."""
-    pushed = push.schedule.start.shape[0] > 0 and push_force(
-        k, push.schedule, native.sense.quat, push.force
-    )
-    if pushed:
+    code = NO_PUSH
+    if push.schedule.start.shape[0] > 0:
+        i = push.torso
+        code = push_wrench(
+            k, push.schedule, native.sense.quat, push.xipos[i], push.subtree_com[i], push.force,
+            push.torque,
+        )  # fmt: skip
+    if code != NO_PUSH:
         push.xfrc[push.torso, 0:3] = push.force
+    if code == WRENCH:
+        push.xfrc[push.torso, 3:6] = push.torque
     loop.limited = native_step(native.step, b.q)
-    if pushed:
-        push.xfrc[push.torso, 0:3] = 0.0
+    if code != NO_PUSH:
+        push.xfrc[push.torso, 0:6] = 0.0
 
 
 @njit(cache=True)
@@ -265,7 +276,11 @@ class _Walk:
         self.spec, self.world, self.handle, self.tape = spec, world, handle, tape
         xfrc = world.data.xfrc_applied
         self.placer = PushPlacer(spec)
-        self.push = PushArgs(self.placer.schedule, xfrc, world.mj.torso, np.zeros(3))
+        d = world.data
+        self.push = PushArgs(
+            self.placer.schedule, xfrc, world.mj.torso, np.zeros(3), np.zeros(3), d.xipos,
+            d.subtree_com,
+        )  # fmt: skip
         height = vertical_schedule(spec)
         mg = world.mass * spec.sim.gravity
         self.scorer = WalkScorer(spec, tape.n_max, mg)
@@ -318,7 +333,9 @@ class _Walk:
         shared = (self.world, self.handle, self.push.xfrc, self.ik, self.spec)
         walk = copy.deepcopy(self, {id(x): x for x in shared})
         walk.spec, walk.placer = spec, self.placer.rebranched(spec)
-        walk.push = PushArgs(walk.placer.schedule, self.push.xfrc, self.push.torso, np.zeros(3))
+        walk.push = self.push._replace(
+            schedule=walk.placer.schedule, force=np.zeros(3), torque=np.zeros(3)
+        )
         walk.loop["stop"] = -1
         for a, saved in zip(_sensing(self.handle), self.sensed, strict=True):
             a[...] = saved  # what the handle sensed at the pause: a push turns with its quat
@@ -352,6 +369,7 @@ class _Walk:
         """The scorer, the end, and the CPG rows; the engine's clock moved on."""
         k = int(self.loop["sample"])
         self.scorer.k = k
+        self.scorer.extra = disturbance_metrics(self.spec, self.world.terrain, self.placer)
         self.world.advance_clock(k, int(self.loop["limited"]))
         end, pattern = self.end(why)
         n = int(self.loop["cpg_rows"]) if self.c.height.cpg else 0

@@ -30,12 +30,12 @@ from numpy.typing import NDArray
 from hsrwalk.errors import HsrwalkError, InfeasibleCommandError, WorkspaceBoundaryError
 from hsrwalk.gait.mwpg import PHASES, CommandEvent, Mwpg, Sample
 from hsrwalk.robot.kinematics.ik import BodySolution
-from hsrwalk.sim.disturb.pushes import PushPlacer, PushSchedule, push_force
+from hsrwalk.sim.disturb.pushes import WRENCH, PushPlacer, PushSchedule, push_force, push_wrench
 from hsrwalk.sim.engines.engine import Engine, Sensing
-from hsrwalk.sim.engines.terrain import height_grid
 from hsrwalk.sim.engines.world import make_world
 from hsrwalk.sim.walk import compiled
 from hsrwalk.sim.walk.body import BodyTracker
+from hsrwalk.sim.walk.footholds import disturbance_metrics, walk_terrain
 from hsrwalk.sim.walk.scoring import WalkEnd, WalkMetrics, WalkScorer
 from hsrwalk.sim.walk.setup import make_pattern, max_samples, settle
 from hsrwalk.sim.walk.tracing import TraceWriter
@@ -107,7 +107,7 @@ def new_world(spec: WalkSpec) -> Engine:
     return make_world(
         spec.robot,
         spec.sim,
-        terrain=height_grid(spec.disturbances),
+        terrain=walk_terrain(spec),
         controller=spec.controller_robot,
     )
 
@@ -127,17 +127,21 @@ def _with_advance(result: Rollout, world: Engine) -> Rollout:
     return result
 
 
+
 class Pusher:
     """The pushes of a walk, handed to the engine before each control sample they act on."""
 
     def __init__(self, schedule: PushSchedule) -> None:
-        self.schedule, self.force = schedule, np.zeros(3)
+        self.schedule, self.force, self.torque = schedule, np.zeros(3), np.zeros(3)
 
     def apply(self, k: int, world: Engine, sensed: Sensing) -> Vec | None:
         """Push ``world`` through sample ``k`` if a push acts on it; returns the force [N]."""
-        if self.schedule.empty or not push_force(k, self.schedule, sensed.base_quat, self.force):
+        s = self.schedule
+        if s.empty or not push_force(k, s, sensed.base_quat, self.force):
             return None
-        world.push(self.force.copy())
+        torso_com, body_com = world.com_points()
+        code = push_wrench(k, s, sensed.base_quat, torso_com, body_com, self.force, self.torque)
+        world.push(self.force.copy(), self.torque.copy() if code == WRENCH else None)
         return self.force
 
 
@@ -243,7 +247,10 @@ def _plan(state: WalkState) -> tuple[Sample, Vec, BodySolution] | None:
         end.error = str(exc)
         return None
     if state.placer.unplaced:
-        state.placer.observe(state.scorer.k, smp.t, PHASES.index(smp.phase), smp.step, smp.progress)
+        support = int(state.pattern.row["support"])
+        state.placer.observe(
+            state.scorer.k, smp.t, PHASES.index(smp.phase), smp.step, smp.progress, support
+        )
     return smp, com, sol
 
 
@@ -268,6 +275,7 @@ def finish_walk(state: WalkState) -> Rollout:
         state.placer.check_reached()
     rows = state.height.trace()
     trace = state.trace
+    state.scorer.extra = disturbance_metrics(state.spec, state.world.terrain, state.placer)
     result = Rollout(
         state.scorer.metrics(state.pattern, state.end, rows),
         trace.frame(state.world.model) if trace is not None else None,

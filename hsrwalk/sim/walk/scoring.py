@@ -88,6 +88,16 @@ class WalkMetrics:
         advance_m: How far the torso went along x, from where it was put down to the walk's end
             [m] (NaN until the rollout sets it; a walk blocked by an obstacle completes its
             pattern but does not advance).
+        terrain_seed: The rough ground's seed (-1 for any other ground).
+        foothold_max_abs_m: The largest |h| of the ground's grid nodes under the soles the MWPG
+            plans (:mod:`hsrwalk.sim.walk.footholds`) [m] (NaN on flat ground).
+        foothold_rms_m: The rms of h over those nodes [m] (NaN on flat ground).
+        push_point_x_m: Where the walk's first push acted (its point: the body's or the torso's
+            COM) at its first sample, x [m] (NaN without a push).
+        push_point_y_m: Its y [m].
+        push_point_z_m: Its z [m].
+        push_start_s: The time of its first sample [s] (NaN without a push).
+        push_support: The support foot then: ``left``, ``right`` or ``double`` ('' without).
     """
 
     condition: str
@@ -116,6 +126,14 @@ class WalkMetrics:
     cpg_lag_max_ms: float
     cpg_lag_drift_ms: float
     advance_m: float = math.nan
+    terrain_seed: int = -1
+    foothold_max_abs_m: float = math.nan
+    foothold_rms_m: float = math.nan
+    push_point_x_m: float = math.nan
+    push_point_y_m: float = math.nan
+    push_point_z_m: float = math.nan
+    push_start_s: float = math.nan
+    push_support: str = ""
 
     def to_dict(self) -> dict[str, Any]:
         """The metrics as a JSON-ready mapping, in field order."""
@@ -215,6 +233,8 @@ class WalkScorer:
     scored: NDArray[np.bool_] = field(init=False)
     phase: NDArray[np.int64] = field(init=False)
     k: int = 0
+    #: More metrics the walk sets (its pushes', :meth:`~hsrwalk.sim.disturb.pushes.PushPlacer.metrics`).
+    extra: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         self.grf = np.zeros(self.n_max)
@@ -284,4 +304,5 @@ class WalkScorer:
             cpg_lag_mean_ms=lag[0],
             cpg_lag_max_ms=lag[1],
             cpg_lag_drift_ms=lag[2],
+            **self.extra,
         )
