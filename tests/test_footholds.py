@@ -87,7 +87,7 @@ def test_a_step_edge_under_a_sole_is_refused():
     fh.check_step(spec, "step-up", allow=True, distance=0.1)
     fh.check_step(spec, "step-up", distance=0.35)
     stepped = _spec(disturbances={"terrain": {"kind": "step", "height": 0.01, "distance": 0.1}})
-    with pytest.raises(SpecError, match="^disturbances.terrain: distance 0.1 m"):
+    with pytest.raises(SpecError, match=r"^disturbances\.terrain: distance 0\.1 m"):
         fh.check_step(stepped)
     long = _spec(0.12)
     lo, hi = fh.gaps(fh.footholds(long))[0]

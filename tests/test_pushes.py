@@ -13,7 +13,16 @@ import pytest
 
 from hsrwalk.errors import SpecError
 from hsrwalk.gait.kernels import DOUBLE_SUPPORT, SINGLE_SUPPORT
-from hsrwalk.sim.disturb.pushes import UNPLACED, PushPlacer, PushSchedule, push_force
+from hsrwalk.sim.disturb.pushes import (
+    FORCE,
+    NO_PUSH,
+    UNPLACED,
+    WRENCH,
+    PushPlacer,
+    PushSchedule,
+    push_force,
+    push_wrench,
+)
 from hsrwalk.sim.engines.engine import Engine
 from hsrwalk.sim.engines.mujoco_engine import MujocoEngine
 from hsrwalk.sim.engines.terrain import height_grid
@@ -191,12 +200,15 @@ def test_zero_disturbances_walk_like_none(engine):
 @pytest.mark.parametrize(
     "disturbances",
     [
-        {"pushes": [{**PUSH, "frame": "torso"}]},
+        {"pushes": [{**PUSH, "frame": "torso", "point": "torso_com"}]},
+        {"pushes": [{**PUSH, "frame": "torso", "point": "body_com"}]},
+        {"pushes": [{**PUSH, "direction": "outward", "point": "body_com"}]},
         {"terrain": {"kind": "rough", "amplitude": 0.003, "correlation_length": 0.05}},
     ],
 )
 def test_compiled_walk_is_pushed_like_the_python_one(disturbances):
-    """MuJoCo's compiled walk on a terrain and with a push is the Python loop's, bit for bit."""
+    """MuJoCo's compiled walk on a terrain and with a push (at the torso's COM, at the body's, of
+    a named direction) is the Python loop's, bit for bit, its push metrics included."""
     spec = _walk_spec("mujoco", disturbances)
     w = MujocoEngine(spec.robot, spec.sim, terrain=height_grid(spec.disturbances))
     a = rollout(spec, keep_trace=False, world=w)
@@ -206,3 +218,106 @@ def test_compiled_walk_is_pushed_like_the_python_one(disturbances):
         b.metrics.to_dict(), default=str
     )
     assert w.data.qpos.tobytes() == state
+
+
+def test_wrench_of_a_body_com_push():
+    """A ``body_com`` push is the force at the torso's COM plus the torque (body COM - torso COM)
+    x F; a ``torso_com`` push has no torque; each push's point is kept at its first sample."""
+    s = PushSchedule(
+        np.array([2, 2]), np.array([3, 3]), np.array([[0.0, 4.0, 0], [1.0, 0, 0]]),
+        np.array([False, False]), np.array([True, False]), np.full((2, 3), np.nan),
+    )  # fmt: skip
+    up = np.array([0.0, 0, 0, 1])
+    torso, body = np.array([0.0, 0, 0.3]), np.array([0.01, 0, 0.24])
+    force, torque = np.zeros(3), np.zeros(3)
+    assert push_wrench(1, s, up, torso, body, force, torque) == NO_PUSH
+    assert np.isnan(s.at).all()
+    assert push_wrench(2, s, up, torso, body, force, torque) == WRENCH
+    assert force == pytest.approx([1.0, 4.0, 0.0])
+    assert torque == pytest.approx(np.cross(body - torso, [0.0, 4.0, 0.0]))
+    assert s.at[0] == pytest.approx(body) and s.at[1] == pytest.approx(torso)
+    assert push_wrench(3, s, up, torso + 1, body + 1, force, torque) == WRENCH
+    assert s.at[0] == pytest.approx(body)  # the first sample's point, kept
+    s.body_com[:] = False
+    assert push_wrench(3, s, up, torso, body, force, torque) == FORCE
+    assert np.all(torque == 0.0)
+
+
+def test_named_directions_resolve_against_the_support_foot():
+    """Inward is toward the swing foot (+y over the right foot, -y over the left), outward the
+    opposite, forward +x and backward -x, whichever foot supports; the push's support is kept."""
+    names = ("inward", "outward", "forward", "backward")
+    pushes = [{**PUSH, "step": k, "direction": d} for k in (1, 2) for d in names]
+    spec = _walk_spec("pybullet", {"pushes": pushes})
+    tape = _tape(spec)
+    placer = PushPlacer(spec)
+    placer.observe_rows(tape.samples, 0, tape.n)
+    f = placer.schedule.force / (0.4 / 0.1)
+    for i, p in enumerate(pushes):
+        support = int(tape.samples[int(placer.schedule.start[i])]["support"])
+        inward = 1.0 if support == 1 else -1.0
+        want = {"inward": [0, inward, 0], "outward": [0, -inward, 0], "forward": [1, 0, 0],
+                "backward": [-1, 0, 0]}[p["direction"]]  # fmt: skip
+        assert f[i] == pytest.approx(want), p
+        assert placer.placed[i][1] == support
+    assert {placer.placed[i][1] for i in range(8)} == {0, 1}
+
+
+def test_a_lateral_name_in_double_support_is_refused():
+    """A lateral name anchored to a double support is refused in one line naming the field and
+    the value; one anchored to a time that falls in a double support is refused where it is
+    placed, naming the push."""
+    with pytest.raises(SpecError) as err:
+        _walk_spec("pybullet", {"pushes": [{**PUSH, "direction": "inward", "support": "double"}]})
+    assert "direction: a lateral direction is relative to the support foot and needs a single " \
+        "support (support: single), got inward with support: double" in str(err.value)  # fmt: skip
+    spec = _walk_spec("pybullet", {"pushes": [{**PUSH, "step": None, "time": 0.0,
+                                                "direction": "outward"}]})  # fmt: skip
+    with pytest.raises(SpecError) as err:
+        rollout(spec, keep_trace=False)
+    assert str(err.value) == (
+        "disturbances.pushes.0.direction: outward is relative to the support foot, but the push "
+        "starts in a double support, got outward"
+    )
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_a_body_com_push_does_not_turn_a_free_body(robot_spec, engine):
+    """Held in its posture in free fall, the robot pushed forward at its whole-body COM gains the
+    same COM velocity as pushed at the torso's COM (J / m), but turns far less: the torso's COM
+    lies above the body's, so the torso push pitches it."""
+    sim = validate(SimSpec, {"engine": engine})
+    J, n = 0.5, 20
+    spin = {}
+    for point in ("torso_com", "body_com"):
+        with make_world(robot_spec, sim) as w:
+            w.reset(p_torso=w.nominal.p_torso + np.array([0.0, 0.0, 1.0]))
+            assert w.com_points()[1] == pytest.approx(_com(w), abs=1e-9)
+            v0 = _com_speed(w, 4)
+            q0 = w.sense().base_quat
+            force = np.array([J / (n * sim.control_period), 0.0, 0.0])
+            for _ in range(n):
+                torso, body = w.com_points()
+                w.push(force, None if point == "torso_com" else np.cross(body - torso, force))
+                w.step(w.nominal.q)
+            dv = _com_speed(w, 4) - v0
+            assert dv[0] == pytest.approx(J / w.mass, rel=0.02)
+            q1 = w.sense().base_quat
+            spin[point] = 2 * math.acos(min(1.0, abs(float(np.dot(q0, q1)))))
+    assert spin["torso_com"] > 0.01
+    assert spin["body_com"] < 0.2 * spin["torso_com"]
+
+
+def test_push_metrics_record_where_and_when():
+    """A walk's push metrics hold its first sample's time, its support foot, and its point: the
+    body's COM (below the torso's) for ``body_com``, the torso's for ``torso_com``; none: NaN."""
+    m = {}
+    for point in ("body_com", "torso_com"):
+        spec = _walk_spec("mujoco", {"pushes": [{**PUSH, "point": point}]})
+        m[point] = rollout(spec, keep_trace=False).metrics
+    body, torso = m["body_com"], m["torso_com"]
+    assert body.push_start_s == torso.push_start_s > 0
+    assert body.push_support == torso.push_support == "right"  # step 1: the right foot supports
+    assert 0.2 < body.push_point_z_m < torso.push_point_z_m - 0.03
+    plain = rollout(_walk_spec("mujoco", {}), keep_trace=False).metrics
+    assert math.isnan(plain.push_point_x_m) and plain.push_support == ""

@@ -323,6 +323,12 @@ VALUE_CASES = {
         "robustness.tests.0: test still: a push's direction must not be zero, got [0.0, 0.0, 0.0]"
         " (and 1 more errors)",
     ),
+    "lateral push in double support": (
+        "experiments/walk.yaml",
+        {"disturbances": {"pushes": [{**PUSH, "direction": "inward", "support": "double"}]}},
+        "disturbances.pushes.0: direction: a lateral direction is relative to the support foot "
+        "and needs a single support (support: single), got inward with support: double",
+    ),
     "robustness push past the last step": (
         "experiments/paper-robustness.yaml",
         {

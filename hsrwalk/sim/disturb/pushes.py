@@ -253,7 +253,6 @@ class PushPlacer:
         out["push_support"] = side
         return out
 
-
     def check_reached(self) -> None:
         """After a walk whose pattern ran to its end: every push was placed.
 

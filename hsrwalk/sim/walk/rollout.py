@@ -127,7 +127,6 @@ def _with_advance(result: Rollout, world: Engine) -> Rollout:
     return result
 
 
-
 class Pusher:
     """The pushes of a walk, handed to the engine before each control sample they act on."""
 

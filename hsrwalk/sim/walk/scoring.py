@@ -282,6 +282,7 @@ class WalkScorer:
         fell = end.outcome in ("fall", "blowup")
         n_zmp = int(np.sum(scored & np.all(np.isfinite(dev), axis=1)))
         n_out = int(np.sum(self.outside[:k] > ZMP_TOL))
+        f_parts: dict[str, Any] = {f"f_{name}_N": value for name, value in parts.items()}
         return WalkMetrics(
             condition=self.spec.condition,
             step_length_cm=100.0 * self.spec.gait.command.step_length,
@@ -300,7 +301,7 @@ class WalkScorer:
             duration_s=float(k * dt),
             zmp_outside_frac=float(n_out / n_zmp) if n_zmp else float("nan"),
             zmp_max_outside_cm=float(100 * np.max(self.outside[:k])) if k else 0.0,
-            **{f"f_{name}_N": value for name, value in parts.items()},
+            **f_parts,
             cpg_lag_mean_ms=lag[0],
             cpg_lag_max_ms=lag[1],
             cpg_lag_drift_ms=lag[2],
