@@ -59,7 +59,8 @@ def test_terrain_under_counts_the_nodes_inside_the_soles():
 def test_rough_amplitude_is_that_under_the_soles():
     """``amplitude_of: footholds`` (the default) scales the ground so that its largest |h| under
     the planned soles is the amplitude (the grid elsewhere may exceed it); ``grid`` is the
-    grid's own largest |h|, the heights of :func:`height_grid` unchanged."""
+    grid's own largest |h|, the heights of :func:`height_grid` unchanged; a walk whose soles all
+    stay on the level start is refused in one line."""
     spec = _spec(disturbances={"terrain": ROUGH})
     grid = fh.walk_terrain(spec)
     assert grid is not None
@@ -71,6 +72,9 @@ def test_rough_amplitude_is_that_under_the_soles():
     ref = height_grid(spec.disturbances)
     assert g is not None and ref is not None
     assert np.array_equal(g.heights, ref.heights) and np.max(np.abs(g.heights)) == 0.004
+    short = _spec(**{"gait.n_steps": 2}, disturbances={"terrain": ROUGH})
+    with pytest.raises(SpecError, match=r"^disturbances\.terrain\.amplitude_of: the rough"):
+        fh.walk_terrain(short)  # its soles stay on the level start
 
 
 def test_a_step_edge_under_a_sole_is_refused():

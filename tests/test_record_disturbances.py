@@ -13,7 +13,8 @@ from hsrwalk.spec.walk import load_walk
 from .conftest import ROOT
 
 PUSH = {"step": 1, "phase": 0.5, "direction": [0, 1, 0], "impulse": 0.3, "duration": 0.05}
-ROUGH = {"kind": "rough", "amplitude": 0.002, "correlation_length": 0.05}
+# a 2-step walk's soles stay on the level start: the amplitude is the grid's
+ROUGH = {"kind": "rough", "amplitude": 0.002, "correlation_length": 0.05, "amplitude_of": "grid"}
 
 
 def test_push_arrow_and_terrain_mesh(tmp_path):

@@ -145,7 +145,8 @@ def walk_terrain(spec: WalkSpec) -> HeightGrid | None:
     if not top > 0.0:
         raise SpecError(
             "disturbances.terrain.amplitude_of: the rough ground is level under every planned "
-            "sole, got footholds"
+            "sole (it starts at x = 0.1 m; amplitude_of: grid scales the whole grid), got "
+            "footholds"
         )
     return HeightGrid(raw.heights * (t.amplitude / top), raw.x0, raw.y0, raw.resolution)
 
