@@ -134,13 +134,13 @@ def test_a_push_never_reached_raises_as_the_whole_walk(experiment):
 def test_walks_that_differ_elsewhere_do_not_branch(experiment):
     """Terrain walks (their ground differs), walks of other conditions and walks without a push
     are not branchable, and are walked whole."""
-    rough = _grid(experiment, 3, (0.0, 0.004))
+    rough = _grid(experiment, 4, (0.0, 0.004))
     assert not branchable(rough)
     assert _dumps(rollout_branches(rough)) == _whole(rough)
     pushed = _grid(experiment, 0, (0.5, 0.5))
     other = pushed[1].model_copy(update={"condition": "constant"})
     assert branchable(pushed) and not branchable([pushed[0], other])
-    assert not branchable(_grid(experiment, 3, (0.0, 0.0)))
+    assert not branchable(_grid(experiment, 4, (0.0, 0.0)))
 
 
 def test_run_branched_on_the_serial_evaluator(experiment):

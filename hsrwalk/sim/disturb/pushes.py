@@ -196,13 +196,18 @@ class PushPlacer:
         )
         for i, p in enumerate(self.pushes):
             if not isinstance(p.direction, str):
-                self._set_force(i, SUPPORT_NONE)
+                self.resolve(i, SUPPORT_NONE)
         self.unplaced = list(range(n))
         #: Each push's start time [s] and support foot code at its first sample (once placed).
         self.placed: dict[int, tuple[float, int]] = {}
 
-    def _set_force(self, i: int, support: int) -> None:
-        """Push ``i``'s force [N] along its direction resolved for ``support``."""
+    def resolve(self, i: int, support: int) -> None:
+        """Set push ``i``'s force [N] along its direction resolved for ``support`` (0 left,
+        1 right, 2 both).
+
+        Raises:
+            SpecError: A lateral name and no single support (naming the push and the value).
+        """
         p, n, period = self.pushes[i], self.spans[i], self.spec.sim.control_period
         try:
             unit = p.unit_at(support)
@@ -215,7 +220,7 @@ class PushPlacer:
         self.schedule.start[i] = k
         self.placed[i] = (float(t), int(support))
         if isinstance(self.pushes[i].direction, str):
-            self._set_force(i, int(support))
+            self.resolve(i, int(support))
         self.unplaced.remove(i)
 
     def observe(
@@ -279,7 +284,7 @@ class PushPlacer:
         placer.placed = {i: placed for i, placed in self.placed.items() if i < n}
         for i, (_, support) in placer.placed.items():
             if isinstance(placer.pushes[i].direction, str):
-                placer._set_force(i, support)  # a named direction, resolved where it was placed
+                placer.resolve(i, support)  # a named direction, resolved where it was placed
         return placer
 
 

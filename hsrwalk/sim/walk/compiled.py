@@ -333,9 +333,11 @@ class _Walk:
         shared = (self.world, self.handle, self.push.xfrc, self.ik, self.spec)
         walk = copy.deepcopy(self, {id(x): x for x in shared})
         walk.spec, walk.placer = spec, self.placer.rebranched(spec)
-        walk.push = self.push._replace(
-            schedule=walk.placer.schedule, force=np.zeros(3), torque=np.zeros(3)
-        )
+        p = self.push
+        walk.push = PushArgs(
+            walk.placer.schedule, p.xfrc, p.torso, np.zeros(3), np.zeros(3), p.xipos,
+            p.subtree_com,
+        )  # fmt: skip
         walk.loop["stop"] = -1
         for a, saved in zip(_sensing(self.handle), self.sensed, strict=True):
             a[...] = saved  # what the handle sensed at the pause: a push turns with its quat
