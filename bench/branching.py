@@ -24,6 +24,7 @@ POINTS = 10
 def _grid() -> list:
     """The grid's walks (:data:`POINTS` impulses of the lateral push, low to high)."""
     from hsrwalk.experiment.replicates import replicates
+    from hsrwalk.experiment.robustness import Trial
     from hsrwalk.experiment.run import disturbed_walk
     from hsrwalk.spec.experiment import load_experiment
 
@@ -32,7 +33,7 @@ def _grid() -> list:
     test, rep = spec.robustness.tests[0], replicates(spec.replicates)[1]
     key = (spec.perturbations[0].name, "cpg-feedback", test.name)
     values = np.linspace(test.low, test.high, POINTS)
-    return [disturbed_walk(spec, key, test, float(v), rep) for v in values]
+    return [disturbed_walk(spec, Trial(key, 1, 0, float(v)), test, rep) for v in values]
 
 
 def run() -> dict[str, float]:

@@ -10,6 +10,7 @@ import pytest
 
 from hsrwalk.errors import SpecError
 from hsrwalk.experiment.replicates import replicates
+from hsrwalk.experiment.robustness import Trial
 from hsrwalk.experiment.run import disturbed_walk
 from hsrwalk.experiment.tasks import run_branched, run_walks
 from hsrwalk.optim.evaluators import SerialEvaluator
@@ -39,7 +40,7 @@ def _grid(
     assert rob is not None
     t, rep = rob.tests[test], replicates(experiment.replicates)[1]
     key = (experiment.perturbations[0].name, "cpg-feedback", t.name)
-    specs = [disturbed_walk(experiment, key, t, v, rep) for v in values]
+    specs = [disturbed_walk(experiment, Trial(key, 1, 0, v), t, rep) for v in values]
     return [
         s.model_copy(update={"sim": s.sim.model_copy(update={"engine": engine})}) for s in specs
     ]

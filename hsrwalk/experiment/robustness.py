@@ -116,7 +116,7 @@ def units_of(spec: ExperimentSpec, n: int) -> list[tuple[Key, int, int]]:
 
 def grounds(test: RobustnessTest) -> int:
     """How many grounds a replicate walks the test on (several rough grounds; 1 otherwise)."""
-    return int(getattr(test, "seeds", 1)) if test.kind == "rough" else 1
+    return test.seeds if test.kind == "rough" else 1
 
 
 def grid_trials(spec: ExperimentSpec, n: int) -> list[list[Trial]]:

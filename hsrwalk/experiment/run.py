@@ -24,6 +24,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pandas as pd
 
 from hsrwalk.experiment.cache import RolloutCache, walk_key
@@ -33,7 +34,6 @@ from hsrwalk.experiment.lock import claim_run_dir
 from hsrwalk.experiment.max_step import GridSearch, ReplicatedSearch, worked
 from hsrwalk.experiment.replicates import Replicate, draws_table, perturbed, replicates
 from hsrwalk.experiment.robustness import (
-    Key,
     Trial,
     planned_advance,
     survives,
@@ -48,9 +48,10 @@ from hsrwalk.io import atomic_write, atomic_write_json
 from hsrwalk.optim.evaluators import Evaluator, make_evaluator
 from hsrwalk.progress import SILENT, Progress
 from hsrwalk.robot.inputs import robot_spec
+from hsrwalk.sim.walk.footholds import check_step
 from hsrwalk.spec.experiment import HEIGHT_MATCHED, ExperimentSpec, MaxStepSpec, Perturbation
 from hsrwalk.spec.robot import RobotSpec
-from hsrwalk.spec.robustness import RobustnessTest
+from hsrwalk.spec.robustness import RobustnessTest, terrain_seed
 from hsrwalk.spec.walk import WalkSpec
 
 #: f by gait phase (:mod:`hsrwalk.sim.walk.phases`) and the CPG's lag behind the gait, per walk.
@@ -311,16 +312,43 @@ def _run(spec: ExperimentSpec, out: Path, runner: Runner, progress: Progress) ->
 
 
 def disturbed_walk(
-    spec: ExperimentSpec, key: Key, test: RobustnessTest, value: float, rep: Replicate
+    spec: ExperimentSpec, t: Trial, test: RobustnessTest, rep: Replicate
 ) -> WalkSpec:
-    """The walk of a robustness search's key (perturbation, condition, test) and replicate under
-    ``test`` at magnitude ``value`` (N*s or m), at the robustness step length."""
+    """The walk of a robustness trial (its perturbation, condition, replicate, ground and
+    magnitude, N*s or m) under ``test``, at the robustness step length; a rough ground's seed is
+    the replicate's (:func:`ground_seed`)."""
     rob = spec.robustness
     assert rob is not None
     step = rob.step_length if rob.step_length is not None else spec.gait.command.step_length
-    disturbed = spec.model_copy(update={"disturbances": test.disturbance(spec.disturbances, value)})
-    pert = next(p for p in spec.perturbations if p.name == key[0])
-    return walk_spec(disturbed, pert, key[1], step, rep)
+    seed = ground_seed(spec, test, rep, t.ground) if test.kind == "rough" else None
+    disturbed = spec.model_copy(
+        update={"disturbances": test.disturbance(spec.disturbances, t.magnitude, seed)}
+    )
+    pert = next(p for p in spec.perturbations if p.name == t.key[0])
+    return walk_spec(disturbed, pert, t.key[1], step, rep)
+
+
+def ground_seed(spec: ExperimentSpec, test: RobustnessTest, rep: Replicate, k: int) -> int:
+    """The seed of rough ground ``k`` of replicate ``rep``: drawn from the replicates' seed and
+    the replicate's number, so the same for every condition and different across replicates
+    (:func:`~hsrwalk.spec.robustness.terrain_seed`)."""
+    words = np.random.SeedSequence([spec.replicates.seed, rep.number]).generate_state(1)
+    return terrain_seed(test, int(words[0]), k)
+
+
+def check_steps(spec: ExperimentSpec, rep: Replicate) -> None:
+    """Refuse a step test whose edge lies under a planned sole of the robustness walk, unless it
+    allows it (:func:`~hsrwalk.sim.walk.footholds.check_step`).
+
+    Raises:
+        SpecError: Naming the test, the edge's distance and the straddling sole.
+    """
+    rob = spec.robustness
+    assert rob is not None
+    key = (spec.perturbations[0].name, spec.conditions[0], "")
+    for test in (t for t in rob.tests if t.kind == "step"):
+        walk = disturbed_walk(spec, Trial(key, 0, 0, 0.0), test, rep)
+        check_step(walk, test.name, test.allow_straddle, test.distance)
 
 
 def run_robustness(
@@ -334,11 +362,12 @@ def run_robustness(
     ``robustness_walks.csv``'s table."""
     rob = spec.robustness
     assert rob is not None
-    first = (spec.perturbations[0].name, spec.conditions[0], rob.tests[0].name)
-    planned = planned_advance(disturbed_walk(spec, first, rob.tests[0], 0.0, reps[0]))
+    check_steps(spec, reps[0])
+    first = Trial((spec.perturbations[0].name, spec.conditions[0], rob.tests[0].name), 0, 0, 0.0)
+    planned = planned_advance(disturbed_walk(spec, first, rob.tests[0], reps[0]))
 
     def make(t: Trial, test: RobustnessTest) -> WalkSpec:
-        return disturbed_walk(spec, t.key, test, t.magnitude, reps[t.replicate])
+        return disturbed_walk(spec, t, test, reps[t.replicate])
 
     def ok(m: dict[str, Any]) -> bool:
         return survives(m, planned)
@@ -348,14 +377,14 @@ def run_robustness(
     else:
         walked = walk_bisect(spec, runner.groups, make, len(reps), progress, ok)
     tests = {t.name: t for t in rob.tests}
-    table = walks_table(rob, walked, ok, lambda t: terrain_seed(tests[t.key[2]]))
+
+    def seed(t: Trial) -> int:
+        test = tests[t.key[2]]
+        return ground_seed(spec, test, reps[t.replicate], t.ground) if test.kind == "rough" else -1
+
+    table = walks_table(rob, walked, ok, seed)
     write_robustness(out, rob, table, spec.replicates.seed, spec.findings)
     return table
-
-
-def terrain_seed(test: RobustnessTest) -> int:
-    """The rough ground's seed of a test's walks (-1 for the other tests)."""
-    return test.seed if test.kind == "rough" else -1
 
 
 def _plan(
