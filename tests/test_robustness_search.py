@@ -155,3 +155,50 @@ def test_survival_needs_the_advance():
     assert not survives({"outcome": "completed", "advance_m": 0.04}, 0.24)
     assert not survives({"outcome": "fall", "advance_m": 0.3}, 0.24)
     assert not survives({"outcome": "completed"}, 0.24)
+
+
+def test_rough_ground_is_seeded_per_replicate_and_shared_by_conditions():
+    """A rough trial's ground is the replicate's: the same seed for every condition, different
+    across replicates and across a replicate's grounds."""
+    from hsrwalk.experiment.replicates import replicates
+    from hsrwalk.experiment.robustness import Trial
+    from hsrwalk.experiment.run import disturbed_walk
+    from hsrwalk.spec.experiment import load_experiment
+
+    spec = load_experiment(ROOT / "experiments" / "paper-robustness.yaml")
+    assert spec.robustness is not None
+    rough = next(t for t in spec.robustness.tests if t.kind == "rough")
+    rough = rough.model_copy(update={"seeds": 2})
+    reps = replicates(spec.replicates)
+
+    def seed(cond: str, r: int, g: int) -> int:
+        walk = disturbed_walk(spec, Trial(("nominal", cond, "rough"), r, g, 0.004), rough, reps[r])
+        return walk.disturbances.terrain.seed  # type: ignore[union-attr]
+
+    assert seed("constant", 1, 0) == seed("cpg-feedback", 1, 0) == seed("constant-low", 1, 0)
+    assert len({seed("cpg", r, g) for r in range(4) for g in range(2)}) == 8
+
+
+def test_a_step_under_a_sole_is_refused_before_any_walk(tmp_path):
+    """A step test whose edge lies under a planned sole stops the run before it walks, in one
+    line naming the test, the edge and the sole, unless the test allows it."""
+    from hsrwalk.errors import SpecError
+    from hsrwalk.experiment.run import run_experiment
+    from hsrwalk.optim.evaluators import SerialEvaluator
+    from hsrwalk.spec.experiment import load_experiment
+
+    step = {"name": "step-up", "kind": "step", "distance": 0.06, "low": 0.0, "high": 0.01,
+            "resolution": 0.005}  # fmt: skip
+    spec = load_experiment(
+        ROOT / "experiments" / "paper-robustness.yaml",
+        {"gait.n_steps": 2, "max_step.low": 0.02, "max_step.high": 0.06,
+         "max_step.resolution": 0.02, "replicates": 1, "robustness.tests": [step],
+         "conditions": ["constant"]},
+    )  # fmt: skip
+    with pytest.raises(SpecError) as err:
+        run_experiment(spec, tmp_path / "run", evaluator=SerialEvaluator())
+    assert str(err.value) == (
+        "step-up: distance 0.06 m lies under the sole planned at x = 0.04 m "
+        "(allow_straddle: true to accept)"
+    )
+    assert not (tmp_path / "run").exists()

@@ -242,9 +242,12 @@ def run_experiment(
 
     Raises:
         SpecError: The terrain's slope is one an imported robot cannot stand on
-            (:func:`~hsrwalk.experiment.walk.check_slope_of`).
+            (:func:`~hsrwalk.experiment.walk.check_slope_of`), or a robustness step's edge lies
+            under a planned sole (:func:`check_steps`).
     """
     check_slope_of(walk_spec(spec, spec.perturbations[0], spec.conditions[0], 0.0))
+    if spec.robustness is not None:
+        check_steps(spec, replicates(spec.replicates)[0])
     with claim_run_dir(out, spec, spec.perturbations[0].seed, force=force):
         own = evaluator is None
         ev = evaluator or make_evaluator(spec.backend, spec.workers, spec.ray_address)
@@ -362,7 +365,6 @@ def run_robustness(
     ``robustness_walks.csv``'s table."""
     rob = spec.robustness
     assert rob is not None
-    check_steps(spec, reps[0])
     first = Trial((spec.perturbations[0].name, spec.conditions[0], rob.tests[0].name), 0, 0, 0.0)
     planned = planned_advance(disturbed_walk(spec, first, rob.tests[0], reps[0]))
 
