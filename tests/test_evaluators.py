@@ -42,3 +42,28 @@ def test_worker_ends_when_its_parent_is_killed():
     while _alive(worker) and time.monotonic() < deadline:
         time.sleep(0.1)
     assert not _alive(worker)
+
+
+def test_a_pool_ships_one_walk_per_task():
+    """A batch of walks is cut down to the one walk a task evaluates (its spec alone, index 0),
+    with the same metrics as the whole batch's evaluation of that index; other problems are
+    shipped whole."""
+    import numpy as np
+
+    from hsrwalk.experiment.tasks import BranchTasks, WalkTasks
+    from hsrwalk.optim.problem import part_of
+    from hsrwalk.spec.walk import load_walk
+
+    from .conftest import ROOT
+
+    walk = load_walk(ROOT / "experiments" / "walk.yaml", {"gait.n_steps": 1})
+    other = walk.model_copy(update={"seed": 3})
+    batch = WalkTasks((walk, other), (None, None), (False, False))
+    one, x = part_of(batch, np.array([1.0]))
+    assert isinstance(one, WalkTasks) and one.specs == (other,) and list(x) == [0.0]
+    assert one.evaluate(x).info == batch.evaluate(np.array([1.0])).info
+    groups = BranchTasks(((walk,), (other, walk)))
+    g, x = part_of(groups, np.array([1.0]))
+    assert isinstance(g, BranchTasks) and g.groups == ((other, walk),) and list(x) == [0.0]
+    plain = object()
+    assert part_of(plain, np.array([2.0]))[0] is plain  # type: ignore[arg-type]

@@ -124,8 +124,8 @@ def _labelled(runs: tuple[str, ...]) -> list[list[str]]:
 
 
 def engines(*runs: str) -> str:
-    """One row per finding and protocol, a column per run (``LABEL=DIR`` or ``DIR``): ratio (95 %
-    interval), verdict."""
+    """One row per finding and protocol of the first run, a column per run (``LABEL=DIR`` or
+    ``DIR``): ratio (95 % interval), verdict; '-' where a run lacks that finding."""
     labelled = _labelled(runs)
     tables = [pd.read_csv(Path(d) / "findings.csv").set_index(["finding", "protocol"])
               for _, d in labelled]  # fmt: skip
@@ -133,6 +133,9 @@ def engines(*runs: str) -> str:
     for (finding, protocol), r0 in tables[0].iterrows():
         cells = []
         for t in tables:
+            if (finding, protocol) not in t.index:  # a run without that finding's conditions
+                cells.append("-")
+                continue
             r = t.loc[(finding, protocol)]
             cells.append(f"{r.ratio:.3f} ({r.ci_low:.3f} to {r.ci_high:.3f}) **{r.verdict}**")
         paper = "-" if pd.isna(r0.paper_ratio) else f"{r0.paper_ratio:.2f}"

@@ -30,6 +30,12 @@ class WalkTasks:
     n_eq: int = 0
     n_ineq: int = 0
 
+    def part(self, x: Vec) -> tuple[WalkTasks, Vec]:
+        """Walk ``x``'s batch of one (what a pool worker is sent), and its index there."""
+        i = int(x[0])
+        one = WalkTasks((self.specs[i],), (self.outs[i],), (self.records[i],))
+        return one, np.array([0.0])
+
     def evaluate(self, x: Vec) -> Evaluation:
         i = int(x[0])
         out = self.outs[i]
@@ -89,6 +95,10 @@ class BranchTasks:
     groups: tuple[tuple[WalkSpec, ...], ...]
     n_eq: int = 0
     n_ineq: int = 0
+
+    def part(self, x: Vec) -> tuple[BranchTasks, Vec]:
+        """Group ``x`` alone (what a pool worker is sent), and its index there."""
+        return BranchTasks((self.groups[int(x[0])],)), np.array([0.0])
 
     def evaluate(self, x: Vec) -> Evaluation:
         from hsrwalk.sim.walk.branch import rollout_branches

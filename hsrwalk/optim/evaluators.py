@@ -21,7 +21,7 @@ from typing import Any, Literal, Protocol
 import numpy as np
 
 from hsrwalk.errors import BackendError, ClusterError
-from hsrwalk.optim.problem import Evaluation, Problem, Vec, failed_evaluation
+from hsrwalk.optim.problem import Evaluation, Problem, Vec, failed_evaluation, part_of
 
 Backend = Literal["serial", "pool", "ray"]
 
@@ -140,7 +140,7 @@ class PoolEvaluator:
                 break
             pool = self._executor()
             futures: dict[int, Future[Evaluation]] = {
-                i: pool.submit(_run, problem, xs[i]) for i in pending
+                i: pool.submit(_run, *part_of(problem, xs[i])) for i in pending
             }
             retry = []
             broken = False

@@ -72,6 +72,15 @@ class Problem(Protocol):
         ...
 
 
+def part_of(problem: Problem, x: Vec) -> tuple[Problem, Vec]:
+    """The problem a worker needs for evaluating ``x``, and the ``x`` to give it: a problem with
+    ``part(x)`` (a batch of walks, whose decision vector is an index) is cut down to that one
+    evaluation, so that a process pool ships one walk's spec per task, not the whole batch's;
+    any other problem is itself."""
+    part = getattr(problem, "part", None)
+    return part(x) if callable(part) else (problem, x)
+
+
 @dataclass(frozen=True)
 class FunctionProblem:
     """A problem made of scalar callables (``minimize``'s notebook interface).
