@@ -11,7 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
-from hsrwalk.spec.robot import JOINT_ORDER, JointName, RobotSpec
+from hsrwalk.spec.robot import JOINT_ORDER, JointName, RobotSpec, joint_dynamics
 
 SIDES: tuple[tuple[str, float], ...] = (("l", 1.0), ("r", -1.0))
 _AXES = {
@@ -116,6 +116,7 @@ def _leg(spec: RobotSpec, side: str, sign: float) -> list[str]:
     offsets = {"knee": legs.thigh_length, "ankle_pitch": legs.shank_length}
     out: list[str] = []
     parent = "torso"
+    damping, friction = joint_dynamics(spec)
     for joint in JOINT_ORDER:
         child = f"{side}_{_CHILD[joint]}"
         if joint == "hip_yaw":
@@ -123,7 +124,9 @@ def _leg(spec: RobotSpec, side: str, sign: float) -> list[str]:
         else:
             origin = (0.0, 0.0, -offsets.get(joint, 0.0))
         turn = _zero_offset(spec, side, joint)
-        out.append(_joint(spec, f"{side}_{joint}", joint, parent, child, origin, turn))
+        i = JOINT_ORDER.index(joint) + (0 if side == "l" else len(JOINT_ORDER))
+        dyn = dynamics_element(damping[i], friction[i])
+        out.append(_joint(spec, f"{side}_{joint}", joint, parent, child, origin, turn, dyn))
         out.append(f'  <link name="{child}">\n')
         if _CHILD[joint] == "foot":
             out.append(_inertial(masses.foot, sole_xyz, sole_size))
@@ -154,9 +157,11 @@ def _joint(
     child: str,
     origin: tuple[float, float, float],
     turn: float = 0.0,
+    dynamics: str = '<dynamics damping="0" friction="0"/>',
 ) -> str:
     """A revolute joint element: origin [m] in the parent link, its frame turned by ``turn`` [rad]
-    about the joint's axis (an encoder zero offset), axis, limits (spec.joints)."""
+    about the joint's axis (an encoder zero offset), axis, limits (spec.joints) and its
+    ``<dynamics>`` element (:func:`dynamics_element`)."""
     lim = spec.joints.of(joint)
     rpy = "0 0 0" if turn == 0.0 else " ".join(_f(turn * float(a)) for a in _AXES[joint].split())
     return (
@@ -166,8 +171,18 @@ def _joint(
         f'<axis xyz="{_AXES[joint]}"/>'
         f'<limit lower="{_f(lim.lower)}" upper="{_f(lim.upper)}" '
         f'effort="{_f(lim.torque)}" velocity="{_f(lim.velocity)}"/>'
-        '<dynamics damping="0" friction="0"/></joint>\n'
+        f"{dynamics}</joint>\n"
     )
+
+
+def dynamics_element(damping: float, friction: float) -> str:
+    """A joint's ``<dynamics>`` element: its damping [N*m*s/rad] and Coulomb friction [N*m]
+    (both engines read them from the URDF: PyBullet's ``jointDamping``/``jointFriction``, MuJoCo's
+    ``damping``/``frictionloss``); none of either is written ``0``, the text of a URDF without
+    them, to the byte."""
+    d = "0" if damping == 0.0 else _f(damping)
+    f = "0" if friction == 0.0 else _f(friction)
+    return f'<dynamics damping="{d}" friction="{f}"/>'
 
 
 def write_urdf(spec: RobotSpec, path: str | Path) -> Path:

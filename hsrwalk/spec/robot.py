@@ -26,13 +26,46 @@ JOINT_ORDER: tuple[JointName, ...] = (
 )
 
 
+#: The nominal joint damping and friction of a joint type (the spec's default: none; see
+#: :class:`JointLimit`).
+NO_JOINT_DYNAMICS = 0.0
+
+
 class JointLimit(SpecModel):
-    """Limits of one joint type (applied to the left and the right leg alike)."""
+    """Limits of one joint type (applied to the left and the right leg alike), and its passive
+    dynamics: a viscous damping (torque ``-damping * qdot``) and a Coulomb friction (a torque of
+    at most ``friction`` against the motion).
+
+    [Reconstructed: the paper gives neither.] Both default to 0, the model every walk has been
+    simulated with (the generated URDF's ``<dynamics damping="0" friction="0"/>``): a default
+    above 0 would change every walk. For scale, the MuJoCo Menagerie's Robotis OP3 (Dynamixel
+    XM430 servos, a small humanoid's legs) has ``damping="1.084"`` N m s/rad (motor back-EMF and
+    gear train at the servo's shaft), ``frictionloss="0.03"`` N m and ``armature="0.045"``
+    kg m^2: a reconstruction that sets them may start there. A model replicate's ``joint_damping``
+    and ``joint_friction`` factors multiply these nominal values: with the default 0 they draw a
+    factor of nothing (recorded in the draws table, no effect on the walk).
+    """
 
     lower: float = field("Lower position limit", "rad")
     upper: float = field("Upper position limit", "rad")
     velocity: float = field("Velocity limit", "rad/s", gt=0)
     torque: float = field("Torque limit of the motor and harmonic drive", "N*m", gt=0)
+    damping: float = field(
+        "Viscous joint damping (torque -damping * joint speed); 0: none",
+        "N*m*s/rad",
+        default=NO_JOINT_DYNAMICS,
+        ge=0,
+        le=100,
+        exclude_if=lambda v: v == 0.0,  # dumps (and cache keys) as they were without it
+    )
+    friction: float = field(
+        "Coulomb joint friction (a torque of at most this against the joint's motion); 0: none",
+        "N*m",
+        default=NO_JOINT_DYNAMICS,
+        ge=0,
+        le=100,
+        exclude_if=lambda v: v == 0.0,
+    )
 
     @model_validator(mode="after")
     def _ordered(self) -> JointLimit:
@@ -135,6 +168,26 @@ class NominalPosture(SpecModel):
     )
 
 
+def check_scales(scales: tuple[float, ...], name: str, n: int = 12) -> None:
+    """A per-joint (or per-link) factor tuple holds 0 or ``n`` factors, each in (0, 2]."""
+    if len(scales) not in (0, n):
+        raise ValueError(f"{name} must hold 0 or {n} factors, got {len(scales)}")
+    bad = [x for x in scales if not 0.0 < x <= 2.0]
+    if bad:
+        raise ValueError(f"{name} must lie in (0, 2], got {bad[0]}")
+
+
+def joint_dynamics(spec: RobotSpec) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """Each joint's (damping [N*m*s/rad], friction [N*m]) of the simulated robot, URDF joint order:
+    its type's nominal (``spec.joints``) times the joint's factor."""
+    nominal = [spec.joints.of(j) for _ in "lr" for j in JOINT_ORDER]
+    ds = spec.joint_damping_scale or (1.0,) * 12
+    fs = spec.joint_friction_scale or (1.0,) * 12
+    damping = tuple(lim.damping * s for lim, s in zip(nominal, ds, strict=True))
+    friction = tuple(lim.friction * s for lim, s in zip(nominal, fs, strict=True))
+    return damping, friction
+
+
 class RobotSpec(SpecModel):
     """A small humanoid with 12 revolute leg joints and a lumped upper body."""
 
@@ -164,6 +217,20 @@ class RobotSpec(SpecModel):
         default=(),
         exclude_if=lambda v: len(v) == 0,  # dumps (and cache keys) as they were without it
     )
+    joint_damping_scale: tuple[float, ...] = field(
+        "Factors of each joint's damping (joints' damping) in the simulated robot, URDF joint "
+        "order (a model replicate's draw); empty: 1",
+        "1",
+        default=(),
+        exclude_if=lambda v: len(v) == 0,
+    )
+    joint_friction_scale: tuple[float, ...] = field(
+        "Factors of each joint's friction (joints' friction) in the simulated robot, URDF joint "
+        "order (a model replicate's draw); empty: 1",
+        "1",
+        default=(),
+        exclude_if=lambda v: len(v) == 0,
+    )
 
     @model_validator(mode="after")
     def _derived_positive(self) -> RobotSpec:
@@ -171,6 +238,8 @@ class RobotSpec(SpecModel):
             raise ValueError(
                 f"joint_zero_offsets must hold 0 or 12 offsets, got {len(self.joint_zero_offsets)}"
             )
+        check_scales(self.joint_damping_scale, "joint_damping_scale")
+        check_scales(self.joint_friction_scale, "joint_friction_scale")
         if any(abs(x) > 0.1 for x in self.joint_zero_offsets):
             raise ValueError(
                 f"joint_zero_offsets must lie within +-0.1 rad, got {self.joint_zero_offsets}"

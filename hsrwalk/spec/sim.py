@@ -85,6 +85,15 @@ class FsrSpec(SpecModel):
     by the walk's seed and replicate), is clipped at 0 (an FSR reads no pull) and is rounded to
     ``resolution``. The sole's force, CoP and the total ZMP are then computed from those readings,
     so the feedback and f read them as the robot would. All defaults: ideal sensors.
+
+    ``gain_error`` is a calibration error of each sole's FSRs: every corner force of the left
+    (right) sole reads ``(1 + gain_error[0])`` (``[1]``) times the true force, before the lag,
+    noise and ADC. It is one gain per foot, not per sensor and not one for both: each sole's
+    four FSRs are calibrated together against a known load on that foot, so its error is the
+    foot's; a per-foot error also moves the sensed ZMP towards the foot that over-reads, as a
+    mis-calibrated foot does. A uniform gain on a sole leaves its CoP where it was. The
+    controller is not told: its weight tare m g is not scaled. (0, 0): exact; it is a factor of
+    the readings, so it keeps the compiled walk loop (not part of :attr:`ideal`).
     """
 
     bandwidth: float | None = field(
@@ -94,6 +103,25 @@ class FsrSpec(SpecModel):
     resolution: float = field(
         "ADC quantisation step of each reading; 0 for none", "N", default=0.0, ge=0
     )
+    gain_error: tuple[float, float] = field(
+        "Relative gain error of the left and of the right sole's FSRs: each reads (1 + this) times "
+        "the true force (a model replicate's draw); (0, 0): exact",
+        "1",
+        default=(0.0, 0.0),
+        exclude_if=lambda v: not any(v),  # dumps (and cache keys) as they were without it
+    )
+
+    @model_validator(mode="after")
+    def _gain_bounded(self) -> FsrSpec:
+        for g in self.gain_error:
+            if not -0.5 < g < 0.5:
+                raise ValueError(f"gain_error must lie within +-0.5, got {self.gain_error}")
+        return self
+
+    @property
+    def gains(self) -> tuple[float, float]:
+        """The left and right soles' FSR gains, 1 + ``gain_error`` [1]."""
+        return 1.0 + self.gain_error[0], 1.0 + self.gain_error[1]
 
     @property
     def ideal(self) -> bool:

@@ -85,7 +85,7 @@ MIN_IMPEDANCE, MAX_IMPEDANCE = 1e-4, 0.9999
 #: Features this model does not use, off (the same physics, bit for bit, in less time): constraint
 #: islands (one robot: a single island, solved alike), the midphase (a conservative filter of the
 #: collision pairs: the same contacts), actuators, springs, dampers and the Euler integrator's
-#: implicit damping (the model has none), and control clamping.
+#: implicit damping (on when a joint has damping: :func:`unused`), and control clamping.
 UNUSED = [
     mujoco.mjtDisableBit.mjDSBL_ISLAND,
     mujoco.mjtDisableBit.mjDSBL_MIDPHASE,
@@ -96,7 +96,17 @@ UNUSED = [
     mujoco.mjtDisableBit.mjDSBL_CLAMPCTRL,
 ]
 
+#: What a model with joint damping uses of :data:`UNUSED`: the dampers and the Euler integrator's
+#: implicit damping (MuJoCo's default, stable at any damping).
+DAMPING = (mujoco.mjtDisableBit.mjDSBL_DAMPER, mujoco.mjtDisableBit.mjDSBL_EULERDAMP)
+
 IntArray = NDArray[np.int64]
+
+
+def unused(damped: bool) -> list[mujoco.mjtDisableBit]:
+    """The features turned off: :data:`UNUSED`, but those of :data:`DAMPING` when ``damped`` (a
+    joint has damping)."""
+    return [f for f in UNUSED if not (damped and f in DAMPING)]
 
 
 @dataclass(frozen=True)
@@ -148,7 +158,7 @@ def build_model(
             f"{sim.contact.restitution}"
         )
     spec = mujoco.MjSpec.from_string(generate_urdf(robot) if urdf is None else urdf)
-    _options(spec, sim)
+    _options(spec, sim, any(bool(np.any(np.asarray(j.damping) > 0.0)) for j in spec.joints))
     if free:
         spec.body("torso").add_freejoint()
     _add_floor(spec, sim, terrain)
@@ -169,8 +179,9 @@ def build_model(
     )
 
 
-def _options(spec: mujoco.MjSpec, sim: SimSpec) -> None:
-    """Compiler (inertias from the URDF only) and physics options."""
+def _options(spec: mujoco.MjSpec, sim: SimSpec, damped: bool = False) -> None:
+    """Compiler (inertias from the URDF only) and physics options (``damped``: a joint has
+    damping, see :func:`unused`)."""
     c = spec.compiler
     c.fusestatic = False
     c.balanceinertia = False
@@ -186,7 +197,7 @@ def _options(spec: mujoco.MjSpec, sim: SimSpec) -> None:
     o.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     o.impratio = IMPRATIO
     o.iterations = sim.solver_iterations
-    for flag in UNUSED:
+    for flag in unused(damped):
         o.disableflags |= flag
 
 

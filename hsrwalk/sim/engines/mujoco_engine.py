@@ -24,12 +24,18 @@ walk stays mostly below half the limits).
 physics (:class:`~hsrwalk.sim.engines.mjnative.NativeStep`) and sensing (:class:`SenseArgs`) as arrays
 and addresses, and :meth:`MujocoEngine.advance_clock` to account for the samples it stepped.
 
+Joint damping and friction: the URDF's ``<dynamics damping friction>`` become each joint's
+``dof_damping`` and ``dof_frictionloss`` (MuJoCo's URDF import); the damper and the Euler
+integrator's implicit damping are on only when some joint has damping (:func:`~hsrwalk.sim.engines.mjcf.unused`),
+so a model without stays as it was, bit for bit.
+
 FSRs: each pad's FSR is a touch sensor on a site around the pad, the normal force of the pad's
 contact (``mj_contactForce`` along the contact frame's normal, which for an elliptic cone is the
 normal row's ``efc_force``; a test holds the two equal), at the point of the floor (z = 0) below the
 pad sphere's centre (PyBullet reports the point on the plane). The eight rows and the two foot link
 frames go through :meth:`~hsrwalk.sim.engines.engine.Engine.sole_sensing`, the same bilinear four-FSR split,
-CoP, ZMP and FSR model as PyBullet's (with ideal FSRs its kernel runs inside the one compiled call
+CoP, ZMP and FSR model as PyBullet's, each pad's force first multiplied by its sole's FSR gain
+(``sim.fsr.gain_error``; in :func:`read_state`, so the compiled walk loop senses it too) (with ideal FSRs its kernel runs inside the one compiled call
 that gathers what a sample senses from ``mjData``). The contacts and the foot frames are those at the start of the
 last physics step (the ones its forces were solved at); the torso and the joints are read after it.
 
@@ -119,6 +125,8 @@ class SenseArgs(NamedTuple):
         soles: Out, unless ``foot`` is empty: :func:`~hsrwalk.sim.engines.sensors.soles_kernel`'s
             outputs (2, 8) of the ideal FSRs.
         zmp: Out, the same: the total ZMP (3,) [m].
+        gain: The left and right soles' FSR gains (``sim.fsr.gains``), which every pad's force
+            is multiplied by (1: exact, the product the force itself) [1].
     """
 
     qpos: Vec
@@ -141,6 +149,7 @@ class SenseArgs(NamedTuple):
     foot: Vec
     soles: Vec
     zmp: Vec
+    gain: Vec
 
 
 class MujocoSnapshot(NamedTuple):
@@ -210,7 +219,7 @@ def read_state(s) -> tuple[float, float, bool]:
     pads, rows, frames, free = s.pads, s.rows, s.frames, s.free
     for i in range(8):
         rows[i, 0], rows[i, 1] = s.geom_xpos[pads[i], 0], s.geom_xpos[pads[i], 1]
-        rows[i, 3] = s.sensordata[i]
+        rows[i, 3] = s.sensordata[i] * s.gain[i // 4]
     for k in range(2):
         frames[k, 0:3] = s.xpos[s.feet[k]]
         for j in range(4):
@@ -278,6 +287,7 @@ class MujocoEngine(Engine):
             if self.fsr is None
             else np.empty(0)
         )
+        self._gain = np.array(sim.fsr.gains)  # each sole's FSR gain, on its pads' forces
         self._limited: tuple[float, Vec] | None = None  # (time, servo torques) of a limited step
         self._pushed = False  # whether xfrc_applied holds a push
         if not free:
@@ -462,7 +472,8 @@ class MujocoEngine(Engine):
             self.physics_step(m, d)
         limited_torques(sign, np.array(d.efc_force[: int(np.sum(sign == 0))]), lim, self._torque)
         self._limited = (d.time + sv.h, self._torque.copy())  # the time once integrated
-        # the Euler integration uses qacc alone (no joint damping): the servos can be restored now
+        # the Euler integration uses qacc (or, with joint damping, qfrc_smooth + qfrc_constraint)
+        # of the forward dynamics just solved: the servos can be restored now
         d.eq_active[:] = True
         d.qfrc_applied[:] = 0.0
 
@@ -479,7 +490,7 @@ class MujocoEngine(Engine):
         return SenseArgs(
             d.qpos, d.qvel, d.xpos, d.xquat, d.geom_xpos, d.sensordata, mj.pads, self._feet,
             mj.qpos, mj.dof, mj.torso, mj.free, self._rows, self._frames, np.empty(len(mj.qpos)),
-            np.empty(3), np.empty(4), self._foot, soles, zmp,
+            np.empty(3), np.empty(4), self._foot, soles, zmp, self._gain,
         )  # fmt: skip
 
     def sense(self) -> Sensing:

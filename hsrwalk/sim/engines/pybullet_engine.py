@@ -3,6 +3,17 @@
 One :class:`PybulletEngine` owns one PyBullet client (DIRECT by default), so that worlds in different
 processes or threads never share state. Joint targets given once per control sample are interpolated linearly on
 every physics step: a target that jumps once per 5 ms makes GRF spikes that swamp the paper's metric.
+
+Joint damping and friction come from the URDF's ``<dynamics>`` (``getJointInfo``'s
+``jointDamping`` and ``jointFriction``). Bullet applies the damping itself (``-damping * qdot``
+on every step, explicit); it reads the friction but does not apply it, and each joint's one motor
+is its position servo, so a joint with friction gets its Coulomb torque on every physics step as
+a joint torque (``TORQUE_CONTROL``, which adds to the servo's motor):
+``-friction * clip(qdot / FRICTION_SPEED, -1, 1)``, the sign law smoothed over
+:data:`FRICTION_SPEED` (an explicit law cannot stick; MuJoCo's ``frictionloss`` is a constraint,
+so the two engines' friction differs at rest). A joint without friction costs nothing.
+Each sole's contact forces are multiplied by its FSR gain (``sim.fsr.gain_error``) before the
+FSR readings are computed from them.
 """
 
 from __future__ import annotations
@@ -48,6 +59,9 @@ TERRAIN_BREAKING_THRESHOLD = 0.001
 #: (one per process, not per client), so every engine sets its own: left at a terrain walk's, it
 #: would change the flat walks that follow in the same process.
 DEFAULT_BREAKING_THRESHOLD = 0.02
+#: Joint speed [rad/s] below which the Coulomb joint friction of PyBullet is proportional to it
+#: (the explicit law's smoothing of the sign; MuJoCo's friction rows need none).
+FRICTION_SPEED = 0.01
 
 
 class PybulletSnapshot(NamedTuple):
@@ -123,6 +137,12 @@ class PybulletEngine(Engine):
         self._turn = None if turn == (0.0, 0.0, 0.0, 1.0) else c.invertTransform((0, 0, 0), turn)[1]
         self._upright = [0.0, 0.0, 0.0, 1.0] if self._turn is None else list(turn)
         self.feet = {side: names[f"{prefix(side)}_ankle_roll"] for side in SIDES}
+        #: Each joint's Coulomb friction as Bullet read it from the URDF [N*m] (empty: none).
+        self.friction = [float(c.getJointInfo(self.body, j)[7]) for j in self.joints]
+        if not any(self.friction):
+            self.friction = []
+        #: Each sole's FSR gain (None: both exact).
+        self._gains = None if not any(sim.fsr.gain_error) else sim.fsr.gains
         self.torques = [robot.joints.of(j).torque for _ in SIDES for j in JOINT_ORDER]
         #: Advances the physics one step (given ``physicsClientId``); a benchmark may wrap it to time it.
         self.physics_step = pybullet.stepSimulation
@@ -285,10 +305,24 @@ class PybulletEngine(Engine):
                 )
             if self._push is not None:
                 self._apply_push()
+            if self.friction:
+                self._apply_friction()
             step(physicsClientId=cid)
         self._push = None
         self._target = end
         self.time += n * self.sim.time_step
+
+    def _apply_friction(self) -> None:
+        """Each joint's Coulomb friction torque for the next physics step (see the module)."""
+        states = pybullet.getJointStates(self.body, self.joints, physicsClientId=self.cid)
+        w = FRICTION_SPEED
+        torques = [
+            -f * max(-1.0, min(1.0, st[1] / w)) for f, st in zip(self.friction, states, strict=True)
+        ]
+        pybullet.setJointMotorControlArray(
+            self.body, self.joints, pybullet.TORQUE_CONTROL, forces=torques,
+            physicsClientId=self.cid,
+        )  # fmt: skip
 
     def _soles(self) -> tuple[FootReading, FootReading, Vec]:
         body, cid = self.body, self.cid
@@ -306,6 +340,10 @@ class PybulletEngine(Engine):
         ):
             frames += state[4]
             frames += state[5]
+        if self._gains is not None:  # each sole's FSR gain on its contact forces
+            for link, gain in zip((left, right), self._gains, strict=True):
+                row = rows[link]
+                row[3::4] = [gain * f for f in row[3::4]]
         return self.sole_sensing(rows[left], rows[right], frames)
 
     def sense(self) -> Sensing:
