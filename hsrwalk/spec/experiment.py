@@ -11,7 +11,7 @@ from hsrwalk.spec.base import SpecModel, check_order, field, load_spec
 from hsrwalk.spec.cpg import CpgParams
 from hsrwalk.spec.disturbance import DisturbanceSpec, check_disturbances
 from hsrwalk.spec.gait import GaitSpec
-from hsrwalk.spec.imported import ROBOT_PATHS, AnyRobotSpec, ImportedRobotSpec, check_replicable
+from hsrwalk.spec.imported import ROBOT_PATHS, AnyRobotSpec, ImportedRobotSpec
 from hsrwalk.spec.replicate import ReplicateSpec
 from hsrwalk.spec.robustness import RobustnessSpec
 from hsrwalk.spec.sim import SimSpec
@@ -166,7 +166,6 @@ class ExperimentSpec(SpecModel):
         if len(set(self.conditions)) != len(self.conditions):
             raise ValueError(f"conditions must be unique, got {list(self.conditions)}")
         check_disturbances(self.disturbances, self.robot, self.sim, self.gait)
-        check_replicable(self.robot, self.replicates.kind)
         self._imported_perturbations()
         self._robustness_anchors()
         return self

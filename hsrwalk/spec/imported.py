@@ -19,7 +19,7 @@ from typing import Annotated, Any, Literal
 from pydantic import Discriminator, Tag, field_validator, model_validator
 
 from hsrwalk.spec.base import SpecModel, field, load_yaml, validate
-from hsrwalk.spec.robot import RobotSpec
+from hsrwalk.spec.robot import RobotSpec, check_scales
 
 #: The pydantic error type of an unknown ``kind`` (:func:`~hsrwalk.spec.base.format_validation_error`
 #: names the key and its value).
@@ -157,6 +157,46 @@ class ImportedRobotSpec(SpecModel):
         "m",
         default=(0.0, 0.0),
     )
+    link_mass_scale: tuple[float, ...] = field(
+        "Factors of the 13 simulated bodies' masses and inertias (the base with everything locked "
+        "to it, then the left leg's six links from the hip down, then the right's; a model "
+        "replicate's draw); empty: 1",
+        "1",
+        default=(),
+        exclude_if=lambda v: len(v) == 0,  # dumps (and cache keys) as they were without it
+    )
+    joint_damping_scale: tuple[float, ...] = field(
+        "Factors of each leg joint's damping as the file gives it (left leg from the hip down, then "
+        "the right); empty: 1",
+        "1",
+        default=(),
+        exclude_if=lambda v: len(v) == 0,
+    )
+    joint_friction_scale: tuple[float, ...] = field(
+        "Factors of each leg joint's friction as the file gives it (the same order); empty: 1",
+        "1",
+        default=(),
+        exclude_if=lambda v: len(v) == 0,
+    )
+    joint_zero_offsets: tuple[float, ...] = field(
+        "Encoder zero offsets of the simulated robot's leg joints (the same order): each joint's "
+        "zero turned about its axis by this; empty: none",
+        "rad",
+        default=(),
+        exclude_if=lambda v: len(v) == 0,
+    )
+
+    @model_validator(mode="after")
+    def _drawn_sizes(self) -> ImportedRobotSpec:
+        check_scales(self.link_mass_scale, "link_mass_scale", 13)
+        check_scales(self.joint_damping_scale, "joint_damping_scale")
+        check_scales(self.joint_friction_scale, "joint_friction_scale")
+        offsets = self.joint_zero_offsets
+        if len(offsets) not in (0, 12) or any(abs(x) > 0.1 for x in offsets):
+            raise ValueError(
+                f"joint_zero_offsets must hold 0 or 12 offsets within +-0.1 rad, got {offsets}"
+            )
+        return self
 
     @property
     def is_mjcf(self) -> bool:
@@ -218,16 +258,6 @@ AnyRobotSpec = Annotated[
 
 #: The resolver of a spec file's ``robot`` key (:func:`hsrwalk.spec.base.load_spec`).
 ROBOT_PATHS = {"robot": resolved_data}
-
-
-def check_replicable(robot: RobotSpec | ImportedRobotSpec, replicate_kind: str) -> None:
-    """Refuse model replicates of an imported robot (a ``ValueError`` naming the field): they draw
-    a parametric robot's link masses, which an imported robot's file owns."""
-    if isinstance(robot, ImportedRobotSpec) and replicate_kind == "model":
-        raise ValueError(
-            "replicates.kind: model replicates draw a parametric robot's link masses, not an "
-            "imported robot's (use seeded or ladder), got 'model'"
-        )
 
 
 class _Robot(SpecModel):

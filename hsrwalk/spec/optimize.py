@@ -11,7 +11,7 @@ from hsrwalk.spec.base import SpecModel, check_order, field, load_spec
 from hsrwalk.spec.cpg import CpgParams
 from hsrwalk.spec.disturbance import DisturbanceSpec, check_disturbances
 from hsrwalk.spec.gait import GaitSpec
-from hsrwalk.spec.imported import ROBOT_PATHS, AnyRobotSpec, check_replicable
+from hsrwalk.spec.imported import ROBOT_PATHS, AnyRobotSpec
 from hsrwalk.spec.replicate import ReplicateSpec
 from hsrwalk.spec.sim import SimSpec
 
@@ -186,7 +186,6 @@ class OptimizeSpec(SpecModel):
     @model_validator(mode="after")
     def _disturbed(self) -> OptimizeSpec:
         check_disturbances(self.disturbances, self.robot, self.sim, self.gait)
-        check_replicable(self.robot, self.replicates.kind)
         return self
 
 

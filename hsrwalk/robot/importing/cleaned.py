@@ -4,7 +4,9 @@ From the reduced pinocchio model (:func:`hsrwalk.robot.importing.imported.import
 ``torso`` (the base link, with the inertia of every locked body fused into it), six links per leg
 named as :func:`hsrwalk.robot.urdf.joint_names` names their joints (``l_hip_yaw`` ... ``r_ankle_roll``,
 left leg first, by position in the chain whatever the axes), each with its pinocchio inertia, the
-joint placements, unit axes and limits of the file; a box collision on each foot (the spec's sole
+joint placements, unit axes, limits and ``<dynamics>`` (damping, friction; written only where the
+file gives them, times the spec's factors) of the file; a joint's encoder zero offset
+(``joint_zero_offsets``) turns its placement about its axis; a box collision on each foot (the spec's sole
 rectangle, its bottom face on the sole frame) and one on the torso (the box of the torso's inertia
 at its COM); no meshes, no visuals. A torque or velocity limit the file does not give is written 0.
 
@@ -153,13 +155,17 @@ def _leg(robot: ImportedRobot, side: Side) -> list[str]:
             place = robot.base.actInv(place)
         child = f"{p}_{CHILD[role]}"
         iv = model.joints[j].idx_v
+        i = k + (0 if side == SIDES[0] else len(JOINT_ORDER))
+        if robot.spec.joint_zero_offsets and robot.spec.joint_zero_offsets[i] != 0.0:
+            turn = pin.exp3(np.asarray(chain.axis[k]) * robot.spec.joint_zero_offsets[i])
+            place = pin.SE3(place.rotation @ turn, place.translation)
         out.append(
             f'  <joint name="{p}_{role}" type="revolute"><parent link="{parent}"/>'
             f'<child link="{child}"/><origin xyz="{_v(place.translation)}" '
             f'rpy="{_v(pin.rpy.matrixToRpy(place.rotation))}"/><axis xyz="{_v(chain.axis[k])}"/>'
             f'<limit lower="{_n(chain.lower[k])}" upper="{_n(chain.upper[k])}" '
             f'effort="{_given(model.effortLimit[iv])}" '
-            f'velocity="{_given(model.velocityLimit[iv])}"/></joint>\n'
+            f'velocity="{_given(model.velocityLimit[iv])}"/>{_dynamics(robot, iv, i)}</joint>\n'
         )
         out.append(f'  <link name="{child}">\n')
         out.append(_inertial(model.inertias[j]))
@@ -168,6 +174,18 @@ def _leg(robot: ImportedRobot, side: Side) -> list[str]:
         out.append("  </link>\n")
         parent = child
     return out
+
+
+def _dynamics(robot: ImportedRobot, iv: int, i: int) -> str:
+    """Leg joint ``i``'s ``<dynamics>`` element: the file's damping and friction (velocity index
+    ``iv`` of the reduced model) times the spec's factors; none when the file gives neither (the
+    text of a cleaned URDF before joint dynamics were kept, to the byte)."""
+    spec, model = robot.spec, robot.reduced
+    damping = float(model.damping[iv]) * (spec.joint_damping_scale or (1.0,) * 12)[i]
+    friction = float(model.friction[iv]) * (spec.joint_friction_scale or (1.0,) * 12)[i]
+    if damping == 0.0 and friction == 0.0:
+        return ""
+    return f'<dynamics damping="{_n(damping)}" friction="{_n(friction)}"/>'
 
 
 def _sole_box(robot: ImportedRobot, side: Side) -> str:

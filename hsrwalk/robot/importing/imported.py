@@ -107,6 +107,7 @@ def import_robot(spec: ImportedRobotSpec) -> ImportedRobot:
     locked = [j for j in range(2, full.njoints) if full.names[j] not in legs]
     reduced = pin.buildReducedModel(full, locked, q_full)
     _shift_base_com(reduced, base, spec.base_com_offset)
+    _scale_masses(reduced, joints, spec.link_mass_scale)
     check_bodies(reduced)
     chains = {side: _chain(reduced, side, joints[side], soles[side], spec) for side in SIDES}
     q_stand = np.array(
@@ -158,6 +159,20 @@ def _shift_base_com(reduced: pin.Model, base: pin.SE3, offset: tuple[float, floa
     body = reduced.inertias[1]
     lever = body.lever + base.rotation @ np.array([offset[0], offset[1], 0.0])
     reduced.inertias[1] = pin.Inertia(body.mass, lever, body.inertia)
+
+
+def _scale_masses(
+    reduced: pin.Model, joints: dict[Side, tuple[str, ...]], scale: tuple[float, ...]
+) -> None:
+    """Multiply the mass and the rotational inertia of the base body and of each leg link by its
+    factor of ``scale`` (a model replicate's draw: the base, then the left leg's links from the hip
+    down, then the right's; empty: none), each link keeping its COM and its inertia's shape."""
+    if not scale:
+        return
+    bodies = [1, *(reduced.getJointId(n) for side in SIDES for n in joints[side])]
+    for j, s in zip(bodies, scale, strict=True):
+        body = reduced.inertias[j]
+        reduced.inertias[j] = pin.Inertia(body.mass * s, body.lever, body.inertia * s)
 
 
 def _leg(spec: ImportedRobotSpec, side: Side) -> ImportedLeg:
