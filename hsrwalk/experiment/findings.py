@@ -185,12 +185,13 @@ def max_step_bounds(table: pd.DataFrame) -> pd.DataFrame:
 
 #: The drawn factors a finding's spread is regressed on (columns of the draws table, see
 #: :func:`hsrwalk.experiment.replicates.draws_table`; the 13 link masses enter as their total
-#: change and their left-right difference, since 16 replicates cannot resolve 13 factors).
+#: change and their left-right difference, since 16 replicates cannot resolve 13 factors; the 12
+#: joints' damping and friction factors as their means, the two soles' FSR gains as theirs).
 FACTORS = (
     "com_dx_m", "com_dy_m", "mass_total_kg", "mass_left_minus_right_kg", "pad_stiffness",
     "pad_damping", "servo_gain", "friction", "fsr_noise_N", "thigh_length_dm", "shank_length_dm",
     "hip_spacing_dm", "ankle_height_dm", "foot_length_dm", "foot_width_dm",
-    "joint_offset_rms_rad",
+    "joint_offset_rms_rad", "joint_damping_mean", "joint_friction_mean", "fsr_gain_mean",
 )  # fmt: skip
 SENSITIVITY_COLUMNS = (
     "finding", "protocol", "factor", "r", "share", "p", "exploratory", "ratio_sd", "n",

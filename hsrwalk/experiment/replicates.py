@@ -8,6 +8,7 @@ counts see nothing but another spec.
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import numpy as np
@@ -50,6 +51,9 @@ class ModelDraw(NamedTuple):
         geometry: Changes of :data:`GEOMETRY` (thigh, shank, hip spacing, ankle height, sole
             length and width) [m].
         joint_offsets: The 12 joints' encoder zero offsets, URDF order [rad].
+        joint_damping: Factors of the 12 joints' damping, URDF order [1] (empty: 1).
+        joint_friction: Factors of the 12 joints' Coulomb friction, URDF order [1] (empty: 1).
+        fsr_gain: The left and right soles' FSR gain errors [1].
     """
 
     mass_scale: tuple[float, ...]
@@ -60,6 +64,13 @@ class ModelDraw(NamedTuple):
     fsr_noise: float
     geometry: tuple[float, ...] = (0.0,) * 6
     joint_offsets: tuple[float, ...] = ()
+    joint_damping: tuple[float, ...] = ()
+    joint_friction: tuple[float, ...] = ()
+    fsr_gain: tuple[float, float] = (0.0, 0.0)
+
+
+#: FSR gains drawn per replicate (one per sole).
+N_FSR_GAINS = 2
 
 
 class Replicate(NamedTuple):
@@ -100,9 +111,14 @@ def model_replicate(spec: ReplicateSpec, i: int) -> Replicate:
     """Model replicate ``i >= 1`` of ``spec``: every factor drawn, seeded by (seed, i)."""
     m = spec.spread
     first = 7 + len(MASS_LINKS)  # the factors drawn before the geometry existed come first
-    t = unit_draws(m, np.random.default_rng([spec.seed, i]), first + len(GEOMETRY) + N_JOINTS)
+    zeros = first + len(GEOMETRY)  # then the geometry, then the zero offsets
+    dyn = zeros + N_JOINTS  # then (added last) the joints' damping and friction, the FSR gains
+    n = dyn + 2 * N_JOINTS + N_FSR_GAINS
+    t = unit_draws(m, np.random.default_rng([spec.seed, i]), n)
     dx, dy, k, c, kp, mu, noise = (float(v) for v in t[:7])
     geo = t[first : first + len(GEOMETRY)]
+    damping, friction = t[dyn : dyn + N_JOINTS], t[dyn + N_JOINTS : dyn + 2 * N_JOINTS]
+    gl, gr = (float(m.fsr_gain * v) for v in t[dyn + 2 * N_JOINTS :])
     draw = ModelDraw(
         mass_scale=tuple(float(1.0 + m.link_mass * v) for v in t[7:first]),
         pad_stiffness=1.0 + m.pad_stiffness * k,
@@ -111,7 +127,10 @@ def model_replicate(spec: ReplicateSpec, i: int) -> Replicate:
         friction=1.0 + m.friction * mu,
         fsr_noise=m.fsr_noise * abs(noise),
         geometry=tuple(float(getattr(m, f) * v) for (f, _), v in zip(GEOMETRY, geo, strict=True)),
-        joint_offsets=tuple(float(m.joint_offset * v) for v in t[first + len(GEOMETRY) :]),
+        joint_offsets=tuple(float(m.joint_offset * v) for v in t[zeros:dyn]),
+        joint_damping=tuple(float(1.0 + m.joint_damping * v) for v in damping),
+        joint_friction=tuple(float(1.0 + m.joint_friction * v) for v in friction),
+        fsr_gain=(gl, gr),
     )
     return Replicate(i, m.com_offset * dx, m.com_offset * dy, (), draw, spec.controller_model)
 
@@ -146,11 +165,11 @@ def perturbed(walk: WalkSpec, r: Replicate) -> WalkSpec:
         return walk
     robot = walk.robot
     believed = walk.robot if r.model is not None and r.controller == "nominal" else None
-    if (
-        r.model is not None
-    ):  # a parametric robot's (the spec refuses model draws of an imported one)
-        assert isinstance(robot, RobotSpec)
-        robot = drawn_robot(robot, r.model)
+    if r.model is not None:
+        if isinstance(robot, RobotSpec):
+            robot = drawn_robot(robot, r.model)
+        else:
+            robot = drawn_imported(robot, r.model)
     robot = shifted(robot, r.com_dx, r.com_dy)
     sim = walk.sim if r.model is None else drawn_sim(walk, r.model)
     return walk.model_copy(
@@ -192,10 +211,31 @@ def drawn_robot(robot: RobotSpec, d: ModelDraw) -> RobotSpec:
     mass = float(scaled["torso"]) + left.total() + right.total()
     legs, height = _drawn_lengths(legs, d.geometry), robot.height
     height += (legs.thigh_length + legs.shank_length + legs.ankle_height) - robot.leg_length
-    update = {"legs": legs, "mass": mass, "height": height}
+    update: dict[str, object] = {"legs": legs, "mass": mass, "height": height}
     if any(d.joint_offsets):
         update["joint_zero_offsets"] = d.joint_offsets
-    return robot.model_copy(update=update)
+    return robot.model_copy(update=update | _joint_factors(d))
+
+
+def _joint_factors(d: ModelDraw) -> dict[str, tuple[float, ...]]:
+    """The spec fields of the draw's joint damping and friction factors (none where not drawn)."""
+    out = {}
+    if d.joint_damping:
+        out["joint_damping_scale"] = d.joint_damping
+    if d.joint_friction:
+        out["joint_friction_scale"] = d.joint_friction
+    return out
+
+
+def drawn_imported(robot: ImportedRobotSpec, d: ModelDraw) -> ImportedRobotSpec:
+    """An imported ``robot`` with the draw's factors that apply to it: its 13 bodies' masses
+    (:data:`MASS_LINKS` order: the base, then each leg's links from the hip down), its joints'
+    encoder zero offsets, damping and friction. The geometry of the draw is not applied (see
+    :class:`~hsrwalk.spec.replicate.ModelSpread`)."""
+    update: dict[str, object] = {"link_mass_scale": d.mass_scale}
+    if any(d.joint_offsets):
+        update["joint_zero_offsets"] = d.joint_offsets
+    return robot.model_copy(update=update | _joint_factors(d))
 
 
 def _drawn_lengths(legs: LegSpec, geometry: tuple[float, ...]) -> LegSpec:
@@ -212,8 +252,8 @@ def _drawn_lengths(legs: LegSpec, geometry: tuple[float, ...]) -> LegSpec:
 
 
 def drawn_sim(walk: WalkSpec, d: ModelDraw) -> SimSpec:
-    """The walk's sim with the drawn pad stiffness and damping, servo gain, friction and FSR
-    noise."""
+    """The walk's sim with the drawn pad stiffness and damping, servo gain, friction, FSR noise
+    and FSR gain errors (added to the spec's)."""
     sim = walk.sim
     contact, pad = sim.contact, sim.contact.pad
     pad = pad.model_copy(
@@ -225,7 +265,8 @@ def drawn_sim(walk: WalkSpec, d: ModelDraw) -> SimSpec:
     contact = contact.model_copy(
         update={"pad": pad, "lateral_friction": contact.lateral_friction * d.friction}
     )
-    fsr = sim.fsr.model_copy(update={"noise": sim.fsr.noise + d.fsr_noise})
+    gain = tuple(g + e for g, e in zip(sim.fsr.gain_error, d.fsr_gain, strict=True))
+    fsr = sim.fsr.model_copy(update={"noise": sim.fsr.noise + d.fsr_noise, "gain_error": gain})
     return sim.model_copy(
         update={
             "contact": contact,
@@ -239,31 +280,49 @@ def drawn_sim(walk: WalkSpec, d: ModelDraw) -> SimSpec:
 DRAW_COLUMNS = (
     "replicate", "com_dx_m", "com_dy_m", "mass_total_kg", "mass_left_minus_right_kg",
     "pad_stiffness", "pad_damping", "servo_gain", "friction", "fsr_noise_N",
-    *(f"{name}_dm" for name, _ in GEOMETRY), "joint_offset_rms_rad", "controller",
+    *(f"{name}_dm" for name, _ in GEOMETRY), "joint_offset_rms_rad", "joint_damping_mean",
+    "joint_friction_mean", "fsr_gain_left", "fsr_gain_right", "fsr_gain_mean", "controller",
 )  # fmt: skip
+#: The draw of replicate 0 and of the kinds that draw no model: the nominal.
+NOMINAL_DRAW = ModelDraw((1.0,) * len(MASS_LINKS), 1.0, 1.0, 1.0, 1.0, 0.0)
 
 
-def draws_table(reps: list[Replicate], robot: RobotSpec) -> pd.DataFrame:
+def draws_table(reps: list[Replicate], robot: RobotSpec | ImportedRobotSpec) -> pd.DataFrame:
     """One row per replicate: what it changes (nominal values for replicate 0).
 
     Columns: :data:`DRAW_COLUMNS`, then ``mass_<link>`` (the factor of each link's mass). The
-    total mass change and the left leg's minus the right leg's [kg] are of ``robot``'s links.
+    total mass change and the left leg's minus the right leg's [kg] are of ``robot``'s links
+    (an imported robot's: its equivalent spec's, :func:`~hsrwalk.robot.inputs.robot_spec`). The
+    joints' damping and friction are the means of their 12 factors, the FSR gains the soles'
+    errors and their mean. An imported robot's geometry is not drawn: its ``*_dm`` columns are
+    NaN.
     """
+    imported = isinstance(robot, ImportedRobotSpec)
+    if imported:
+        from hsrwalk.robot.inputs import robot_spec
+
+        robot = robot_spec(robot)
+    assert isinstance(robot, RobotSpec)
     nominal = np.array(link_masses(robot))
     rows = []
     for r in reps:
-        d = r.model or ModelDraw((1.0,) * len(MASS_LINKS), 1.0, 1.0, 1.0, 1.0, 0.0)
+        d = r.model or NOMINAL_DRAW
         delta = nominal * (np.array(d.mass_scale) - 1.0)
         half = len(LEG_LINKS)
+        geometry = [math.nan] * len(GEOMETRY) if imported else d.geometry
         rows.append(
             {"replicate": r.number, "com_dx_m": r.com_dx, "com_dy_m": r.com_dy,
              "mass_total_kg": float(delta.sum()),
              "mass_left_minus_right_kg": float(delta[1:1 + half].sum() - delta[1 + half:].sum()),
              "pad_stiffness": d.pad_stiffness, "pad_damping": d.pad_damping,
              "servo_gain": d.servo_gain, "friction": d.friction, "fsr_noise_N": d.fsr_noise,
-             **{f"{name}_dm": g for (name, _), g in zip(GEOMETRY, d.geometry, strict=True)},
+             **{f"{name}_dm": g for (name, _), g in zip(GEOMETRY, geometry, strict=True)},
              "joint_offset_rms_rad": float(np.sqrt(np.mean(np.square(d.joint_offsets))))
              if d.joint_offsets else 0.0,
+             "joint_damping_mean": float(np.mean(d.joint_damping)) if d.joint_damping else 1.0,
+             "joint_friction_mean": float(np.mean(d.joint_friction)) if d.joint_friction else 1.0,
+             "fsr_gain_left": d.fsr_gain[0], "fsr_gain_right": d.fsr_gain[1],
+             "fsr_gain_mean": (d.fsr_gain[0] + d.fsr_gain[1]) / 2,
              "controller": r.controller if r.model is not None else "same",
              **{f"mass_{k}": s for k, s in zip(MASS_LINKS, d.mass_scale, strict=True)}}
         )  # fmt: skip

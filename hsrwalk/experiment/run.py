@@ -47,7 +47,6 @@ from hsrwalk.experiment.walk import check_slope_of
 from hsrwalk.io import atomic_write, atomic_write_json
 from hsrwalk.optim.evaluators import Evaluator, make_evaluator
 from hsrwalk.progress import SILENT, Progress
-from hsrwalk.robot.inputs import robot_spec
 from hsrwalk.spec.experiment import HEIGHT_MATCHED, ExperimentSpec, MaxStepSpec, Perturbation
 from hsrwalk.spec.robot import RobotSpec
 from hsrwalk.spec.robustness import RobustnessTest
@@ -496,7 +495,7 @@ def write_results(
     atomic_write(out / "findings.csv", lambda tmp: f.to_csv(tmp, index=False))
     bounds = max_step_bounds(table)
     atomic_write(out / "max_step_bounds.csv", lambda tmp: bounds.to_csv(tmp, index=False))
-    draws = draws_table(replicates(spec.replicates), robot_spec(spec.robot))
+    draws = draws_table(replicates(spec.replicates), spec.robot)
     atomic_write(out / "replicates.csv", lambda tmp: draws.to_csv(tmp, index=False))
     if spec.replicates.kind == "model":
         sens = sensitivity(table, draws)

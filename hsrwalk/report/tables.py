@@ -132,7 +132,8 @@ def phase_table(pm: pd.DataFrame) -> Any:
 #: Short names of the drawn factors (:data:`~hsrwalk.experiment.findings.FACTORS`) in tables.
 FACTOR_LABELS = dict(
     zip(FACTORS, ("COM x", "COM y", "mass", "mass L-R", "pad k", "pad c", "servo Kp", "friction",
-                  "FSR noise", "thigh", "shank", "hips", "ankle h", "sole L", "sole W", "zeros"),
+                  "FSR noise", "thigh", "shank", "hips", "ankle h", "sole L", "sole W", "zeros",
+                  "joint c", "joint fric", "FSR gain"),
         strict=True)
 )  # fmt: skip
 

@@ -57,6 +57,29 @@ class ModelSpread(SpecModel):
     half-widths are drawn after the others, so that adding them left the earlier factors' draws
     of every seed as they were.
 
+    Last come each of the 12 joints' damping and its Coulomb friction, within +-30 % each (drawn
+    per joint: a servo's viscous and dry friction vary from unit to unit, with its gear train's
+    wear and lubrication, and with temperature, by tens of per cent; +-30 % is the spread of
+    identified friction of one servo model, not a measured one of HSR-IX's), and the FSR gain
+    error of each sole, within +-5 % (a force-sensing resistor's part-to-part repeatability is
+    about +-6 % and a single part's about +-2 % (Interlink FSR 400 data sheet); a sole calibrated
+    against a known load keeps a few per cent; one gain per foot, see
+    :class:`~hsrwalk.spec.sim.FsrSpec`). The joint factors multiply the nominal damping and
+    friction: the parametric robot's are 0 unless its spec gives them
+    (:class:`~hsrwalk.spec.robot.JointLimit`), so there the factors are drawn and recorded but
+    change nothing; an imported robot's nominal is its file's. The FSR gain reaches the
+    controller's GRF feedback and the scored f alike (both read the sensed force), not the
+    controller's weight tare. These three groups are drawn after all the others, so that adding
+    them left every earlier factor's draws of every seed as they were.
+
+    An imported robot (``kind: imported``) draws the same numbers and applies those that mean
+    the same for it: the base COM offset (of the base and everything locked to it), the 13
+    bodies' masses (the base, then each leg's six links; mass and rotational inertia scaled
+    together), the pads, servo gain, floor friction and FSRs, the joint zero offsets, damping and
+    friction. The thigh, shank, hip spacing, ankle height and sole size are not applied: they are
+    the parametric model's lengths, an imported robot's file owns its geometry (its draws table
+    shows them as not drawn, NaN).
+
     ``distribution: uniform`` (default) draws x uniformly within +- the half-width: a factor known
     only to lie in a range, no value preferred, which is what a reconstruction is. ``normal`` draws
     it from a normal of standard deviation half-width / 2 truncated at +- the half-width (values
@@ -98,6 +121,16 @@ class ModelSpread(SpecModel):
         "Each joint's encoder zero offset (12 drawn): half-width", "rad", default=0.0087266,
         ge=0, le=0.05,
     )  # fmt: skip
+    joint_damping: float = _relative("Each joint's damping (12 drawn)", 0.30)
+    joint_friction: float = _relative("Each joint's Coulomb friction (12 drawn)", 0.30)
+    fsr_gain: float = field(
+        "Each sole's FSR gain error (2 drawn): half-width of the drawn relative error (0.05: "
+        "readings within +-5 % of the force)",
+        "1",
+        default=0.05,
+        ge=0,
+        lt=0.5,
+    )
     fsr_noise: float = field(
         "Largest FSR noise: each replicate's standard deviation per reading is drawn in [0, this] "
         "and added to sim.fsr.noise (0: the FSRs as the spec has them)",
