@@ -308,24 +308,3 @@ def test_simulate_walks_an_imported_robot(tmp_path):
     resolved = load_walk(out / "spec.resolved.yaml")
     assert resolved == load_walk(spec)
     assert resolved.robot.kind == "imported"
-
-
-def test_imported_model_replicates_exit_2(tmp_path):
-    """`run-experiment` on an imported robot with model replicates: exit 2, one line naming
-    replicates.kind, no traceback."""
-    root = Path(__file__).resolve().parents[1]
-    text = (root / "experiments" / "jvrc1.yaml").read_text()
-    text = text.replace("robot: ../data/robots/jvrc1.yaml", f"robot: {root}/data/robots/jvrc1.yaml")
-    text = text.replace("replicates: 8 ", "replicates: {kind: model, n: 2} ")
-    bad = tmp_path / "bad.yaml"
-    bad.write_text(text)
-    proc = subprocess.run(
-        [sys.executable, "-m", "hsrwalk", "run-experiment", str(bad), "--out", str(tmp_path / "o")],
-        capture_output=True,
-        text=True,
-    )
-    assert proc.returncode == 2
-    assert proc.stderr == (
-        "error: replicates.kind: model replicates draw a parametric robot's link masses, not an "
-        "imported robot's (use seeded or ladder), got 'model'\n"
-    )

@@ -62,6 +62,7 @@ CASES = {
     "fall": {"condition": "cpg", "sim.fall.max_tilt": 0.001},
     "blow-up": {"condition": "constant", "sim.fall.max_speed": 0.05},
     "infeasible command": {"condition": "cpg", "gait.zmp_margin": 0.034},
+    "FSR gain errors": {"condition": "cpg-feedback", "sim.fsr.gain_error": [0.04, -0.03]},
 }
 
 
@@ -72,6 +73,22 @@ def test_compiled_walk_is_the_python_loop(case):
     and with the options the loop reads, and walks ended by the singularity, a fall, a blow-up
     and a command the pattern cannot plan."""
     a, b = _both(_spec(**CASES[case]))
+    assert a == b
+
+
+def test_damped_joints_walk_compiled_as_in_python():
+    """A robot with joint damping and friction (MuJoCo's dampers and friction rows on): the
+    compiled walk equals the Python loop's bit for bit."""
+    spec = _spec(condition="cpg-feedback")
+    robot = spec.robot
+    joints = robot.joints.model_copy(
+        update={
+            name: getattr(robot.joints, name).model_copy(update={"damping": 0.05, "friction": 0.02})
+            for name in type(robot.joints).model_fields
+        }
+    )
+    spec = spec.model_copy(update={"robot": robot.model_copy(update={"joints": joints})})
+    a, b = _both(spec)
     assert a == b
 
 

@@ -169,17 +169,13 @@ def test_walk_spec_parametric_robot_keeps_its_key():
     assert walk_key(spec, "walk") == "8390f4ff0fc020f89077"
 
 
-def test_model_replicates_of_an_imported_robot_refused():
-    """Model replicates draw a parametric robot's link masses: an imported robot's experiment with
-    ``replicates.kind: model`` is refused in one line naming the field and the value."""
+def test_model_replicates_of_an_imported_robot_accepted():
+    """An imported robot's experiment takes ``replicates.kind: model`` (its plant drawn: see
+    tests/test_model_factors.py)."""
     from hsrwalk.spec.experiment import load_experiment
 
-    with pytest.raises(SpecError) as info:
-        load_experiment("experiments/jvrc1.yaml", {"replicates": {"kind": "model", "n": 2}})
-    assert str(info.value) == (
-        "replicates.kind: model replicates draw a parametric robot's link masses, not an imported "
-        "robot's (use seeded or ladder), got 'model'"
-    )
+    spec = load_experiment("experiments/jvrc1.yaml", {"replicates": {"kind": "model", "n": 2}})
+    assert spec.replicates.kind == "model"
 
 
 def test_torso_com_perturbation_of_an_imported_robot_refused():
