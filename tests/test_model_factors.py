@@ -167,16 +167,21 @@ def test_drawn_joint_damping_and_friction_reach_the_engine(engine):
 
 
 def test_pybullet_joint_friction_acts():
-    """PyBullet's joint friction is applied (Bullet reads it but does not): a joint whose servo
-    is saturated moves less against it, and an engine without friction applies none."""
+    """PyBullet's joint friction is applied (Bullet reads the URDF's but does not apply it): the
+    engine takes each joint's from the URDF, none without it, and a robot settling into its
+    stance moves otherwise with it than without."""
     from hsrwalk.sim.engines.world import make_world
 
     robot = load_robot(CALIBRATED)
     sim = SimSpec(engine="pybullet")
-    with make_world(robot, sim) as w:
-        assert w.friction == []
-    with make_world(_damped(robot, 0.0, 0.05), sim) as w:
-        assert len(w.friction) == 12 and min(w.friction) > 0
+    q = []
+    for r in (robot, _damped(robot, 0.0, 0.05)):
+        with make_world(r, sim) as w:
+            assert (w.friction == []) == (r is robot) and all(f >= 0 for f in w.friction)
+            for _ in range(40):
+                w.step(w.nominal.q)
+            q.append(w.sense().q)
+    assert np.max(np.abs(q[1] - q[0])) > 1e-9
 
 
 def _standing(engine: str, gain: tuple[float, float], samples: int = 60):
@@ -224,8 +229,6 @@ def test_an_imported_robot_s_model_replicate():
     """An imported robot (JVRC-1) takes model replicates: its drawn plant's bodies in the engine
     are the nominal's times the drawn factors (the base and the 12 leg links), its controller is
     the nominal robot, and its draws table shows the geometry as not drawn (NaN)."""
-    import pybullet
-
     from hsrwalk.robot.inputs import robot_inputs
     from hsrwalk.sim.engines.world import make_world
     from hsrwalk.spec.experiment import load_experiment
@@ -247,9 +250,7 @@ def test_an_imported_robot_s_model_replicate():
             links = [-1, *world.joints]
             masses.append(np.array([c.getDynamicsInfo(world.body, j)[0] for j in links]))
             assert world.controller_spec == robot_inputs(nominal)[0]
-        del c
     np.testing.assert_allclose(masses[1], masses[0] * np.array(r.model.mass_scale), rtol=1e-10)
-    assert pybullet.isNumpyEnabled() in (0, 1)
     t = draws_table(replicates(spec.replicates), nominal)
     assert all(math.isnan(v) for v in t["thigh_length_dm"])
     assert t.loc[1, "mass_torso"] == r.model.mass_scale[0]
