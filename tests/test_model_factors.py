@@ -121,18 +121,25 @@ def test_the_draws_table_s_earlier_columns_are_as_they_were():
 
 def test_nominal_dynamics_of_zero_leave_the_robot_as_it_was():
     """With the parametric robot's nominal damping and friction (0), a replicate's drawn factors
-    leave its URDF (the one source of both engines' joints) byte for byte that of the same robot
-    without them, and replicate 0 is the walk itself."""
+    are left out of its drawn robot (a factor of 0 changes nothing): its URDF, the one source of
+    both engines' joints, is byte for byte what it was, and so, with no FSR gain drawn, are its
+    walks' cache keys (those of the code before these factors); with nominal dynamics the
+    factors go in; replicate 0 is the walk itself."""
+    from hsrwalk.experiment.cache import walk_key
+
     walk = WalkSpec(robot=load_robot(CALIBRATED))
     r = replicate(MODEL, 2)
     drawn = perturbed(walk, r).robot
-    assert drawn.joint_damping_scale == r.model.joint_damping != (1.0,) * 12
-    bare = drawn.model_copy(update={"joint_damping_scale": (), "joint_friction_scale": ()})
-    assert generate_urdf(drawn) == generate_urdf(bare)
+    assert (drawn.joint_damping_scale, drawn.joint_friction_scale) == ((), ())
+    scaled = drawn.model_copy(update={"joint_damping_scale": r.model.joint_damping})
+    assert generate_urdf(scaled) == generate_urdf(drawn)  # 0 times a factor: the same text
+    assert "damping" not in walk.robot.model_dump()["joints"]["knee"]  # dumps unchanged
+    damped = WalkSpec(robot=_damped(walk.robot))
+    assert perturbed(damped, r).robot.joint_damping_scale == r.model.joint_damping
+    no_gain = ReplicateSpec(n=4, kind="model", seed=1, model=ModelSpread(fsr_gain=0.0))
+    keys = [walk_key(perturbed(walk, replicate(no_gain, i)), "walk") for i in (1, 2, 3)]
+    assert keys == ["099927f832190c102f50", "fdd61d448a0ce82915e4", "e8cf29a3772ccbf9e890"]
     assert perturbed(walk, replicate(MODEL, 0)) is walk
-    assert (
-        "damping" not in walk.robot.model_dump()["joints"]["knee"]
-    )  # dumps (cache keys) unchanged
 
 
 @pytest.mark.parametrize("engine", ["pybullet", "mujoco"])

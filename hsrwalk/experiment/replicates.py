@@ -17,7 +17,7 @@ from scipy import special
 
 from hsrwalk.spec.imported import ImportedRobotSpec
 from hsrwalk.spec.replicate import ModelSpread, ReplicateSpec
-from hsrwalk.spec.robot import LegLinkMasses, LegSpec, RobotSpec
+from hsrwalk.spec.robot import LegLinkMasses, LegSpec, RobotSpec, joint_dynamics
 from hsrwalk.spec.sim import SimSpec
 from hsrwalk.spec.walk import WalkSpec
 
@@ -214,15 +214,19 @@ def drawn_robot(robot: RobotSpec, d: ModelDraw) -> RobotSpec:
     update: dict[str, object] = {"legs": legs, "mass": mass, "height": height}
     if any(d.joint_offsets):
         update["joint_zero_offsets"] = d.joint_offsets
-    return robot.model_copy(update=update | _joint_factors(d))
+    damping, friction = joint_dynamics(robot)
+    return robot.model_copy(update=update | _joint_factors(d, any(damping), any(friction)))
 
 
-def _joint_factors(d: ModelDraw) -> dict[str, tuple[float, ...]]:
-    """The spec fields of the draw's joint damping and friction factors (none where not drawn)."""
+def _joint_factors(d: ModelDraw, damped: bool, rubbed: bool) -> dict[str, tuple[float, ...]]:
+    """The spec fields of the draw's joint damping and friction factors: none where not drawn or
+    where the nominal has none (``damped``, ``rubbed``: a factor of 0 changes nothing, and
+    leaving it out keeps the drawn robot's spec, and so its walks' cache keys, what they were
+    before these factors were drawn)."""
     out = {}
-    if d.joint_damping:
+    if d.joint_damping and damped:
         out["joint_damping_scale"] = d.joint_damping
-    if d.joint_friction:
+    if d.joint_friction and rubbed:
         out["joint_friction_scale"] = d.joint_friction
     return out
 
@@ -235,7 +239,8 @@ def drawn_imported(robot: ImportedRobotSpec, d: ModelDraw) -> ImportedRobotSpec:
     update: dict[str, object] = {"link_mass_scale": d.mass_scale}
     if any(d.joint_offsets):
         update["joint_zero_offsets"] = d.joint_offsets
-    return robot.model_copy(update=update | _joint_factors(d))
+    # the file's damping and friction are known after the import only: the factors always go in
+    return robot.model_copy(update=update | _joint_factors(d, True, True))
 
 
 def _drawn_lengths(legs: LegSpec, geometry: tuple[float, ...]) -> LegSpec:
