@@ -14,7 +14,9 @@ cpg: ../data/cpg/paper-table3.yaml            # the paper's Table 3 instead of o
 gait:
   command: {single_support: 0.8, double_support: 0.4}   # Tss, Tds [s] (paper); S is set by the protocols
   n_steps: 7
-conditions: [constant, cpg, cpg-feedback]
+conditions: [constant, constant-mean, constant-low, cpg-foot, cpg-com, cpg, cpg-feedback]
+# constant-mean / constant-low: constant COM height at the cpg walk's mean / lowest height;
+# cpg-foot / cpg-com: the CPG's foot at constant COM height / its COM with the cycloid foot
 max_step: {low: 0.01, high: 0.12, resolution: 0.001, method: bisect}   # m
 feedback_step: same-as-cpg
 common_step: null               # the largest step that every condition reaches
@@ -42,3 +44,6 @@ replicates:
     foot_width: 0.005       # m, the sole's width, +-5 mm
     joint_offset: 0.0087266 # rad, each joint's encoder zero, +-0.5 deg
     fsr_noise: 0.0          # N; the calibrated 4.32 N would make f 98 % noise (see the docs)
+    fsr_gain: 0.05          # each sole's FSR gain error, +-5 % (tared standing: it scales the sensed error)
+    joint_damping: 0.30     # each joint's damping, +-30 % (HSR-IX's nominal is 0: nothing to scale)
+    joint_friction: 0.30    # each joint's friction, +-30 % (HSR-IX's nominal is 0: nothing to scale)

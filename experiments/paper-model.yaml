@@ -2,7 +2,7 @@
 # Model uncertainty: experiments/paper.yaml (the shipped optimised CPG with Table 3's gains) with 18 replicates whose
 # robot and world are drawn from stated ranges of model error (replicates.kind: model): the torso
 # COM, every link mass, the pads, the servo gain, the floor friction, the legs' and soles' lengths
-# and the joints' encoder zeros. The drawn robot is the plant; the controller keeps the nominal
+# the joints' encoder zeros and the FSRs' gains. The drawn robot is the plant; the controller keeps the nominal
 # model (controller_model: nominal), so the draws are model error it does not know. Replicate 0 is the nominal
 # robot; the draws are written to the run directory (replicates.csv), and sensitivity.csv says
 # which factor each finding's spread comes from.
@@ -19,7 +19,9 @@ cpg: ../data/cpg/optimized-table3-gains.yaml   # the shipped optimisation, with 
 gait:
   command: {single_support: 0.8, double_support: 0.4}   # Tss, Tds [s] (paper); S is set by the protocols
   n_steps: 7
-conditions: [constant, cpg, cpg-feedback]
+conditions: [constant, constant-mean, constant-low, cpg-foot, cpg-com, cpg, cpg-feedback]
+# constant-mean / constant-low: constant COM height at the cpg walk's mean / lowest height;
+# cpg-foot / cpg-com: the CPG's foot at constant COM height / its COM with the cycloid foot
 max_step: {low: 0.01, high: 0.12, resolution: 0.001, method: bisect}   # m
 feedback_step: same-as-cpg
 common_step: null               # the largest step that every condition reaches
@@ -47,3 +49,6 @@ replicates:
     foot_width: 0.005       # m, the sole's width, +-5 mm
     joint_offset: 0.0087266 # rad, each joint's encoder zero, +-0.5 deg
     fsr_noise: 0.0          # N; the calibrated 4.32 N would make f 98 % noise (see the docs)
+    fsr_gain: 0.05          # each sole's FSR gain error, +-5 % (tared standing: it scales the sensed error)
+    joint_damping: 0.30     # each joint's damping, +-30 % (HSR-IX's nominal is 0: nothing to scale)
+    joint_friction: 0.30    # each joint's friction, +-30 % (HSR-IX's nominal is 0: nothing to scale)

@@ -285,3 +285,22 @@ def test_an_imported_robot_s_model_replicate_walks():
     )
     assert a.outcome == c.outcome == "completed"
     assert b.outcome in ("completed", "fall") and len({a.f_N, b.f_N, c.f_N}) == 3
+
+
+def test_the_weight_is_tared_through_the_fsrs():
+    """The GRF error is taken against the weight as the FSRs read it standing evenly (m g times
+    the soles' mean gain): with the same gain error on both soles, a walk whose control does not
+    read the FSRs (constant height) keeps its motion and its f scales by exactly 1 + e."""
+    from hsrwalk.sim.walk.rollout import rollout
+    from hsrwalk.spec.walk import load_walk
+
+    from .conftest import ROOT
+
+    walk = load_walk(
+        ROOT / "experiments" / "walk.yaml", {"gait.n_steps": 2, "sim.engine": "mujoco"}
+    )
+    fsr = walk.sim.fsr.model_copy(update={"gain_error": (0.04, 0.04)})
+    gained = walk.model_copy(update={"sim": walk.sim.model_copy(update={"fsr": fsr})})
+    a, b = rollout(walk, keep_trace=False).metrics, rollout(gained, keep_trace=False).metrics
+    assert b.f_N == pytest.approx(1.04 * a.f_N, rel=1e-9)
+    assert b.advance_m == a.advance_m

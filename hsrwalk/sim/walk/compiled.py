@@ -47,7 +47,7 @@ from hsrwalk.sim.engines.mujoco_engine import MujocoEngine, NativeHandle, read_s
 from hsrwalk.sim.walk.body import new_tracker, track_sample
 from hsrwalk.sim.walk.footholds import disturbance_metrics
 from hsrwalk.sim.walk.scoring import ScoreConstants, WalkEnd, WalkScorer, score_sample
-from hsrwalk.sim.walk.setup import make_pattern, max_samples, settle
+from hsrwalk.sim.walk.setup import make_pattern, max_samples, settle, weight_tare
 from hsrwalk.sim.walk.vertical import (
     HeightConstants,
     closing_quintic,
@@ -282,7 +282,7 @@ class _Walk:
             d.subtree_com,
         )  # fmt: skip
         height = vertical_schedule(spec)
-        mg = world.mass * spec.sim.gravity
+        mg = weight_tare(spec, world)
         self.scorer = WalkScorer(spec, tape.n_max, mg)
         self.c = WalkConstants(height.constants, self.scorer.constants, world.fall, mg)
         rows = np.zeros((tape.n_max, 3))

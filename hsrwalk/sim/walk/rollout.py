@@ -37,7 +37,7 @@ from hsrwalk.sim.walk import compiled
 from hsrwalk.sim.walk.body import BodyTracker
 from hsrwalk.sim.walk.footholds import disturbance_metrics, walk_terrain
 from hsrwalk.sim.walk.scoring import WalkEnd, WalkMetrics, WalkScorer
-from hsrwalk.sim.walk.setup import make_pattern, max_samples, settle
+from hsrwalk.sim.walk.setup import make_pattern, max_samples, settle, weight_tare
 from hsrwalk.sim.walk.tracing import TraceWriter
 from hsrwalk.sim.walk.vertical import VerticalSchedule, vertical_schedule
 from hsrwalk.spec.gait import CommandChange
@@ -188,7 +188,7 @@ class WalkState:
 def start_walk(spec: WalkSpec, world: Engine, keep_trace: bool) -> WalkState:
     """Settle ``world`` and set up the walk of ``spec`` before its first sample."""
     settle(spec, world)
-    mg = world.mass * spec.sim.gravity
+    mg = weight_tare(spec, world)
     height = vertical_schedule(spec)
     pattern = make_pattern(spec, height.lift)
     n_max = max_samples(spec, pattern)

@@ -56,3 +56,17 @@ def settle(spec: WalkSpec, world: Engine) -> None:
 def max_samples(spec: WalkSpec, pattern: Mwpg) -> int:
     """The most control samples the walk of ``pattern`` can take (its duration and 10 more)."""
     return round(pattern.duration / spec.sim.control_period) + 10
+
+
+def weight_tare(spec: WalkSpec, world: Engine) -> float:
+    """The weight m g the walk's GRF error F_l + F_r - m g is taken against [N] (eq. 7 and f).
+
+    It is what the robot's FSRs read for its weight standing evenly on both soles: the simulated
+    robot's weight times the soles' mean FSR gain, ``m g (1 + (e_l + e_r) / 2)`` with ``e`` the
+    gain errors (``sim.fsr.gain_error``) [reconstructed: a robot's FSRs are tared standing still,
+    so that a gain error scales the sensed error instead of biasing it; with no gain error, the
+    weight itself].
+    """
+    mean_gain = 1.0 + 0.5 * (spec.sim.fsr.gain_error[0] + spec.sim.fsr.gain_error[1])
+    mg = world.mass * spec.sim.gravity
+    return mg if mean_gain == 1.0 else mg * mean_gain
