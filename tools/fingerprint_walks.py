@@ -6,8 +6,8 @@ Each walk is experiments/walk.yaml on the calibrated robot at S = 5 cm with a mi
 posture; the fingerprint holds the SHA-256 of the trace array, of the CPG rows, the metrics and the
 command events. Two more walks are pushed (cpg-feedback, a lateral push anchored to step 2's single
 support and one at a time), and in MuJoCo every walk is also walked without a trace, by the
-compiled loop (its metrics and CPG rows). With --compare, prints every difference and exits 1 if
-there is any.
+compiled loop (its metrics and CPG rows). With --compare, prints every difference of the base's
+fields (metrics added since are listed, not counted) and exits 1 if there is any.
 """
 
 from __future__ import annotations
@@ -23,11 +23,16 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 
 
-#: The pushed walks: a push anchored to the gait and one to the clock.
+#: The pushed walks: a push anchored to the gait and one to the clock, at the torso's COM (as
+#: every push was before pushes at the body's COM), and a named push at the body's COM.
 PUSHES = {
-    "cpg-feedback+push-step": {"step": 2, "phase": 0.3, "direction": [0, 1, 0], "impulse": 0.6},
-    "cpg-feedback+push-time": {"step": None, "time": 2.1, "direction": [1, 0, 0], "impulse": 1.0},
-}
+    "cpg-feedback+push-step": {"step": 2, "phase": 0.3, "direction": [0, 1, 0], "impulse": 0.6,
+                               "point": "torso_com"},
+    "cpg-feedback+push-time": {"step": None, "time": 2.1, "direction": [1, 0, 0], "impulse": 1.0,
+                               "point": "torso_com"},
+    "cpg-feedback+push-inward": {"step": 2, "phase": 0.5, "direction": "inward", "impulse": 0.6,
+                                 "point": "body_com"},
+}  # fmt: skip
 
 
 def fingerprint(engine: str) -> dict[str, dict[str, object]]:
@@ -82,7 +87,17 @@ def main() -> int:
     if args.compare is None:
         return 0
     base = json.loads(args.compare.read_text())
-    diffs = [(c, k) for c in base for k in base[c] if base[c][k] != fp.get(c, {}).get(k)]
+    diffs = []
+    for c in base:
+        for k, was in base[c].items():
+            now = fp.get(c, {}).get(k)
+            if k == "metrics" and isinstance(now, dict) and isinstance(was, dict):
+                added = sorted(set(now) - set(was))
+                if added:
+                    print(f"{c}.metrics: new fields {', '.join(added)}")
+                now = {x: now.get(x) for x in was}
+            if was != now:
+                diffs.append((c, k))
     for c, k in diffs:
         print(f"{c}.{k}: differs")
     print("identical" if not diffs else f"{len(diffs)} differences")

@@ -64,6 +64,8 @@ RESULT_COLUMNS = (
     "max_step_capped", "max_step_bound_by", "fell", "outcome", "n_steps", "walk_dir",
 )  # fmt: skip
 
+#: Groups of walks run per worker between two writes of the cache (a kill loses at most these).
+GROUP_CHUNK = 8
 #: Makes the walk of one search key at (step length [m], replicate index).
 Maker = Callable[[float, int], WalkSpec]
 
@@ -173,8 +175,9 @@ class Runner:
     def groups(self, groups: list[list[WalkSpec]]) -> list[list[dict[str, Any]]]:
         """Metrics of each group's walks (one unit of a robustness grid each), in order, every
         walk cached; a group's walks still to do are one task, branched at their push where
-        they can be (:func:`~hsrwalk.experiment.tasks.run_branched`). No directories written;
-        the progress counts groups."""
+        they can be (:func:`~hsrwalk.experiment.tasks.run_branched`), run :data:`GROUP_CHUNK`
+        groups per worker at a time and cached after each chunk. No directories written; the
+        progress counts groups."""
         keys = [[walk_key(s, "metrics") for s in g] for g in groups]
         results = [[self.cache.get(k) for k in ks] for ks in keys]
         todo = [i for i, rs in enumerate(results) if any(r is None for r in rs)]
@@ -185,15 +188,16 @@ class Runner:
             count[0] += 1
             self.progress.walks(count[0], len(groups))
 
-        missing = [[j for j, r in enumerate(results[i]) if r is None] for i in todo]
-        fresh = run_branched(
-            self.ev, [[groups[i][j] for j in js] for i, js in zip(todo, missing, strict=True)], tick
-        )
-        for i, js, ms in zip(todo, missing, fresh, strict=True):
-            for j, m in zip(js, ms, strict=True):
-                if m.get("outcome") != "error":
-                    self.cache.put(keys[i][j], m)
-                results[i][j] = m
+        missing = {i: [j for j, r in enumerate(results[i]) if r is None] for i in todo}
+        chunk = GROUP_CHUNK * max(1, int(getattr(self.ev, "workers", 1)))
+        for at in range(0, len(todo), chunk):  # cached chunk by chunk: a kill loses one chunk
+            part = todo[at : at + chunk]
+            fresh = run_branched(self.ev, [[groups[i][j] for j in missing[i]] for i in part], tick)
+            for i, ms in zip(part, fresh, strict=True):
+                for j, m in zip(missing[i], ms, strict=True):
+                    if m.get("outcome") != "error":
+                        self.cache.put(keys[i][j], m)
+                    results[i][j] = m
         return [[r for r in rs if r is not None] for rs in results]
 
 
