@@ -79,3 +79,16 @@ def test_ablations_take_one_motion_each(traces):
     assert np.array_equal(walk["cpg-foot"]["z_com_plan"], walk["constant"]["z_com_plan"])
     assert np.array_equal(walk["cpg-foot"]["z_foot_plan"], walk["cpg"]["z_foot_plan"])
     assert not np.array_equal(walk["cpg"]["z_foot_plan"], walk["constant"]["z_foot_plan"])
+
+
+def test_disturbances_do_not_move_the_heights(spec):
+    """A push or a terrain changes the walk, not the heights its CPG commands: the control of a
+    disturbed cpg walk is at the undisturbed walk's height."""
+    from hsrwalk.experiment.controls import matched_height
+    from hsrwalk.spec.disturbance import DisturbanceSpec, PushSpec
+
+    cpg = _walk(spec, "cpg")
+    push = PushSpec(step=1, phase=0.5, direction=(0.0, 1.0, 0.0), impulse=0.5)
+    pushed = cpg.model_copy(update={"disturbances": DisturbanceSpec(pushes=(push,))})
+    assert np.array_equal(commanded_heights(pushed), commanded_heights(cpg))
+    assert matched_height(pushed, "constant-low") == float(commanded_heights(cpg).min())

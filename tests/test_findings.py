@@ -68,3 +68,28 @@ def test_no_spread_no_share():
     assert sens["share"].isna().all()
     assert math.isnan(_shares(sensitivity(*_runs(lambda d: d["friction"])), "f cpg/constant > 1")[
         "fsr_noise_N"])  # fmt: skip
+
+
+def test_max_step_bounds_count_what_ended_each_search():
+    """Per condition, the replicates whose maximum step ended at the singularity, at a fall or
+    at the grid's end are counted from the paper protocol's rows, once per replicate."""
+    import pandas as pd
+
+    from hsrwalk.experiment.findings import max_step_bounds
+
+    rows = [
+        {"perturbation": "nominal", "condition": c, "replicate": r, "protocol": p,
+         "max_step_bound_by": why}
+        for c, whys in {"constant": ["singularity"] * 3, "cpg": ["fall", "capped", ""]}.items()
+        for r, why in enumerate(whys)
+        for p in ("paper", "common")
+    ]  # fmt: skip
+    b = max_step_bounds(pd.DataFrame(rows)).set_index("condition")
+    assert b.loc["constant", ["n", "singularity", "fall", "capped", "other"]].tolist() == [
+        3,
+        3,
+        0,
+        0,
+        0,
+    ]
+    assert b.loc["cpg", ["n", "singularity", "fall", "capped", "other"]].tolist() == [3, 0, 1, 1, 1]

@@ -65,8 +65,8 @@ def test_bound_by_names_what_ended_each_replicate():
     while (asks := s.propose()) is not None:
         for v, r in asks:
             ok = v <= limits[r] + 1e-9
-            s.tell(v, r, ok, "completed" if ok else ("singular" if r == 0 else "fall"))
-    assert s.bound_by() == ["singular", "fall", "capped"]
+            s.tell(v, r, ok, "completed" if ok else ("singularity" if r == 0 else "fall"))
+    assert s.bound_by() == ["singularity", "fall", "capped"]
 
 
 def test_non_monotone_replicate_is_flagged():
@@ -202,3 +202,40 @@ def test_a_step_under_a_sole_is_refused_before_any_walk(tmp_path):
         "(allow_straddle: true to accept)"
     )
     assert not (tmp_path / "run").exists()
+
+
+def test_a_killed_grid_keeps_its_finished_chunks(tmp_path, monkeypatch):
+    """The grid's groups are cached chunk by chunk: when the run is killed in its third chunk,
+    the first two chunks' walks are in the cache, and the rerun walks only the rest."""
+    import numpy as np
+
+    from hsrwalk.experiment import run as run_module
+    from hsrwalk.experiment.cache import RolloutCache, walk_key
+    from hsrwalk.optim.evaluators import SerialEvaluator
+    from hsrwalk.spec.walk import load_walk
+
+    class KilledError(Exception):
+        pass
+
+    class Dies(SerialEvaluator):
+        calls = 0
+
+        def evaluate(self, problem, xs, done=None):
+            Dies.calls += 1
+            if Dies.calls == 3:
+                raise KilledError
+            return super().evaluate(problem, xs, done)
+
+    monkeypatch.setattr(run_module, "GROUP_CHUNK", 1)
+    walk = load_walk(ROOT / "experiments" / "walk.yaml", {"gait.n_steps": 1})
+    groups = [[walk.model_copy(update={"seed": 10 * g + i}) for i in range(2)] for g in range(4)]
+    runner = run_module.Runner(Dies(), RolloutCache(tmp_path), record=False)
+    with pytest.raises(KilledError):
+        runner.groups(groups)
+    cached = [[walk_key(s, "metrics") in {p.stem for p in (tmp_path / "rollouts").iterdir()}
+               for s in g] for g in groups]  # fmt: skip
+    assert cached == [[True, True], [True, True], [False, False], [False, False]]
+    again = run_module.Runner(SerialEvaluator(), RolloutCache(tmp_path), record=False)
+    out = again.groups(groups)
+    assert again.cache.hits == 4 and again.cache.misses == 4
+    assert [len(g) for g in out] == [2, 2, 2, 2] and np.isfinite(out[0][0]["f_N"])

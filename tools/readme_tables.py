@@ -42,6 +42,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from hsrwalk.experiment.survival import read_units
 from hsrwalk.paper import PAPER
 from hsrwalk.report.report import main_factors, sensitivity_wide
 from hsrwalk.stats import ratio_interval
@@ -215,7 +216,8 @@ def shares(*runs: str) -> str:
 
 
 #: Row labels of the robustness tests of experiments/paper-robustness.yaml, and their display scale.
-_TESTS = {"inward-push": ("inward push [N s]", 1.0, 3), "outward-push": ("outward push [N s]", 1.0, 3),
+_TESTS = {"lateral-push": ("lateral push (torso COM) [N s]", 1.0, 3),
+          "inward-push": ("inward push [N s]", 1.0, 3), "outward-push": ("outward push [N s]", 1.0, 3),
           "forward-push": ("forward push [N s]", 1.0, 3), "backward-push": ("backward push [N s]", 1.0, 3),
           "rough": ("rough ground [mm]", 1e3, 1), "step-up": ("step up [mm]", 1e3, 1)}  # fmt: skip
 #: The conditions of the robustness tables, in order, when the run has them.
@@ -224,6 +226,8 @@ _ROBUST_CONDITIONS = ("constant", "constant-mean", "constant-low", "cpg-foot", "
 #: The comparisons of the robustness findings table, and their column heads.
 _ROBUST_COMPARISONS = {"cpg/constant": "CPG / constant", "cpg/constant-mean": "CPG / constant at its mean height",
                        "cpg/constant-low": "CPG / constant at its lowest height",
+                       "cpg-foot/constant": "CPG foot alone / constant",
+                       "cpg-com/constant": "CPG COM alone / constant",
                        "cpg-feedback/cpg": "feedback / no feedback"}  # fmt: skip
 
 
@@ -232,11 +236,15 @@ def _ratio(r: pd.Series) -> str:
 
 
 def robustness(run: Path) -> str:
-    """Per test: each condition's mean first failure (95 % interval) over the units; a mean with
-    a capped unit (surviving the whole grid) is marked ≥."""
+    """Per test: each condition's mean first failure (95 % interval) over the units, or for a
+    bisection run its mean largest survived; a mean with a capped unit (surviving the whole grid)
+    is marked ≥."""
     s = pd.read_csv(run / "robustness_summary.csv")
-    s = s[s["measure"] == "first_failure"].set_index(["test", "condition"])
-    units = pd.read_csv(run / "robustness.csv")
+    if "measure" not in s.columns:  # a run before whole grids: the bisected largest survived
+        s = s.assign(measure="max_survived")
+    units = read_units(run / "robustness.csv")
+    measure = "first_failure" if (s["measure"] == "first_failure").any() else "max_survived"
+    s = s[s["measure"] == measure].set_index(["test", "condition"])
     capped = units.groupby(["test", "condition"])["capped"].any()
     conds = [c for c in _ROBUST_CONDITIONS if c in set(units["condition"])]
     rows = []
@@ -248,7 +256,8 @@ def robustness(run: Path) -> str:
             bound = "≥ " if capped.loc[(test, cond)] else ""
             cells.append(f"{bound}{m['mean']:.{nd}f} ({m.ci_low:.{nd}f} to {m.ci_high:.{nd}f})")
         rows.append([label, *cells])
-    return _md(rows, ["first failure", *conds])
+    head = "first failure" if measure == "first_failure" else "largest survived (bisection)"
+    return _md(rows, [head, *conds])
 
 
 def robustness_findings(run: Path) -> str:

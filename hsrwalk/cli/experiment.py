@@ -119,12 +119,11 @@ def _print_experiment(target: Path, table: pd.DataFrame, spec: ExperimentSpec) -
 
 def _print_robustness(run_dir: Path, spec: ExperimentSpec) -> None:
     """Print the robustness protocol's tables (80 columns at most)."""
-    import pandas as pd
 
-    from hsrwalk.experiment.survival import robustness_findings, robustness_summary
+    from hsrwalk.experiment.survival import read_units, robustness_findings, robustness_summary
     from hsrwalk.report.tables import print_tables, robustness_tables
 
-    table = pd.read_csv(run_dir / "robustness.csv")
+    table = read_units(run_dir / "robustness.csv")
     seed = spec.replicates.seed
     found = robustness_findings(table, seed, spec.findings)
     print_tables(robustness_tables(robustness_summary(table, seed), found), width=80)

@@ -25,6 +25,7 @@ from hsrwalk.gait.mwpg import PHASES
 from hsrwalk.robot.inputs import robot_spec
 from hsrwalk.sim.walk.setup import make_pattern
 from hsrwalk.sim.walk.vertical import vertical_schedule
+from hsrwalk.spec.disturbance import DisturbanceSpec
 from hsrwalk.spec.imported import AnyRobotSpec, ImportedRobotSpec
 from hsrwalk.spec.walk import WalkSpec
 
@@ -57,14 +58,16 @@ def commanded_heights(walk: WalkSpec) -> Vec:
     return np.array(out)
 
 
-#: (mean, lowest) commanded COM height [m] by cpg walk (its JSON): searches ask often.
+#: (mean, lowest) commanded COM height [m] by undisturbed cpg walk (its JSON): a grid asks for
+#: the same walk at every magnitude.
 _HEIGHTS: dict[str, tuple[float, float]] = {}
 
 
 def matched_height(walk: WalkSpec, which: str) -> float:
     """The COM height [m] of the height-matched control ``which`` (``constant-mean`` or
     ``constant-low``) of a ``cpg`` walk."""
-    key = walk.model_dump_json()
+    # the heights do not see the disturbances (open loop, a pattern planned for flat ground)
+    key = walk.model_copy(update={"disturbances": DisturbanceSpec()}).model_dump_json()
     if key not in _HEIGHTS:
         z = commanded_heights(walk)
         _HEIGHTS[key] = (float(z.mean()), float(z.min()))

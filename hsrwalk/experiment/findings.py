@@ -161,7 +161,7 @@ def findings(table: pd.DataFrame, seed: int = 0, rule: FindingsSpec = DEFAULT_RU
 
 
 #: What ended the replicates' maximum-step searches (:meth:`ReplicatedSearch.bound_by`).
-BOUND_COLUMNS = ("perturbation", "condition", "n", "singular", "fall", "capped", "other")
+BOUND_COLUMNS = ("perturbation", "condition", "n", "singularity", "fall", "capped", "other")
 
 
 def max_step_bounds(table: pd.DataFrame) -> pd.DataFrame:
@@ -177,7 +177,7 @@ def max_step_bounds(table: pd.DataFrame) -> pd.DataFrame:
     )
     for (pert, cond), g in once.groupby(["perturbation", "condition"], sort=False):
         why = g["max_step_bound_by"].fillna("").astype(str)
-        named = {k: int((why == k).sum()) for k in ("singular", "fall", "capped")}
+        named = {k: int((why == k).sum()) for k in ("singularity", "fall", "capped")}
         rows.append({"perturbation": pert, "condition": cond, "n": len(g), **named,
                      "other": len(g) - sum(named.values())})  # fmt: skip
     return pd.DataFrame(rows, columns=list(BOUND_COLUMNS))

@@ -97,7 +97,7 @@ class ReplicatedSearch:
         completed: Per tested grid index, the replicates that completed it (index -> replicate ->
             completed).
         outcomes: Per tested grid index, each replicate's walk outcome (index -> replicate ->
-            ``completed``, ``fall``, ``singular``, ...; as told).
+            ``completed``, ``fall``, ``singularity``, ...; as told).
     """
 
     nominal: GridSearch
@@ -187,7 +187,7 @@ class ReplicatedSearch:
 
     def bound_by(self) -> list[str]:
         """What ends each replicate's maximum step: the outcome of its walk one grid step above
-        it (``singular``: the knee-stretch singularity, a property of the planned motion's
+        it (``singularity``: the knee-stretch singularity, a property of the planned motion's
         kinematics; ``fall``: the robot's balance), ``capped`` when its maximum is the grid's
         last step, '' when that walk was not told its outcome."""
         out = []

@@ -27,6 +27,7 @@ conditions (the same perturbation, replicate and ground) and compare them on the
 from __future__ import annotations
 
 import math
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -92,6 +93,15 @@ def why_failed(metrics: dict[str, Any], survived: bool) -> str:
         return ""
     outcome = str(metrics.get("outcome", "error"))
     return "blocked" if outcome == "completed" else outcome
+
+
+def read_units(path: Path) -> pd.DataFrame:
+    """A run's ``robustness.csv``; one written before whole grids (one row per replicate with its
+    bisected largest survived, no ``search`` column) reads as bisection units on one ground."""
+    units = pd.read_csv(path)
+    if "search" not in units.columns:
+        units = units.assign(search="bisect", ground=0)
+    return units
 
 
 def _unit_row(g: pd.DataFrame, grid: dict[str, float]) -> dict[str, Any]:
@@ -185,7 +195,7 @@ def _reason(pair: pd.DataFrame, measure: str, n: int, half: float) -> str:
         return "no paired units"
     if measure == "first_failure" and bool(pair["capped"].any()):
         return "a unit survives the whole grid (raise high): the ratio is a bound"
-    if measure == "max_survived" and bool((pair["max_survived"] >= pair["high"] - 1e-9).any()):
+    if measure == "max_survived" and bool(pair["capped"].any()):
         return "a unit survives the largest magnitude searched (raise high)"
     if not math.isfinite(half):
         return "the ratio is 0 or undefined"

@@ -302,45 +302,57 @@ def f_phases_figure(table: pd.DataFrame, path: Path) -> Path:
     return finish(fig, path)
 
 
-def survival_figure(survival: pd.DataFrame, units: pd.DataFrame, path: Path) -> Path:
-    """Survival against the disturbance's magnitude, one column per test.
+#: Tests per row of the survival figure.
+SURVIVAL_COLUMNS = 3
 
-    Top: per condition, the share of the walks that survive each magnitude of the grid (from the
-    walks, ``robustness_survival.csv``) with Wilson's 95 % band. Bottom: each unit's first
-    failure (``robustness.csv``), one row of dots per condition; a unit that survives the whole
-    grid is drawn as an open circle past its end.
+
+def survival_figure(survival: pd.DataFrame, units: pd.DataFrame, path: Path) -> Path:
+    """Survival against the disturbance's magnitude, one cell per test (in the spec's order).
+
+    Top of a cell: per condition, the share of the walks that survive each magnitude of the grid
+    (from the walks, ``robustness_survival.csv``) with Wilson's 95 % band. Below it: each unit's
+    first failure (``robustness.csv``), one row of dots per condition; a unit that survives the
+    whole grid is an open circle past its end. Heights are drawn in mm.
     """
-    tests = list(dict.fromkeys(survival["test"]))
+    tests = list(dict.fromkeys(units["test"])) or list(dict.fromkeys(survival["test"]))
     conds = [c for c in CONDITIONS if c in set(survival["condition"])]
     units_of = dict(zip(survival["test"], survival["unit"], strict=False))
-    fig, axes = subplots(2, len(tests), figsize=(3.3 * len(tests), 5.6), squeeze=False,
-                         gridspec_kw={"height_ratios": [2.2, 1]})  # fmt: skip
+    rows = -(-len(tests) // SURVIVAL_COLUMNS)
+    cols = min(len(tests), SURVIVAL_COLUMNS)
+    fig, axes = subplots(2 * rows, cols, figsize=(4.2 * cols, 4.6 * rows), squeeze=False,
+                         gridspec_kw={"height_ratios": [2.3, 1] * rows})  # fmt: skip
     for j, test in enumerate(tests):
-        top, bottom = axes[0, j], axes[1, j]
+        top, bottom = axes[2 * (j // cols), j % cols], axes[2 * (j // cols) + 1, j % cols]
+        scale = 1e3 if units_of.get(test) == "m" else 1.0
         for i, cond in enumerate(conds):
             s = survival[(survival["test"] == test) & (survival["condition"] == cond)]
             s = s.groupby("magnitude", sort=True)[["survived", "n"]].sum()
-            x, p = s.index.to_numpy(float), (s["survived"] / s["n"]).to_numpy(float)
+            x, p = s.index.to_numpy(float) * scale, (s["survived"] / s["n"]).to_numpy(float)
             lo, hi = _wilson(s["survived"].to_numpy(int), s["n"].to_numpy(int))
-            top.step(x, p, where="mid", color=f"C{i}", label=SHORT.get(cond, cond), lw=1.3)
-            top.fill_between(x, lo, hi, step="mid", color=f"C{i}", alpha=0.12, lw=0)
-            _first_failures(bottom, units, test, cond, i)
+            top.step(x, p, where="mid", color=f"C{i}", label=SHORT.get(cond, cond), lw=1.4)
+            top.fill_between(x, lo, hi, step="mid", color=f"C{i}", alpha=0.07, lw=0)
+            _first_failures(bottom, units, test, cond, i, scale)
         top.set_title(test, fontsize=9)
-        top.set_ylabel("share of walks surviving")
+        top.set_ylabel("share surviving", fontsize=8)
         top.set_ylim(-0.03, 1.03)
-        top.legend(fontsize=6, loc="lower left")
-        bottom.set_yticks(range(len(conds)), [SHORT.get(c, c) for c in conds], fontsize=7)
+        bottom.set_yticks(range(len(conds)), [SHORT.get(c, c) for c in conds], fontsize=6)
         bottom.set_ylim(-0.6, len(conds) - 0.4)
         u = units[units["test"] == test]
-        right = float((u["high"] + 1.5 * u["resolution"]).max()) if len(u) else top.get_xlim()[1]
-        top.set_xlim(top.get_xlim()[0], max(top.get_xlim()[1], right))
+        right = float((u["high"] + 1.5 * u["resolution"]).max()) * scale if len(u) else None
+        if right is not None:
+            top.set_xlim(top.get_xlim()[0], max(top.get_xlim()[1], right))
         bottom.set_xlim(top.get_xlim())
-        bottom.set_xlabel(f"magnitude [{units_of.get(test, '')}]")
-        if j == 0:
-            bottom.set_title("first failure per unit", fontsize=8, loc="left")
-    return finish(
-        fig, path, "survival over the grid (95 % Wilson band), and each unit's first failure"
-    )
+        unit = "mm" if scale != 1.0 else units_of.get(test, "")
+        bottom.set_xlabel(f"magnitude [{unit}]; dots: each unit's first failure", fontsize=8)
+    for k in range(len(tests), rows * cols):
+        axes[2 * (k // cols), k % cols].set_axis_off()
+        axes[2 * (k // cols) + 1, k % cols].set_axis_off()
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=len(conds), fontsize=8, frameon=False)
+    fig.suptitle("share of walks surviving each magnitude (95 % Wilson band), and each unit's "
+                 "first failure", fontsize=10)  # fmt: skip
+    fig.tight_layout(rect=(0, 0.04, 1, 0.97))
+    return save(fig, path)
 
 
 def _wilson(k: np.ndarray, n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -351,11 +363,14 @@ def _wilson(k: np.ndarray, n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.array([v.low for v in ivs]), np.array([v.high for v in ivs])
 
 
-def _first_failures(ax: Any, units: pd.DataFrame, test: str, cond: str, row: int) -> None:
-    """One condition's first failures as a row of dots (open circles past the grid: capped)."""
+def _first_failures(
+    ax: Any, units: pd.DataFrame, test: str, cond: str, row: int, scale: float = 1.0
+) -> None:
+    """One condition's first failures (times ``scale``) as a row of dots (open circles past the
+    grid: capped)."""
     u = units[(units["test"] == test) & (units["condition"] == cond)]
     capped = u["capped"].astype(bool).to_numpy()
-    x = np.where(capped, u["high"] + u["resolution"], u["first_failure"]).astype(float)
+    x = scale * np.where(capped, u["high"] + u["resolution"], u["first_failure"]).astype(float)
     jitter = np.linspace(-0.25, 0.25, len(x)) if len(x) > 1 else np.zeros(len(x))
     ax.plot(x[~capped], row + jitter[~capped], "o", ms=3, color=f"C{row}", alpha=0.8)
     ax.plot(x[capped], row + jitter[capped], "o", ms=4, mfc="none", color=f"C{row}")

@@ -11,7 +11,7 @@ import pandas as pd
 from hsrwalk.errors import RunDirError
 from hsrwalk.experiment.findings import findings, max_step_bounds, sensitivity, summary
 from hsrwalk.experiment.run import PHASE_COLUMNS
-from hsrwalk.experiment.survival import robustness_findings, robustness_summary
+from hsrwalk.experiment.survival import read_units, robustness_findings, robustness_summary
 from hsrwalk.io import atomic_write, atomic_write_text
 from hsrwalk.paper import PAPER
 from hsrwalk.record.trace import read_trace
@@ -148,12 +148,17 @@ def rewrite_findings(
     run_dir: Path, table: pd.DataFrame | None = None
 ) -> tuple[pd.DataFrame, pd.DataFrame | None]:
     """Recompute a run's verdicts from its files, no walk: ``findings.csv`` (under the run's
-    :class:`~hsrwalk.spec.experiment.FindingsSpec`), for model replicates ``sensitivity.csv``,
-    and with a ``robustness.csv`` its ``robustness_findings.csv``; returns the first two."""
+    :class:`~hsrwalk.spec.experiment.FindingsSpec`), ``max_step_bounds.csv`` (when the results
+    say what ended each search), for model replicates ``sensitivity.csv``, and with a
+    ``robustness.csv`` its ``robustness_findings.csv``; returns the findings and the
+    sensitivity."""
     table = load_results(run_dir) if table is None else table
     seed, rule = run_seed(run_dir), run_rule(run_dir)
     f = findings(table, seed, rule)
     atomic_write(run_dir / "findings.csv", lambda tmp: f.to_csv(tmp, index=False))
+    bounds = max_step_bounds(table)
+    if not bounds.empty:
+        atomic_write(run_dir / "max_step_bounds.csv", lambda tmp: bounds.to_csv(tmp, index=False))
     sens = model_sensitivity(run_dir, table)
     if sens is not None:
         atomic_write(run_dir / "sensitivity.csv", lambda tmp: sens.to_csv(tmp, index=False))
@@ -165,7 +170,7 @@ def rewrite_robustness_findings(run_dir: Path) -> None:
     """Recompute ``robustness_findings.csv`` from ``robustness.csv`` (if any), no walk."""
     path = run_dir / "robustness.csv"
     if path.exists():
-        found = robustness_findings(pd.read_csv(path), run_seed(run_dir), run_rule(run_dir))
+        found = robustness_findings(read_units(path), run_seed(run_dir), run_rule(run_dir))
         atomic_write(
             run_dir / "robustness_findings.csv", lambda tmp: found.to_csv(tmp, index=False)
         )
@@ -182,22 +187,25 @@ def make_report(run_dir: Path, history: Path | None = None) -> dict[str, object]
     text = _markdown(run_dir, table, m, f, figs, sens)
     robust = robustness_section(run_dir)
     if robust:
-        figs.append(robust[1])
+        figs += [robust[1]] if robust[1] is not None else []
         text += robust[0]
     atomic_write_text(run_dir / "report.md", text)
     return {"means": m, "findings": f, "figures": figs, "sensitivity": sens, "table": table}
 
 
-def robustness_section(run_dir: Path) -> tuple[str, Path] | None:
+def robustness_section(run_dir: Path) -> tuple[str, Path | None] | None:
     """The report's robustness section (markdown) and its survival figure, when the run has a
     ``robustness.csv``."""
     path = run_dir / "robustness.csv"
     if not path.exists():
         return None
-    units = pd.read_csv(path)
-    survival = pd.read_csv(run_dir / "robustness_survival.csv")
-    seed = run_seed(run_dir)
-    fig = figures.survival_figure(survival, units, run_dir / "figures" / "survival.png")
+    units, seed = read_units(path), run_seed(run_dir)
+    curves = run_dir / "robustness_survival.csv"
+    fig = None
+    if curves.exists():  # a run before whole grids has none
+        fig = figures.survival_figure(
+            pd.read_csv(curves), units, run_dir / "figures" / "survival.png"
+        )
     text = "\n".join(
         [
             "## Stability under disturbance",
@@ -213,7 +221,7 @@ def robustness_section(run_dir: Path) -> tuple[str, Path] | None:
             "",
             markdown_table(robustness_findings(units, seed, run_rule(run_dir))),
             "",
-            f"![{fig.stem}](figures/{fig.name})",
+            f"![{fig.stem}](figures/{fig.name})" if fig is not None else "",
             "",
         ]
     )
@@ -247,7 +255,7 @@ def _bounds_markdown(table: pd.DataFrame) -> list[str]:
     bounds = max_step_bounds(table)
     if bounds.empty:
         return []
-    singular = bool((bounds["singular"] == bounds["n"]).all())
+    singular = bool((bounds["singularity"] == bounds["n"]).all())
     return [
         "## What ends the maximum step",
         "",
