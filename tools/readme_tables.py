@@ -27,6 +27,7 @@ python tools/readme_tables.py holds UM_RUN [LABEL=]MODEL_RUN ...  # um verdicts 
 python tools/readme_tables.py robustness RUN_DIR     # each condition's mean first failure per test
 python tools/readme_tables.py robustness-findings RUN_DIR  # the main robustness comparisons per test
 python tools/readme_tables.py robustness-engines [LABEL=]RUN ...  # robustness findings side by side
+python tools/readme_tables.py controls RUN_DIR       # cpg / constant beside the height-matched controls
 python tools/readme_tables.py layers tests/test_architecture.py  # the package's layers (LAYERS)
 """
 
@@ -42,6 +43,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from hsrwalk.experiment.findings import FINDINGS
 from hsrwalk.experiment.survival import read_units
 from hsrwalk.paper import PAPER
 from hsrwalk.report.report import main_factors, sensitivity_wide
@@ -125,13 +127,16 @@ def _labelled(runs: tuple[str, ...]) -> list[list[str]]:
 
 
 def engines(*runs: str) -> str:
-    """One row per finding and protocol of the first run, a column per run (``LABEL=DIR`` or
-    ``DIR``): ratio (95 % interval), verdict; '-' where a run lacks that finding."""
+    """One row per paper's finding and protocol of the first run, a column per run (``LABEL=DIR``
+    or ``DIR``): ratio (95 % interval), verdict; '-' where a run lacks that finding."""
     labelled = _labelled(runs)
     tables = [pd.read_csv(Path(d) / "findings.csv").set_index(["finding", "protocol"])
               for _, d in labelled]  # fmt: skip
     rows = []
+    claims = {f.name for f in FINDINGS}
     for (finding, protocol), r0 in tables[0].iterrows():
+        if finding not in claims:  # the controls' findings have their own table (controls)
+            continue
         cells = []
         for t in tables:
             if (finding, protocol) not in t.index:  # a run without that finding's conditions
@@ -142,6 +147,28 @@ def engines(*runs: str) -> str:
         paper = "-" if pd.isna(r0.paper_ratio) else f"{r0.paper_ratio:.2f}"
         rows.append([str(finding), str(protocol), paper, *cells])
     return _md(rows, ["finding", "protocol", "paper", *(label for label, _ in labelled)])
+
+
+#: The controls' comparisons (numerator/denominator) and their column heads.
+_CONTROL_HEADS = {"cpg/constant": "CPG / constant", "cpg/constant-mean": "at its mean height",
+                  "cpg/constant-low": "at its lowest height", "cpg-foot/constant": "CPG foot alone",
+                  "cpg-com/constant": "CPG COM alone"}  # fmt: skip
+
+
+def controls(run: Path) -> str:
+    """What the CPG's advantage comes from: per metric and protocol, *cpg / constant* beside the
+    height-matched controls and the ablations (ratio, 95 % interval, verdict; claim: above 1)."""
+    f = pd.read_csv(run / "findings.csv")
+    split = f["finding"].str.extract(r"^(?P<metric>.+) (?P<pair>\S+/\S+) > 1$")
+    f = pd.concat([f, split], axis=1).dropna(subset=["pair"])
+    f = f[f["pair"].isin(_CONTROL_HEADS)]
+    cols = [c for c in _CONTROL_HEADS if c in set(f["pair"])]
+    rows = []
+    for (metric, protocol), g in f.groupby(["metric", "protocol"], sort=False):
+        by = g.set_index("pair")
+        rows.append([str(metric), str(protocol),
+                     *(_ratio(by.loc[c]) if c in by.index else "-" for c in cols)])  # fmt: skip
+    return _md(rows, ["metric", "protocol", *(_CONTROL_HEADS[c] for c in cols)])
 
 
 def gainmap(sweep: Path) -> str:
@@ -314,7 +341,7 @@ def layers(test: Path) -> str:
 ONE: dict[str, Callable[[Path], str]] = {
     "experiment": experiment, "means": means, "findings": findings, "fidelity": fidelity,
     "feedback": feedback, "gainmap": gainmap, "phases": phases, "robustness": robustness,
-    "robustness-findings": robustness_findings, "layers": layers,
+    "robustness-findings": robustness_findings, "controls": controls, "layers": layers,
 }  # fmt: skip
 #: The tables of several runs (``[LABEL=]DIR`` arguments).
 MANY: dict[str, Callable[..., str]] = {

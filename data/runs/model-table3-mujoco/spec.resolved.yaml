@@ -143,6 +143,10 @@ cpg:
 cpg_warmup: 3.6
 conditions:
 - constant
+- constant-mean
+- constant-low
+- cpg-foot
+- cpg-com
 - cpg
 - cpg-feedback
 max_step:
@@ -180,6 +184,9 @@ replicates:
     foot_length: 0.005
     foot_width: 0.005
     joint_offset: 0.0087266
+    joint_damping: 0.3
+    joint_friction: 0.3
+    fsr_gain: 0.05
     fsr_noise: 0.0
 metrics:
   window: steps

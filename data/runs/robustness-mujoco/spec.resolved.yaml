@@ -143,6 +143,10 @@ cpg:
 cpg_warmup: 3.6
 conditions:
 - constant
+- constant-mean
+- constant-low
+- cpg-foot
+- cpg-com
 - cpg
 - cpg-feedback
 max_step:
@@ -164,103 +168,131 @@ replicates:
   com_offset: 1.0e-06
   posture_offset: 1.0e-06
   seed: 0
+  controller_model: nominal
   model: null
 metrics:
   window: steps
   transition_window: 0.05
+findings:
+  margin: 0.02
+  min_spread: 0.0001
 disturbances:
   terrain:
     kind: flat
   pushes: []
 robustness:
   step_length: 0.04
+  search: grid
   fraction: 0.9
   tests:
-  - name: lateral-push
+  - name: inward-push
     kind: push
-    low: 0.0
-    high: 3.0
-    resolution: 0.02
-    direction:
-    - 0.0
-    - 1.0
-    - 0.0
+    low: 0.4
+    high: 2.2
+    resolution: 0.04
+    direction: inward
     frame: world
+    point: body_com
     step: 3
     phase: 0.5
     support: single
     duration: 0.1
     correlation_length: 0.05
     seed: 0
+    seeds: 1
     distance: 0.2
+    allow_straddle: false
+  - name: outward-push
+    kind: push
+    low: 0.6
+    high: 2.4
+    resolution: 0.04
+    direction: outward
+    frame: world
+    point: body_com
+    step: 3
+    phase: 0.5
+    support: single
+    duration: 0.1
+    correlation_length: 0.05
+    seed: 0
+    seeds: 1
+    distance: 0.2
+    allow_straddle: false
   - name: forward-push
     kind: push
-    low: 0.0
-    high: 4.0
-    resolution: 0.02
-    direction:
-    - 1.0
-    - 0.0
-    - 0.0
+    low: 1.0
+    high: 3.2
+    resolution: 0.05
+    direction: forward
     frame: world
+    point: body_com
     step: 3
     phase: 0.5
     support: single
     duration: 0.1
     correlation_length: 0.05
     seed: 0
+    seeds: 1
     distance: 0.2
+    allow_straddle: false
   - name: backward-push
     kind: push
-    low: 0.0
-    high: 4.0
-    resolution: 0.02
-    direction:
-    - -1.0
-    - 0.0
-    - 0.0
+    low: 1.0
+    high: 3.4
+    resolution: 0.05
+    direction: backward
     frame: world
+    point: body_com
     step: 3
     phase: 0.5
     support: single
     duration: 0.1
     correlation_length: 0.05
     seed: 0
+    seeds: 1
     distance: 0.2
+    allow_straddle: false
   - name: rough
     kind: rough
     low: 0.0
-    high: 0.04
+    high: 0.014
     resolution: 0.0005
     direction:
     - 0.0
     - 1.0
     - 0.0
     frame: world
+    point: body_com
     step: 3
     phase: 0.5
     support: single
     duration: 0.1
     correlation_length: 0.05
     seed: 0
+    seeds: 1
     distance: 0.2
+    allow_straddle: false
   - name: step-up
     kind: step
     low: 0.0
-    high: 0.08
-    resolution: 0.001
+    high: 0.012
+    resolution: 0.0005
     direction:
     - 0.0
     - 1.0
     - 0.0
     frame: world
+    point: body_com
     step: 3
     phase: 0.5
     support: single
     duration: 0.1
     correlation_length: 0.05
     seed: 0
+    seeds: 1
     distance: 0.1
+    allow_straddle: true
 backend: pool
 workers: null
 ray_address: null
