@@ -39,7 +39,11 @@ SHORT = {
     "constant": "const", "cpg": "cpg", "cpg-feedback": "cpg-fb", "constant-mean": "const-mean",
     "constant-low": "const-low", "cpg-com": "cpg-com", "cpg-foot": "cpg-foot",
 }  # fmt: skip
-LEGEND = "const: constant COM height; cpg: CPG, no feedback; cpg-fb: CPG with feedback"
+LEGEND = (
+    "const: constant COM height; cpg: CPG, no feedback; cpg-fb: CPG with feedback; "
+    "const-mean, const-low: constant at the CPG walk's mean, lowest height; cpg-com, cpg-foot: "
+    "the CPG's COM, foot alone"
+)
 
 
 def short(text: str) -> str:
