@@ -50,6 +50,16 @@ def field(description: str, unit: str | None = None, **kwargs: Any) -> Any:
     return Field(description=text, json_schema_extra=extra, **kwargs)
 
 
+def _empty(values: tuple[float, ...]) -> bool:
+    return len(values) == 0
+
+
+def drawn_values(description: str, unit: str) -> Any:
+    """A tuple field of per-part values a model replicate draws (empty by default), left out of
+    the dumps (and so of the cache keys) while empty, so that specs dump as they did without it."""
+    return field(description, unit, default=(), exclude_if=_empty)
+
+
 class _BoundedSafeLoader(yaml.SafeLoader):
     """SafeLoader that counts alias references, so that a "billion laughs" document is refused."""
 

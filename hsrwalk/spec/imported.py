@@ -18,7 +18,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import Discriminator, Tag, field_validator, model_validator
 
-from hsrwalk.spec.base import SpecModel, field, load_yaml, validate
+from hsrwalk.spec.base import SpecModel, drawn_values, field, load_yaml, validate
 from hsrwalk.spec.robot import RobotSpec, check_scales
 
 #: The pydantic error type of an unknown ``kind`` (:func:`~hsrwalk.spec.base.format_validation_error`
@@ -157,33 +157,25 @@ class ImportedRobotSpec(SpecModel):
         "m",
         default=(0.0, 0.0),
     )
-    link_mass_scale: tuple[float, ...] = field(
+    link_mass_scale: tuple[float, ...] = drawn_values(
         "Factors of the 13 simulated bodies' masses and inertias (the base with everything locked "
         "to it, then the left leg's six links from the hip down, then the right's; a model "
         "replicate's draw); empty: 1",
         "1",
-        default=(),
-        exclude_if=lambda v: len(v) == 0,  # dumps (and cache keys) as they were without it
     )
-    joint_damping_scale: tuple[float, ...] = field(
+    joint_damping_scale: tuple[float, ...] = drawn_values(
         "Factors of each leg joint's damping as the file gives it (left leg from the hip down, then "
         "the right); empty: 1",
         "1",
-        default=(),
-        exclude_if=lambda v: len(v) == 0,
     )
-    joint_friction_scale: tuple[float, ...] = field(
+    joint_friction_scale: tuple[float, ...] = drawn_values(
         "Factors of each leg joint's friction as the file gives it (the same order); empty: 1",
         "1",
-        default=(),
-        exclude_if=lambda v: len(v) == 0,
     )
-    joint_zero_offsets: tuple[float, ...] = field(
+    joint_zero_offsets: tuple[float, ...] = drawn_values(
         "Encoder zero offsets of the simulated robot's leg joints (the same order): each joint's "
         "zero turned about its axis by this; empty: none",
         "rad",
-        default=(),
-        exclude_if=lambda v: len(v) == 0,
     )
 
     @model_validator(mode="after")

@@ -12,7 +12,7 @@ from typing import Literal
 
 from pydantic import model_validator
 
-from hsrwalk.spec.base import SpecModel, check_order, field
+from hsrwalk.spec.base import SpecModel, check_order, drawn_values, field
 
 JointName = Literal["hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll"]
 #: Per leg, from the pelvis down (the URDF's joint order).
@@ -209,27 +209,21 @@ class RobotSpec(SpecModel):
         default=0.002,
         ge=0,
     )
-    joint_zero_offsets: tuple[float, ...] = field(
+    joint_zero_offsets: tuple[float, ...] = drawn_values(
         "Encoder zero offsets of the simulated robot, in URDF joint order (left hip yaw to ankle"
         " roll, then the right): each joint's zero turned about its axis by this, the servo"
         " holding the commanded angle beside it (a model replicate's draw); empty: none",
         "rad",
-        default=(),
-        exclude_if=lambda v: len(v) == 0,  # dumps (and cache keys) as they were without it
     )
-    joint_damping_scale: tuple[float, ...] = field(
+    joint_damping_scale: tuple[float, ...] = drawn_values(
         "Factors of each joint's damping (joints' damping) in the simulated robot, URDF joint "
         "order (a model replicate's draw); empty: 1",
         "1",
-        default=(),
-        exclude_if=lambda v: len(v) == 0,
     )
-    joint_friction_scale: tuple[float, ...] = field(
+    joint_friction_scale: tuple[float, ...] = drawn_values(
         "Factors of each joint's friction (joints' friction) in the simulated robot, URDF joint "
         "order (a model replicate's draw); empty: 1",
         "1",
-        default=(),
-        exclude_if=lambda v: len(v) == 0,
     )
 
     @model_validator(mode="after")
