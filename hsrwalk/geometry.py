@@ -169,3 +169,84 @@ def outside_support(
     f = np.array(feet, dtype=np.float64).reshape(-1, 3)
     on = np.ones(len(f))
     return float(support_distance(float(point[0]), float(point[1]), f, on, length, width))
+
+
+@njit(cache=True)
+def support_hull(feet: Vec, on: Vec, length: float, width: float, hull: Vec) -> int:
+    """The support polygon of the soles on the ground: the convex hull of their corners into
+    ``hull`` (at least (4 n + 1, 2)), counter-clockwise; returns its number of corners (0 with no
+    sole on the ground).
+
+    Args:
+        feet: Each sole's (x, y [m], yaw [rad]), (n, 3).
+        on: Whether each sole is on the ground (n,).
+        length: Sole length [m].
+        width: Sole width [m].
+        hull: Out: the corners [m].
+    """
+    count = 0
+    for i in range(feet.shape[0]):
+        if on[i]:
+            count += 1
+    if count == 0:
+        return 0
+    corners = np.empty((4 * count, 2))
+    k = 0
+    for i in range(feet.shape[0]):
+        if on[i]:
+            corners_into(feet[i], length, width, corners[k : k + 4])
+            k += 4
+    return hull_into(corners, hull)
+
+
+@njit(cache=True)
+def ray_exit(x: float, y: float, ux: float, uy: float, hull: Vec, n: int) -> float:
+    """How far along the unit direction (ux, uy) the line through (x, y) leaves the convex
+    polygon ``hull[:n]`` (counter-clockwise) [m]: the largest t with (x, y) + t u in the polygon.
+
+    Positive when the point is inside (the distance to the edge ahead), negative when the polygon
+    lies wholly behind the point along u; NaN when the line misses the polygon (or n < 3).
+    """
+    if n < 3:
+        return math.nan
+    lo, hi = -math.inf, math.inf
+    for i in range(n):
+        j = (i + 1) % n
+        ax, ay = hull[i, 0], hull[i, 1]
+        ex, ey = hull[j, 0] - ax, hull[j, 1] - ay
+        # inside: (p - a) . nout <= 0, nout = (ey, -ex)
+        side = (x - ax) * ey - (y - ay) * ex
+        rate = ux * ey - uy * ex
+        if rate == 0.0:
+            if side > 0.0:
+                return math.nan
+            continue
+        t = -side / rate
+        if rate > 0.0:
+            hi = min(hi, t)
+        else:
+            lo = max(lo, t)
+    return hi if lo <= hi else math.nan
+
+
+@njit(cache=True)
+def nearest_in_polygon(x: float, y: float, hull: Vec, n: int, out: Vec) -> None:
+    """The point of the convex polygon ``hull[:n]`` (counter-clockwise) nearest to (x, y) into
+    ``out`` (2,) [m]: (x, y) itself inside, else its projection on the nearest edge."""
+    if n == 0:
+        out[0], out[1] = x, y
+        return
+    if n >= 3 and polygon_distance(x, y, hull, n) == 0.0:
+        out[0], out[1] = x, y
+        return
+    best = math.inf
+    for i in range(n):
+        j = (i + 1) % n if n > 1 else i
+        ax, ay = hull[i, 0], hull[i, 1]
+        ex, ey = hull[j, 0] - ax, hull[j, 1] - ay
+        ee = ex * ex + ey * ey
+        s = 0.0 if ee == 0.0 else min(max(((x - ax) * ex + (y - ay) * ey) / ee, 0.0), 1.0)
+        px, py = ax + s * ex, ay + s * ey
+        d = (x - px) * (x - px) + (y - py) * (y - py)
+        if d < best:
+            best, out[0], out[1] = d, px, py

@@ -62,3 +62,55 @@ def test_double_support_polygon_spans_the_gap():
     p = np.array([0.06, -0.06])
     n = np.array([(b - a)[1], -(b - a)[0]]) / np.linalg.norm(b - a)
     assert outside_support(p, stagger, L, W) == pytest.approx(float(np.dot(p - a, n)))
+
+
+@given(
+    st.floats(-0.04, 0.04), st.floats(-0.02, 0.02), st.floats(-math.pi, math.pi),
+    st.floats(-math.pi, math.pi),
+)  # fmt: skip
+def test_ray_exit_lands_on_the_edge(px, py, yaw, heading):
+    """From a point inside a sole, the ray leaves it at a point on its boundary: that point is
+    inside (distance 0) and a millimetre further along is outside by about the ray's slant."""
+    from hsrwalk.geometry import ray_exit
+
+    hull = convex_hull(sole_corners(0.0, 0.0, yaw, L, W))
+    x, y = px * math.cos(yaw) - py * math.sin(yaw), px * math.sin(yaw) + py * math.cos(yaw)
+    ux, uy = math.cos(heading), math.sin(heading)
+    t = ray_exit(x, y, ux, uy, hull, len(hull))
+    assert t > 0
+    assert distance_outside((x + t * ux, y + t * uy), hull) < 1e-12
+    assert distance_outside((x + (t + 1e-3) * ux, y + (t + 1e-3) * uy), hull) > 0
+
+
+def test_ray_exit_of_a_square_and_its_signs():
+    """The unit square from its centre: 0.5 along each axis, √2 / 2 along a diagonal; behind the
+    square, negative; a line that misses it, NaN."""
+    from hsrwalk.geometry import ray_exit
+
+    sq = convex_hull(np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=float))
+    assert ray_exit(0.5, 0.5, 1.0, 0.0, sq, 4) == pytest.approx(0.5)
+    assert ray_exit(0.5, 0.5, 0.0, -1.0, sq, 4) == pytest.approx(0.5)
+    r = math.sqrt(0.5)
+    assert ray_exit(0.5, 0.5, r, r, sq, 4) == pytest.approx(r)
+    assert ray_exit(2.0, 0.5, 1.0, 0.0, sq, 4) == pytest.approx(-1.0)
+    assert ray_exit(-1.0, 0.5, 1.0, 0.0, sq, 4) == pytest.approx(2.0)
+    assert math.isnan(ray_exit(0.5, 2.0, 1.0, 0.0, sq, 4))
+
+
+@given(st.floats(-0.2, 0.2), st.floats(-0.2, 0.2))
+def test_nearest_in_polygon_is_the_projection(x, y):
+    """The nearest point of a sole is the point itself inside it, else a point of its boundary
+    no farther than any of 4000 points spread along the boundary."""
+    from hsrwalk.geometry import nearest_in_polygon
+
+    hull = convex_hull(sole_corners(0.01, -0.02, 0.3, L, W))
+    out = np.empty(2)
+    nearest_in_polygon(x, y, hull, len(hull), out)
+    assert distance_outside(out, hull) < 1e-12
+    if distance_outside((x, y), hull) == 0:
+        assert (out[0], out[1]) == (x, y)
+        return
+    s = np.linspace(0, 1, 1000)[:, None]
+    edges = [hull[i] + s * (hull[(i + 1) % 4] - hull[i]) for i in range(4)]
+    brute = np.min(np.hypot(*(np.vstack(edges) - [x, y]).T))
+    assert math.hypot(x - out[0], y - out[1]) <= brute + 1e-12

@@ -321,3 +321,49 @@ def test_push_metrics_record_where_and_when():
     assert 0.2 < body.push_point_z_m < torso.push_point_z_m - 0.03
     plain = rollout(_walk_spec("mujoco", {}), keep_trace=False).metrics
     assert math.isnan(plain.push_point_x_m) and plain.push_support == ""
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_com_state_velocity_is_the_com_s_rate(robot_spec, engine):
+    """The engine's COM velocity is the rate of its COM: within 1 % (and 1 mm/s) of the central
+    difference of the COM over two control samples, in free fall after a sideways push; its COM
+    is the one :func:`_com` sums."""
+    sim = validate(SimSpec, {"engine": engine})
+    with make_world(robot_spec, sim) as w:
+        w.reset(p_torso=w.nominal.p_torso + np.array([0.0, 0.0, 1.0]))
+        for _ in range(10):
+            w.push(np.array([1.0, 2.0, 0.0]))
+            w.step(w.nominal.q)
+        before, _ = w.com_state()
+        w.step(w.nominal.q)
+        com, vel = w.com_state()
+        assert com == pytest.approx(_com(w), abs=1e-9)
+        w.step(w.nominal.q)
+        after, _ = w.com_state()
+    rate = (after - before) / (2 * sim.control_period)
+    assert np.abs(vel - rate).max() < 0.01 * np.abs(rate).max() + 1e-3
+    assert abs(vel[1]) > 0.015  # pushed by 0.1 N s: J / m = 0.018 m/s, not a body at rest
+
+
+def test_capture_bound_of_a_walk_is_m_omega_d(tmp_path):
+    """A pushed walk records the capture point and J₀ at the push's first sample: ξ = c + ċ/ω
+    inside the support sole, J₀ = m ω d, the same in the compiled loop as in the Python one and
+    independent of the push's impulse (it is measured before the push acts)."""
+    spec = _walk_spec("mujoco", {"pushes": [{**PUSH, "direction": "inward"}]})
+    world = make_world(spec.robot, spec.sim)
+    try:
+        walks = [_walk(spec, world, keep_trace=False).metrics, rollout(spec, keep_trace=False).metrics]
+    finally:
+        world.close()
+    harder = _walk_spec("mujoco", {"pushes": [{**PUSH, "direction": "inward", "impulse": 0.8}]})
+    walks.append(rollout(harder, keep_trace=False).metrics)
+    m = walks[0]
+    for other in walks[1:]:
+        assert other.push_capture_bound_ns == m.push_capture_bound_ns
+        assert other.push_capture_x_m == m.push_capture_x_m
+    assert 0 < m.push_capture_margin_m < 0.06
+    assert m.push_omega_per_s == pytest.approx(math.sqrt(9.81 / 0.2395), rel=0.05)
+    mass = spec.robot.mass  # type: ignore[union-attr]
+    assert m.push_capture_bound_ns == pytest.approx(
+        mass * m.push_omega_per_s * m.push_capture_margin_m, rel=0.01
+    )

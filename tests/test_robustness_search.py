@@ -97,12 +97,13 @@ def test_small_grid_run_walks_every_magnitude(tmp_path):
     """Two steps, two replicates, a coarse lateral-push grid and a rough-ground grid in MuJoCo,
     searched on the whole grid: robustness_walks.csv has one row per condition, test, replicate
     and grid magnitude; each unit of robustness.csv is what its walks say (first failure, last
-    survived, largest survived, area); the survival table counts the walks; the findings have a
-    row per test, measure and comparison."""
+    survived, largest survived, area, the push's capture-point bound J₀ and η = first failure /
+    J₀); the survival table counts the walks; the findings have a row per test, measure and
+    comparison."""
     from hsrwalk.experiment.run import run_experiment
     from hsrwalk.optim.evaluators import SerialEvaluator
 
-    tests, spec = _small_spec("grid")
+    tests, spec = _small_spec("grid", ["constant", "cpg", "cpg-feedback"])
     run_experiment(spec, tmp_path, evaluator=SerialEvaluator())
     walks = pd.read_csv(tmp_path / "robustness_walks.csv")
     points = {t["name"]: round((t["high"] - t["low"]) / t["resolution"]) + 1 for t in tests}
@@ -122,6 +123,14 @@ def test_small_grid_run_walks_every_magnitude(tmp_path):
         else:
             assert math.isnan(u["first_failure"]) and u["capped"]
         assert u["area"] == pytest.approx(u["resolution"] * w["survived"].sum())
+        if u["test"] == "lateral-push":  # J₀ measured before the push: one value per unit
+            bounds = w["push_capture_bound_ns"].dropna()
+            assert len(bounds) == len(w) - 1 and bounds.nunique() == 1  # all but 0 N s
+            assert 0 < u["capture_bound_ns"] == bounds.iloc[0]
+            if not u["capped"]:
+                assert u["eta_first_failure"] == u["first_failure"] / u["capture_bound_ns"]
+        else:
+            assert math.isnan(u["capture_bound_ns"])
     survival = pd.read_csv(tmp_path / "robustness_survival.csv")
     assert (survival["n"] == 2).all() and len(survival) == 3 * sum(points.values())
     found = pd.read_csv(tmp_path / "robustness_findings.csv")

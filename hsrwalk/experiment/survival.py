@@ -46,13 +46,15 @@ WALK_COLUMNS = (
 #: on which support; the terrain under the planned soles).
 CONTEXT_COLUMNS = (
     "push_start_s", "push_support", "push_point_x_m", "push_point_y_m", "push_point_z_m",
+    "push_capture_x_m", "push_capture_y_m", "push_capture_margin_m", "push_capture_bound_ns",
     "foothold_max_abs_m", "foothold_rms_m",
 )  # fmt: skip
 UNIT_KEY = ("perturbation", "condition", "test", "replicate", "ground")
 UNIT_COLUMNS = (
     "perturbation", "condition", "test", "kind", "unit", "search", "replicate", "ground",
     "terrain_seed", "first_failure", "why_first", "last_survived", "max_survived", "area",
-    "capped", "monotone", "walks", "low", "high", "resolution", *CONTEXT_COLUMNS,
+    "capped", "monotone", "walks", "low", "high", "resolution", "capture_bound_ns",
+    "eta_first_failure", "eta_max_survived", *CONTEXT_COLUMNS,
 )  # fmt: skip
 SURVIVAL_COLUMNS = (
     "perturbation", "test", "condition", "unit", "magnitude", "n", "survived", "p", "ci_low",
@@ -76,7 +78,7 @@ COMPARISONS = (
 MEASURES = {"grid": ("first_failure", "area"), "bisect": ("max_survived",)}
 #: The measures summarised per condition, by search.
 SUMMARY_MEASURES = {
-    "grid": ("first_failure", "last_survived", "max_survived", "area"),
+    "grid": ("first_failure", "last_survived", "max_survived", "area", "eta_first_failure"),
     "bisect": ("max_survived",),
 }
 #: How each measure is named in the findings.
@@ -113,6 +115,7 @@ def _unit_row(g: pd.DataFrame, grid: dict[str, float]) -> dict[str, Any]:
     below = x[: fails[0]] if len(fails) else x
     search = str(g["search"].iloc[0])
     at = g.iloc[fails[0]] if len(fails) else g.iloc[-1]
+    bound = capture_bound_of(g)
     return {
         **{k: g[k].iloc[0] for k in (*UNIT_KEY, "kind", "unit", "search", "terrain_seed")},
         "first_failure": first, "why_first": str(at["why"]) if len(fails) else "",
@@ -120,9 +123,21 @@ def _unit_row(g: pd.DataFrame, grid: dict[str, float]) -> dict[str, Any]:
         "max_survived": float(x[ok].max()) if ok.any() else math.nan,
         "area": grid["resolution"] * int(ok.sum()) if search == "grid" else math.nan,
         "capped": not len(fails), "monotone": not (len(fails) and ok[fails[0]:].any()),
-        "walks": len(g), **grid,
+        "walks": len(g), **grid, "capture_bound_ns": bound,
+        "eta_first_failure": first / bound, "eta_max_survived": float(x[ok].max()) / bound
+        if ok.any() else math.nan,
         **{c: at[c] if c in g.columns else math.nan for c in CONTEXT_COLUMNS},
     }  # fmt: skip
+
+
+def capture_bound_of(g: pd.DataFrame) -> float:
+    """A unit's capture-point bound J₀ [N s] (:mod:`hsrwalk.sim.disturb.capture`): the median of
+    its walks' (measured before the push acts, so the same in every walk that reaches it), NaN
+    for a unit with none (terrain, or walks written before it was measured)."""
+    if "push_capture_bound_ns" not in g.columns:
+        return math.nan
+    v = g["push_capture_bound_ns"].astype(float)
+    return float(v.median()) if v.notna().any() else math.nan
 
 
 def unit_table(walks: pd.DataFrame, grids: dict[str, dict[str, float]]) -> pd.DataFrame:
@@ -160,6 +175,8 @@ def _measures(units: pd.DataFrame) -> tuple[str, ...]:
 def _bounded(units: pd.DataFrame, measure: str) -> pd.Series:
     """``measure`` per unit, a capped unit's first failure put one grid step past ``high`` (a
     lower bound: the reason says so)."""
+    if measure == "eta_first_failure":  # a capped unit's too: a bound past the grid
+        return _bounded(units, "first_failure") / units["capture_bound_ns"].astype(float)
     v = units[measure].astype(float)
     if measure == "first_failure":
         v = v.where(~units["capped"].astype(bool), units["high"] + units["resolution"])
@@ -173,7 +190,8 @@ def robustness_summary(units: pd.DataFrame, seed: int = 0) -> pd.DataFrame:
         for measure in SUMMARY_MEASURES[str(g["search"].iloc[0])]:
             iv = mean_interval(_bounded(g, measure).tolist(), seed)
             rows.append(
-                {"test": test, "condition": cond, "measure": measure, "unit": g["unit"].iloc[0],
+                {"test": test, "condition": cond, "measure": measure,
+                 "unit": "1" if measure.startswith("eta") else g["unit"].iloc[0],
                  "n": iv.n, "mean": iv.value, "std": iv.std, "ci_low": iv.low,
                  "ci_high": iv.high}
             )  # fmt: skip

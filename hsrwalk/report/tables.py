@@ -407,7 +407,8 @@ def compare_means_table(m: pd.DataFrame, labels: tuple[str, str]) -> Any:
 
 #: How the robustness tables name the summary's measures.
 MEASURE_SHORT = {"first_failure": "first fail", "last_survived": "last ok",
-                 "max_survived": "max ok", "area": "area"}  # fmt: skip
+                 "max_survived": "max ok", "area": "area",
+                 "eta_first_failure": "eta first"}  # fmt: skip
 
 
 def robustness_tables(summary: pd.DataFrame, found: pd.DataFrame) -> list[Any]:

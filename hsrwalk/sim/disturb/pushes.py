@@ -23,7 +23,7 @@ its physics steps. Each push's point (its world position [m]) at its first sampl
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 from numba import njit
@@ -31,8 +31,12 @@ from numpy.typing import NDArray
 
 from hsrwalk.errors import SpecError
 from hsrwalk.gait.kernels import DOUBLE_SUPPORT, SINGLE_SUPPORT
+from hsrwalk.sim.disturb.capture import CaptureBound, capture_bound, sole_poses
 from hsrwalk.spec.disturbance import SUPPORT_NONE, PushSpec
 from hsrwalk.spec.walk import WalkSpec
+
+if TYPE_CHECKING:
+    from hsrwalk.sim.engines.engine import Engine
 
 Vec = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -160,6 +164,13 @@ NO_PUSH_METRICS: dict[str, float | str] = {
     "push_point_z_m": math.nan,
     "push_start_s": math.nan,
     "push_support": "",
+    "push_com_vel_x_mps": math.nan,
+    "push_com_vel_y_mps": math.nan,
+    "push_omega_per_s": math.nan,
+    "push_capture_x_m": math.nan,
+    "push_capture_y_m": math.nan,
+    "push_capture_margin_m": math.nan,
+    "push_capture_bound_ns": math.nan,
 }
 
 #: The start of a push not yet placed: beyond any walk's samples.
@@ -200,6 +211,34 @@ class PushPlacer:
         self.unplaced = list(range(n))
         #: Each push's start time [s] and support foot code at its first sample (once placed).
         self.placed: dict[int, tuple[float, int]] = {}
+        #: The capture-point bound before the first push's first sample (:meth:`record_capture`).
+        self.capture: CaptureBound | None = None
+
+    def first(self) -> int:
+        """The placed push that starts first (the one the walk's push metrics describe)."""
+        return min(self.placed, key=lambda j: (int(self.schedule.start[j]), j))
+
+    @property
+    def capture_sample(self) -> int:
+        """The sample before whose physics :meth:`record_capture` is due (the first placed
+        push's first sample), or -1 (recorded already, or no push placed yet)."""
+        if self.capture is not None or not self.placed:
+            return -1
+        return int(self.schedule.start[self.first()])
+
+    def record_capture(self, world: Engine, contact: tuple[bool, bool], quat: Vec) -> None:
+        """Keep the capture-point bound of the first push (:func:`~hsrwalk.sim.disturb.capture.capture_bound`)
+        from ``world``'s state before its first sample: the body's COM and velocity, the soles
+        in ``contact`` as last sensed, the push's direction turned by the torso's sensed ``quat``
+        (x, y, z, w) when it is in the torso frame."""
+        i = self.first()
+        s, legs = self.schedule, world.robot_spec.legs
+        com, vel = world.com_state()
+        soles = sole_poses(world.foot_frames(), legs.foot, legs.ankle_height)
+        direction = np.array(_turned(s.force[i], bool(s.torso[i]), np.asarray(quat, np.float64)))
+        self.capture = capture_bound(
+            world.mass, self.spec.sim.gravity, com, vel, soles, contact, direction, legs.foot
+        )
 
     def resolve(self, i: int, support: int) -> None:
         """Set push ``i``'s force [N] along its direction resolved for ``support`` (0 left,
@@ -250,12 +289,20 @@ class PushPlacer:
         out: dict[str, float | str] = dict(NO_PUSH_METRICS)
         if not self.placed:
             return out
-        i = min(self.placed, key=lambda j: (int(self.schedule.start[j]), j))
+        i = self.first()
         t, support = self.placed[i]
         x, y, z = (float(v) for v in self.schedule.at[i])
         side = ("left", "right", "double")[min(support, SUPPORT_NONE)]
         out.update(push_point_x_m=x, push_point_y_m=y, push_point_z_m=z, push_start_s=t)
         out["push_support"] = side
+        c = self.capture
+        if c is not None:
+            out.update(
+                push_com_vel_x_mps=float(c.com_vel[0]), push_com_vel_y_mps=float(c.com_vel[1]),
+                push_omega_per_s=c.omega, push_capture_x_m=float(c.capture[0]),
+                push_capture_y_m=float(c.capture[1]), push_capture_margin_m=c.margin,
+                push_capture_bound_ns=c.bound,
+            )  # fmt: skip
         return out
 
     def check_reached(self) -> None:
@@ -282,6 +329,8 @@ class PushPlacer:
         placer.schedule.at[:] = self.schedule.at[:n]
         placer.unplaced = [i for i in self.unplaced if i < n]
         placer.placed = {i: placed for i, placed in self.placed.items() if i < n}
+        if placer.placed and self.capture is not None and self.first() == placer.first():
+            placer.capture = self.capture
         for i, (_, support) in placer.placed.items():
             if isinstance(placer.pushes[i].direction, str):
                 placer.resolve(i, support)  # a named direction, resolved where it was placed

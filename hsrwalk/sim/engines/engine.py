@@ -267,6 +267,16 @@ class Engine(abc.ABC):
         """The torso link's COM and the whole body's COM now, world frame [m] (where a push
         acts, :mod:`hsrwalk.sim.disturb.pushes`)."""
 
+    @abc.abstractmethod
+    def com_state(self) -> tuple[Vec, Vec]:
+        """The whole body's COM [m] and its velocity [m/s] now, world frame (the capture point of
+        a push, :mod:`hsrwalk.sim.disturb.capture`; the ground truth of the state estimator)."""
+
+    @abc.abstractmethod
+    def foot_frames(self) -> Vec:
+        """The left and right foot links' poses now, (2, 7): position [m] and quaternion
+        (x, y, z, w)."""
+
     @property
     @abc.abstractmethod
     def q_target(self) -> Vec:

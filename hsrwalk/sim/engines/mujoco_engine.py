@@ -412,6 +412,23 @@ class MujocoEngine(Engine):
         torso = self.mj.torso
         return self.data.xipos[torso].copy(), self.data.subtree_com[torso].copy()
 
+    def com_state(self) -> tuple[Vec, Vec]:
+        """The whole body's COM (the torso's ``subtree_com``) and its velocity (``mj_subtreeVel``'s
+        ``subtree_linvel``, from the same forward pass) [m], [m/s]; ``mj_subtreeVel`` writes only
+        its own outputs, which the dynamics never read."""
+        torso = self.mj.torso
+        mujoco.mj_subtreeVel(self.mj.model, self.data)
+        return self.data.subtree_com[torso].copy(), self.data.subtree_linvel[torso].copy()
+
+    def foot_frames(self) -> Vec:
+        """The foot bodies' ``xpos`` and ``xquat`` (turned to x, y, z, w) from the last forward
+        pass, as the sensing reads them."""
+        out = np.empty((2, 7))
+        for k, body in enumerate(self._feet):
+            out[k, 0:3] = self.data.xpos[body]
+            out[k, 3:7] = np.roll(self.data.xquat[body], -1)
+        return out
+
     def _unpush(self) -> None:
         """Clear a push after the step it acted on."""
         if self._pushed:

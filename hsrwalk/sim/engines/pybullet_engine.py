@@ -247,18 +247,39 @@ class PybulletEngine(Engine):
     def com_points(self) -> tuple[Vec, Vec]:
         """The torso's COM (the base's inertial frame) and the whole body's (the links' COMs
         weighted by their masses) now [m]."""
+        points, _, m = self._link_coms(velocity=False)
+        return points[0], (m[:, None] * points).sum(axis=0) / m.sum()
+
+    def com_state(self) -> tuple[Vec, Vec]:
+        """The whole body's COM and its velocity: the links' COMs and COM velocities weighted by
+        their masses [m], [m/s]."""
+        points, vels, m = self._link_coms(velocity=True)
+        w = m[:, None] / m.sum()
+        return (w * points).sum(axis=0), (w * vels).sum(axis=0)
+
+    def _link_coms(self, velocity: bool) -> tuple[Vec, Vec, Vec]:
+        """Each link's COM [m], its COM velocity [m/s] (zeros unless ``velocity``) and its mass
+        [kg], the base first."""
         c, body = self.cid, self.body
-        base = np.array(pybullet.getBasePositionAndOrientation(body, physicsClientId=c)[0])
+        base = pybullet.getBasePositionAndOrientation(body, physicsClientId=c)[0]
         masses = [pybullet.getDynamicsInfo(body, -1, physicsClientId=c)[0]]
-        points = [base]
+        points, vels = [base], [pybullet.getBaseVelocity(body, physicsClientId=c)[0]]
         n = pybullet.getNumJoints(body, physicsClientId=c)
-        for link, state in enumerate(
-            pybullet.getLinkStates(body, list(range(n)), physicsClientId=c)
-        ):
+        states = pybullet.getLinkStates(
+            body, list(range(n)), computeLinkVelocity=int(velocity), physicsClientId=c
+        )
+        for link, state in enumerate(states):
             masses.append(pybullet.getDynamicsInfo(body, link, physicsClientId=c)[0])
-            points.append(np.array(state[0]))
-        m = np.array(masses)
-        return base, (m[:, None] * np.array(points)).sum(axis=0) / m.sum()
+            points.append(state[0])
+            vels.append(state[6] if velocity else (0.0, 0.0, 0.0))
+        return np.array(points), np.array(vels), np.array(masses)
+
+    def foot_frames(self) -> Vec:
+        """The foot links' frames (``getLinkState``'s world link frame) now."""
+        c, body = self.cid, self.body
+        feet = [self.feet["left"], self.feet["right"]]
+        states = pybullet.getLinkStates(body, feet, computeForwardKinematics=True, physicsClientId=c)
+        return np.array([[*s[4], *s[5]] for s in states])
 
     def snapshot(self) -> PybulletSnapshot:
         """The engine's whole state (see :meth:`Engine.snapshot`): Bullet's in-memory state

@@ -316,8 +316,12 @@ class _Walk:
                     self.placer.observe_rows(tape.samples, first, tape.n)
                 self.loop["recorded"], self.loop["pattern_done"] = tape.n, tape.complete
                 self.loop["pattern_failed"] = tape.failed is not None
-                if branch is not None:
-                    self.loop["stop"] = self.placer.schedule.start[branch]
+                self.loop["stop"] = self._stop(branch)
+            elif why == PAUSED and self.loop["sample"] == self.placer.capture_sample:
+                s = self.handle.sense
+                contact = (bool(s.soles[0, 0] > 0.0), bool(s.soles[1, 0] > 0.0))
+                self.placer.record_capture(self.world, contact, s.quat)
+                self.loop["stop"] = self._stop(branch)
             else:
                 if why == DONE:
                     self.placer.check_reached()
@@ -325,6 +329,15 @@ class _Walk:
                     self.sensed = tuple(a.copy() for a in _sensing(self.handle))
                 self.why = why
                 return why
+
+    def _stop(self, branch: int | None) -> int:
+        """The sample before which the loop pauses next: the first push's first sample while its
+        capture-point bound is due (:meth:`~hsrwalk.sim.disturb.pushes.PushPlacer.record_capture`),
+        else the ``branch`` push's first sample, else none (-1)."""
+        due = self.placer.capture_sample
+        if due >= 0:
+            return due
+        return int(self.placer.schedule.start[branch]) if branch is not None else -1
 
     def fork(self, spec: WalkSpec) -> _Walk:
         """A copy of this walk paused at a branch point (the engine and the handle shared, not

@@ -256,7 +256,10 @@ def _plan(state: WalkState) -> tuple[Sample, Vec, BodySolution] | None:
 def _act(state: WalkState, smp: Sample, com: Vec, sol: BodySolution) -> bool:
     """A planned sample's push, physics, sensing, scoring and trace row; False when the robot
     fell or blew up (kept in ``state.end``)."""
-    world, scorer = state.world, state.scorer
+    world, scorer, placer = state.world, state.scorer, state.placer
+    if scorer.k == placer.capture_sample:
+        s = state.sensed
+        placer.record_capture(world, (s.left.contact, s.right.contact), s.base_quat)
     pushed = state.pusher.apply(scorer.k, world, state.sensed)
     world.step(sol.q)
     state.sensed = sensed = world.sense()

@@ -98,6 +98,15 @@ class WalkMetrics:
         push_point_z_m: Its z [m].
         push_start_s: The time of its first sample [s] (NaN without a push).
         push_support: The support foot then: ``left``, ``right`` or ``double`` ('' without).
+        push_com_vel_x_mps: The body's COM velocity before that sample, x [m/s] (NaN without).
+        push_com_vel_y_mps: Its y [m/s].
+        push_omega_per_s: The LIPM's ω = √(g / z) then, z the COM above the support [1/s].
+        push_capture_x_m: The capture point ξ = c + ċ / ω then, x [m]
+            (:mod:`hsrwalk.sim.disturb.capture`).
+        push_capture_y_m: Its y [m].
+        push_capture_margin_m: ξ's distance to the support polygon's edge along the push [m].
+        push_capture_bound_ns: J₀ = m ω margin: the largest impulse along the push after which
+            ξ still lies in the support polygon (the ankle-only bound) [N s].
     """
 
     condition: str
@@ -134,6 +143,13 @@ class WalkMetrics:
     push_point_z_m: float = math.nan
     push_start_s: float = math.nan
     push_support: str = ""
+    push_com_vel_x_mps: float = math.nan
+    push_com_vel_y_mps: float = math.nan
+    push_omega_per_s: float = math.nan
+    push_capture_x_m: float = math.nan
+    push_capture_y_m: float = math.nan
+    push_capture_margin_m: float = math.nan
+    push_capture_bound_ns: float = math.nan
 
     def to_dict(self) -> dict[str, Any]:
         """The metrics as a JSON-ready mapping, in field order."""
