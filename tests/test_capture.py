@@ -66,7 +66,7 @@ def test_sole_poses_from_foot_frames():
     foot = FootSpec(length=0.10, width=0.06, thickness=0.01, ankle_x_offset=0.01)
     s = math.sqrt(0.5)
     frames = np.array([[0.2, 0.1, 0.04, 0.0, 0.0, s, s]])
-    (x, y, yaw, z), = sole_poses(frames, foot, 0.04)
+    ((x, y, yaw, z),) = sole_poses(frames, foot, 0.04)
     assert (x, y, z) == pytest.approx((0.2, 0.11, 0.0))
     assert yaw == pytest.approx(math.pi / 2)
 

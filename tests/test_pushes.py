@@ -352,7 +352,10 @@ def test_capture_bound_of_a_walk_is_m_omega_d(tmp_path):
     spec = _walk_spec("mujoco", {"pushes": [{**PUSH, "direction": "inward"}]})
     world = make_world(spec.robot, spec.sim)
     try:
-        walks = [_walk(spec, world, keep_trace=False).metrics, rollout(spec, keep_trace=False).metrics]
+        walks = [
+            _walk(spec, world, keep_trace=False).metrics,
+            rollout(spec, keep_trace=False).metrics,
+        ]
     finally:
         world.close()
     harder = _walk_spec("mujoco", {"pushes": [{**PUSH, "direction": "inward", "impulse": 0.8}]})

@@ -278,7 +278,9 @@ class PybulletEngine(Engine):
         """The foot links' frames (``getLinkState``'s world link frame) now."""
         c, body = self.cid, self.body
         feet = [self.feet["left"], self.feet["right"]]
-        states = pybullet.getLinkStates(body, feet, computeForwardKinematics=True, physicsClientId=c)
+        states = pybullet.getLinkStates(
+            body, feet, computeForwardKinematics=True, physicsClientId=c
+        )
         return np.array([[*s[4], *s[5]] for s in states])
 
     def snapshot(self) -> PybulletSnapshot:
