@@ -83,6 +83,7 @@ nav:
       - hsrwalk.cpg: api/cpg.md
       - hsrwalk.robot: api/robot.md
       - hsrwalk.sim: api/sim.md
+      - hsrwalk.balance: api/balance.md
       - hsrwalk.optim: api/optim.md
       - hsrwalk.stats: api/stats.md
       - hsrwalk.record: api/record.md

@@ -20,7 +20,7 @@ LAYERS: list[set[str]] = [
     {"robot.inputs"},
     {"robot.scaling"},
     {"sim", "sim.engines"},
-    {"sim.disturb"},
+    {"sim.disturb", "balance"},
     {"sim.walk"},
     {"record"},
     {"experiment"},

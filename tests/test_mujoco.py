@@ -30,7 +30,7 @@ CALIBRATED = ROOT / "data" / "robots" / "hsrix-calibrated.yaml"
 LIFT = np.array([0.0, 0.0, 0.1])
 
 
-def _quat_matrix(wxyz: np.ndarray) -> np.ndarray:
+def quat_matrix(wxyz: np.ndarray) -> np.ndarray:
     out = np.empty(9)
     mujoco.mju_quat2Mat(out, wxyz)
     return out.reshape(3, 3)
@@ -49,7 +49,7 @@ def test_masses_and_inertias_equal_pinocchio(robot_spec):
     }
     for name, joint in bodies.items():
         b, inertia = m.body(name), pin_model.inertias[joint]
-        R = _quat_matrix(b.iquat)
+        R = quat_matrix(b.iquat)
         assert abs(b.mass[0] - inertia.mass) < 1e-9, name
         assert np.abs(b.ipos - inertia.lever).max() < 1e-9, name
         assert np.abs(R @ np.diag(b.inertia) @ R.T - inertia.inertia).max() < 1e-9, name

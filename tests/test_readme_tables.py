@@ -84,7 +84,8 @@ def test_an_edited_number_is_found_and_rebuilt(copy, capsys, page, command):
 def test_one_table_to_stdout(capsys):
     assert TOOL.main(["robustness", str(ROOT / "data" / "runs" / "robustness-mujoco")]) == 0
     out = capsys.readouterr().out
-    assert out.startswith("| test | constant | cpg | cpg-feedback |") and "lateral push" in out
+    assert out.startswith("| first failure | constant | constant-mean | constant-low |")
+    assert "| inward push [N s] | 1.085 (0.890 to 1.270) |" in out  # the shipped run's mean
 
 
 def test_an_unknown_table_is_one_line_and_exit_2(copy, capsys):

@@ -88,11 +88,27 @@ CONTROLS = tuple(
 )
 
 
+_BALANCE_SIDES: tuple[Literal[">", "<"], ...] = ("<", "<", "<", ">")
+#: What the DCM stabilizer does [hsrwalk's, not the paper's]: dcm / open loop for each vertical
+#: motion (the claims: it lowers f and the ZMP variances, and lengthens the maximum step); and
+#: the paper's claims under dcm (the CPG's effect, the feedback's), on the paper's sides.
+BALANCE_FINDINGS = tuple(
+    _finding(f"{label} {v}+dcm/{v} {side} 1", metric, f"{v}+dcm", v, side)
+    for v in ("constant", "cpg", "cpg-feedback")
+    for (label, metric), side in zip(_CONTROL_METRICS, _BALANCE_SIDES, strict=True)
+) + tuple(
+    _finding(f.name.replace(f"{f.num}/{f.den}", f"{f.num}+dcm/{f.den}+dcm"), f.metric,
+             f"{f.num}+dcm", f"{f.den}+dcm", f.side)
+    for f in FINDINGS
+)  # fmt: skip
+
+
 def reported(table: pd.DataFrame) -> tuple[Finding, ...]:
-    """The findings a results table is tested on: the paper's, and the controls whose two
-    conditions it has."""
+    """The findings a results table is tested on: the paper's, and the controls and balance
+    findings whose two conditions it has."""
     here = set(table["condition"])
-    return FINDINGS + tuple(f for f in CONTROLS if {f.num, f.den} <= here)
+    more = CONTROLS + BALANCE_FINDINGS
+    return FINDINGS + tuple(f for f in more if {f.num, f.den} <= here)
 
 
 def _scored(table: pd.DataFrame) -> pd.DataFrame:

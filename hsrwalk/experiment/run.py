@@ -48,7 +48,14 @@ from hsrwalk.io import atomic_write, atomic_write_json
 from hsrwalk.optim.evaluators import Evaluator, make_evaluator
 from hsrwalk.progress import SILENT, Progress
 from hsrwalk.sim.walk.footholds import check_step
-from hsrwalk.spec.experiment import HEIGHT_MATCHED, ExperimentSpec, MaxStepSpec, Perturbation
+from hsrwalk.spec.experiment import (
+    HEIGHT_MATCHED,
+    ExperimentSpec,
+    MaxStepSpec,
+    Perturbation,
+    condition_name,
+    split_condition,
+)
 from hsrwalk.spec.robot import RobotSpec
 from hsrwalk.spec.robustness import RobustnessTest, terrain_seed
 from hsrwalk.spec.walk import WalkSpec
@@ -80,6 +87,10 @@ def walk_spec(
     """The walk of one condition, named perturbation and replicate at step length ``step`` [m]
     (a height-matched control: the constant-height walk at the heights of the ``cpg`` walk of
     the same perturbation, replicate and step, :mod:`hsrwalk.experiment.controls`)."""
+    vertical, law = split_condition(condition)
+    if law != "open-loop":
+        walk = walk_spec(spec, pert, vertical, step, rep)
+        return walk.model_copy(update={"balance": spec.balance.model_copy(update={"kind": law})})
     if condition in HEIGHT_MATCHED:
         return height_matched(walk_spec(spec, pert, "cpg", step, rep), condition)
     robot = spec.robot  # an imported robot's perturbations set no torso COM (the spec refuses it)
@@ -111,8 +122,10 @@ def walk_spec(
 def paper_step(spec: ExperimentSpec, max_step: dict[Any, float], condition: str) -> float:
     """The paper protocol's step of ``condition`` given each condition's maximum step [m]: its own,
     or for the feedback condition the CPG condition's (``feedback_step: same-as-cpg``)."""
-    if condition == "cpg-feedback" and spec.feedback_step == "same-as-cpg" and "cpg" in max_step:
-        return max_step["cpg"]
+    vertical, law = split_condition(condition)
+    cpg = condition_name("cpg", law)
+    if vertical == "cpg-feedback" and spec.feedback_step == "same-as-cpg" and cpg in max_step:
+        return max_step[cpg]
     return max_step[condition]
 
 

@@ -68,10 +68,15 @@ FINDING_COLUMNS = (
 #: A finding is precise when its interval's half-width is at most this fraction of its ratio.
 PRECISION = 0.10
 #: The paired comparisons (numerator, denominator): feedback / no feedback, CPG / constant
-#: height, CPG / constant height at the CPG's mean and lowest COM height, and the ablations.
+#: height, CPG / constant height at the CPG's mean and lowest COM height, the ablations, and
+#: the balance law's (dcm / open loop per vertical motion; CPG / constant and feedback / no
+#: feedback under dcm).
 COMPARISONS = (
     ("cpg-feedback", "cpg"), ("cpg", "constant"), ("cpg", "constant-mean"),
     ("cpg", "constant-low"), ("cpg-com", "constant"), ("cpg-foot", "constant"),
+    # under the DCM stabilizer: does it help each vertical motion, and does the CPG still help
+    ("constant+dcm", "constant"), ("cpg+dcm", "cpg"), ("cpg-feedback+dcm", "cpg-feedback"),
+    ("cpg+dcm", "constant+dcm"), ("cpg-feedback+dcm", "cpg+dcm"),
 )  # fmt: skip
 #: The measures compared, by search: the grid's first failure (primary) and area; bisection's
 #: largest survived (monotone outcomes assumed).

@@ -5,8 +5,9 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, Literal
 
-from pydantic import model_validator
+from pydantic import field_validator, model_validator
 
+from hsrwalk.spec.balance import BALANCE_KINDS, BalanceSpec
 from hsrwalk.spec.base import SpecModel, check_order, field, load_spec
 from hsrwalk.spec.cpg import CpgParams
 from hsrwalk.spec.disturbance import DisturbanceSpec, check_disturbances
@@ -23,10 +24,37 @@ HEIGHT_MATCHED: tuple[str, ...] = ("constant-mean", "constant-low")
 ExperimentCondition = Literal[
     "constant", "cpg", "cpg-feedback", "cpg-com", "cpg-foot", "constant-mean", "constant-low"
 ]
-#: Every condition, in the order tables and figures show them.
-ORDER: tuple[str, ...] = (
+#: The vertical motions, in the order tables and figures show them.
+VERTICALS: tuple[str, ...] = (
     "constant", "constant-mean", "constant-low", "cpg-foot", "cpg-com", "cpg", "cpg-feedback",
 )  # fmt: skip
+#: Every condition, in the order tables and figures show them: each vertical motion open loop
+#: (its bare name), then under each balance law (``vertical+law``).
+ORDER: tuple[str, ...] = VERTICALS + tuple(
+    f"{v}+{law}" for law in BALANCE_KINDS[1:] for v in VERTICALS
+)
+
+
+def split_condition(name: str) -> tuple[str, str]:
+    """A condition's vertical motion and balance law: ``cpg+dcm`` is (``cpg``, ``dcm``), a bare
+    ``cpg`` is (``cpg``, ``open-loop``).
+
+    Raises:
+        ValueError: An unknown vertical motion or balance law (naming both lists).
+    """
+    vertical, _, law = name.partition("+")
+    law = law or "open-loop"
+    if vertical not in VERTICALS or law not in BALANCE_KINDS:
+        raise ValueError(
+            f"unknown condition {name!r} (vertical motions: {', '.join(VERTICALS)}; balance laws:"
+            f" {', '.join(BALANCE_KINDS)}, as e.g. 'cpg+dcm')"
+        )
+    return vertical, law
+
+
+def condition_name(vertical: str, law: str) -> str:
+    """The condition of a vertical motion under a balance law (the bare name open loop)."""
+    return vertical if law == "open-loop" else f"{vertical}+{law}"
 
 
 class FindingsSpec(SpecModel):
@@ -109,13 +137,20 @@ class ExperimentSpec(SpecModel):
         "CPG parameters (or a path): the shipped optimised ones, or data/cpg/paper-table3.yaml"
     )
     cpg_warmup: float = field("Open-loop CPG time before each walk", "s", default=3.6, ge=0)
-    conditions: tuple[ExperimentCondition, ...] = field(
+    conditions: tuple[str, ...] = field(
         "Conditions to run: the paper's constant, cpg and cpg-feedback; the ablations cpg-com"
         " (CPG COM height, cycloid foot) and cpg-foot (constant COM height, CPG foot); the"
         " height-matched controls constant-mean and constant-low (constant COM height at the"
-        " cpg walk's mean and lowest commanded height)",
+        " cpg walk's mean and lowest commanded height); each open loop, or under a balance law"
+        " as 'vertical+law' (e.g. cpg-feedback+dcm: the stabilizer of ``balance``)",
         default=("constant", "cpg", "cpg-feedback"),
         min_length=1,
+    )
+    balance: BalanceSpec = field(
+        "The stabilizer of the '+dcm' conditions (its kind is theirs: the gains, limits and"
+        " estimator are taken from here)",
+        default_factory=lambda: BalanceSpec(kind="dcm"),
+        exclude_if=lambda v: v == BalanceSpec(kind="dcm"),  # the default dumps as before
     )
     max_step: MaxStepSpec = field("Maximum-step search", default_factory=MaxStepSpec)
     feedback_step: Literal["same-as-cpg", "own"] = field(
@@ -157,6 +192,12 @@ class ExperimentSpec(SpecModel):
     workers: int | None = field("Workers; default one per core", "1", default=None, ge=1)
     ray_address: str | None = field("Existing Ray cluster; none starts a local one", default=None)
     record: bool = field("Write a rerun recording of every final walk", default=True)
+
+    @field_validator("conditions")
+    @classmethod
+    def _known(cls, v: tuple[str, ...]) -> tuple[str, ...]:
+        """Each condition is a vertical motion and a balance law; '+open-loop' is dropped."""
+        return tuple(condition_name(*split_condition(c)) for c in v)
 
     @model_validator(mode="after")
     def _unique(self) -> ExperimentSpec:

@@ -7,6 +7,7 @@ from typing import Any, Literal
 
 from pydantic import model_validator
 
+from hsrwalk.spec.balance import BalanceSpec
 from hsrwalk.spec.base import SpecModel, field, load_spec
 from hsrwalk.spec.cpg import CpgParams
 from hsrwalk.spec.disturbance import DisturbanceSpec, check_disturbances
@@ -64,6 +65,12 @@ class WalkSpec(SpecModel):
         "(the CPG's COM height, the cycloid foot) and 'cpg-foot' (constant COM height, the "
         "CPG's foot), both without feedback",
         default="constant",
+    )
+    balance: BalanceSpec = field(
+        "The balance law beside the vertical motion: 'open-loop' (the paper's walk, default) or"
+        " 'dcm' (a DCM stabilizer on the measured state)",
+        default_factory=BalanceSpec,
+        exclude_if=lambda v: v == BalanceSpec(),  # the default dumps as before: open loop
     )
     cpg: CpgParams | None = field(
         "CPG parameters (or a path to a CPG file such as data/cpg/paper-table3.yaml); needed by the "

@@ -30,7 +30,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hsrwalk.geometry import ray_exit, support_hull
-from hsrwalk.sim.engines.sensors import _quat_matrix
+from hsrwalk.sim.engines.sensors import quat_matrix
 from hsrwalk.spec.robot import FootSpec
 
 Vec = NDArray[np.float64]
@@ -64,7 +64,7 @@ def sole_poses(frames: Vec, foot: FootSpec, ankle_height: float) -> Vec:
     out = np.empty((len(frames), 4))
     R = np.empty(9)
     for k, f in enumerate(np.asarray(frames, dtype=np.float64).reshape(-1, 7)):
-        _quat_matrix(f[3:7], R)
+        quat_matrix(f[3:7], R)
         ox, oz = foot.ankle_x_offset, -ankle_height
         out[k, 0] = f[0] + R[0] * ox + R[2] * oz
         out[k, 1] = f[1] + R[3] * ox + R[5] * oz

@@ -174,7 +174,7 @@ def zmp(left: FootReading, right: FootReading) -> Vec:
 
 
 @njit(cache=True)
-def _quat_matrix(q, R):
+def quat_matrix(q, R):
     """Row-major rotation matrix of quaternion (x, y, z, w), as Bullet's btMatrix3x3::setRotation."""
     x, y, z, w = q[0], q[1], q[2], q[3]
     s = 2.0 / (x * x + y * y + z * z + w * w)
@@ -192,7 +192,7 @@ def soles_kernel(left, right, frames, ox, oz, L, W, out, zmp_out):
     """Both soles: out[side] = (force, 4 corner readings, CoP), and the total ZMP into zmp_out."""
     R = np.empty(9)
     for side in range(2):
-        _quat_matrix(frames[side, 3:7], R)
+        quat_matrix(frames[side, 3:7], R)
         rows = left if side == 0 else right
         out[side, 0] = _fsr_kernel(rows, frames[side, 0:3], R, ox, oz, L, W, out[side, 1:8])
     _zmp_kernel(out[0, 0], out[0, 5:8], out[1, 0], out[1, 5:8], zmp_out)

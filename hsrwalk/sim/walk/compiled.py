@@ -240,9 +240,12 @@ def walk_loop(tape, c, cpg, h, loop, ik, tracker, b, native, push, score) -> int
 
 def compiled_handle(spec: WalkSpec, world: Engine, keep_trace: bool) -> NativeHandle | None:
     """The engine's handle if :func:`walk_compiled` can walk ``spec`` in ``world``, else None
-    (the Python loop walks it): no trace kept, no command changes, a MuJoCo engine with a
+    (the Python loop walks it): no trace kept, no command changes, no balance law (open loop), a
+    MuJoCo engine with a
     :meth:`~hsrwalk.sim.engines.mujoco_engine.MujocoEngine.native_handle`."""
     if keep_trace or spec.gait.changes or not isinstance(world, MujocoEngine):
+        return None
+    if not spec.balance.open_loop:  # the stabilizer runs in the Python loop only, so far
         return None
     return world.native_handle()
 

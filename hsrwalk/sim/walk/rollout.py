@@ -4,7 +4,9 @@
 it returns the per-sample trace and the metrics, the same in a worker process or a Ray task, and the
 same code drives every engine (:mod:`hsrwalk.sim.engines.engine`). A fall, a numerical blow-up or the
 knee-stretch singularity ends the walk and is reported in the metrics, never raised. Joint targets
-come only from the pattern and the IK: there is no stabiliser that the paper does not have.
+come only from the pattern and the IK, open loop as in the paper, unless the spec's ``balance``
+names a stabilizer (:mod:`hsrwalk.balance.stabilizer`: it shifts the COM the IK tracks and turns
+the ankles, from the sensed state).
 
 A MuJoCo walk that keeps no trace (an optimisation's, a replicate's, a search's) runs the same loop
 compiled with its physics (:mod:`hsrwalk.sim.walk.compiled`, bit for bit this one, tested); everything
@@ -27,6 +29,7 @@ import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 
+from hsrwalk.balance.stabilizer import Stabilizer
 from hsrwalk.errors import HsrwalkError, InfeasibleCommandError, WorkspaceBoundaryError
 from hsrwalk.gait.mwpg import PHASES, CommandEvent, Mwpg, Sample
 from hsrwalk.robot.kinematics.ik import BodySolution
@@ -173,13 +176,19 @@ class WalkState:
     placer: PushPlacer
     pusher: Pusher
     sensed: Sensing
+    balance: Stabilizer | None = None
     end: WalkEnd = field(default_factory=WalkEnd)
     pending: tuple[Sample, Vec, BodySolution] | None = None
 
     def fork(self, spec: WalkSpec) -> WalkState:
         """A copy of this walk (its engine shared, not copied) that walks on as ``spec``, whose
         pushes are this walk's but for the impulse of the last (placed as here so far)."""
-        state = copy.deepcopy(self, {id(x): x for x in (self.world, self.spec)})
+        shared = (
+            self.world,
+            self.spec,
+            *((self.balance.world, self.balance.ik) if self.balance else ()),
+        )
+        state = copy.deepcopy(self, {id(x): x for x in shared})
         state.spec, state.placer = spec, state.placer.rebranched(spec)
         state.pusher = Pusher(state.placer.schedule)
         return state
@@ -197,6 +206,7 @@ def start_walk(spec: WalkSpec, world: Engine, keep_trace: bool) -> WalkState:
         spec, world, mg, height, pattern, CommandSchedule(list(spec.gait.changes)), n_max,
         WalkScorer(spec, n_max, mg), TraceWriter(n_max) if keep_trace else None,
         BodyTracker(world), placer, Pusher(placer.schedule), world.sense(),
+        None if spec.balance.open_loop else Stabilizer(spec, world, mg),
     )  # fmt: skip
 
 
@@ -235,7 +245,11 @@ def _plan(state: WalkState) -> tuple[Sample, Vec, BodySolution] | None:
     try:
         smp = pattern.next()
         com = np.array([smp.com[0], smp.com[1], height.com_height(smp)])
+        if state.balance is not None:
+            com[:2] += state.balance.shift(pattern.row, state.sensed)
         sol = state.body.solve(pattern.row, com)
+        if state.balance is not None:
+            state.balance.turn_ankles(sol.q)
     except InfeasibleCommandError as exc:
         end.error = str(exc)
         return None
@@ -278,6 +292,8 @@ def finish_walk(state: WalkState) -> Rollout:
     rows = state.height.trace()
     trace = state.trace
     state.scorer.extra = disturbance_metrics(state.spec, state.world.terrain, state.placer)
+    if state.balance is not None:
+        state.scorer.extra.update(state.balance.metrics())
     result = Rollout(
         state.scorer.metrics(state.pattern, state.end, rows),
         trace.frame(state.world.model) if trace is not None else None,

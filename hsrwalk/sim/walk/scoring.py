@@ -107,6 +107,12 @@ class WalkMetrics:
         push_capture_margin_m: ξ's distance to the support polygon's edge along the push [m].
         push_capture_bound_ns: J₀ = m ω margin: the largest impulse along the push after which
             ξ still lies in the support polygon (the ankle-only bound) [N s].
+        dcm_error_rms_mm: The DCM stabilizer's rms DCM error |ξ - ξ_ref| [mm] (NaN open loop;
+            :mod:`hsrwalk.balance.stabilizer`).
+        com_shift_max_mm: Its largest shift of the COM reference per axis [mm].
+        est_com_rms_mm: Its estimator's rms COM error against the engine's state [mm].
+        est_vel_rms_mps: The rms COM velocity error [m/s].
+        est_dcm_rms_mm: The rms DCM error of the estimate [mm].
     """
 
     condition: str
@@ -150,6 +156,11 @@ class WalkMetrics:
     push_capture_y_m: float = math.nan
     push_capture_margin_m: float = math.nan
     push_capture_bound_ns: float = math.nan
+    dcm_error_rms_mm: float = math.nan
+    com_shift_max_mm: float = math.nan
+    est_com_rms_mm: float = math.nan
+    est_vel_rms_mps: float = math.nan
+    est_dcm_rms_mm: float = math.nan
 
     def to_dict(self) -> dict[str, Any]:
         """The metrics as a JSON-ready mapping, in field order."""
