@@ -35,6 +35,8 @@ HEADLINE = (
     "mujoco_walk_speedup",
     "mujoco_rollout_overhead",
     "robustness_branch_ratio",
+    "dcm_kernel_us",
+    "dcm_controller_us",
 )
 #: Suites that run only when named with --only (they take many minutes).
 ON_REQUEST = ("optimizers-comparison", "walk-optimizers")
@@ -60,13 +62,14 @@ def main() -> None:
         "optimizers-comparison": optimizers.run_comparison,
     }
     try:
-        from . import branching, engines, performance, sensitivity, walk_comparison
+        from . import balance, branching, engines, performance, sensitivity, walk_comparison
 
         suites.update(performance.SUITES)
         suites.update(engines.SUITES)
         suites.update(sensitivity.SUITES)
         suites.update(walk_comparison.SUITES)
         suites.update(branching.SUITES)
+        suites.update(balance.SUITES)
     except ImportError:
         pass
     try:

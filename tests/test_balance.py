@@ -138,7 +138,7 @@ def test_foot_damping_turns_toward_the_desired_cop():
     cops = np.array([[0.0, 0.0, 0.0], [-0.01, -0.04, 0.0]])
     damp_soles(row, np.array([0.0, 50.0]), cops, 50.0, c, b)
     assert b["ankle"][0] == pytest.approx([0.0, 0.0])
-    step = 2.0 * OMEGA * DT
+    step = 2.0 * OMEGA / ZC * DT  # the gain is in omega per Zc of CoP error
     leak = 1 - 0.2 * OMEGA * DT
     assert b["ankle"][1][1] == pytest.approx(0.05 * leak + step * 0.02)
     assert b["ankle"][1][0] == pytest.approx(0.05 * leak + step * 0.01)

@@ -91,7 +91,7 @@ def balance_constants(
         spec.kind == "dcm", e.kind == "ground-truth", omega, dt, spec.k_p, spec.k_i * omega,
         spec.integral_limit * com_height, spec.com_admittance * omega**2, spec.com_lipm,
         spec.com_damping * omega, spec.com_limit * com_height, e.position_gain,
-        e.velocity_gain, spec.foot_damping * omega, spec.foot_leak * omega, spec.ankle_limit,
+        e.velocity_gain, spec.foot_damping * omega / com_height, spec.foot_leak * omega, spec.ankle_limit,
         length, width,
     )  # fmt: skip
 

@@ -49,8 +49,9 @@ class BalanceSpec(SpecModel):
 
     Gains are in the robot's own units of time, 1/ω with ω = √(g / Zc) (Zc its nominal COM
     height), so one set of numbers is the same law on a robot of any size (the Froude rule of
-    ``hsrwalk robot scale``): ``k_i`` is in ω, ``foot_damping`` in ω per (N m of torque error per
-    N of weight), ``foot_leak`` in ω.
+    ``hsrwalk robot scale``): ``k_i`` is in ω, ``com_admittance`` in ω², ``com_damping`` in ω,
+    ``foot_damping`` in ω per Zc of CoP error (weighted by the sole's share of the weight),
+    ``foot_leak`` in ω, the limits in Zc.
     """
 
     kind: Literal["open-loop", "dcm"] = field(
@@ -76,7 +77,7 @@ class BalanceSpec(SpecModel):
         "COM admittance on the measured ZMP (Caron et al. 2019): the COM reference accelerates"
         " at this gain times p_measured - p_d, in units of omega squared",
         "1",
-        default=1.0,
+        default=3.0,
         ge=0,
         le=10,
     )
@@ -90,7 +91,7 @@ class BalanceSpec(SpecModel):
         le=1,
     )
     com_damping: float = field(
-        "Damping of the COM reference's shift, in units of omega", "1", default=2.0, ge=0, le=10
+        "Damping of the COM reference's shift, in units of omega", "1", default=3.0, ge=0, le=10
     )
     com_limit: float = field(
         "Largest shift of the COM reference per axis, in units of Zc", "1", default=0.15, ge=0,
@@ -98,9 +99,9 @@ class BalanceSpec(SpecModel):
     )  # fmt: skip
     foot_damping: float = field(
         "Foot damping gain (Kajita 2010): each sole's roll and pitch turn at this gain times its"
-        " CoP torque error over the robot's weight, in units of omega per metre",
-        "1/m",
-        default=1.0,
+        " share of the weight times its CoP error, in units of omega per Zc of CoP error",
+        "1",
+        default=0.25,
         ge=0,
         le=100,
     )
