@@ -77,6 +77,21 @@ def test_python_loop_branches_are_the_whole_walks(experiment, monkeypatch):
     assert _dumps(rollout_branches(specs)) == _whole(specs)
 
 
+@pytest.mark.parametrize("loop", ["compiled", "python"])
+def test_stabilized_branches_are_the_whole_walks(experiment, monkeypatch, loop):
+    """Under the DCM stabilizer (its record, estimate and COM shift copied at the branch point
+    with the rest of the controller), branches equal whole walks in both of MuJoCo's loops."""
+    if loop == "python":
+        monkeypatch.setattr(compiled, "compiled_handle", lambda *args, **kwargs: None)
+    specs = [
+        s.model_copy(update={"balance": experiment.balance})
+        for s in _grid(experiment, 0, (0.0, 6.0, 1.2))
+    ]
+    whole = _whole(specs)
+    assert json.loads(whole[2])["dcm_error_rms_mm"] > 0  # the stabilizer ran
+    assert _dumps(rollout_branches(specs)) == whole
+
+
 def test_fsr_model_branches_are_the_whole_walks(experiment):
     """A noisy, lagging FSR model (MuJoCo, Python loop): its noise generator and filter state are
     part of the engine's snapshot, and branches equal whole walks."""

@@ -63,6 +63,18 @@ CASES = {
     "blow-up": {"condition": "constant", "sim.fall.max_speed": 0.05},
     "infeasible command": {"condition": "cpg", "gait.zmp_margin": 0.034},
     "FSR gain errors": {"condition": "cpg-feedback", "sim.fsr.gain_error": [0.04, -0.03]},
+    "DCM stabilizer": {"condition": "cpg-feedback", "balance": {"kind": "dcm"}},
+    "DCM on the ground truth": {
+        "condition": "constant",
+        "balance": {"kind": "dcm", "estimator": {"kind": "ground-truth"}},
+    },  # fmt: skip
+    "DCM, pushed": {
+        "condition": "cpg",
+        "balance": {"kind": "dcm"},
+        "disturbances": {
+            "pushes": [{"step": 1, "direction": "inward", "impulse": 1.2, "duration": 0.1}]
+        },
+    },  # fmt: skip
 }
 
 
@@ -70,8 +82,9 @@ CASES = {
 def test_compiled_walk_is_the_python_loop(case):
     """Metrics, CPG rows, events and the engine's final state (qpos, qvel, qacc, clock, targets)
     of the compiled walk equal the Python loop's bit for bit: full walks in all three conditions
-    and with the options the loop reads, and walks ended by the singularity, a fall, a blow-up
-    and a command the pattern cannot plan."""
+    and with the options the loop reads (the DCM stabilizer among them, its estimator's errors
+    included), and walks ended by the singularity, a fall, a blow-up and a command the pattern
+    cannot plan."""
     a, b = _both(_spec(**CASES[case]))
     assert a == b
 

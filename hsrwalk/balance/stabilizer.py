@@ -70,7 +70,23 @@ def balance_sample(row, q, quat, forces, cops, zmp, truth, mg, c, ik, b, Rw, pw)
     add_errors(c, truth, b)
     dcm_law(row, c, b)
     com_shift(row, zmp, zmp_ok, c, b)
+    b.shift_max = max(b.shift_max, abs(b.offset[0]), abs(b.offset[1]))
     damp_soles(row, forces, cops, mg, c, b)
+
+
+def balance_metrics(b: np.void) -> dict[str, float]:
+    """The walk metrics of a stabilizer's record ``b``: the DCM error's rms
+    ``dcm_error_rms_mm`` [mm], the COM reference's largest shift ``com_shift_max_mm`` [mm], and
+    the estimate's rms errors against the engine's state: COM ``est_com_rms_mm`` [mm], velocity
+    ``est_vel_rms_mps`` [m/s], DCM ``est_dcm_rms_mm`` [mm]."""
+    n = int(b["n"])
+    return {
+        "dcm_error_rms_mm": 1e3 * rms(float(b["dcm_err"]), n),
+        "com_shift_max_mm": 1e3 * float(b["shift_max"]),
+        "est_com_rms_mm": 1e3 * rms(float(b["err_c"]), n),
+        "est_vel_rms_mps": rms(float(b["err_v"]), n),
+        "est_dcm_rms_mm": 1e3 * rms(float(b["err_xi"]), n),
+    }
 
 
 class Stabilizer:
@@ -94,7 +110,6 @@ class Stabilizer:
         self.b = new_balance()
         self.Rw, self.pw = np.zeros((2, 6, 3, 3)), np.zeros((2, 6, 3))
         self.truth = np.zeros(4)
-        self.shift_max = 0.0
 
     def shift(self, row: np.void, sensed: Sensing) -> Vec:
         """The COM reference's shift (x, y) [m] for pattern sample ``row``, from the last
@@ -107,24 +122,12 @@ class Stabilizer:
             row, sensed.q, sensed.base_quat, forces, cops, sensed.zmp, self.truth, self.mg,
             self.c, self.ik, self.b, self.Rw, self.pw,
         )  # fmt: skip
-        offset = np.array(self.b["offset"])
-        self.shift_max = max(self.shift_max, float(np.abs(offset).max()))
-        return offset
+        return np.array(self.b["offset"])
 
     def turn_ankles(self, q: Vec) -> None:
         """Add the soles' damping angles to the IK's joint angles ``q`` [rad], in place."""
         ankle_turn(self.ik.legs, self.Rw, self.b, q)
 
     def metrics(self) -> dict[str, Any]:
-        """The walk's stabilizer metrics: the DCM error's rms ``dcm_error_rms_mm`` [mm], the COM
-        reference's largest shift ``com_shift_max_mm`` [mm], and the estimate's rms errors
-        against the engine's truth: COM ``est_com_rms_mm`` [mm], velocity ``est_vel_rms_mps``
-        [m/s], DCM ``est_dcm_rms_mm`` [mm]."""
-        b, n = self.b, int(self.b["n"])
-        return {
-            "dcm_error_rms_mm": 1e3 * rms(float(b["dcm_err"]), n),
-            "com_shift_max_mm": 1e3 * self.shift_max,
-            "est_com_rms_mm": 1e3 * rms(float(b["err_c"]), n),
-            "est_vel_rms_mps": rms(float(b["err_v"]), n),
-            "est_dcm_rms_mm": 1e3 * rms(float(b["err_xi"]), n),
-        }
+        """The walk's stabilizer metrics (:func:`balance_metrics`)."""
+        return balance_metrics(self.b)

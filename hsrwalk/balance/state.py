@@ -24,13 +24,14 @@ F8, I8, B1 = np.float64, np.int64, np.bool_
 #: reference's shift [m] and its rate [m/s]; each sole's damping angles about the world's x and
 #: y [rad]; the last measured and reference DCM and desired ZMP [m]; and the sums of squared
 #: errors against the ground truth (COM [m²], velocity [m²/s²], DCM [m²]) and of the DCM error
-#: [m²] over ``n`` samples.
+#: [m²] over ``n`` samples; the largest |shift| of the COM reference [m].
 BALANCE = np.dtype(
     [
         ("c", F8, 2), ("v", F8, 2), ("anchor", F8, (2, 3)), ("anchored", I8, 2),
         ("started", B1), ("integral", F8, 2), ("offset", F8, 2), ("offset_vel", F8, 2),
         ("ankle", F8, (2, 2)), ("xi", F8, 2), ("xi_ref", F8, 2), ("p_d", F8, 2),
         ("n", I8), ("err_c", F8), ("err_v", F8), ("err_xi", F8), ("dcm_err", F8),
+        ("shift_max", F8),
     ]
 )  # fmt: skip
 

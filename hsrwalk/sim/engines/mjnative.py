@@ -48,6 +48,7 @@ _OFFSETS: dict[str, int] = {}
 SIGNATURES = {
     "mj_forwardSkip": "void mj_forwardSkip(const mjModel * m, mjData * d, int skipstage, int skipsensor)",
     "mj_Euler": "void mj_Euler(const mjModel * m, mjData * d)",
+    "mj_subtreeVel": "void mj_subtreeVel(const mjModel * m, mjData * d)",
 }
 #: The ``mjData`` fields the compiled calls read through their pointers.
 EFC_FIELDS = ("efc_force", "efc_pos", "efc_vel")
@@ -194,6 +195,14 @@ def substeps(
                 return k
         _call_integrate(fns[1], m, d)
     return n
+
+
+@njit(cache=True)
+def subtree_velocity(fns: NDArray[np.uintp], m: int, d: int) -> None:
+    """``mj_subtreeVel(m, d)``: the subtrees' COM velocities (``subtree_linvel``) from the last
+    forward pass, as :meth:`~hsrwalk.sim.engines.mujoco_engine.MujocoEngine.com_state` calls it
+    through the bindings (it writes only its own outputs, which the dynamics never read)."""
+    _call_integrate(fns[5], m, d)  # type: ignore[call-arg]
 
 
 @njit(cache=True)
@@ -436,7 +445,7 @@ def field_offset(data: mujoco.MjData, field: str) -> int:
 def native_functions(data: mujoco.MjData) -> NDArray[np.uintp]:
     """The ``fns`` argument of :func:`substeps` and :func:`sample_steps` for ``data``: the
     addresses of ``mj_forwardSkip`` and ``mj_Euler``, then of the ``efc_force``, ``efc_pos`` and
-    ``efc_vel`` fields of ``data``.
+    ``efc_vel`` fields of ``data``, then of ``mj_subtreeVel`` (:func:`subtree_velocity`).
 
     Raises:
         NativeLayerError: The signatures or the layout are not what the calls are written for, or
@@ -453,6 +462,7 @@ def native_functions(data: mujoco.MjData) -> NDArray[np.uintp]:
             ctypes.cast(lib.mj_forwardSkip, ctypes.c_void_p).value,
             ctypes.cast(lib.mj_Euler, ctypes.c_void_p).value,
             *fields,
+            ctypes.cast(lib.mj_subtreeVel, ctypes.c_void_p).value,
         ],
         dtype=np.uintp,
     )

@@ -34,15 +34,19 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
+from hsrwalk.balance.damping import ankle_turn
+from hsrwalk.balance.stabilizer import balance_metrics, balance_sample
+from hsrwalk.balance.state import BalanceConstants, balance_constants, new_balance
 from hsrwalk.errors import WorkspaceBoundaryError
 from hsrwalk.gait.mwpg import PHASES
 from hsrwalk.gait.tape import PatternRecorder
 from hsrwalk.robot.kinematics import kernels
+from hsrwalk.robot.inputs import robot_spec
 from hsrwalk.robot.kinematics.ik import IkArgs
 from hsrwalk.robot.sides import SIDES
 from hsrwalk.sim.disturb.pushes import NO_PUSH, WRENCH, PushPlacer, PushSchedule, push_wrench
-from hsrwalk.sim.engines.engine import BLOWUP, FALL, Engine, FallConstants, fall_test
-from hsrwalk.sim.engines.mjnative import native_step
+from hsrwalk.sim.engines.engine import BLOWUP, FALL, Engine, FallConstants, Sensing, fall_test
+from hsrwalk.sim.engines.mjnative import native_step, subtree_velocity
 from hsrwalk.sim.engines.mujoco_engine import MujocoEngine, NativeHandle, read_state
 from hsrwalk.sim.walk.body import new_tracker, track_sample
 from hsrwalk.sim.walk.footholds import disturbance_metrics
@@ -127,6 +131,28 @@ class PushArgs(NamedTuple):
     subtree_com: Vec
 
 
+class BalanceArgs(NamedTuple):
+    """The stabilizer in the loop (:func:`~hsrwalk.balance.stabilizer.balance_sample`): its
+    constants (``c.dcm`` false: the open-loop walk, nothing runs), its record, the legs' joint
+    frames (work, (2, 6, 3, 3) and (2, 6, 3)), the engine's COM (x, y) and velocity (4,), the
+    weight the FSRs read [N]; and what the truth is read from: ``mj_subtreeVel``'s address
+    table (:func:`~hsrwalk.sim.engines.mjnative.native_functions`), the ``mjModel`` and
+    ``mjData`` addresses, the ``subtree_com`` and ``subtree_linvel`` views and the torso's id."""
+
+    c: BalanceConstants
+    b: np.void
+    Rw: Vec
+    pw: Vec
+    truth: Vec
+    mg: float
+    fns: NDArray[np.uintp]
+    model: int
+    data: int
+    com: Vec
+    vel: Vec
+    torso: int
+
+
 class PatternEnd(NamedTuple):
     """The pattern's phase and step after the walk's last sample (what completed_steps reads)."""
 
@@ -144,8 +170,9 @@ def _cpg_step(k, before, c, cpg, h, loop) -> None:
 
 
 @njit(cache=True)
-def _physics(k, b, native, push, loop) -> None:
-    """Sample ``k``'s physics, pushed (``xfrc_applied`` on the torso) if a push acts on it."""
+def _physics(k, q, native, push, loop) -> None:
+    """Sample ``k``'s physics to the joint targets ``q`` [rad], pushed (``xfrc_applied`` on the
+    torso) if a push acts on it."""
     code = NO_PUSH
     if push.schedule.start.shape[0] > 0:
         i = push.torso
@@ -157,23 +184,51 @@ def _physics(k, b, native, push, loop) -> None:
         push.xfrc[push.torso, 0:3] = push.force
     if code == WRENCH:
         push.xfrc[push.torso, 3:6] = push.torque
-    loop.limited = native_step(native.step, b.q)
+    loop.limited = native_step(native.step, q)
     if code != NO_PUSH:
         push.xfrc[push.torso, 0:6] = 0.0
 
 
 @njit(cache=True)
-def _move(k, row, z, c, h, ik, tracker, b, native, push, loop) -> bool:
-    """The COM at height ``z``, the swing sole lifted, the IK and the physics of sample ``k``'s
-    ``row``; False on an IK failure (kept in ``loop``)."""
+def _balance(row, native, ik, bal) -> None:
+    """The stabilizer's sample before the IK of ``row``, on the last sensing and the engine's
+    COM state (as :meth:`~hsrwalk.balance.stabilizer.Stabilizer.shift` hands them over)."""
+    s, t = native.sense, bal.torso
+    subtree_velocity(bal.fns, bal.model, bal.data)
+    bal.truth[0], bal.truth[1] = bal.com[t, 0], bal.com[t, 1]
+    bal.truth[2], bal.truth[3] = bal.vel[t, 0], bal.vel[t, 1]
+    forces, cops = np.empty(2), np.empty((2, 3))
+    for side in range(2):
+        on = s.soles[side, 0] > 0.0
+        forces[side] = s.soles[side, 0] if on else 0.0
+        for i in range(3):
+            cops[side, i] = s.soles[side, 5 + i] if on else np.nan
+    balance_sample(row, s.q, s.quat, forces, cops, s.zmp, bal.truth, bal.mg, bal.c, ik, bal.b,
+                   bal.Rw, bal.pw)  # fmt: skip
+
+
+@njit(cache=True)
+def _move(k, row, z, c, h, ik, tracker, b, native, push, loop, bal) -> bool:
+    """The COM at height ``z`` (shifted by the stabilizer), the swing sole lifted, the IK (the
+    ankles turned by the stabilizer) and the physics of sample ``k``'s ``row``; False on an IK
+    failure (kept in ``loop``)."""
     if row.swing < 2:
         row.feet[row.swing].pos[2] = swing_lift(c.height, row.progress, h)
     com = np.array([row.com[0], row.com[1], z])
+    if bal.c.dcm:
+        _balance(row, native, ik, bal)
+        com[0] += bal.b.offset[0]
+        com[1] += bal.b.offset[1]
     status, side, distance, _, _ = track_sample(row, com, ik, tracker, b)
     if status != kernels.OK:
         loop.ik_status, loop.ik_side, loop.ik_distance = status, side, distance
         return False
-    _physics(k, b, native, push, loop)
+    if bal.c.dcm:
+        q = b.q.copy()  # the IK's own angles stay its next start
+        ankle_turn(ik.legs, bal.Rw, bal.b, q)
+        _physics(k, q, native, push, loop)
+    else:
+        _physics(k, b.q, native, push, loop)
     return True
 
 
@@ -193,7 +248,7 @@ def _sense(k, row, c, native, score, loop) -> int:
 
 
 @njit(cache=True)
-def walk_loop(tape, c, cpg, h, loop, ik, tracker, b, native, push, score) -> int:
+def walk_loop(tape, c, cpg, h, loop, ik, tracker, b, native, push, score, bal) -> int:
     """Samples ``loop.sample`` on until the tape ends or Python is needed; returns why it stopped.
 
     Args:
@@ -208,6 +263,7 @@ def walk_loop(tape, c, cpg, h, loop, ik, tracker, b, native, push, score) -> int
         native: The engine's :class:`~hsrwalk.sim.engines.mujoco_engine.NativeHandle`.
         push: :class:`PushArgs`.
         score: :class:`ScoreArrays`.
+        bal: :class:`BalanceArgs`.
     """
     before, samples = tape
     while True:
@@ -227,7 +283,7 @@ def walk_loop(tape, c, cpg, h, loop, ik, tracker, b, native, push, score) -> int
             z = height_at(c.height, row.phase, row.t, h, cpg.z_init, cpg.z_final)
             if math.isnan(z):
                 return CLOSING
-            if not _move(k, row, z, c, h, ik, tracker, b, native, push, loop):
+            if not _move(k, row, z, c, h, ik, tracker, b, native, push, loop, bal):
                 return IK_FAILED
             loop.resume = SENSE
         why = _sense(k, row, c, native, score, loop)
@@ -240,14 +296,20 @@ def walk_loop(tape, c, cpg, h, loop, ik, tracker, b, native, push, score) -> int
 
 def compiled_handle(spec: WalkSpec, world: Engine, keep_trace: bool) -> NativeHandle | None:
     """The engine's handle if :func:`walk_compiled` can walk ``spec`` in ``world``, else None
-    (the Python loop walks it): no trace kept, no command changes, no balance law (open loop), a
-    MuJoCo engine with a
+    (the Python loop walks it): no trace kept, no command changes, a MuJoCo engine with a
     :meth:`~hsrwalk.sim.engines.mujoco_engine.MujocoEngine.native_handle`."""
     if keep_trace or spec.gait.changes or not isinstance(world, MujocoEngine):
         return None
-    if not spec.balance.open_loop:  # the stabilizer runs in the Python loop only, so far
-        return None
     return world.native_handle()
+
+
+def _sensed_into(handle: NativeHandle, s: Sensing) -> None:
+    """The sensing ``s`` into the handle's arrays (the loop's first sample reads them as the
+    Python loop reads the sensing before its first sample)."""
+    h = handle.sense
+    h.quat[:], h.q[:], h.base[:], h.zmp[:] = s.base_quat, s.q, s.base_pos, s.zmp
+    for k, foot in enumerate((s.left, s.right)):
+        h.soles[k, 0], h.soles[k, 1:5], h.soles[k, 5:8] = foot.force, foot.fsr, foot.cop
 
 
 def _sensing(handle: NativeHandle) -> tuple[Vec, ...]:
@@ -295,9 +357,10 @@ class _Walk:
         self.loop["stop"] = -1
         s = world.sense()
         self.loop["force"] = s.left.force + s.right.force
-        handle.sense.quat[:] = s.base_quat  # what a push of sample 0 turns with
+        _sensed_into(handle, s)  # what sample 0 reads: a push turns with its quat, the stabilizer
         self.ik: IkArgs = world.ik.args
         self.tracker, self.b = new_tracker(world)
+        self.bal = _balance_args(spec, world, handle, mg)
 
     def run(self, branch: int | None = None) -> int:
         """The loop from its next sample to its end, handing the pattern's chunks and the closing
@@ -307,7 +370,7 @@ class _Walk:
             why = walk_loop(
                 (self.tape.before, self.tape.samples), self.c, self.cpg, self.h, self.loop,
                 self.ik, self.tracker, self.b, self.handle, self.push,
-                ScoreArrays(*self.scorer.arrays),
+                ScoreArrays(*self.scorer.arrays), self.bal,
             )  # fmt: skip
             if why == CLOSING:
                 t = float(self.tape.samples[self.loop["sample"]]["t"])
@@ -346,7 +409,8 @@ class _Walk:
         """A copy of this walk paused at a branch point (the engine and the handle shared, not
         copied) that walks on as ``spec``, whose pushes are this walk's but for the impulse of
         the last."""
-        shared = (self.world, self.handle, self.push.xfrc, self.ik, self.spec)
+        shared = (self.world, self.handle, self.push.xfrc, self.ik, self.spec, self.bal.com,
+                  self.bal.vel)  # fmt: skip
         walk = copy.deepcopy(self, {id(x): x for x in shared})
         walk.spec, walk.placer = spec, self.placer.rebranched(spec)
         p = self.push
@@ -388,10 +452,27 @@ class _Walk:
         k = int(self.loop["sample"])
         self.scorer.k = k
         self.scorer.extra = disturbance_metrics(self.spec, self.world.terrain, self.placer)
+        if self.bal.c.dcm:
+            self.scorer.extra.update(balance_metrics(self.bal.b))
         self.world.advance_clock(k, int(self.loop["limited"]))
         end, pattern = self.end(why)
         n = int(self.loop["cpg_rows"]) if self.c.height.cpg else 0
         return self.scorer, end, pattern, self.cpg.rows[:n].copy()
+
+
+def _balance_args(
+    spec: WalkSpec, world: MujocoEngine, handle: NativeHandle, mg: float
+) -> BalanceArgs:
+    """The stabilizer of ``spec`` in the loop (its constants say whether it runs)."""
+    robot = robot_spec(spec.controller)
+    foot = robot.legs.foot
+    c = balance_constants(spec.balance, robot.nominal.com_height, spec.sim.gravity,
+                          spec.sim.control_period, foot.length, foot.width)  # fmt: skip
+    step, d = handle.step, world.data
+    return BalanceArgs(
+        c, new_balance(), np.zeros((2, 6, 3, 3)), np.zeros((2, 6, 3)), np.zeros(4), mg,
+        step.fns, step.model, step.data, d.subtree_com, d.subtree_linvel, world.mj.torso,
+    )  # fmt: skip
 
 
 def walk_compiled(spec: WalkSpec, world: MujocoEngine, handle: NativeHandle) -> Walked:
