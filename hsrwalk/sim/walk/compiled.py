@@ -40,8 +40,8 @@ from hsrwalk.balance.state import BalanceConstants, balance_constants, new_balan
 from hsrwalk.errors import WorkspaceBoundaryError
 from hsrwalk.gait.mwpg import PHASES
 from hsrwalk.gait.tape import PatternRecorder
-from hsrwalk.robot.kinematics import kernels
 from hsrwalk.robot.inputs import robot_spec
+from hsrwalk.robot.kinematics import kernels
 from hsrwalk.robot.kinematics.ik import IkArgs
 from hsrwalk.robot.sides import SIDES
 from hsrwalk.sim.disturb.pushes import NO_PUSH, WRENCH, PushPlacer, PushSchedule, push_wrench
