@@ -249,13 +249,18 @@ _TESTS = {"lateral-push": ("lateral push (torso COM) [N s]", 1.0, 3),
           "rough": ("rough ground [mm]", 1e3, 1), "step-up": ("step up [mm]", 1e3, 1)}  # fmt: skip
 #: The conditions of the robustness tables, in order, when the run has them.
 _ROBUST_CONDITIONS = ("constant", "constant-mean", "constant-low", "cpg-foot", "cpg-com", "cpg",
-                      "cpg-feedback")  # fmt: skip
+                      "cpg-feedback", "constant+dcm", "cpg+dcm", "cpg-feedback+dcm")  # fmt: skip
 #: The comparisons of the robustness findings table, and their column heads.
 _ROBUST_COMPARISONS = {"cpg/constant": "CPG / constant", "cpg/constant-mean": "CPG / constant at its mean height",
                        "cpg/constant-low": "CPG / constant at its lowest height",
                        "cpg-foot/constant": "CPG foot alone / constant",
                        "cpg-com/constant": "CPG COM alone / constant",
-                       "cpg-feedback/cpg": "feedback / no feedback"}  # fmt: skip
+                       "cpg-feedback/cpg": "feedback / no feedback",
+                       "constant+dcm/constant": "constant: dcm / open loop",
+                       "cpg+dcm/cpg": "cpg: dcm / open loop",
+                       "cpg-feedback+dcm/cpg-feedback": "cpg-feedback: dcm / open loop",
+                       "cpg+dcm/constant+dcm": "under dcm: CPG / constant",
+                       "cpg-feedback+dcm/cpg+dcm": "under dcm: feedback / no feedback"}  # fmt: skip
 
 
 def _ratio(r: pd.Series) -> str:
@@ -319,6 +324,77 @@ def robustness_engines(*runs: str) -> str:
     return _md(rows, head)
 
 
+def balance(run: Path) -> str:
+    """Per protocol and condition (each vertical motion open loop and under the DCM stabilizer):
+    f, the ZMP's deviation from the plan as a standard deviation in x and y, and the maximum
+    step, each the mean with its 95 % interval over the walks."""
+    s = pd.read_csv(run / "summary.csv")
+    rows = []
+    for (protocol, cond), g in s.groupby(["protocol", "condition"], sort=False):
+        m = g.set_index("metric")
+        cells = [_interval(m.loc["f_N"], 1.0, 0)]
+        cells += [_interval(m.loc[k], 0.5, 2) for k in ("zmp_var_x_cm2", "zmp_var_y_cm2")]
+        cells.append(_interval(m.loc["replicate_max_step_cm"], 1.0, 1))
+        rows.append([str(protocol), str(cond), str(int(m.loc["f_N", "n"])), *cells])
+    head = ["protocol", "condition", "n", "f [N]", "√ZMP var x [cm]", "√ZMP var y [cm]",
+            "max step [cm]"]  # fmt: skip
+    return _md(rows, head)
+
+
+def _interval(r: pd.Series, power: float, nd: int) -> str:
+    """A mean and its interval, each raised to ``power`` (0.5: a variance as a deviation)."""
+    mean, low, high = (float(r[k]) ** power for k in ("mean", "ci_low", "ci_high"))
+    return f"{mean:.{nd}f} ({low:.{nd}f} to {high:.{nd}f})"
+
+
+def balance_findings(run: Path) -> str:
+    """The findings that involve the DCM stabilizer: dcm / open loop per vertical motion, and
+    the paper's claims under dcm (ratio, 95 % interval, verdict, pairs)."""
+    f = pd.read_csv(run / "findings.csv")
+    f = f[f["finding"].str.contains("+dcm", regex=False)]
+    rows = [[r.finding, r.protocol, f"{r.ratio:.3f}", f"{r.ci_low:.3f} to {r.ci_high:.3f}",
+             f"**{r.verdict}**", str(r.n)] for r in f.itertuples()]  # fmt: skip
+    return _md(rows, ["finding", "protocol", "ratio", "95 % interval", "verdict", "pairs"])
+
+
+def estimator(*runs: str) -> str:
+    """Per robot run (``LABEL=DIR``) and stabilized condition: the kinematic estimator's rms
+    errors against the engine along the paper protocol's walks (COM, its velocity, the DCM) and
+    the stabilizer's rms DCM error, each the mean and the largest over the completed walks."""
+    rows = []
+    for label, d in _labelled(runs):
+        t = pd.read_csv(Path(d) / "results.csv")
+        t = t[(t["protocol"] == "paper") & (t["outcome"] == "completed")]
+        for cond, g in t[t["condition"].str.endswith("+dcm")].groupby("condition", sort=False):
+            cells = [f"{g[c].mean():.{nd}f} / {g[c].max():.{nd}f}" for c, nd in
+                     (("est_com_rms_mm", 2), ("est_vel_rms_mps", 3), ("est_dcm_rms_mm", 2),
+                      ("dcm_error_rms_mm", 2))]  # fmt: skip
+            rows.append([label, str(cond), str(len(g)), *cells])
+    head = ["robot", "condition", "walks", "COM [mm]", "COM velocity [m/s]", "DCM [mm]",
+            "DCM error ξ - ξ_ref [mm]"]  # fmt: skip
+    return _md(rows, head)
+
+
+def capture(run: Path) -> str:
+    """Per push test and condition: the mean first failure [N s] and η = first failure / J₀ (the
+    LIPM's capture-point bound at the push), each with its 95 % interval; ≥ where a unit
+    survived the whole grid."""
+    s = pd.read_csv(run / "robustness_summary.csv").set_index(["test", "condition", "measure"])
+    units = read_units(run / "robustness.csv")
+    units = units[units["kind"] == "push"]
+    capped = units.groupby(["test", "condition"])["capped"].any()
+    rows = []
+    for (test, cond), _ in units.groupby(["test", "condition"], sort=False):
+        bound = "≥ " if capped.loc[(test, cond)] else ""
+        j = s.loc[(test, cond, "first_failure")]
+        eta = s.loc[(test, cond, "eta_first_failure")]
+        j0 = units[(units["test"] == test) & (units["condition"] == cond)]["capture_bound_ns"]
+        rows.append([_TESTS.get(str(test), (str(test),))[0].split(" [")[0], str(cond),
+                     bound + _interval(j, 1.0, 2), f"{j0.mean():.2f}",
+                     bound + _interval(eta, 1.0, 2)])  # fmt: skip
+    return _md(rows, ["push", "condition", "first failure [N s]", "J₀ [N s]", "η = J / J₀"])
+
+
 def layers(test: Path) -> str:
     """The package's layers, lowest first, as ``LAYERS`` of ``test`` (tests/test_architecture.py,
     read without importing it) orders them: a module imports only its own layer or a lower one."""
@@ -342,10 +418,12 @@ ONE: dict[str, Callable[[Path], str]] = {
     "experiment": experiment, "means": means, "findings": findings, "fidelity": fidelity,
     "feedback": feedback, "gainmap": gainmap, "phases": phases, "robustness": robustness,
     "robustness-findings": robustness_findings, "controls": controls, "layers": layers,
+    "balance": balance, "balance-findings": balance_findings, "capture": capture,
 }  # fmt: skip
 #: The tables of several runs (``[LABEL=]DIR`` arguments).
 MANY: dict[str, Callable[..., str]] = {
     "engines": engines, "shares": shares, "holds": holds, "robustness-engines": robustness_engines,
+    "estimator": estimator,
 }  # fmt: skip
 
 

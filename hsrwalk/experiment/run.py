@@ -65,10 +65,15 @@ PHASE_COLUMNS = (
     "f_touchdown_N", "f_liftoff_N", "f_single_N", "f_double_N", "f_other_N", "cpg_lag_mean_ms",
     "cpg_lag_max_ms", "cpg_lag_drift_ms",
 )  # fmt: skip
+#: The DCM stabilizer's error and its estimator's against the engine (NaN open loop).
+BALANCE_COLUMNS = (
+    "dcm_error_rms_mm", "com_shift_max_mm", "est_com_rms_mm", "est_vel_rms_mps", "est_dcm_rms_mm",
+)  # fmt: skip
 RESULT_COLUMNS = (
     "perturbation", "replicate", "seed", "condition", "protocol", "step_length_cm", "f_N",
     "zmp_var_x_cm2", "zmp_var_y_cm2", *PHASE_COLUMNS, "max_step_cm", "replicate_max_step_cm",
-    "max_step_capped", "max_step_bound_by", "fell", "outcome", "n_steps", "walk_dir",
+    "max_step_capped", "max_step_bound_by", "fell", "outcome", "n_steps", *BALANCE_COLUMNS,
+    "walk_dir",
 )  # fmt: skip
 
 #: Groups of walks run per worker between two writes of the cache (a kill loses at most these).
@@ -514,6 +519,7 @@ def result_table(
                     "max_step_capped": s.capped, "max_step_bound_by": bound[r],
                     "fell": bool(m.get("fell", False)),
                     "outcome": m.get("outcome"), "n_steps": m.get("n_steps", 0),
+                    **{col: m.get(col, math.nan) for col in BALANCE_COLUMNS},
                     "walk_dir": dirs.get(w, ""),
                 }
             )  # fmt: skip
