@@ -1,24 +1,28 @@
 """The DCM stabilizer's cost (:mod:`hsrwalk.balance`), measured side by side in one run.
 
 - ``dcm_kernel_us``: one control sample of the stabilizer's kernels (estimator, DCM law, COM
-  shift, foot damping, then the ankles' turn), replayed on the sensing of a recorded seven-step
-  HSR-IX walk in MuJoCo: the median over the walk's samples of the best of repeats.
-- ``dcm_controller_us``: the whole stabilizer's cost per sample in the Python walk loop (the
-  kernels, the engine's COM state for the estimator's error, the arrays handed over): the
-  stabilized walk's wall time less the open-loop walk's in the same loop, per sample, the best
-  of repeats of each.
+  shift, foot damping, then the ankles' turn), replayed inside one compiled loop on the sensing
+  of a recorded seven-step HSR-IX walk in MuJoCo (no call from Python per sample, as in the
+  compiled walk): the best of repeats of the replay's time per sample.
+- ``dcm_controller_us``: the stabilizer's whole cost per sample in MuJoCo's compiled walk loop
+  (kernels, ``mj_subtreeVel`` for the estimator's error, the ankles), measured as
+  ``mujoco_controller_us`` is: the stabilized walk's wall time less the open-loop walk's, per
+  sample, the best of repeats of each.
+- ``dcm_python_us``: the same in the Python walk loop (its calls from Python, the engine's COM
+  state through the bindings, the arrays handed over).
 """
 
 from __future__ import annotations
 
-import statistics
 import time
 from typing import Any
 
 import numpy as np
+from numba import njit
 
 from hsrwalk.balance.damping import ankle_turn
 from hsrwalk.balance.stabilizer import Stabilizer, balance_sample
+from hsrwalk.balance.state import new_balance
 from hsrwalk.sim.walk import rollout as walk_loop
 from hsrwalk.spec.balance import BalanceSpec
 
@@ -64,32 +68,53 @@ def _recorded(spec: Any) -> tuple[Stabilizer, list[tuple[Any, ...]]]:
         world.close()
 
 
+@njit(cache=True)
+def _replay(rows, qs, quats, forces, cops, zmps, truths, mg, c, ik, b, Rw, pw, q) -> None:
+    """The stabilizer's kernels on every recorded sample, in one compiled loop."""
+    for k in range(rows.shape[0]):
+        balance_sample(rows[k], qs[k], quats[k], forces[k], cops[k], zmps[k], truths[k], mg, c,
+                       ik, b, Rw, pw)  # fmt: skip
+        ankle_turn(ik.legs, Rw, b, q)
+
+
+def _kernel_us(stab: Stabilizer, inputs: list[tuple[Any, ...]]) -> float:
+    """The best replay's time per sample [us] (:func:`_replay`)."""
+    arrays = [np.stack([x[i] for x in inputs]) for i in range(7)]
+    best = np.inf
+    for _ in range(REPEATS + 1):  # the first compiles
+        b = new_balance()
+        t0 = time.perf_counter()
+        _replay(*arrays, stab.mg, stab.c, stab.ik, b, stab.Rw, stab.pw, np.zeros(12))
+        best = min(best, time.perf_counter() - t0)
+    return 1e6 * best / len(inputs)
+
+
+def _compiled_time(spec: Any) -> tuple[float, int]:
+    """The compiled loop's wall time of ``spec`` [s] (settling included) and its samples."""
+    t0 = time.perf_counter()
+    metrics = walk_loop.rollout(spec, keep_trace=False).metrics
+    return time.perf_counter() - t0, round(metrics.duration_s / spec.sim.control_period)
+
+
+def _extra_us(time_of: Any, dcm: Any, plain: Any) -> float:
+    """The stabilized walk's time less the open-loop walk's, per sample [us], best of repeats."""
+    walks = {}
+    for name, spec in (("dcm", dcm), ("open-loop", plain)):
+        runs = [time_of(spec) for _ in range(REPEATS)]
+        walks[name] = (min(t for t, _ in runs), runs[0][1])
+    return 1e6 * (walks["dcm"][0] - walks["open-loop"][0]) / walks["dcm"][1]
+
+
 def run() -> dict[str, float]:
-    """``dcm_kernel_us`` and ``dcm_controller_us`` (see the module)."""
+    """``dcm_kernel_us``, ``dcm_controller_us`` and ``dcm_python_us`` (see the module)."""
     dcm = _spec(**{"sim.engine": "mujoco", "balance": {"kind": "dcm"}})
     plain = dcm.model_copy(update={"balance": BalanceSpec()})
     stab, inputs = _recorded(dcm)
-    q = np.zeros(12)
-    per_sample = []
-    for args in inputs:
-        best = np.inf
-        for _ in range(REPEATS):
-            t0 = time.perf_counter()
-            balance_sample(*args, stab.mg, stab.c, stab.ik, stab.b, stab.Rw, stab.pw)
-            ankle_turn(stab.ik.legs, stab.Rw, stab.b, q)
-            best = min(best, time.perf_counter() - t0)
-        per_sample.append(best)
-    walks = {}
-    for name, spec in (("dcm", dcm), ("open-loop", plain)):
-        runs = [_walk_time(spec) for _ in range(REPEATS)]
-        walks[name] = (min(t for t, _ in runs), runs[0][1])
-    extra = (walks["dcm"][0] - walks["open-loop"][0]) / walks["dcm"][1]
     return {
-        "dcm_kernel_us": 1e6 * statistics.median(per_sample),
-        "dcm_controller_us": 1e6 * extra,
-        "dcm_walk_s": walks["dcm"][0],
-        "open_loop_python_walk_s": walks["open-loop"][0],
-        "samples": float(walks["dcm"][1]),
+        "dcm_kernel_us": _kernel_us(stab, inputs),
+        "dcm_controller_us": _extra_us(_compiled_time, dcm, plain),
+        "dcm_python_us": _extra_us(_walk_time, dcm, plain),
+        "samples": float(len(inputs)),
     }
 
 
