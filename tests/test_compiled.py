@@ -67,14 +67,14 @@ CASES = {
     "DCM on the ground truth": {
         "condition": "constant",
         "balance": {"kind": "dcm", "estimator": {"kind": "ground-truth"}},
-    },  # fmt: skip
+    },
     "DCM, pushed": {
         "condition": "cpg",
         "balance": {"kind": "dcm"},
         "disturbances": {
             "pushes": [{"step": 1, "direction": "inward", "impulse": 1.2, "duration": 0.1}]
         },
-    },  # fmt: skip
+    },
 }
 
 
