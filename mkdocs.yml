@@ -67,6 +67,7 @@ nav:
       - Two engines: results/engines.md
       - Under model error: results/model-error.md
       - Three robots: results/robots.md
+      - A modern balance law: results/balance.md
       - Chaos and fidelity: results/chaos.md
   - Stability under disturbance: stability.md
   - The feedback question: feedback.md
