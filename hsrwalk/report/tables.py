@@ -35,14 +35,15 @@ def _fmt(x: object, nd: int = 2) -> str:
 
 
 #: Short condition names, so that tables fit 80 columns (the legend under each table says so).
-SHORT = {
+_OPEN_LOOP = {
     "constant": "const", "cpg": "cpg", "cpg-feedback": "cpg-fb", "constant-mean": "const-mean",
     "constant-low": "const-low", "cpg-com": "cpg-com", "cpg-foot": "cpg-foot",
 }  # fmt: skip
+SHORT = {**_OPEN_LOOP, **{f"{k}+dcm": f"{v}+dcm" for k, v in _OPEN_LOOP.items()}}
 LEGEND = (
     "const: constant COM height; cpg: CPG, no feedback; cpg-fb: CPG with feedback; "
     "const-mean, const-low: constant at the CPG walk's mean, lowest height; cpg-com, cpg-foot: "
-    "the CPG's COM, foot alone"
+    "the CPG's COM, foot alone; +dcm: under the DCM stabilizer"
 )
 
 
