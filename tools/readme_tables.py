@@ -324,11 +324,12 @@ def robustness_engines(*runs: str) -> str:
     return _md(rows, head)
 
 
-def balance(run: Path) -> str:
+def balance(run: Path, protocols: tuple[str, ...] = ("paper", "common")) -> str:
     """Per protocol and condition (each vertical motion open loop and under the DCM stabilizer):
-    f, the ZMP's deviation from the plan as a standard deviation in x and y, and the maximum
+    f, the ZMP's deviation from the plan (√ of its mean variance) in x and y, and the maximum
     step, each the mean with its 95 % interval over the walks."""
     s = pd.read_csv(run / "summary.csv")
+    s = s[s["protocol"].isin(protocols)]
     rows = []
     for (protocol, cond), g in s.groupby(["protocol", "condition"], sort=False):
         m = g.set_index("metric")
@@ -418,7 +419,8 @@ ONE: dict[str, Callable[[Path], str]] = {
     "experiment": experiment, "means": means, "findings": findings, "fidelity": fidelity,
     "feedback": feedback, "gainmap": gainmap, "phases": phases, "robustness": robustness,
     "robustness-findings": robustness_findings, "controls": controls, "layers": layers,
-    "balance": balance, "balance-findings": balance_findings, "capture": capture,
+    "balance": balance, "balance-paper": lambda run: balance(run, ("paper",)),
+    "balance-findings": balance_findings, "capture": capture,
 }  # fmt: skip
 #: The tables of several runs (``[LABEL=]DIR`` arguments).
 MANY: dict[str, Callable[..., str]] = {
