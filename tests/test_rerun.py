@@ -18,6 +18,8 @@ from hsrwalk.robot.kinematics.rotations import rot_x, rot_y, rot_z
 from hsrwalk.robot.model import RobotModel
 from hsrwalk.robot.urdf import joint_names
 from hsrwalk.sim.walk.rollout import rollout
+from hsrwalk.sim.walk.tracing import BALANCE_TRACE
+from hsrwalk.spec.balance import BalanceSpec
 from hsrwalk.spec.walk import load_walk
 
 from .conftest import ROOT
@@ -235,3 +237,25 @@ def test_recording_draws_the_measured_posture(recording, walk):
             assert knees[-1] == pytest.approx(row[f"q_{side}_knee"], abs=1e-4), (k, side)
     # Bent knees: the check is not one of straight legs against straight legs
     assert min(knees) > 0.1
+
+
+def test_a_stabilized_walk_records_its_dcm_and_desired_zmp(tmp_path, walk):
+    """Under the DCM stabilizer the trace holds the measured and reference DCM, the desired ZMP,
+    the estimated COM and the COM shift on every sample (the reference DCM is the plan's
+    c + ċ / ω, so it is finite wherever the plan is), and the recording draws them and their
+    series; an open-loop walk's trace has them NaN and its recording leaves them out."""
+    spec, plain = walk
+    stabilized = spec.model_copy(update={"balance": BalanceSpec(kind="dcm")})
+    trace = rollout(stabilized).trace
+    assert trace is not None and plain is not None
+    assert np.isfinite(trace[list(BALANCE_TRACE)].to_numpy()[1:]).all()
+    assert plain[list(BALANCE_TRACE)].isna().all().all()
+    path = tmp_path / "run.rrd"
+    record_walk(trace, spec.robot, path, cpg=True, mg=5.5 * 9.81)
+    rows = entity_rows(path)
+    for ent in ("/world/dcm/measured", "/world/dcm/reference", "/world/zmp/desired"):
+        assert rows[ent] >= len(trace) - 1
+    assert rows["/zmp/x/desired"] == rows["/dcm/y/reference"] == len(trace)
+    plain_path = tmp_path / "plain.rrd"
+    record_walk(plain, spec.robot, plain_path, cpg=True, mg=5.5 * 9.81)
+    assert "/world/dcm/measured" not in entity_rows(plain_path)

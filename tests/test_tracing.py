@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from hsrwalk.sim.walk.rollout import rollout
-from hsrwalk.sim.walk.tracing import PHASES, TRACE_COLUMNS
+from hsrwalk.sim.walk.tracing import BALANCE_TRACE, PHASES, TRACE_COLUMNS
 from hsrwalk.spec.walk import load_walk
 
 from .conftest import ROOT
@@ -22,14 +22,16 @@ def trace():
 
 def test_columns_and_codes(trace):
     """Columns are TRACE_COLUMNS; phase, support and step are integers; every phase appears in
-    order; time advances by the 5 ms sample; only a swinging sole's CoP is ever missing."""
+    order; time advances by the 5 ms sample; only a swinging sole's CoP is ever missing (and,
+    open loop, the stabilizer's columns, all NaN)."""
     assert list(trace.columns) == list(TRACE_COLUMNS)
     assert [str(trace[c].dtype) for c in ("phase", "support", "step")] == ["int8", "int8", "int16"]
     seen = list(dict.fromkeys(trace["phase"].tolist()))
     assert [PHASES[i] for i in seen] == ["init", "single", "final", "rest"]
     assert np.allclose(np.diff(trace["t"]), 0.005)
-    with_nan = set(trace.columns[trace.isna().any()])
+    with_nan = set(trace.columns[trace.isna().any()]) - set(BALANCE_TRACE)
     assert with_nan == {"cop_r_x", "cop_r_y"}  # the right sole's CoP while it swings, only
+    assert trace[list(BALANCE_TRACE)].isna().all().all()
 
 
 def test_measured_com_is_above_the_zmp_at_rest(trace):

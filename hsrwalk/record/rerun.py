@@ -50,6 +50,10 @@ SERIES = {
     "phase": "phase",
 }
 CPG_SERIES = {"cpg/o1": "o1", "cpg/o2": "o2", "cpg/feed1": "feed1", "cpg/feed2": "feed2"}
+#: The DCM stabilizer's series, logged when the trace has them (a stabilized walk).
+BALANCE_SERIES = {"zmp/x/desired": "zmp_des_x", "zmp/y/desired": "zmp_des_y",
+                  "dcm/x/measured": "dcm_x", "dcm/x/reference": "dcm_ref_x",
+                  "dcm/y/measured": "dcm_y", "dcm/y/reference": "dcm_ref_y"}  # fmt: skip
 
 
 def _rect(cx: float, cy: float, yaw: float, length: float, width: float) -> np.ndarray:
@@ -279,7 +283,8 @@ def _log_motion(rec: rr.RecordingStream, c: Columns, idx: list, tree: UrdfTree) 
 
 
 def _log_com_zmp(rec: rr.RecordingStream, c: Columns) -> None:
-    """COM and ZMP, planned and measured, as moving points in the world (non-finite samples left out)."""
+    """COM and ZMP, planned and measured, as moving points in the world (non-finite samples left
+    out); under the DCM stabilizer its measured and reference DCM and its desired ZMP too."""
     t = c["t"]
     ground = np.zeros(len(t))
     points = {
@@ -288,8 +293,17 @@ def _log_com_zmp(rec: rr.RecordingStream, c: Columns) -> None:
         "zmp/planned": (np.column_stack([c["zmp_plan_x"], c["zmp_plan_y"], ground]), [40, 200, 80]),
         "zmp/measured": (np.column_stack([c["zmp_x"], c["zmp_y"], ground]), [230, 30, 30]),
     }
+    if "dcm_x" in c and np.isfinite(c["dcm_x"]).any():  # the stabilizer's, on the ground
+        points["dcm/measured"] = (np.column_stack([c["dcm_x"], c["dcm_y"], ground]), [160, 40, 200])
+        points["dcm/reference"] = (
+            np.column_stack([c["dcm_ref_x"], c["dcm_ref_y"], ground]), [90, 160, 230]
+        )  # fmt: skip
+        points["zmp/desired"] = (np.column_stack([c["zmp_des_x"], c["zmp_des_y"], ground]),
+                                 [250, 200, 0])  # fmt: skip
     for ent, (xyz, color) in points.items():
         ok = np.all(np.isfinite(xyz), axis=1)
+        if not ok.any():
+            continue
         rec.log(
             f"{WORLD}/{ent}", rr.Points3D.from_fields(colors=[color], radii=[0.004]), static=True
         )
@@ -352,10 +366,13 @@ def _log_support_polygon(rec: rr.RecordingStream, c: Columns, foot: FootSpec) ->
 def _log_series(
     rec: rr.RecordingStream, c: Columns, idx: list, cpg: bool, mg: float | None
 ) -> None:
-    """The time series (:data:`SERIES`, with :data:`CPG_SERIES` for ``cpg``) and the m g line [N]."""
+    """The time series (:data:`SERIES`, with :data:`CPG_SERIES` for ``cpg`` and
+    :data:`BALANCE_SERIES` for a stabilized walk) and the m g line [N]."""
     series = dict(SERIES)
     if cpg:
         series.update(CPG_SERIES)
+    if "dcm_x" in c and np.isfinite(c["dcm_x"]).any():
+        series.update(BALANCE_SERIES)
     for ent, col in series.items():
         rec.send_columns(ent, indexes=idx, columns=rr.Scalars.columns(scalars=c[col].astype(float)))
     if mg is not None:

@@ -280,7 +280,10 @@ def _act(state: WalkState, smp: Sample, com: Vec, sol: BodySolution) -> bool:
     grf_error = scorer.add(state.pattern.row, sensed)
     if state.trace is not None:
         lift = (float(com[2]), state.height.foot_lift(smp))
-        state.trace.add(smp, com, sensed, sol, state.height.outputs, lift, grf_error, pushed)
+        balance = state.balance.b if state.balance is not None else None
+        state.trace.add(
+            smp, com, sensed, sol, state.height.outputs, lift, grf_error, pushed, balance
+        )
     state.end.outcome = world.outcome(sensed)
     return state.end.outcome is None
 

@@ -34,7 +34,13 @@ _SCALARS = (
     "foot_l_x", "foot_l_y", "foot_l_z", "foot_l_yaw", "foot_r_x", "foot_r_y", "foot_r_z", "foot_r_yaw",
     "base_x", "base_y", "base_z", "base_qx", "base_qy", "base_qz", "base_qw",
     "stretch", "push_x", "push_y", "push_z",
+    "dcm_x", "dcm_y", "dcm_ref_x", "dcm_ref_y", "zmp_des_x", "zmp_des_y", "com_est_x", "com_est_y",
+    "com_shift_x", "com_shift_y",
 )  # fmt: skip
+#: The stabilizer's columns (NaN open loop): the measured and reference DCM, the desired ZMP, the
+#: estimated COM and the COM reference's shift (x, y) [m] (:mod:`hsrwalk.balance`).
+BALANCE_TRACE = _SCALARS[_SCALARS.index("dcm_x") :]
+_NO_BALANCE = (np.nan,) * len(BALANCE_TRACE)
 _I_COM = _SCALARS.index("com_x")  # the measured COM's columns
 _I_REST = _SCALARS.index("zmp_plan_x")  # the scalars after it
 _I_ARRAYS = len(_SCALARS)  # fsr_l, fsr_r, qref, q
@@ -70,6 +76,7 @@ class TraceWriter:
         lift: tuple[float, float],
         grf_error: float,
         push: Vec | None = None,
+        balance: np.void | None = None,
     ) -> None:
         """One sample's row.
 
@@ -82,6 +89,8 @@ class TraceWriter:
             lift: The planned COM height and swing-foot lift [m].
             grf_error: F_l + F_r - m g [N].
             push: The push on the torso's COM through this sample (world frame) [N]; None: 0.
+            balance: The stabilizer's record after this sample's step
+                (:data:`~hsrwalk.balance.state.BALANCE`); None: open loop (NaN).
         """
         row = self.rows[self.k]
         # scalars up to the measured COM, which :meth:`frame` fills from the pose columns
@@ -93,6 +102,7 @@ class TraceWriter:
             cpg.o1, cpg.o2, cpg.feed1, cpg.feed2, *lift,
             *smp.left.pos, smp.left.yaw, *smp.right.pos, smp.right.yaw,
             *s.base_pos, *s.base_quat, sol.stretch, *(push if push is not None else (0.0,) * 3),
+            *(_balance_row(balance) if balance is not None else _NO_BALANCE),
         )  # fmt: skip
         row[_I_ARRAYS : _I_ARRAYS + 4] = s.left.fsr
         row[_I_ARRAYS + 4 : _I_ARRAYS + 8] = s.right.fsr
@@ -108,6 +118,11 @@ class TraceWriter:
         for col in ("phase", "support", "step"):
             trace[col] = trace[col].astype("int8" if col != "step" else "int16")
         return trace
+
+
+def _balance_row(b: np.void) -> tuple[float, ...]:
+    """The :data:`BALANCE_TRACE` values of a stabilizer's record."""
+    return (*b["xi"], *b["xi_ref"], *b["p_d"], *b["c"], *b["offset"])
 
 
 def fill_measured_com(model: RobotModel, rows: Vec) -> None:
