@@ -81,6 +81,10 @@ def simulate(
     ] = None,
     record: Annotated[bool, typer.Option(help="Write the rerun recording run.rrd.")] = True,
     engine: EngineOpt = None,
+    balance: Annotated[
+        str | None,
+        typer.Option(help="open-loop | dcm: the balance law (overrides the spec's balance.kind)."),
+    ] = None,
 ) -> None:
     """Walk once and write metrics.json, trace.parquet, run.rrd and the resolved spec.
 
@@ -91,6 +95,8 @@ def simulate(
       hsrwalk simulate experiments/walk.yaml --condition cpg-feedback --step-length 5 --out runs/fb
 
       hsrwalk simulate experiments/walk.yaml --engine mujoco
+
+      hsrwalk simulate experiments/walk.yaml --balance dcm   # under the DCM stabilizer
     """
     from hsrwalk.experiment.runs import default_run_dir
     from hsrwalk.spec.walk import load_walk
@@ -98,6 +104,8 @@ def simulate(
     overrides = engine_override({}, engine)
     if condition is not None:
         overrides["condition"] = condition
+    if balance is not None:
+        overrides["balance.kind"] = balance
     if step_length is not None:
         if not step_length >= 0:
             raise ArgumentError(f"--step-length: must be >= 0 cm, got {step_length:g}")

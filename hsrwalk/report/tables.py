@@ -270,6 +270,14 @@ def metrics_table(m: dict[str, Any]) -> Any:
         ("fell", str(m["fell"])),
         ("singularity", str(m["singularity"])),
     ]
+    dcm = m.get("dcm_error_rms_mm")
+    if dcm is not None and math.isfinite(dcm):  # a stabilized walk
+        rows += [
+            ("DCM error rms (xi - xi_ref) [mm]", f"{dcm:.2f}"),
+            ("COM reference shift, largest [mm]", f"{m['com_shift_max_mm']:.2f}"),
+            ("estimator: COM error rms [mm]", f"{m['est_com_rms_mm']:.2f}"),
+            ("estimator: DCM error rms [mm]", f"{m['est_dcm_rms_mm']:.2f}"),
+        ]
     for k, v in rows:
         t.add_row(k, v)
     return t
