@@ -203,6 +203,10 @@ def test_every_json_file_of_a_walk_is_strict(tmp_path):
             "error: sim.engine: input should be 'pybullet' or 'mujoco', got 'bullet'\n",
         ),
         (
+            ["--balance", "pid"],
+            "error: balance.kind: input should be 'open-loop' or 'dcm', got 'pid'\n",
+        ),
+        (
             ["--step-length", "25"],
             "error: gait.command.step_length: the legs cannot reach a 25 cm step with the COM at 23.95 cm "
             "(left leg: target at the workspace boundary (knee-stretch singularity): hip-ankle distance "
