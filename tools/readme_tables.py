@@ -396,6 +396,26 @@ def capture(run: Path) -> str:
     return _md(rows, ["push", "condition", "first failure [N s]", "J₀ [N s]", "η = J / J₀"])
 
 
+def capture_grid(run: Path) -> str:
+    """Per push test (rows) and condition (columns): the mean first failure [N s] and η = first
+    failure / J₀ with its 95 % interval; ≥ where a unit survived the whole grid."""
+    s = pd.read_csv(run / "robustness_summary.csv").set_index(["test", "condition", "measure"])
+    units = read_units(run / "robustness.csv")
+    units = units[units["kind"] == "push"]
+    capped = units.groupby(["test", "condition"])["capped"].any()
+    conds = [c for c in _ROBUST_CONDITIONS if c in set(units["condition"])]
+    rows = []
+    for test in dict.fromkeys(units["test"]):
+        cells = []
+        for cond in conds:
+            j, eta = s.loc[(test, cond, "first_failure")], s.loc[(test, cond, "eta_first_failure")]
+            bound = "≥ " if capped.loc[(test, cond)] else ""
+            cells.append(f"{bound}{j['mean']:.2f} / {bound}{eta['mean']:.2f} "
+                         f"({eta.ci_low:.2f} to {eta.ci_high:.2f})")  # fmt: skip
+        rows.append([_TESTS.get(str(test), (str(test),))[0].split(" [")[0], *cells])
+    return _md(rows, ["first failure [N s] / η", *conds])
+
+
 def layers(test: Path) -> str:
     """The package's layers, lowest first, as ``LAYERS`` of ``test`` (tests/test_architecture.py,
     read without importing it) orders them: a module imports only its own layer or a lower one."""
@@ -420,7 +440,7 @@ ONE: dict[str, Callable[[Path], str]] = {
     "feedback": feedback, "gainmap": gainmap, "phases": phases, "robustness": robustness,
     "robustness-findings": robustness_findings, "controls": controls, "layers": layers,
     "balance": balance, "balance-paper": lambda run: balance(run, ("paper",)),
-    "balance-findings": balance_findings, "capture": capture,
+    "balance-findings": balance_findings, "capture": capture, "capture-grid": capture_grid,
 }  # fmt: skip
 #: The tables of several runs (``[LABEL=]DIR`` arguments).
 MANY: dict[str, Callable[..., str]] = {
