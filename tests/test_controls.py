@@ -88,7 +88,7 @@ def test_disturbances_do_not_move_the_heights(spec):
     from hsrwalk.spec.disturbance import DisturbanceSpec, PushSpec
 
     cpg = _walk(spec, "cpg")
-    push = PushSpec(step=1, phase=0.5, direction=(0.0, 1.0, 0.0), impulse=0.5)
+    push = PushSpec(step=1, phase=0.5, direction=(0.0, 1.0, 0.0), impulse=0.5, duration=0.1)
     pushed = cpg.model_copy(update={"disturbances": DisturbanceSpec(pushes=(push,))})
     assert np.array_equal(commanded_heights(pushed), commanded_heights(cpg))
     assert matched_height(pushed, "constant-low") == float(commanded_heights(cpg).min())
