@@ -172,8 +172,10 @@ def test_model_replicates_in_mujoco_have_intervals(mujoco_model_run):
     are different robots, and every f finding's interval has a non-zero width."""
     _, out, table = mujoco_model_run
     assert (table["outcome"] == "completed").all()
+    from hsrwalk.experiment.findings import FINDINGS
+
     f = pd.read_csv(out / "findings.csv")
-    f = f[f["finding"].str.startswith("f ")]
+    f = f[f["finding"].isin([x.name for x in FINDINGS if x.metric == "f_N"])]  # the paper's
     assert len(f) == 6 and (f["ci_high"] - f["ci_low"] > 1e-3).all()
     assert (f["n"] == 4).all()
 
