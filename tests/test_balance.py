@@ -152,7 +152,8 @@ def test_balance_spec_errors_name_the_field():
     assert str(err.value) == "balance.k_p: must be >= 1, got 0.5"
     with pytest.raises(SpecError) as err:
         load_experiment(ROOT / "experiments" / "paper.yaml", {"conditions": ["cpg+pid"]})
-    assert str(err.value).startswith("conditions: unknown condition 'cpg+pid' (vertical motions:")
+    assert str(err.value).startswith("conditions.0: unknown condition 'cpg+pid' (vertical motions:")
+    assert "as e.g. 'cpg+dcm'), got 'cpg+pid'" in str(err.value)
     spec = load_experiment(ROOT / "experiments" / "paper.yaml",
                            {"conditions": ["constant+open-loop", "cpg+dcm"]})  # fmt: skip
     assert spec.conditions == ("constant", "cpg+dcm")

@@ -104,8 +104,9 @@ def test_bad_pipeline_inputs(tmp_path):
     assert r.exit_code == 2
     assert (
         r.output.strip()
-        == "error: conditions.1: input should be 'constant', 'cpg', 'cpg-feedback', 'cpg-com',"
-        " 'cpg-foot', 'constant-mean' or 'constant-low', got 'jump'"
+        == "error: conditions.1: unknown condition 'jump' (vertical motions: constant,"
+        " constant-mean, constant-low, cpg-foot, cpg-com, cpg, cpg-feedback; balance laws:"
+        " open-loop, dcm, as e.g. 'cpg+dcm'), got 'jump'"
     )
     assert not (tmp_path / "x").exists()
     r = runner.invoke(app, ["report", str(tmp_path)])

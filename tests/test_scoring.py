@@ -80,18 +80,20 @@ def test_metrics_record_keeps_the_field_order():
     """The metrics mapping lists f_N before the ZMP fields, the ZMP excursion next, f by gait
     phase and the CPG's lag, the torso's advance, then the disturbances' (the terrain's seed and
     heights under the planned soles, the first push's point, start and support, and its capture
-    point and bound) last."""
+    point and bound), then the DCM stabilizer's errors last."""
     scorer = WalkScorer(SPEC, 2, 0.0)
     keys = list(scorer.metrics(_Pattern(), WalkEnd()).to_dict())  # type: ignore[arg-type]
     assert keys[:6] == ["condition", "step_length_cm", "outcome", "fell", "fall_time_s", "f_N"]
-    assert keys[-26:-24] == ["zmp_outside_frac", "zmp_max_outside_cm"]
-    assert keys[-24:-15] == [
+    assert keys[-31:-29] == ["zmp_outside_frac", "zmp_max_outside_cm"]
+    assert keys[-29:-20] == [
         "f_touchdown_N", "f_liftoff_N", "f_single_N", "f_double_N", "f_other_N",
         "cpg_lag_mean_ms", "cpg_lag_max_ms", "cpg_lag_drift_ms", "advance_m",
     ]  # fmt: skip
-    assert keys[-15:] == [
+    assert keys[-20:] == [
         "terrain_seed", "foothold_max_abs_m", "foothold_rms_m", "push_point_x_m",
         "push_point_y_m", "push_point_z_m", "push_start_s", "push_support",
         "push_com_vel_x_mps", "push_com_vel_y_mps", "push_omega_per_s", "push_capture_x_m",
         "push_capture_y_m", "push_capture_margin_m", "push_capture_bound_ns",
+        "dcm_error_rms_mm", "com_shift_max_mm", "est_com_rms_mm", "est_vel_rms_mps",
+        "est_dcm_rms_mm",
     ]  # fmt: skip

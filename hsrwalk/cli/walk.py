@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
@@ -101,6 +101,20 @@ def simulate(
     from hsrwalk.experiment.runs import default_run_dir
     from hsrwalk.spec.walk import load_walk
 
+    spec = load_walk(spec_file, _walk_overrides(condition, step_length, engine, balance))
+    target = out if out is not None else default_run_dir("walk")
+    from hsrwalk.experiment.walk import run_walk
+    from hsrwalk.report.tables import metrics_table, print_tables
+
+    result = run_walk(spec, target, record=record)
+    print_tables([metrics_table(result.metrics.to_dict())])
+    typer.echo(f"run directory: {target}")
+
+
+def _walk_overrides(
+    condition: str | None, step_length: float | None, engine: str | None, balance: str | None
+) -> dict[str, Any]:
+    """The spec overrides of `simulate`'s options (the step length in cm)."""
     overrides = engine_override({}, engine)
     if condition is not None:
         overrides["condition"] = condition
@@ -110,14 +124,7 @@ def simulate(
         if not step_length >= 0:
             raise ArgumentError(f"--step-length: must be >= 0 cm, got {step_length:g}")
         overrides["gait.command.step_length"] = step_length / 100.0
-    spec = load_walk(spec_file, overrides)
-    target = out if out is not None else default_run_dir("walk")
-    from hsrwalk.experiment.walk import run_walk
-    from hsrwalk.report.tables import metrics_table, print_tables
-
-    result = run_walk(spec, target, record=record)
-    print_tables([metrics_table(result.metrics.to_dict())])
-    typer.echo(f"run directory: {target}")
+    return overrides
 
 
 RunDirArg = Annotated[

@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
-from pydantic import field_validator, model_validator
+from pydantic import AfterValidator, model_validator
 
 from hsrwalk.spec.balance import BALANCE_KINDS, BalanceSpec
 from hsrwalk.spec.base import SpecModel, check_order, field, load_spec
@@ -55,6 +55,15 @@ def split_condition(name: str) -> tuple[str, str]:
 def condition_name(vertical: str, law: str) -> str:
     """The condition of a vertical motion under a balance law (the bare name open loop)."""
     return vertical if law == "open-loop" else f"{vertical}+{law}"
+
+
+def _known(name: str) -> str:
+    """A condition checked (:func:`split_condition`), its '+open-loop' dropped."""
+    return condition_name(*split_condition(name))
+
+
+#: A condition of an experiment: a vertical motion, open loop or ``+law``.
+Condition = Annotated[str, AfterValidator(_known)]
 
 
 class FindingsSpec(SpecModel):
@@ -137,7 +146,7 @@ class ExperimentSpec(SpecModel):
         "CPG parameters (or a path): the shipped optimised ones, or data/cpg/paper-table3.yaml"
     )
     cpg_warmup: float = field("Open-loop CPG time before each walk", "s", default=3.6, ge=0)
-    conditions: tuple[str, ...] = field(
+    conditions: tuple[Condition, ...] = field(
         "Conditions to run: the paper's constant, cpg and cpg-feedback; the ablations cpg-com"
         " (CPG COM height, cycloid foot) and cpg-foot (constant COM height, CPG foot); the"
         " height-matched controls constant-mean and constant-low (constant COM height at the"
@@ -192,12 +201,6 @@ class ExperimentSpec(SpecModel):
     workers: int | None = field("Workers; default one per core", "1", default=None, ge=1)
     ray_address: str | None = field("Existing Ray cluster; none starts a local one", default=None)
     record: bool = field("Write a rerun recording of every final walk", default=True)
-
-    @field_validator("conditions")
-    @classmethod
-    def _known(cls, v: tuple[str, ...]) -> tuple[str, ...]:
-        """Each condition is a vertical motion and a balance law; '+open-loop' is dropped."""
-        return tuple(condition_name(*split_condition(c)) for c in v)
 
     @model_validator(mode="after")
     def _unique(self) -> ExperimentSpec:
