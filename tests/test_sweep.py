@@ -56,7 +56,7 @@ def test_cases_cross_the_grid(tmp_path):
         ({"grid": {"seed.x": [1]}}, r"^grid\.seed\.x: not a field a walk is made of"),
         ({"grid": {"sim.gravity.x": [1]}}, r"^grid\.sim\.gravity: must be a number m/s\^2, got \{x: 1\}$"),
         ({"grid": {"cpg.c.x": [1]}}, r"^grid\.cpg\.c\.x: cpg\.c is not a mapping$"),
-        ({"grid": {"condition": ["walking"]}}, r"^grid\.condition: must be one of constant, cpg, cpg-feedback, got 'walking'$"),
+        ({"grid": {"condition": ["walking"]}}, r"^grid\.condition: must be a vertical motion \(constant, constant-mean, constant-low, cpg-foot, cpg-com, cpg, cpg-feedback\), open loop or under a balance law \('\+dcm'\), got 'walking'$"),
         ({"cases": {"bad": {"sim.time_step": -1}}}, r"^cases\.bad\.sim\.time_step: must be > 0 s, got -1$"),
         ({}, r"^a sweep needs a grid or cases, got neither$"),
         ({"grid": {"sim.time_step": [0.001]}, "replicates": 0}, r"^replicates\.n: must be >= 1, got 0$"),
@@ -111,3 +111,34 @@ def test_sweep_runs_and_resumes(tmp_path, monkeypatch):
     monkeypatch.setattr(run_mod, "run_walks", refuse)
     again, _ = run_sweep(spec, out)
     pd.testing.assert_frame_equal(table, again)
+
+
+def test_balance_gains_sweep_into_the_dcm_walks(tmp_path):
+    """A grid over ``balance.*`` with ``+dcm`` conditions gives each point's walks that law at
+    that gain; the open-loop condition of the same point keeps no stabilizer."""
+    from hsrwalk.experiment.sweep import point_walks
+
+    spec = load_sweep(
+        _write(tmp_path, {"grid": {"balance.k_p": [1.5, 3.0],
+                                   "condition": ["cpg+dcm", "constant"]}, "replicates": 1})
+    )  # fmt: skip
+    got = []
+    for values, exp in zip(points(spec), check(spec), strict=True):
+        for c, _, _, walk in point_walks(spec, exp, values):
+            got.append((c, walk.balance.kind, walk.balance.k_p))
+    assert got == [
+        ("cpg+dcm", "dcm", 1.5), ("constant", "open-loop", 2.0),
+        ("cpg+dcm", "dcm", 3.0), ("constant", "open-loop", 2.0),
+    ]  # fmt: skip
+
+
+def test_shipped_dcm_sweep_holds_the_defaults():
+    """experiments/sweep-dcm.yaml validates, and its grid contains the stabilizer's defaults (the
+    sweep shows where the shipped gains sit)."""
+    from hsrwalk.spec.balance import BalanceSpec
+
+    spec = load_sweep(ROOT / "experiments" / "sweep-dcm.yaml")
+    assert len(check(spec)) == 5 * 4 * 3 * 2 * 2
+    d = BalanceSpec(kind="dcm")
+    for key in ("k_p", "com_admittance", "foot_damping"):
+        assert getattr(d, key) in spec.grid[f"balance.{key}"]

@@ -27,7 +27,7 @@ from hsrwalk.spec.sweep import WALK_AXES, SweepSpec
 from hsrwalk.stats import mean_interval
 
 #: Experiment fields a sweep may change (what a walk is made of).
-SWEEPABLE = ("robot", "sim", "gait", "cpg", "cpg_warmup", "metrics", "disturbances")
+SWEEPABLE = ("robot", "sim", "gait", "cpg", "cpg_warmup", "metrics", "disturbances", "balance")
 METRICS = ("f_N", "zmp_var_x_cm2", "zmp_var_y_cm2")
 
 

@@ -24,9 +24,10 @@ from pydantic import model_validator
 
 from hsrwalk.spec.base import SpecModel, field, load_yaml, validate
 from hsrwalk.spec.disturbance import DisturbanceSpec
+from hsrwalk.spec.balance import BALANCE_KINDS
+from hsrwalk.spec.experiment import VERTICALS, split_condition
 from hsrwalk.spec.imported import ROBOT_PATHS
 from hsrwalk.spec.replicate import ReplicateSpec
-from hsrwalk.spec.walk import CONDITIONS
 
 #: Grid keys that are not spec paths but the walk's own axes.
 WALK_AXES = ("condition", "step_length")
@@ -83,10 +84,13 @@ class SweepSpec(SpecModel):
             if len({repr(v) for v in values}) != len(values):
                 raise ValueError(f"grid.{key}: values must be unique, got {values}")
         for c in self.grid.get("condition", []):
-            if c not in CONDITIONS:
+            try:
+                split_condition(c)
+            except ValueError:
                 raise ValueError(
-                    f"grid.condition: must be one of {', '.join(CONDITIONS)}, got {c!r}"
-                )
+                    f"grid.condition: must be a vertical motion ({', '.join(VERTICALS)}), open"
+                    f" loop or under a balance law ('+{BALANCE_KINDS[-1]}'), got {c!r}"
+                ) from None
         for s in self.grid.get("step_length", []):
             if not isinstance(s, int | float) or isinstance(s, bool) or not s > 0:
                 raise ValueError(f"grid.step_length: must be numbers > 0 m, got {s!r}")
