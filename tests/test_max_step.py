@@ -87,3 +87,31 @@ def test_replicated_search_is_cheap():
     assert s.result == pytest.approx(0.03)
     assert walks <= len(s.nominal.trials) + 4 * 8
     assert s.fractions() == pytest.approx({0.03: 1.0, 0.031: 5 / 8, 0.032: 2 / 8, 0.033: 0.0})
+
+
+def test_window_stops_a_search_that_random_failures_would_drag_to_low():
+    """A replicate that fails at every step (a fall at random) would pull the window down to
+    ``low`` one grid point per round; ``window`` stops it that many points below replicate 0's
+    maximum, and the search says it was truncated."""
+    s = ReplicatedSearch(GridSearch(0.01, 0.05, 0.001), 3, 0.5, window=5)
+    while (asks := s.propose()) is not None:
+        for step, r in asks:
+            k = round((step - 0.01) / 0.001)
+            s.tell(step, r, k <= 30 and r < 2)
+    assert min(s.fractions()) == pytest.approx(0.035)  # grid index 30 - 5
+    assert s.truncated
+    assert s.result == pytest.approx(0.04)
+    assert s.per_replicate()[:2] == pytest.approx([0.04, 0.04])
+    assert math.isnan(s.per_replicate()[2])
+    unbounded, _ = _search([30, 30], 1.0)
+    assert not unbounded.truncated
+
+
+def test_common_step_skips_conditions_without_a_maximum():
+    """The common step is the smallest maximum over the conditions that have one, whatever their
+    order (a NaN maximum neither wins nor hides the others); NaN when none has one."""
+    from hsrwalk.experiment.run import common_of
+
+    assert common_of({"a": math.nan, "b": 0.05, "c": 0.04}) == 0.04
+    assert common_of({"b": 0.05, "a": math.nan}) == 0.05
+    assert math.isnan(common_of({"a": math.nan}))

@@ -142,3 +142,14 @@ def test_shipped_dcm_sweep_holds_the_defaults():
     d = BalanceSpec(kind="dcm")
     for key in ("k_p", "com_admittance", "foot_damping"):
         assert getattr(d, key) in spec.grid[f"balance.{key}"]
+
+
+def test_point_values_read_fields_at_their_default(tmp_path):
+    """A swept value equal to its field's default (which leaves the spec's dump, as the
+    stabilizer at its defaults does) is still read back from the spec."""
+    from hsrwalk.experiment.sweep import point_values
+
+    spec = load_sweep(_write(tmp_path, {"grid": {"balance.k_p": [2.0], "sim.time_step": ["1e-3"]}}))
+    (values,) = points(spec)
+    (exp,) = check(spec)
+    assert point_values(exp, values) == {"balance.k_p": 2.0, "sim.time_step": 0.001}

@@ -90,10 +90,18 @@ class ReplicatedSearch:
     with the step length (the assumption bisection already makes), every replicate's maximum step
     lies in that window, at far fewer walks than a search per replicate.
 
+    Where outcomes are not monotone (a replicate that falls at random steps, whatever their
+    length), the window would grow down to the grid's ``low`` one grid point per round:
+    ``window`` bounds how many grid points it may grow below replicate 0's maximum. A window
+    that stopped there with a replicate still failing its lowest step is :attr:`truncated`; the
+    maxima then hold within the window only (a replicate that completed none of it is NaN).
+
     Attributes:
         nominal: The search on replicate 0.
         n: Replicates.
         fraction: Completed fraction a step needs.
+        window: Grid points the window may grow below replicate 0's maximum (None: down to
+            ``low``).
         completed: Per tested grid index, the replicates that completed it (index -> replicate ->
             completed).
         outcomes: Per tested grid index, each replicate's walk outcome (index -> replicate ->
@@ -103,6 +111,7 @@ class ReplicatedSearch:
     nominal: GridSearch
     n: int
     fraction: float = 0.9
+    window: int | None = None
     completed: dict[int, dict[int, bool]] = field(default_factory=dict)
     outcomes: dict[int, dict[int, str]] = field(default_factory=dict)
 
@@ -121,11 +130,24 @@ class ReplicatedSearch:
         """The grid index the window needs next, or None when it is complete."""
         if self._lo is None:
             return max(self.nominal.best_index, 0)
-        if self._frac(self._lo) < 1.0 and self._lo > 0:
+        if self._frac(self._lo) < 1.0 and self._lo > self._floor():
             return self._lo - 1
         if self._frac(self._hi) > 0.0 and self._hi < self.nominal.n:
             return self._hi + 1
         return None
+
+    def _floor(self) -> int:
+        """The lowest grid index the window may reach."""
+        if self.window is None:
+            return 0
+        return max(0, max(self.nominal.best_index, 0) - self.window)
+
+    @property
+    def truncated(self) -> bool:
+        """Whether the window stopped at its floor above ``low`` with a replicate still
+        failing its lowest step (the maxima below it unknown)."""
+        lo = self._lo
+        return lo is not None and lo > 0 and lo == self._floor() and self._frac(lo) < 1.0
 
     def propose(self) -> list[tuple[float, int]] | None:
         """The (step [m], replicate) walks to run next, or None when the search is over."""

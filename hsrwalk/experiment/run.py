@@ -229,7 +229,9 @@ def search_max_steps(
     """Run one replicated maximum-step search per key in lockstep: each round walks every open
     search's proposals in parallel."""
     searches = {
-        key: ReplicatedSearch(GridSearch(ms.low, ms.high, ms.resolution, ms.method), n, ms.fraction)
+        key: ReplicatedSearch(
+            GridSearch(ms.low, ms.high, ms.resolution, ms.method), n, ms.fraction, ms.window
+        )
         for key in makers
     }
     rounds = 0
@@ -298,9 +300,16 @@ def plan_protocols(
         mine = {c: max_step[(pert.name, c)] for c in spec.conditions}
         for c in spec.conditions:
             plan.append((pert.name, c, "paper", paper_step(spec, mine, c)))
-        common = spec.common_step if spec.common_step is not None else min(mine.values())
+        common = spec.common_step if spec.common_step is not None else common_of(mine)
         plan.extend((pert.name, c, "common", common) for c in spec.conditions)
     return plan
+
+
+def common_of(max_steps: dict[str, float]) -> float:
+    """The common protocol's step: the smallest of the conditions' maximum steps [m], over
+    those that have one (a condition that no step passes, NaN, walks it too); NaN when none has."""
+    finite = [v for v in max_steps.values() if not math.isnan(v)]
+    return min(finite) if finite else math.nan
 
 
 def final_walks(
@@ -561,6 +570,7 @@ def write_results(
                 "max_step_cm": 100 * g.result,
                 "capped": g.capped,
                 "fraction": g.fraction,
+                "window_truncated": g.truncated,
                 "completed_fraction": {f"{100 * k:.1f}": v for k, v in g.fractions().items()},
                 "replicate_max_step_cm": [100 * v for v in g.per_replicate()],
                 "replicate_bound_by": g.bound_by(),

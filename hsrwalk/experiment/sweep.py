@@ -17,6 +17,8 @@ from pathlib import Path
 from typing import Any
 
 import pandas as pd
+from pydantic import BaseModel
+from pydantic_core import to_jsonable_python
 
 from hsrwalk.errors import SpecError
 from hsrwalk.experiment.replicates import replicates
@@ -100,14 +102,13 @@ def check(sweep: SweepSpec) -> list[ExperimentSpec]:
 def point_values(spec: ExperimentSpec, values: dict[str, Any]) -> dict[str, Any]:
     """The swept values as the validated spec holds them (``"4e5"`` read as 400000.0); values
     that are not scalars as their repr."""
-    data = spec.model_dump(mode="json")
     out: dict[str, Any] = {}
     for key, value in values.items():
         if key not in (*WALK_AXES, "case"):
-            node: Any = data
-            for part in key.split("."):
-                node = node[part]
-            value = node
+            node: Any = spec
+            for part in key.split("."):  # attributes: a field at its default leaves the dump
+                node = getattr(node, part) if isinstance(node, BaseModel) else node[part]
+            value = to_jsonable_python(node)
         out[key] = value if isinstance(value, int | float | str | bool) else repr(value)
     return out
 

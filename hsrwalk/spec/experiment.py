@@ -105,6 +105,14 @@ class MaxStepSpec(SpecModel):
         gt=0,
         le=1,
     )
+    window: int | None = field(
+        "How many grid steps the replicates' window may grow below replicate 0's maximum (none:"
+        " down to low); bounds the cost where replicates fail at random step lengths (outcomes"
+        " not monotone), and max_step.json says when it stopped there (window_truncated)",
+        "1",
+        default=None,
+        ge=1,
+    )
 
     @model_validator(mode="after")
     def _ordered(self) -> MaxStepSpec:
@@ -168,7 +176,8 @@ class ExperimentSpec(SpecModel):
         default="same-as-cpg",
     )
     common_step: float | None = field(
-        "Step length of the common-step comparison; None: the largest that every condition reaches",
+        "Step length of the common-step comparison; None: the largest that every condition with"
+        " a maximum step reaches",
         "m",
         default=None,
         gt=0,
