@@ -22,7 +22,8 @@ gait:
 conditions: [constant, constant-mean, constant-low, cpg-foot, cpg-com, cpg, cpg-feedback]
 # constant-mean / constant-low: constant COM height at the cpg walk's mean / lowest height;
 # cpg-foot / cpg-com: the CPG's foot at constant COM height / its COM with the cycloid foot
-max_step: {low: 0.01, high: 0.12, resolution: 0.001, method: bisect, window: 15}   # m; window: grid steps
+max_step: {low: 0.01, high: 0.12, resolution: 0.001, method: bisect, walk_at: nominal, window: 15}   # m
+# walk_at: the protocols walk the nominal robot's (replicate 0's) maximum steps, as the default run; window: grid steps
 # the replicates may take below replicate 0's maximum (PyBullet's drawn robots fall at random steps)
 feedback_step: same-as-cpg
 common_step: null               # the largest step that every condition reaches

@@ -115,3 +115,18 @@ def test_common_step_skips_conditions_without_a_maximum():
     assert common_of({"a": math.nan, "b": 0.05, "c": 0.04}) == 0.04
     assert common_of({"b": 0.05, "a": math.nan}) == 0.05
     assert math.isnan(common_of({"a": math.nan}))
+
+
+def test_walk_at_nominal_takes_replicate_0s_maximum():
+    """``walk_at: nominal`` starts the protocols from replicate 0's maximum (the nominal robot's,
+    found by its bisection), ``replicates`` from the step the fraction of them complete."""
+    from hsrwalk.experiment.run import protocol_maxima
+    from hsrwalk.spec.experiment import MaxStepSpec
+
+    s, _ = _search([30, 20, 25, 22], 0.75)
+    assert s.nominal.result == pytest.approx(0.04)
+    assert s.result == pytest.approx(0.032)
+    spec = MaxStepSpec(low=0.01, high=0.05, resolution=0.001)
+    assert protocol_maxima(spec, {"k": s}) == {"k": pytest.approx(0.032)}
+    nominal = spec.model_copy(update={"walk_at": "nominal"})
+    assert protocol_maxima(nominal, {"k": s}) == {"k": pytest.approx(0.04)}

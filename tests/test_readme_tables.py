@@ -115,3 +115,21 @@ def test_the_readme_links_resolve():
         assert target.exists(), f"README.md links to a missing {path}"
         if anchor:
             assert anchor in _anchors(target), f"README.md links to a missing anchor {link}"
+
+
+@pytest.mark.parametrize(
+    ("verdicts", "expected"),
+    [
+        (["reproduced", "reproduced"], "yes: reproduced"),
+        (["contradicted", "contradicted", "contradicted"], "yes: contradicted"),
+        (["no material effect", "no material effect"], "yes: no material effect"),
+        (["reproduced", "small effect"], "no"),
+        (["inconclusive", "inconclusive"], "no"),
+        (["no spread", "no spread"], "no"),
+        (["contradicted", "reproduced"], "no"),
+    ],
+)
+def test_a_finding_holds_only_on_one_decisive_verdict_everywhere(verdicts, expected):
+    """A finding holds across model error when every model run gives it the same decisive verdict;
+    agreeing on "inconclusive" or "no spread" decides nothing."""
+    assert TOOL.held(verdicts) == expected

@@ -210,26 +210,38 @@ def phases(run: Path) -> str:
 
 def holds(um: str, *runs: str) -> str:
     """Per finding: the verdict of the micro-perturbed run ``um``, each model run's ratio (95 %
-    interval), verdict and pairs, and whether every model run's verdict is the um one."""
+    interval), verdict and pairs, and whether the finding holds across model error: the same
+    decisive verdict (reproduced, contradicted, no material effect) in every model run; the um
+    run's verdict is shown beside it, not compared (its intervals may have no spread)."""
     base = pd.read_csv(Path(um) / "findings.csv").set_index(["finding", "protocol"])
     labelled = _labelled(runs)
     tables = [pd.read_csv(Path(d) / "findings.csv").set_index(["finding", "protocol"])
               for _, d in labelled]  # fmt: skip
     rows = []
     for key, r0 in base.iterrows():
-        cells, differ = [], []
-        for (label, _), t in zip(labelled, tables, strict=True):
+        cells, verdicts = [], []
+        for t in tables:
             r = t.loc[key]
             cells.append(f"{r.ratio:.3f} ({r.ci_low:.3f} to {r.ci_high:.3f}) **{r.verdict}**, "
                          f"{r.n}")  # fmt: skip
-            if r.verdict != r0.verdict:
-                differ.append(f"{r.verdict} in {label}")
+            verdicts.append(str(r.verdict))
         paper = "-" if pd.isna(r0.paper_ratio) else f"{r0.paper_ratio:.2f}"
-        verdict = "yes" if not differ else "no: " + ", ".join(differ)
-        rows.append([*map(str, key), paper, str(r0.verdict), *cells, verdict])
+        rows.append([*map(str, key), paper, str(r0.verdict), *cells, held(verdicts)])
     head = ["finding", "protocol", "paper", "um verdict", *(label for label, _ in labelled),
             "holds across model error"]  # fmt: skip
     return _md(rows, head)
+
+
+#: Verdicts that decide a finding (the others leave it open).
+DECISIVE = ("reproduced", "contradicted", "no material effect")
+
+
+def held(verdicts: list[str]) -> str:
+    """Whether one decisive verdict holds in every run: ``yes: <verdict>``, else ``no``."""
+    first = verdicts[0]
+    if first in DECISIVE and all(v == first for v in verdicts):
+        return f"yes: {first}"
+    return "no"
 
 
 def shares(*runs: str) -> str:

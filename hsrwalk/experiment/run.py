@@ -440,7 +440,15 @@ def _plan(
         for c in spec.conditions
     }
     searches = search_max_steps(runner, makers, spec.max_step, len(reps), progress)
-    return searches, plan_protocols(spec, {key: s.result for key, s in searches.items()})
+    return searches, plan_protocols(spec, protocol_maxima(spec.max_step, searches))
+
+
+def protocol_maxima(ms: MaxStepSpec, searches: dict[Any, ReplicatedSearch]) -> dict[Any, float]:
+    """Each search's maximum step that the protocols start from [m]: the replicated one, or
+    with ``walk_at: nominal`` replicate 0's (NaN when it completed no step)."""
+    if ms.walk_at == "nominal":
+        return {key: s.nominal.result for key, s in searches.items()}
+    return {key: s.result for key, s in searches.items()}
 
 
 def _walk_finals(

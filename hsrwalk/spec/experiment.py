@@ -105,6 +105,12 @@ class MaxStepSpec(SpecModel):
         gt=0,
         le=1,
     )
+    walk_at: Literal["replicates", "nominal"] = field(
+        "The step the protocols walk: 'replicates' (the largest that the fraction of them"
+        " complete) or 'nominal' (replicate 0's maximum: the experiment designed on the nominal"
+        " robot and walked by every drawn one, a fall there scored)",
+        default="replicates",
+    )
     window: int | None = field(
         "How many grid steps the replicates' window may grow below replicate 0's maximum (none:"
         " down to low); bounds the cost where replicates fail at random step lengths (outcomes"
