@@ -154,3 +154,22 @@ def test_optimize_refuses_a_held_or_foreign_run_dir(tmp_path):
         f"error: {out}: belongs to another spec (its spec.resolved.yaml differs); "
         "use a new --out, or --force to start it afresh\n"
     )
+
+
+def test_a_resumed_run_records_each_resume(tmp_path, monkeypatch):
+    """Continuing a run appends the resuming process's commit and start to provenance.json's
+    ``resumes``; the first start's record stays as it was."""
+    from hsrwalk.experiment import runs
+
+    spec = load_experiment(_spec(tmp_path, "a.yaml", 0.02))
+    monkeypatch.setattr(runs, "git_commit", lambda: "first")
+    with claim_run_dir(tmp_path / "r", spec, 0):
+        pass
+    for commit in ("second", "third"):
+        monkeypatch.setattr(runs, "git_commit", lambda c=commit: c)
+        with claim_run_dir(tmp_path / "r", spec, 0) as existing:
+            assert existing
+    data = json.loads((tmp_path / "r" / "provenance.json").read_text())
+    assert data["git_commit"] == "first" and data["seed"] == 0
+    assert [r["git_commit"] for r in data["resumes"]] == ["second", "third"]
+    assert all("started" in r and "packages" in r for r in data["resumes"])

@@ -30,7 +30,7 @@ from typing import Any
 from pydantic import BaseModel
 
 from hsrwalk.errors import RunDirBusyError, RunDirSpecError
-from hsrwalk.experiment.runs import init_run_dir
+from hsrwalk.experiment.runs import init_run_dir, record_resume
 from hsrwalk.spec.base import load_yaml
 
 LOCK_NAME = ".hsrwalk.lock"
@@ -171,7 +171,9 @@ def claim_run_dir(
                 f"{run_dir}: belongs to another spec (its spec.resolved.yaml differs); "
                 "use a new --out, or --force to start it afresh"
             )
-        if not existing:
+        if existing:
+            record_resume(run_dir)
+        else:
             init_run_dir(run_dir, spec, seed)
         yield existing
     finally:

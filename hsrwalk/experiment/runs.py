@@ -8,6 +8,7 @@ outputs, each written atomically.
 from __future__ import annotations
 
 import datetime as dt
+import json
 import platform
 import subprocess
 import sys
@@ -74,6 +75,19 @@ def provenance(seed: int, extra: dict[str, Any] | None = None) -> dict[str, Any]
         "started": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
         **(extra or {}),
     }
+
+
+def record_resume(path: Path) -> None:
+    """Append this process's commit, package versions, command and start time to the
+    ``resumes`` of ``path``'s provenance.json: a run continued at another commit says so."""
+    f = path / "provenance.json"
+    try:
+        data = json.loads(f.read_text())
+    except (OSError, json.JSONDecodeError):
+        return
+    entry = {k: v for k, v in provenance(data.get("seed", 0)).items() if k != "seed"}
+    data["resumes"] = [*data.get("resumes", []), entry]
+    atomic_write_json(f, data)
 
 
 def default_run_dir(kind: str, root: Path = Path("runs")) -> Path:

@@ -127,14 +127,19 @@ def sweep_figures(
     out: Path, summary: pd.DataFrame, fields: list[str], table: pd.DataFrame | None = None
 ) -> list[Path]:
     """One :func:`sweep_figure` per swept field (the condition aside) into ``out/figures``, named
-    ``sweep-<field>.png`` (dots as underscores); for a gain map (both feedback gains swept, and
+    ``sweep-<field>.png`` (dots as underscores); with the walks ``table`` and two or more numeric
+    fields swept, :func:`~hsrwalk.report.sweep_map.sweep_map_figure` (``sweep-map.png``) instead;
+    for a gain map (both feedback gains swept, and
     the sweep's walks ``table`` given), :func:`gain_map_figure` and ``gain-map.csv`` instead
     (:func:`hsrwalk.experiment.gain_map.write_gain_map`)."""
     from hsrwalk.experiment.gain_map import is_gain_map, write_gain_map
+    from hsrwalk.report.sweep_map import numeric_fields, sweep_map_figure
 
     if table is not None and is_gain_map(fields):  # the map; a line per gain pair would not read
         gmap = write_gain_map(out, table, fields)
         return [gain_map_figure(gmap, fields, out / "figures" / "gain-map.png")]
+    if table is not None and len(numeric_fields(table, fields)) >= 2:  # nor a line per point
+        return [sweep_map_figure(table, fields, out / "figures" / "sweep-map.png")]
     return [
         sweep_figure(summary, f, out / "figures" / f"sweep-{f.replace('.', '_')}.png")
         for f in fields

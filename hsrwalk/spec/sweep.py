@@ -22,9 +22,9 @@ from typing import Any, Literal
 
 from pydantic import model_validator
 
+from hsrwalk.spec.balance import BALANCE_KINDS
 from hsrwalk.spec.base import SpecModel, field, load_yaml, validate
 from hsrwalk.spec.disturbance import DisturbanceSpec
-from hsrwalk.spec.balance import BALANCE_KINDS
 from hsrwalk.spec.experiment import VERTICALS, split_condition
 from hsrwalk.spec.imported import ROBOT_PATHS
 from hsrwalk.spec.replicate import ReplicateSpec
