@@ -26,6 +26,7 @@ from hsrwalk.spec.walk import load_walk
 from .conftest import ROOT
 
 WALK = ROOT / "experiments" / "walk.yaml"
+CALIBRATED = ROOT / "data" / "robots" / "hsrix-calibrated.yaml"
 ZC, G, DT, L, W = 0.2395, 9.81, 0.005, 0.10, 0.06
 OMEGA = math.sqrt(G / ZC)
 
@@ -195,3 +196,29 @@ def test_dcm_survives_a_push_the_open_loop_walk_falls_from(estimator):
     assert _walk({"kind": "open-loop"}, push=1.2).outcome == "fall"
     m = _walk({"kind": "dcm", "estimator": {"kind": estimator}}, push=1.2)
     assert m.outcome == "completed"
+
+
+def test_a_shift_the_legs_cannot_reach_saturates():
+    """A 1.6 N s backward push on the stabilized constant-height walk (calibrated HSR-IX, 4 cm
+    steps) asks the stance leg for more than it reaches: with ``reach: fail`` the walk ends at
+    the knee-stretch singularity, with ``reach: saturate`` the shift shrinks and the walk
+    completes. Unpushed, the two walk bit for bit alike (nothing to saturate), and the default
+    (``fail``) dumps as a spec without the field."""
+    from hsrwalk.spec import load_robot
+
+    def walk(reach: str, impulse: float | None):
+        pushes = [] if impulse is None else [
+            {"step": 3, "direction": "backward", "impulse": impulse, "duration": 0.1}
+        ]  # fmt: skip
+        over = {"sim.engine": "mujoco", "gait.n_steps": 5, "condition": "constant",
+                "gait.command.step_length": 0.04, "balance": {"kind": "dcm", "reach": reach},
+                "disturbances": {"pushes": pushes}}  # fmt: skip
+        spec = load_walk(WALK, over)
+        spec = spec.model_copy(update={"robot": load_robot(CALIBRATED)})
+        return rollout(spec, keep_trace=False).metrics
+
+    assert "reach" not in BalanceSpec(kind="dcm").model_dump()
+    assert BalanceSpec(kind="dcm", reach="saturate").model_dump()["reach"] == "saturate"
+    assert walk("fail", 1.6).outcome == "singularity"
+    assert walk("saturate", 1.6).outcome == "completed"
+    assert walk("fail", None).to_dict() == walk("saturate", None).to_dict()

@@ -68,6 +68,15 @@ CASES = {
         "condition": "constant",
         "balance": {"kind": "dcm", "estimator": {"kind": "ground-truth"}},
     },
+    "DCM, saturated at the legs' reach": {
+        "condition": "constant",
+        "gait.n_steps": 5,
+        "gait.command.step_length": 0.04,
+        "balance": {"kind": "dcm", "reach": "saturate"},
+        "disturbances": {
+            "pushes": [{"step": 3, "direction": "backward", "impulse": 1.6, "duration": 0.1}]
+        },
+    },
     "DCM, pushed": {
         "condition": "cpg",
         "balance": {"kind": "dcm"},

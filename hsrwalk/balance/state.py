@@ -58,6 +58,7 @@ class BalanceConstants(NamedTuple):
         ankle_limit: Largest damping angle [rad].
         length: Sole length [m].
         width: Sole width [m].
+        saturate: Whether a shift the legs cannot reach shrinks (else the walk ends there).
     """
 
     dcm: bool
@@ -78,6 +79,7 @@ class BalanceConstants(NamedTuple):
     ankle_limit: float
     length: float
     width: float
+    saturate: bool
 
 
 def balance_constants(
@@ -93,7 +95,7 @@ def balance_constants(
         spec.integral_limit * com_height, spec.com_admittance * omega**2, spec.com_lipm,
         spec.com_damping * omega, spec.com_limit * com_height, e.position_gain,
         e.velocity_gain, spec.foot_damping * omega / com_height, spec.foot_leak * omega, spec.ankle_limit,
-        length, width,
+        length, width, spec.reach == "saturate",
     )  # fmt: skip
 
 

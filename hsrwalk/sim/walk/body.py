@@ -97,6 +97,43 @@ def track_sample(row, com: Vec, ik, tracker, b) -> tuple[int, int, float, int, f
     return status, side, distance, it, stretch
 
 
+#: The shares of a COM shift the legs cannot reach that :func:`track_reachable` tries, largest
+#: first (0: the unshifted reference, the plan's own).
+REACH_SHARES = (0.75, 0.5, 0.25, 0.0)
+
+
+@njit(cache=True)
+def track_reachable(row, com, shift, shift_rate, ik, tracker, b):
+    """:func:`track_sample` of a COM target ``com`` [m] that holds a stabilizer's ``shift``
+    (x, y) [m]; where it puts a leg at the knee-stretch singularity, the shift shrinks to the
+    largest of :data:`REACH_SHARES` the legs reach, each try from the same start. On success
+    ``com`` and ``shift`` hold the share taken, and ``shift_rate`` [m/s] is zeroed (the shift
+    saturates, as :func:`~hsrwalk.balance.dcm.com_shift` does at its limit).
+
+    Returns:
+        As :func:`track_sample`: the last try's on failure.
+    """
+    q0 = b.q.copy()
+    result = track_sample(row, com, ik, tracker, b)
+    if result[0] != kernels.STRETCHED:
+        return result
+    full = com.copy()
+    for k in REACH_SHARES:
+        b.q[:] = q0
+        for i in range(2):
+            com[i] = full[i] - (1.0 - k) * shift[i]
+        result = track_sample(row, com, ik, tracker, b)
+        if result[0] == kernels.OK:
+            for i in range(2):
+                shift[i] *= k
+                shift_rate[i] = 0.0
+            return result
+        if result[0] != kernels.STRETCHED:
+            break
+    com[:] = full
+    return result
+
+
 @njit(cache=True)
 def _extrapolate(com: Vec, tracker, b) -> None:
     """Numeric legs start from the last two samples extrapolated linearly: the angles ``b.q`` [rad]
@@ -135,17 +172,26 @@ class BodyTracker:
         self.args: IkArgs = world.ik.args
         self.state, self.buffers = new_tracker(world)
 
-    def solve(self, row: np.void, com: Vec) -> BodySolution:
-        """Joint angles that put the COM at ``com`` [m] with the soles where ``row`` plans them.
+    def solve(self, row: np.void, com: Vec, balance: np.void | None = None) -> BodySolution:
+        """Joint angles that put the COM at ``com`` [m] with the soles where ``row`` plans them;
+        with a stabilizer's record ``balance`` whose shift ``com`` holds, the shift saturates at
+        the legs' reach (:func:`track_reachable`; ``com`` and the record then hold the share
+        taken).
 
         Raises:
             WorkspaceBoundaryError: A leg reaches the knee-stretch singularity.
             FoldLimitError: A leg folds beyond its reach.
         """
-        com = np.ascontiguousarray(com, dtype=np.float64)
-        status, side, distance, it, stretch = track_sample(
-            row, com, self.args, self.state, self.buffers
-        )
+        com = np.ascontiguousarray(com, dtype=np.float64)  # the caller's own when it is one
+        if balance is None:
+            status, side, distance, it, stretch = track_sample(
+                row, com, self.args, self.state, self.buffers
+            )
+        else:
+            status, side, distance, it, stretch = track_reachable(
+                row, com, balance["offset"], balance["offset_vel"], self.args, self.state,
+                self.buffers,
+            )  # fmt: skip
         if status != kernels.OK:
             raise self.ik.leg.error(status, SIDES[side], distance)
         b = self.buffers

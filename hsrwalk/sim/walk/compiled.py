@@ -48,7 +48,7 @@ from hsrwalk.sim.disturb.pushes import NO_PUSH, WRENCH, PushPlacer, PushSchedule
 from hsrwalk.sim.engines.engine import BLOWUP, FALL, Engine, FallConstants, Sensing, fall_test
 from hsrwalk.sim.engines.mjnative import native_step, subtree_velocity
 from hsrwalk.sim.engines.mujoco_engine import MujocoEngine, NativeHandle, read_state
-from hsrwalk.sim.walk.body import new_tracker, track_sample
+from hsrwalk.sim.walk.body import new_tracker, track_reachable, track_sample
 from hsrwalk.sim.walk.footholds import disturbance_metrics
 from hsrwalk.sim.walk.scoring import ScoreConstants, WalkEnd, WalkScorer, score_sample
 from hsrwalk.sim.walk.setup import make_pattern, max_samples, settle, weight_tare
@@ -219,7 +219,12 @@ def _move(k, row, z, c, h, ik, tracker, b, native, push, loop, bal) -> bool:
         _balance(row, native, ik, bal)
         com[0] += bal.b.offset[0]
         com[1] += bal.b.offset[1]
-    status, side, distance, _, _ = track_sample(row, com, ik, tracker, b)
+    if bal.c.dcm and bal.c.saturate:
+        status, side, distance, _, _ = track_reachable(
+            row, com, bal.b.offset, bal.b.offset_vel, ik, tracker, b
+        )
+    else:
+        status, side, distance, _, _ = track_sample(row, com, ik, tracker, b)
     if status != kernels.OK:
         loop.ik_status, loop.ik_side, loop.ik_distance = status, side, distance
         return False

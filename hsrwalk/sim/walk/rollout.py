@@ -245,9 +245,11 @@ def _plan(state: WalkState) -> tuple[Sample, Vec, BodySolution] | None:
     try:
         smp = pattern.next()
         com = np.array([smp.com[0], smp.com[1], height.com_height(smp)])
+        reach = None
         if state.balance is not None:
             com[:2] += state.balance.shift(pattern.row, state.sensed)
-        sol = state.body.solve(pattern.row, com)
+            reach = state.balance.b if state.balance.c.saturate else None
+        sol = state.body.solve(pattern.row, com, reach)
         if state.balance is not None:
             state.balance.turn_ankles(sol.q)
     except InfeasibleCommandError as exc:
