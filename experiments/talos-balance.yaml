@@ -46,7 +46,9 @@ sim:
       youngs_modulus: 7.175e+6     # 1.6e+6 Pa * mu / lambda
       viscosity: 3.432e+4          # 4.0e+3 Pa*s * mu / lambda * sqrt(lambda)
 conditions: [constant, cpg, cpg-feedback, constant+dcm, cpg+dcm, cpg-feedback+dcm]
-max_step: {low: 0.0366, high: 0.4392, resolution: 0.00366, method: bisect}   # 0.01, 0.12, 0.001 m * lambda
+max_step: {low: 0.0366, high: 0.4392, resolution: 0.00366, method: bisect, walk_at: nominal, window: 15}   # 0.01, 0.12, 0.001 m * lambda
+# walk_at, window: most drawn robots fall at random steps open loop (the window would walk down to low); the
+# protocols walk the nominal robot's maxima, and the window stops 15 grid steps below them
 feedback_step: same-as-cpg
 common_step: null                 # the largest step that every condition reaches
 perturbations:
