@@ -155,6 +155,8 @@ max_step:
   resolution: 0.001
   method: bisect
   fraction: 0.9
+  walk_at: nominal
+  window: 15
 feedback_step: same-as-cpg
 common_step: null
 perturbations:
@@ -200,6 +202,6 @@ disturbances:
   pushes: []
 robustness: null
 backend: pool
-workers: null
+workers: 1
 ray_address: null
 record: true
