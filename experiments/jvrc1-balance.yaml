@@ -50,7 +50,8 @@ max_step: {low: 0.03585, high: 0.4302, resolution: 0.003585, method: bisect, wal
 # walk_at, window: 5 of the 8 drawn robots fall at every step open loop at constant height (the window would walk
 # down to low); the protocols walk the nominal robot's maxima, and the window stops 15 grid steps below them
 feedback_step: same-as-cpg
-common_step: null                 # the largest step that every condition reaches
+common_step: 0.1434              # m: the common protocol at the scaled 4 cm step (0.04 m * lambda), where the
+                                  # stabilizer is judged (ZMP sd about the plan <= 1 cm)
 perturbations:
   - {name: nominal, seed: 0}
 replicates:

@@ -50,7 +50,8 @@ max_step: {low: 0.0366, high: 0.4392, resolution: 0.00366, method: bisect, walk_
 # walk_at, window: most drawn robots fall at random steps open loop (the window would walk down to low); the
 # protocols walk the nominal robot's maxima, and the window stops 15 grid steps below them
 feedback_step: same-as-cpg
-common_step: null                 # the largest step that every condition reaches
+common_step: 0.1464              # m: the common protocol at the scaled 4 cm step (0.04 m * lambda), where the
+                                  # stabilizer is judged (ZMP sd about the plan <= 1 cm)
 perturbations:
   - {name: nominal, seed: 0}
 replicates:
