@@ -452,6 +452,7 @@ ONE: dict[str, Callable[[Path], str]] = {
     "feedback": feedback, "gainmap": gainmap, "phases": phases, "robustness": robustness,
     "robustness-findings": robustness_findings, "controls": controls, "layers": layers,
     "balance": balance, "balance-paper": lambda run: balance(run, ("paper",)),
+    "balance-common": lambda run: balance(run, ("common",)),
     "balance-findings": balance_findings, "capture": capture, "capture-grid": capture_grid,
 }  # fmt: skip
 #: The tables of several runs (``[LABEL=]DIR`` arguments).
