@@ -143,6 +143,10 @@ cpg:
 cpg_warmup: 3.6
 conditions:
 - constant
+- constant-mean
+- constant-low
+- cpg-foot
+- cpg-com
 - cpg
 - cpg-feedback
 max_step:
@@ -151,6 +155,8 @@ max_step:
   resolution: 0.001
   method: bisect
   fraction: 0.9
+  walk_at: nominal
+  window: 15
 feedback_step: same-as-cpg
 common_step: null
 perturbations:
@@ -164,6 +170,7 @@ replicates:
   com_offset: 1.0e-06
   posture_offset: 1.0e-06
   seed: 0
+  controller_model: nominal
   model:
     distribution: uniform
     com_offset: 0.003
@@ -172,11 +179,29 @@ replicates:
     pad_damping: 0.25
     servo_gain: 0.2
     friction: 0.2
+    thigh_length: 0.002
+    shank_length: 0.002
+    hip_spacing: 0.002
+    ankle_height: 0.002
+    foot_length: 0.005
+    foot_width: 0.005
+    joint_offset: 0.0087266
+    joint_damping: 0.3
+    joint_friction: 0.3
+    fsr_gain: 0.05
     fsr_noise: 0.0
 metrics:
   window: steps
   transition_window: 0.05
+findings:
+  margin: 0.02
+  min_spread: 0.0001
+disturbances:
+  terrain:
+    kind: flat
+  pushes: []
+robustness: null
 backend: pool
-workers: null
+workers: 2
 ray_address: null
 record: true
