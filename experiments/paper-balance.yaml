@@ -29,8 +29,11 @@ balance:                        # the stabilizer of the +dcm conditions (its def
   foot_damping: 0.25            # Kajita 2010's damping of each sole's CoP: omega per Zc of error
   foot_leak: 0.2                # in units of omega
   ankle_limit: 0.1              # rad
+  reach: saturate               # a COM shift the legs cannot reach shrinks to one they do
   estimator: {kind: kinematic, position_gain: 0.3, velocity_gain: 0.05}
-max_step: {low: 0.01, high: 0.12, resolution: 0.001, method: bisect}   # m
+max_step: {low: 0.01, high: 0.12, resolution: 0.001, method: bisect, walk_at: nominal, window: 15}   # m
+# walk_at: the protocols walk the nominal robot's (replicate 0's) maximum steps, as the default run; window: grid steps
+# the replicates may take below replicate 0's maximum (PyBullet's drawn robots fall at random steps)
 feedback_step: same-as-cpg
 common_step: null               # the largest step that every condition reaches
 perturbations:

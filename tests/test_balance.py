@@ -202,8 +202,8 @@ def test_a_shift_the_legs_cannot_reach_saturates():
     """A 1.6 N s backward push on the stabilized constant-height walk (calibrated HSR-IX, 4 cm
     steps) asks the stance leg for more than it reaches: with ``reach: fail`` the walk ends at
     the knee-stretch singularity, with ``reach: saturate`` the shift shrinks and the walk
-    completes. Unpushed, the two walk bit for bit alike (nothing to saturate), and the default
-    (``fail``) dumps as a spec without the field."""
+    completes. Unpushed, the two walk bit for bit alike (nothing to saturate). The default is
+    ``saturate`` and it dumps, so no cached ``fail`` walk of an older spec answers for it."""
     from hsrwalk.spec import load_robot
 
     def walk(reach: str, impulse: float | None):
@@ -217,8 +217,8 @@ def test_a_shift_the_legs_cannot_reach_saturates():
         spec = spec.model_copy(update={"robot": load_robot(CALIBRATED)})
         return rollout(spec, keep_trace=False).metrics
 
-    assert "reach" not in BalanceSpec(kind="dcm").model_dump()
-    assert BalanceSpec(kind="dcm", reach="saturate").model_dump()["reach"] == "saturate"
+    assert BalanceSpec(kind="dcm").reach == "saturate"
+    assert BalanceSpec(kind="dcm").model_dump()["reach"] == "saturate"
     assert walk("fail", 1.6).outcome == "singularity"
     assert walk("saturate", 1.6).outcome == "completed"
     assert walk("fail", None).to_dict() == walk("saturate", None).to_dict()

@@ -114,12 +114,10 @@ class BalanceSpec(SpecModel):
     )
     reach: Literal["saturate", "fail"] = field(
         "What a COM shift that puts a leg at the knee-stretch singularity does: 'saturate' (the"
-        " shift shrinks to the largest of 3/4, 1/2, 1/4 and 0 of itself that the legs reach, its"
-        " rate zeroed, as a real stabilizer limits its command to the robot's workspace) or"
-        " 'fail' (the walk ends at the singularity, as the plan's own does; the default until"
-        " the shipped stabilizer runs are regenerated with 'saturate')",
-        default="fail",
-        exclude_if=lambda v: v == "fail",  # the default dumps as before (the same cache keys)
+        " default: the shift shrinks to the largest of 3/4, 1/2, 1/4 and 0 of itself that the"
+        " legs reach, its rate zeroed, as a real stabilizer limits its command to the robot's"
+        " workspace) or 'fail' (the walk ends at the singularity, as the plan's own does)",
+        default="saturate",
     )
     estimator: EstimatorSpec = field(
         "Where the measured DCM comes from", default_factory=EstimatorSpec
