@@ -60,12 +60,35 @@ def test_cases_cross_the_grid(tmp_path):
         ({"cases": {"bad": {"sim.time_step": -1}}}, r"^cases\.bad\.sim\.time_step: must be > 0 s, got -1$"),
         ({}, r"^a sweep needs a grid or cases, got neither$"),
         ({"grid": {"sim.time_step": [0.001]}, "replicates": 0}, r"^replicates\.n: must be >= 1, got 0$"),
+        ({"grid": {"replicates.model.joint_offset": [0.0]}}, r"^replicates_of: must be 'experiment' to sweep replicates\.model\.joint_offset \(the experiment's model error\), got 'sweep'$"),
     ],
 )  # fmt: skip
 def test_bad_sweep_specs(tmp_path, body, message):
     """Every bad sweep spec gets one line naming the field and the value, before any walk."""
     with pytest.raises(SpecError, match=message):
         check(load_sweep(_write(tmp_path, body)))
+
+
+def test_a_sweep_of_the_model_error_changes_only_the_swept_factor(tmp_path):
+    """With ``replicates_of: experiment``, a grid over ``replicates.model.joint_offset`` walks the
+    experiment's drawn robots with that one factor changed: at 0 their encoder zeros are exact,
+    and every other draw (servo gain, masses, FSR gains) is the same robot's at both points."""
+    from hsrwalk.experiment.sweep import point_replicates
+
+    model = {"kind": "model", "n": 3, "model": {"servo_gain": 0.2, "joint_offset": 0.01,
+                                                "link_mass": 0.05}}  # fmt: skip
+    base = yaml.safe_load(Path(EXPERIMENT).read_text())
+    base = {**base, **{k: str(Path(EXPERIMENT).parent / base[k]) for k in ("robot", "cpg")}}
+    exp = tmp_path / "experiment.yaml"
+    exp.write_text(yaml.safe_dump({**base, "replicates": model}))
+    spec = load_sweep(_write(tmp_path, {"experiment": str(exp),
+        "grid": {"replicates.model.joint_offset": [0.0, 0.01]}, "replicates_of": "experiment"}))  # fmt: skip
+    exact, drawn = (point_replicates(spec, e) for e in check(spec))
+    assert len(exact) == len(drawn) == 3
+    for a, b in zip(exact[1:], drawn[1:], strict=True):
+        assert all(o == 0 for o in a.model.joint_offsets)
+        assert 0 < max(abs(o) for o in b.model.joint_offsets) <= 0.01
+        assert a.model._replace(joint_offsets=()) == b.model._replace(joint_offsets=())
 
 
 def test_cli_bad_sweep_exit_code(tmp_path):

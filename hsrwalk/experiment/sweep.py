@@ -21,7 +21,7 @@ from pydantic import BaseModel
 from pydantic_core import to_jsonable_python
 
 from hsrwalk.errors import SpecError
-from hsrwalk.experiment.replicates import replicates
+from hsrwalk.experiment.replicates import Replicate, replicates
 from hsrwalk.progress import SILENT, Progress
 from hsrwalk.spec.base import validate
 from hsrwalk.spec.experiment import ExperimentSpec
@@ -29,7 +29,9 @@ from hsrwalk.spec.sweep import WALK_AXES, SweepSpec
 from hsrwalk.stats import mean_interval
 
 #: Experiment fields a sweep may change (what a walk is made of).
-SWEEPABLE = ("robot", "sim", "gait", "cpg", "cpg_warmup", "metrics", "disturbances", "balance")
+SWEEPABLE = (
+    "robot", "sim", "gait", "cpg", "cpg_warmup", "metrics", "disturbances", "balance", "replicates"
+)  # fmt: skip
 METRICS = ("f_N", "zmp_var_x_cm2", "zmp_var_y_cm2")
 
 
@@ -124,6 +126,12 @@ def _step(sweep: SweepSpec, values: dict[str, Any], condition: str) -> float:
     return float(s)
 
 
+def point_replicates(sweep: SweepSpec, spec: ExperimentSpec) -> list[Replicate]:
+    """The replicates of one grid point: the sweep's, or with ``replicates_of: experiment`` the
+    point's experiment's (its swept ``replicates.*`` applied)."""
+    return replicates(spec.replicates if sweep.replicates_of == "experiment" else sweep.replicates)
+
+
 def point_walks(sweep: SweepSpec, spec: ExperimentSpec, values: dict[str, Any]) -> list[Any]:
     """(condition, step [m], replicate, walk spec) of every walk of one grid point."""
     from hsrwalk.experiment.run import walk_spec
@@ -133,7 +141,7 @@ def point_walks(sweep: SweepSpec, spec: ExperimentSpec, values: dict[str, Any]) 
     out = []
     for c in conditions:
         step = _step(sweep, values, c)
-        for r in replicates(sweep.replicates):
+        for r in point_replicates(sweep, spec):
             out.append((c, step, r.number, walk_spec(spec, pert, c, step, r)))
     return out
 
@@ -221,7 +229,7 @@ def _max_steps(
     """The point's maximum step of each condition over the replicates [m], into ``out``."""
     from hsrwalk.experiment.run import replicate_maker, search_max_steps
 
-    reps = replicates(sweep.replicates)
+    reps = point_replicates(sweep, spec)
     pert = spec.perturbations[0]
     conditions = [values["condition"]] if "condition" in values else list(spec.conditions)
     makers = {c: replicate_maker(spec, pert, c, reps) for c in conditions}

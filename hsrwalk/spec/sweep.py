@@ -63,6 +63,12 @@ class SweepSpec(SpecModel):
     replicates: ReplicateSpec = field(
         "Replicates of every point (paired across points)", default_factory=ReplicateSpec
     )
+    replicates_of: Literal["sweep", "experiment"] = field(
+        "Whose replicates every point walks: the sweep's 'replicates', or 'experiment': each"
+        " point's experiment's, so that a grid over 'replicates.model.*' sweeps the model error"
+        " (every factor is drawn whatever its half-width: the robots differ in the swept one only)",
+        default="sweep",
+    )
     seed: int = field("Seed of the bootstrap intervals", "1", default=0, ge=0)
     backend: Literal["serial", "pool", "ray"] = field("Where walks are simulated", default="pool")
     workers: int | None = field("Workers; default one per core", "1", default=None, ge=1)
@@ -91,6 +97,13 @@ class SweepSpec(SpecModel):
                     f"grid.condition: must be a vertical motion ({', '.join(VERTICALS)}), open"
                     f" loop or under a balance law ('+{BALANCE_KINDS[-1]}'), got {c!r}"
                 ) from None
+        own = [k for k in (*self.grid, *(k for c in self.cases.values() for k in c))
+               if k.split(".")[0] == "replicates"]  # fmt: skip
+        if own and self.replicates_of != "experiment":
+            raise ValueError(
+                f"replicates_of: must be 'experiment' to sweep {own[0]} (the experiment's model"
+                f" error), got {self.replicates_of!r}"
+            )
         for s in self.grid.get("step_length", []):
             if not isinstance(s, int | float) or isinstance(s, bool) or not s > 0:
                 raise ValueError(f"grid.step_length: must be numbers > 0 m, got {s!r}")
