@@ -72,10 +72,10 @@ backend: pool
 robustness:
   step_length: 0.1434              # m: the scaled 4 cm step, which every condition walks
   search: grid                   # every magnitude of every grid
-  tests:                         # N s: HSR-IX's grids (0.4-2.8, 0.6-3.0, 1-4, 1-4 N s) scaled
+  tests:                         # N s: HSR-IX's grids (0.4-4.0, 0.6-3.0, 1-4, 1-4 N s) scaled
     # inward: toward the swing foot, outward: over the support foot's outer edge
     - {name: inward-push, kind: push, direction: inward, point: body_com, step: 3, phase: 0.5,
-       support: single, duration: 0.1893, low: 8.591, high: 60.14, resolution: 4.296}
+       support: single, duration: 0.1893, low: 8.591, high: 85.92, resolution: 4.296}
     - {name: outward-push, kind: push, direction: outward, point: body_com, step: 3, phase: 0.5,
        support: single, duration: 0.1893, low: 12.89, high: 64.43, resolution: 4.296}
     - {name: forward-push, kind: push, direction: forward, point: body_com, step: 3, phase: 0.5,

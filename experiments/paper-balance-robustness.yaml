@@ -62,7 +62,7 @@ robustness:
   tests:
     # inward: toward the swing foot (+y here), outward: over the support foot's outer edge (-y)
     - {name: inward-push, kind: push, direction: inward, point: body_com, step: 3, phase: 0.5,
-       support: single, duration: 0.1, low: 0.4, high: 2.8, resolution: 0.05}      # N s
+       support: single, duration: 0.1, low: 0.4, high: 4.0, resolution: 0.05}      # N s
     - {name: outward-push, kind: push, direction: outward, point: body_com, step: 3, phase: 0.5,
        support: single, duration: 0.1, low: 0.6, high: 3.0, resolution: 0.05}      # N s
     - {name: forward-push, kind: push, direction: forward, point: body_com, step: 3, phase: 0.5,

@@ -72,10 +72,10 @@ backend: pool
 robustness:
   step_length: 0.1464              # m: the scaled 4 cm step, which every condition walks
   search: grid                   # every magnitude of every grid
-  tests:                         # N s: HSR-IX's grids (0.4-2.8, 0.6-3.0, 1-4, 1-4 N s) scaled
+  tests:                         # N s: HSR-IX's grids (0.4-4.0, 0.6-3.0, 1-4, 1-4 N s) scaled
     # inward: toward the swing foot, outward: over the support foot's outer edge
     - {name: inward-push, kind: push, direction: inward, point: body_com, step: 3, phase: 0.5,
-       support: single, duration: 0.1913, low: 12.56, high: 87.89, resolution: 6.278}
+       support: single, duration: 0.1913, low: 12.56, high: 125.6, resolution: 6.278}
     - {name: outward-push, kind: push, direction: outward, point: body_com, step: 3, phase: 0.5,
        support: single, duration: 0.1913, low: 18.83, high: 94.17, resolution: 6.278}
     - {name: forward-push, kind: push, direction: forward, point: body_com, step: 3, phase: 0.5,
