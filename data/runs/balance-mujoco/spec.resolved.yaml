@@ -154,6 +154,8 @@ max_step:
   resolution: 0.001
   method: bisect
   fraction: 0.9
+  walk_at: nominal
+  window: 15
 feedback_step: same-as-cpg
 common_step: null
 perturbations:
