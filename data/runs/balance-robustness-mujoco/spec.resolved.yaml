@@ -154,6 +154,8 @@ max_step:
   resolution: 0.001
   method: bisect
   fraction: 0.9
+  walk_at: replicates
+  window: null
 feedback_step: same-as-cpg
 common_step: null
 perturbations:
@@ -205,7 +207,7 @@ robustness:
   - name: inward-push
     kind: push
     low: 0.4
-    high: 2.8
+    high: 4.0
     resolution: 0.05
     direction: inward
     frame: world
