@@ -121,6 +121,9 @@ grid:
   - 0.0
   - 0.0043633
   - 0.0087266
+  balance.estimator.kind:
+  - kinematic
+  - ground-truth
   condition:
   - constant
   - constant+dcm
