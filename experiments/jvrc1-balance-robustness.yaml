@@ -4,7 +4,7 @@
 # at mid single support of step 3, every magnitude of each grid walked by every condition and
 # replicate (robustness.search: grid), on 4 drawn robots (replicates 0 to 3 of the balance run).
 # The grids are experiments/paper-balance-robustness.yaml's scaled by m sqrt(g Zc) (the Froude
-# rule: x mu sqrt(lambda) = 21.48, each push lasting 0.1 s * sqrt(lambda)) at a quarter of its
+# rule: x mu sqrt(lambda) = 21.48, each push lasting 0.1 s * sqrt(lambda)) at half its
 # resolution; every row is also scored against the capture-point bound J0 = m omega d (eta = J / J0).
 # Run: hsrwalk run-experiment experiments/jvrc1-balance-robustness.yaml
 robot: ../data/robots/jvrc1.yaml
@@ -75,11 +75,11 @@ robustness:
   tests:                         # N s: HSR-IX's grids (0.4-4.0, 0.6-3.0, 1-4, 1-4 N s) scaled
     # inward: toward the swing foot, outward: over the support foot's outer edge
     - {name: inward-push, kind: push, direction: inward, point: body_com, step: 3, phase: 0.5,
-       support: single, duration: 0.1893, low: 8.591, high: 85.92, resolution: 4.296}
+       support: single, duration: 0.1893, low: 8.592, high: 85.92, resolution: 2.148}
     - {name: outward-push, kind: push, direction: outward, point: body_com, step: 3, phase: 0.5,
-       support: single, duration: 0.1893, low: 12.89, high: 64.43, resolution: 4.296}
+       support: single, duration: 0.1893, low: 12.89, high: 64.44, resolution: 2.148}
     - {name: forward-push, kind: push, direction: forward, point: body_com, step: 3, phase: 0.5,
-       support: single, duration: 0.1893, low: 21.48, high: 85.91, resolution: 5.369}
+       support: single, duration: 0.1893, low: 21.48, high: 85.92, resolution: 4.296}
     - {name: backward-push, kind: push, direction: backward, point: body_com, step: 3,
-       phase: 0.5, support: single, duration: 0.1893, low: 21.48, high: 85.91, resolution: 5.369}
+       phase: 0.5, support: single, duration: 0.1893, low: 21.48, high: 85.92, resolution: 4.296}
 record: false

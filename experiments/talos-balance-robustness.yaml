@@ -4,7 +4,7 @@
 # at mid single support of step 3, every magnitude of each grid walked by every condition and
 # replicate (robustness.search: grid), on 4 drawn robots (replicates 0 to 3 of the balance run).
 # The grids are experiments/paper-balance-robustness.yaml's scaled by m sqrt(g Zc) (the Froude
-# rule: x mu sqrt(lambda) = 31.39, each push lasting 0.1 s * sqrt(lambda)) at a quarter of its
+# rule: x mu sqrt(lambda) = 31.39, each push lasting 0.1 s * sqrt(lambda)) at half its
 # resolution; every row is also scored against the capture-point bound J0 = m omega d (eta = J / J0).
 # Run: hsrwalk run-experiment experiments/talos-balance-robustness.yaml
 robot: ../data/robots/talos.yaml
@@ -75,11 +75,11 @@ robustness:
   tests:                         # N s: HSR-IX's grids (0.4-4.0, 0.6-3.0, 1-4, 1-4 N s) scaled
     # inward: toward the swing foot, outward: over the support foot's outer edge
     - {name: inward-push, kind: push, direction: inward, point: body_com, step: 3, phase: 0.5,
-       support: single, duration: 0.1913, low: 12.56, high: 125.6, resolution: 6.278}
+       support: single, duration: 0.1913, low: 12.56, high: 125.6, resolution: 3.139}
     - {name: outward-push, kind: push, direction: outward, point: body_com, step: 3, phase: 0.5,
-       support: single, duration: 0.1913, low: 18.83, high: 94.17, resolution: 6.278}
+       support: single, duration: 0.1913, low: 18.83, high: 94.17, resolution: 3.139}
     - {name: forward-push, kind: push, direction: forward, point: body_com, step: 3, phase: 0.5,
-       support: single, duration: 0.1913, low: 31.39, high: 125.6, resolution: 7.847}
+       support: single, duration: 0.1913, low: 31.39, high: 125.6, resolution: 6.278}
     - {name: backward-push, kind: push, direction: backward, point: body_com, step: 3,
-       phase: 0.5, support: single, duration: 0.1913, low: 31.39, high: 125.6, resolution: 7.847}
+       phase: 0.5, support: single, duration: 0.1913, low: 31.39, high: 125.6, resolution: 6.278}
 record: false
