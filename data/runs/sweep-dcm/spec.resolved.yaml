@@ -115,6 +115,7 @@ experiment:
     foot_damping: 0.25
     foot_leak: 0.2
     ankle_limit: 0.1
+    reach: saturate
     estimator:
       kind: kinematic
       position_gain: 0.3
@@ -124,6 +125,8 @@ experiment:
     high: 0.12
     resolution: 0.001
     method: bisect
+    walk_at: nominal
+    window: 15
   feedback_step: same-as-cpg
   common_step: null
   perturbations:
@@ -214,6 +217,7 @@ replicates:
     joint_friction: 0.3
     fsr_gain: 0.05
     fsr_noise: 0.0
+replicates_of: sweep
 seed: 0
 backend: pool
 workers: 1
