@@ -56,6 +56,16 @@ def test_push_tests_carry_name_and_point():
         _test(kind="push", direction="inward", support="double")
 
 
+def test_a_push_grid_beyond_the_impulse_ceiling_is_refused_before_any_walk():
+    """A push grid may reach TALOS's scaled pushes (125.6 N s, the push it walks is valid), but
+    not beyond the ceiling :data:`~hsrwalk.spec.disturbance.MAX_IMPULSE`: refused in one line
+    when the spec is read, not by the push of the first walk that reaches it."""
+    t = _test(kind="push", direction="forward", low=31.39, high=125.6, resolution=7.847)
+    assert t.disturbance(DisturbanceSpec(), 125.6).pushes[0].impulse == 125.6
+    with pytest.raises(ValueError, match=r"high must be <= 1000 N\*s for a push, got 1500\.0 "):
+        _test(kind="push", high=1500.0, resolution=10.0)
+
+
 def test_shipped_robustness_experiment():
     """paper-robustness.yaml pushes inward, outward, forward and backward at the body's COM, draws
     its rough ground per replicate, and accepts its step under the soles explicitly."""

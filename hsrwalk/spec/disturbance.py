@@ -39,6 +39,9 @@ DIRECTIONS = ("inward", "outward", "forward", "backward")
 Direction = tuple[float, float, float] | Literal["inward", "outward", "forward", "backward"]
 #: The largest terrain height (rough amplitude, step height) [m]: a third of the COM height.
 MAX_TERRAIN_HEIGHT = 0.08
+#: The largest push impulse [N*s]: over three times m sqrt(g Zc) of a 100 kg humanoid with its
+#: COM at 1 m (313 N*s), so that a push grid Froude-scaled to any biped fits.
+MAX_IMPULSE = 1000.0
 
 
 class GridSpec(SpecModel):
@@ -146,7 +149,7 @@ class PushSpec(SpecModel):
     point: Literal["body_com", "torso_com"] = field(
         "Where the force acts: the whole body's COM, or the torso link's", default="body_com"
     )
-    impulse: float = field("Impulse of the push", "N*s", ge=0, le=100)
+    impulse: float = field("Impulse of the push", "N*s", ge=0, le=MAX_IMPULSE)
     duration: float = field("How long the force acts", "s", gt=0, le=2)
 
     @model_validator(mode="after")

@@ -29,6 +29,7 @@ from pydantic import model_validator
 
 from hsrwalk.spec.base import SpecModel, check_order, field
 from hsrwalk.spec.disturbance import (
+    MAX_IMPULSE,
     MAX_TERRAIN_HEIGHT,
     Direction,
     DisturbanceSpec,
@@ -87,6 +88,8 @@ class RobustnessTest(SpecModel):
             raise ValueError(f"resolution must be <= high - low, got {self.resolution}")
         if self.kind == "push":
             check_direction(self.direction, self.support, f"test {self.name}: a push's direction")
+        if self.kind == "push" and self.high > MAX_IMPULSE:
+            raise ValueError(f"high must be <= {MAX_IMPULSE:g} N*s for a push, got {self.high}")
         if self.kind != "push" and self.high > MAX_TERRAIN_HEIGHT:
             raise ValueError(
                 f"high must be <= {MAX_TERRAIN_HEIGHT} m for a terrain, got {self.high}"
