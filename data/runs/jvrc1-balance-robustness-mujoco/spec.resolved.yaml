@@ -199,9 +199,9 @@ robustness:
   tests:
   - name: inward-push
     kind: push
-    low: 8.591
+    low: 8.592
     high: 85.92
-    resolution: 4.296
+    resolution: 2.148
     direction: inward
     frame: world
     point: body_com
@@ -217,8 +217,8 @@ robustness:
   - name: outward-push
     kind: push
     low: 12.89
-    high: 64.43
-    resolution: 4.296
+    high: 64.44
+    resolution: 2.148
     direction: outward
     frame: world
     point: body_com
@@ -234,8 +234,8 @@ robustness:
   - name: forward-push
     kind: push
     low: 21.48
-    high: 85.91
-    resolution: 5.369
+    high: 85.92
+    resolution: 4.296
     direction: forward
     frame: world
     point: body_com
@@ -251,8 +251,8 @@ robustness:
   - name: backward-push
     kind: push
     low: 21.48
-    high: 85.91
-    resolution: 5.369
+    high: 85.92
+    resolution: 4.296
     direction: backward
     frame: world
     point: body_com
