@@ -312,3 +312,21 @@ def test_simulate_walks_an_imported_robot(tmp_path):
     resolved = load_walk(out / "spec.resolved.yaml")
     assert resolved == load_walk(spec)
     assert resolved.robot.kind == "imported"
+
+
+def test_ctrl_c_while_the_results_print_still_says_how_to_resume(monkeypatch, tmp_path):
+    """A Ctrl-C after the walks, while the tables print, exits 130 with the resume line, as one
+    during the walks does (click alone would say "Aborted!" and exit 1)."""
+    import hsrwalk.cli.experiment as cli_experiment
+    import hsrwalk.experiment.run as run
+
+    def interrupted(*args: object, **kwargs: object) -> None:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(run, "run_experiment", lambda *a, **k: None)
+    monkeypatch.setattr(cli_experiment, "_print_experiment", interrupted)
+    res = CliRunner().invoke(app, ["run-experiment", "--out", str(tmp_path / "run")])
+    assert res.exit_code == 130
+    assert f"interrupted: resume with  hsrwalk run-experiment ... --out {tmp_path / 'run'}" in (
+        res.output
+    )

@@ -92,12 +92,10 @@ def run_experiment_cmd(
         engine_override(backend_overrides(backend, workers, ray_address), engine),
     )
     target = out if out is not None else default_run_dir("experiment")
-    with (
-        Display("run-experiment") as shown,
-        resumable(f"hsrwalk run-experiment ... --out {target}"),
-    ):
-        table = run_experiment(spec, target, progress=shown, force=force)
-    _print_experiment(target, table, spec)
+    with resumable(f"hsrwalk run-experiment ... --out {target}"):  # the printing too
+        with Display("run-experiment") as shown:
+            table = run_experiment(spec, target, progress=shown, force=force)
+        _print_experiment(target, table, spec)
 
 
 def _print_experiment(target: Path, table: pd.DataFrame, spec: ExperimentSpec) -> None:
@@ -227,14 +225,15 @@ def sweep(
     spec = load_sweep(spec_file, overrides)
     check(spec)  # every grid point valid before the first walk
     target = out if out is not None else default_run_dir("sweep")
-    with Display("sweep") as shown, resumable(f"hsrwalk sweep {spec_file} --out {target}"):
-        table, summary = run_sweep(spec, target, shown)
-    fields = swept(spec)
-    sweep_figures(target, summary, fields, table)
-    if is_gain_map(fields):
-        print_sweep(summary, pd.read_csv(target / "gain-map.csv"), fields)
-    else:
-        print_sweep(summary)
+    with resumable(f"hsrwalk sweep {spec_file} --out {target}"):  # the figures and tables too
+        with Display("sweep") as shown:
+            table, summary = run_sweep(spec, target, shown)
+        fields = swept(spec)
+        sweep_figures(target, summary, fields, table)
+        if is_gain_map(fields):
+            print_sweep(summary, pd.read_csv(target / "gain-map.csv"), fields)
+        else:
+            print_sweep(summary)
     typer.echo(f"run directory: {target}")
 
 

@@ -76,8 +76,9 @@ def optimize(
     if max_evals is not None:
         overrides["tpep.max_evals"] = max_evals
     spec, target = _optimize_spec(spec_file, out, resume, quick, overrides, robot)
-    result = _run_tpep(spec, target, resume is not None, force)
-    _print_result(spec, result, target)
+    with common.resumable(f"hsrwalk optimize --resume {target}"):  # the printing too
+        result = _run_tpep(spec, target, resume is not None, force)
+        _print_result(spec, result, target)
 
 
 def _print_result(spec: OptimizeSpec, result: TpepResult, target: Path) -> None:
@@ -96,10 +97,7 @@ def _run_tpep(spec: OptimizeSpec, target: Path, resume: bool, force: bool) -> Tp
     """TPEP into ``target``, its candidates shown as they are evaluated, generation by generation."""
     from hsrwalk.experiment.optimize import run_optimize
 
-    with (
-        Display("optimize", "candidates") as shown,
-        common.resumable(f"hsrwalk optimize --resume {target}"),
-    ):
+    with Display("optimize", "candidates") as shown:
         total = spec.tpep.max_evals
 
         def show(row: dict[str, Any]) -> None:
