@@ -16,11 +16,13 @@ from hsrwalk.balance.state import balance_constants, new_balance
 from hsrwalk.errors import SpecError
 from hsrwalk.gait.kernels import SAMPLE
 from hsrwalk.robot.kinematics.numeric_ik import leg_fk
+from hsrwalk.robot.kinematics.tree_com import chain_com
 from hsrwalk.sim.engines.world import make_world
 from hsrwalk.sim.walk.rollout import rollout
 from hsrwalk.spec import SimSpec, validate
 from hsrwalk.spec.balance import BalanceSpec
 from hsrwalk.spec.experiment import load_experiment
+from hsrwalk.spec.imported import load_any_robot
 from hsrwalk.spec.walk import load_walk
 
 from .conftest import ROOT
@@ -100,9 +102,39 @@ def test_kinematic_com_of_the_standing_robot_is_the_engine_s(robot_spec, engine)
         out, b = np.empty(2), new_balance()
         forces = np.array([s.left.force, s.right.force])
         ok = kinematic_com(s.q, s.base_quat, forces, planned, w.ik.args, b,
-                           np.zeros((2, 6, 3, 3)), np.zeros((2, 6, 3)), out)  # fmt: skip
+                           np.zeros((2, 6, 3, 3)), out)  # fmt: skip
     assert ok and (b["anchored"] == 1).all()
     assert np.abs(out - com[:2]).max() < 1e-3
+
+
+def _tree_frames(q, ik):
+    """The kinematic tree's body frames in the torso frame at ``q`` (chain_com's)."""
+    n = q.shape[0]
+    Rt, pt = np.empty((n + 1, 3, 3)), np.empty((n + 1, 3))
+    chain_com(q, ik.parent, ik.axis, ik.axis_vec, ik.place_R, ik.place_p, ik.mass, ik.lever, Rt,
+              pt, np.empty(3))  # fmt: skip
+    return Rt, pt
+
+
+@pytest.mark.parametrize("name", ["hsrix", "jvrc1", "talos"])
+def test_soles_from_the_tree_are_the_legs_own(name):
+    """On every shipped robot, the soles and the ankles' frames the estimator takes from the
+    kinematic tree's body frames are the legs' own forward kinematics (to 1e-12 m and 1e-12),
+    at a posture off the nominal and a tilted torso."""
+    robot = load_any_robot(ROOT / "data" / "robots" / f"{name}.yaml")
+    with make_world(robot, validate(SimSpec, {"engine": "mujoco"})) as w:
+        q, ik = w.nominal.q + np.linspace(-0.05, 0.05, 12), w.ik.args
+    c, s = math.cos(0.2), math.sin(0.2)
+    R = np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]]) @ np.array(
+        [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]]
+    )
+    Rw, rel = np.zeros((2, 6, 3, 3)), np.zeros((2, 3))
+    sole_offsets(R, *_tree_frames(q, ik), ik.legs, rel, Rw)
+    for side in range(2):
+        Rj, pj, p, Rs = np.empty((6, 3, 3)), np.empty((6, 3)), np.empty(3), np.empty((3, 3))
+        leg_fk(ik.legs[side], q[6 * side : 6 * side + 6], np.zeros(3), R, Rj, pj, p, Rs)
+        assert np.abs(rel[side] - p).max() < 1e-12
+        assert np.abs(Rw[side, 4:] - Rj[4:]).max() < 1e-12
 
 
 def test_ankle_turn_turns_each_foot_by_its_damping_angles(robot_spec):
@@ -110,8 +142,8 @@ def test_ankle_turn_turns_each_foot_by_its_damping_angles(robot_spec):
     by the rotation about the world's x and y they name (to first order: within 5 % of them)."""
     with make_world(robot_spec, SimSpec()) as w:
         q, ik = w.nominal.q.copy(), w.ik.args
-    Rw, pw, rel = np.zeros((2, 6, 3, 3)), np.zeros((2, 6, 3)), np.zeros((2, 3))
-    sole_offsets(q, np.eye(3), ik.legs, rel, Rw, pw)
+    Rw, rel = np.zeros((2, 6, 3, 3)), np.zeros((2, 3))
+    sole_offsets(np.eye(3), *_tree_frames(q, ik), ik.legs, rel, Rw)
     b = new_balance()
     b["ankle"] = ((0.02, -0.03), (-0.01, 0.015))
     turned = q.copy()

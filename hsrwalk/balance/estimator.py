@@ -2,8 +2,8 @@
 
 What a real humanoid senses: joint encoders, the torso IMU's orientation, the soles' FSRs.
 :func:`kinematic_com` puts the whole-body COM in the world through the controller's model (its
-kinematic tree, :func:`~hsrwalk.robot.kinematics.tree_com.chain_com`, and its legs,
-:func:`~hsrwalk.robot.kinematics.numeric_ik.leg_fk`), turned by the IMU's orientation and placed
+kinematic tree, :func:`~hsrwalk.robot.kinematics.tree_com.chain_com`, whose body frames give
+the soles too), turned by the IMU's orientation and placed
 by the soles in contact: each sole is anchored where the kinematics put it when it touched down
 (from the sole that was already on the ground; the first anchors are the pattern's initial
 soles), and the soles' estimates are blended by their FSR forces (leg odometry; no slip
@@ -21,7 +21,7 @@ import math
 import numpy as np
 from numba import njit
 
-from hsrwalk.robot.kinematics.numeric_ik import leg_fk
+from hsrwalk.robot.kinematics.chain import SOLE_P
 from hsrwalk.robot.kinematics.tree_com import chain_com
 from hsrwalk.sim.engines.sensors import quat_matrix
 
@@ -37,19 +37,39 @@ def torso_rotation(quat, R) -> None:
 
 
 @njit(cache=True)
-def sole_offsets(q, R, legs, soles_rel, Rw, pw) -> None:
+def sole_offsets(R, Rt, pt, legs, soles_rel, Rw) -> None:
     """Each sole frame's position relative to the torso origin, world-aligned [m], into
-    ``soles_rel`` (2, 3), from the joint angles ``q`` [rad] and the torso's rotation ``R``; the
-    legs' joint frames into ``Rw`` (2, 6, 3, 3) and ``pw`` (2, 6, 3) (foot damping reads the
-    ankles' axes there)."""
-    zero = np.zeros(3)
-    R_sole = np.empty((3, 3))
+    ``soles_rel`` (2, 3), from the kinematic tree's body frames in the torso frame ``Rt`` (n + 1,
+    3, 3) and ``pt`` (n + 1, 3) [m] (:func:`~hsrwalk.robot.kinematics.tree_com.chain_com`'s; leg
+    ``s``'s joint ``j`` moves body 6 s + j + 1) turned by the torso's rotation ``R``; the ankles'
+    two joint frames (j = 4, 5), world-aligned, into ``Rw`` (2, 6, 3, 3) (foot damping reads
+    their axes there; the other frames are left as they are)."""
     for s in range(2):
-        leg_fk(legs[s], q[6 * s : 6 * s + 6], zero, R, Rw[s], pw[s], soles_rel[s], R_sole)
+        for j in (4, 5):
+            body = 6 * s + j + 1
+            for i in range(3):
+                for k in range(3):
+                    Rw[s, j, i, k] = (
+                        R[i, 0] * Rt[body, 0, k]
+                        + R[i, 1] * Rt[body, 1, k]
+                        + R[i, 2] * Rt[body, 2, k]
+                    )
+        body, sp = 6 * s + 6, legs[s, SOLE_P]
+        for i in range(3):
+            local = (
+                pt[body, i]
+                + Rt[body, i, 0] * sp[0]
+                + Rt[body, i, 1] * sp[1]
+                + Rt[body, i, 2] * sp[2]
+            )
+            soles_rel[s, i] = local
+        x, y, z = soles_rel[s, 0], soles_rel[s, 1], soles_rel[s, 2]
+        for i in range(3):
+            soles_rel[s, i] = R[i, 0] * x + R[i, 1] * y + R[i, 2] * z
 
 
 @njit(cache=True)
-def kinematic_com(q, quat, forces, planned, ik, b, Rw, pw, out) -> bool:
+def kinematic_com(q, quat, forces, planned, ik, b, Rw, out) -> bool:
     """The kinematic COM (x, y) [m] into ``out``; False with no sole on the ground.
 
     Args:
@@ -60,20 +80,20 @@ def kinematic_com(q, quat, forces, planned, ik, b, Rw, pw, out) -> bool:
         ik: :class:`~hsrwalk.robot.kinematics.ik.IkArgs` of the controller's model.
         b: The :data:`~hsrwalk.balance.state.BALANCE` record (its anchors move on).
         Rw: Work space (2, 6, 3, 3).
-        pw: Work space (2, 6, 3).
         out: Out (2,).
     """
     R = np.empty((3, 3))
     torso_rotation(quat, R)
     n = q.shape[0]
     local = np.empty(3)
-    chain_com(q, ik.parent, ik.axis, ik.axis_vec, ik.place_R, ik.place_p, ik.mass, ik.lever,
-              np.empty((n + 1, 3, 3)), np.empty((n + 1, 3)), local)  # fmt: skip
+    Rt, pt = np.empty((n + 1, 3, 3)), np.empty((n + 1, 3))
+    chain_com(q, ik.parent, ik.axis, ik.axis_vec, ik.place_R, ik.place_p, ik.mass, ik.lever, Rt,
+              pt, local)  # fmt: skip
     com_rel = np.empty(3)
     for i in range(3):
         com_rel[i] = R[i, 0] * local[0] + R[i, 1] * local[1] + R[i, 2] * local[2]
     rel = np.empty((2, 3))
-    sole_offsets(q, R, ik.legs, rel, Rw, pw)
+    sole_offsets(R, Rt, pt, ik.legs, rel, Rw)
     on = np.empty(2, np.bool_)
     on[0], on[1] = forces[0] > 0.0, forces[1] > 0.0
     for s in range(2):

@@ -4,9 +4,11 @@
 (:func:`~hsrwalk.balance.estimator.kinematic_com`), the estimate
 (:func:`~hsrwalk.balance.estimator.estimate`) and its error against the engine's truth, the DCM
 law's desired ZMP (:func:`~hsrwalk.balance.dcm.dcm_law`), the COM reference's shift
-(:func:`~hsrwalk.balance.dcm.com_shift`) and the soles' damping angles
-(:func:`~hsrwalk.balance.damping.damp_soles`); after the IK, :func:`~hsrwalk.balance.damping.ankle_turn`
-adds those angles to the ankles. :class:`Stabilizer` is its face for the Python walk loop.
+(:func:`~hsrwalk.balance.dcm.com_shift`), the soles' damping angles
+(:func:`~hsrwalk.balance.damping.damp_soles`) and their height difference
+(:func:`~hsrwalk.balance.force_difference.force_difference`); the IK then puts the soles at their
+heights moved apart (:func:`~hsrwalk.balance.force_difference.raise_soles`), and
+:func:`~hsrwalk.balance.damping.ankle_turn` adds the damping angles to the ankles. :class:`Stabilizer` is its face for the Python walk loop.
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ from numpy.typing import NDArray
 from hsrwalk.balance.damping import ankle_turn, damp_soles
 from hsrwalk.balance.dcm import com_shift, dcm_law
 from hsrwalk.balance.estimator import add_errors, estimate, kinematic_com, rms
+from hsrwalk.balance.force_difference import force_difference, raise_soles, restore_soles
 from hsrwalk.balance.state import BalanceConstants, balance_constants, new_balance
 from hsrwalk.robot.inputs import robot_spec
 from hsrwalk.robot.kinematics.ik import IkArgs
@@ -39,7 +42,7 @@ NO_BALANCE_METRICS: dict[str, float] = {
 
 
 @njit(cache=True)
-def balance_sample(row, q, quat, forces, cops, zmp, truth, mg, c, ik, b, Rw, pw) -> None:
+def balance_sample(row, q, quat, forces, cops, zmp, truth, mg, c, ik, b, Rw) -> None:
     """One control sample of the stabilizer before the IK of pattern sample ``row``.
 
     Args:
@@ -55,14 +58,13 @@ def balance_sample(row, q, quat, forces, cops, zmp, truth, mg, c, ik, b, Rw, pw)
         ik: :class:`~hsrwalk.robot.kinematics.ik.IkArgs` of the controller's model.
         b: The :data:`~hsrwalk.balance.state.BALANCE` record, moved on.
         Rw: Work space (2, 6, 3, 3): the legs' joint frames, for :func:`ankle_turn`.
-        pw: Work space (2, 6, 3).
     """
     planned = np.empty((2, 3))
     for s in range(2):
         for i in range(3):
             planned[s, i] = row.feet[s].pos[i]
     measured = np.empty(2)
-    have = kinematic_com(q, quat, forces, planned, ik, b, Rw, pw, measured)
+    have = kinematic_com(q, quat, forces, planned, ik, b, Rw, measured)
     zmp_ok = np.isfinite(zmp[0]) and np.isfinite(zmp[1])
     estimate(c, have, measured, zmp, zmp_ok, truth, b)
     if not b.started:
@@ -72,6 +74,7 @@ def balance_sample(row, q, quat, forces, cops, zmp, truth, mg, c, ik, b, Rw, pw)
     com_shift(row, zmp, zmp_ok, c, b)
     b.shift_max = max(b.shift_max, abs(b.offset[0]), abs(b.offset[1]))
     damp_soles(row, forces, cops, mg, c, b)
+    force_difference(row, forces, c, b)
 
 
 def balance_metrics(b: np.void) -> dict[str, float]:
@@ -108,8 +111,9 @@ class Stabilizer:
         self.ik: IkArgs = world.ik.args
         self.world, self.mg = world, mg
         self.b = new_balance()
-        self.Rw, self.pw = np.zeros((2, 6, 3, 3)), np.zeros((2, 6, 3))
+        self.Rw = np.zeros((2, 6, 3, 3))
         self.truth = np.zeros(4)
+        self.saved = np.zeros(2)
 
     def shift(self, row: np.void, sensed: Sensing) -> Vec:
         """The COM reference's shift (x, y) [m] for pattern sample ``row``, from the last
@@ -120,9 +124,18 @@ class Stabilizer:
         cops = np.stack([sensed.left.cop, sensed.right.cop])
         balance_sample(
             row, sensed.q, sensed.base_quat, forces, cops, sensed.zmp, self.truth, self.mg,
-            self.c, self.ik, self.b, self.Rw, self.pw,
+            self.c, self.ik, self.b, self.Rw,
         )  # fmt: skip
         return np.array(self.b["offset"])
+
+    def raise_soles(self, row: np.void) -> None:
+        """Move the planned soles' heights of ``row`` apart by the height difference, until
+        :meth:`restore_soles` (:func:`~hsrwalk.balance.force_difference.raise_soles`)."""
+        raise_soles(row, self.b, self.saved)
+
+    def restore_soles(self, row: np.void) -> None:
+        """Put back the planned soles' heights of ``row``."""
+        restore_soles(row, self.saved)
 
     def turn_ankles(self, q: Vec) -> None:
         """Add the soles' damping angles to the IK's joint angles ``q`` [rad], in place."""

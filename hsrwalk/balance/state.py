@@ -24,14 +24,15 @@ F8, I8, B1 = np.float64, np.int64, np.bool_
 #: reference's shift [m] and its rate [m/s]; each sole's damping angles about the world's x and
 #: y [rad]; the last measured and reference DCM and desired ZMP [m]; and the sums of squared
 #: errors against the ground truth (COM [m²], velocity [m²/s²], DCM [m²]) and of the DCM error
-#: [m²] over ``n`` samples; the largest |shift| of the COM reference [m].
+#: [m²] over ``n`` samples; the largest |shift| of the COM reference [m]; the soles' commanded
+#: height difference, left minus right [m] (:mod:`hsrwalk.balance.force_difference`).
 BALANCE = np.dtype(
     [
         ("c", F8, 2), ("v", F8, 2), ("anchor", F8, (2, 3)), ("anchored", I8, 2),
         ("started", B1), ("integral", F8, 2), ("offset", F8, 2), ("offset_vel", F8, 2),
         ("ankle", F8, (2, 2)), ("xi", F8, 2), ("xi_ref", F8, 2), ("p_d", F8, 2),
         ("n", I8), ("err_c", F8), ("err_v", F8), ("err_xi", F8), ("dcm_err", F8),
-        ("shift_max", F8),
+        ("shift_max", F8), ("dz", F8),
     ]
 )  # fmt: skip
 
@@ -56,6 +57,9 @@ class BalanceConstants(NamedTuple):
         damping: Foot damping gain [rad/s per m of CoP error at full weight].
         leak: The damping angles' return rate [1/s].
         ankle_limit: Largest damping angle [rad].
+        force_gain: Foot force difference gain [m/s per share of the total force].
+        force_leak: The height difference's return rate [1/s].
+        height_limit: Largest |height difference| of the soles [m].
         length: Sole length [m].
         width: Sole width [m].
         saturate: Whether a shift the legs cannot reach shrinks (else the walk ends there).
@@ -77,6 +81,9 @@ class BalanceConstants(NamedTuple):
     damping: float
     leak: float
     ankle_limit: float
+    force_gain: float
+    force_leak: float
+    height_limit: float
     length: float
     width: float
     saturate: bool
@@ -95,7 +102,8 @@ def balance_constants(
         spec.integral_limit * com_height, spec.com_admittance * omega**2, spec.com_lipm,
         spec.com_damping * omega, spec.com_limit * com_height, e.position_gain,
         e.velocity_gain, spec.foot_damping * omega / com_height, spec.foot_leak * omega, spec.ankle_limit,
-        length, width, spec.reach == "saturate",
+        spec.force_difference * math.sqrt(gravity * com_height), spec.force_leak * omega,
+        spec.height_limit * com_height, length, width, spec.reach == "saturate",
     )  # fmt: skip
 
 

@@ -53,7 +53,8 @@ CPG_SERIES = {"cpg/o1": "o1", "cpg/o2": "o2", "cpg/feed1": "feed1", "cpg/feed2":
 #: The DCM stabilizer's series, logged when the trace has them (a stabilized walk).
 BALANCE_SERIES = {"zmp/x/desired": "zmp_des_x", "zmp/y/desired": "zmp_des_y",
                   "dcm/x/measured": "dcm_x", "dcm/x/reference": "dcm_ref_x",
-                  "dcm/y/measured": "dcm_y", "dcm/y/reference": "dcm_ref_y"}  # fmt: skip
+                  "dcm/y/measured": "dcm_y", "dcm/y/reference": "dcm_ref_y",
+                  "feet/height_difference": "sole_dz"}  # fmt: skip
 
 
 def _rect(cx: float, cy: float, yaw: float, length: float, width: float) -> np.ndarray:

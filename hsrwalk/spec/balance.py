@@ -51,7 +51,8 @@ class BalanceSpec(SpecModel):
     height), so one set of numbers is the same law on a robot of any size (the Froude rule of
     ``hsrwalk robot scale``): ``k_i`` is in ω, ``com_admittance`` in ω², ``com_damping`` in ω,
     ``foot_damping`` in ω per Zc of CoP error (weighted by the sole's share of the weight),
-    ``foot_leak`` in ω, the limits in Zc.
+    ``foot_leak`` and ``force_leak`` in ω, ``force_difference`` in √(g Zc) per share of the
+    weight, the limits in Zc.
     """
 
     kind: Literal["open-loop", "dcm"] = field(
@@ -112,6 +113,28 @@ class BalanceSpec(SpecModel):
     ankle_limit: float = field(
         "Largest foot damping angle per axis", "rad", default=0.1, ge=0, le=0.5
     )
+    force_difference: float = field(
+        "Foot force difference gain (Kajita 2010, Caron et al. 2019): the soles' height"
+        " difference moves at this gain times sqrt(g Zc) times the error of the left-minus-right"
+        " force split as a share of the soles' total (0: off); the default is Caron's 1e-4 s/kg"
+        " on HRP-4 in these units",
+        "1",
+        default=0.014,
+        ge=0,
+        le=1,
+    )
+    force_leak: float = field(
+        "The soles' height difference returns to zero at this rate, in units of omega (0, the"
+        " default as Caron's: a leg-length error is learned and held)",
+        "1",
+        default=0.0,
+        ge=0,
+        le=10,
+    )
+    height_limit: float = field(
+        "Largest |height difference| of the soles, in units of Zc", "1", default=0.02, ge=0,
+        le=0.2,
+    )  # fmt: skip
     reach: Literal["saturate", "fail"] = field(
         "What a COM shift that puts a leg at the knee-stretch singularity does: 'saturate' (the"
         " default: the shift shrinks to the largest of 3/4, 1/2, 1/4 and 0 of itself that the"

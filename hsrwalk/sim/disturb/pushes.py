@@ -235,7 +235,10 @@ class PushPlacer:
         s, legs = self.schedule, world.robot_spec.legs
         com, vel = world.com_state()
         soles = sole_poses(world.foot_frames(), legs.foot, legs.ankle_height)
-        direction = np.array(_turned(s.force[i], bool(s.torso[i]), np.asarray(quat, np.float64)))
+        # the push's unit direction, not its force: a walk branched from another's capture
+        # (another impulse) gets the bound to the bit
+        unit = np.array(self.pushes[i].unit_at(self.placed[i][1]), np.float64)
+        direction = np.array(_turned(unit, bool(s.torso[i]), np.asarray(quat, np.float64)))
         self.capture = capture_bound(
             world.mass, self.spec.sim.gravity, com, vel, soles, contact, direction, legs.foot
         )

@@ -35,6 +35,7 @@ from numba import njit
 from numpy.typing import NDArray
 
 from hsrwalk.balance.damping import ankle_turn
+from hsrwalk.balance.force_difference import raise_soles, restore_soles
 from hsrwalk.balance.stabilizer import balance_metrics, balance_sample
 from hsrwalk.balance.state import BalanceConstants, balance_constants, new_balance
 from hsrwalk.errors import WorkspaceBoundaryError
@@ -142,7 +143,6 @@ class BalanceArgs(NamedTuple):
     c: BalanceConstants
     b: np.void
     Rw: Vec
-    pw: Vec
     truth: Vec
     mg: float
     fns: NDArray[np.uintp]
@@ -204,7 +204,7 @@ def _balance(row, native, ik, bal) -> None:
         for i in range(3):
             cops[side, i] = s.soles[side, 5 + i] if on else np.nan
     balance_sample(row, s.q, s.quat, forces, cops, s.zmp, bal.truth, bal.mg, bal.c, ik, bal.b,
-                   bal.Rw, bal.pw)  # fmt: skip
+                   bal.Rw)  # fmt: skip
 
 
 @njit(cache=True)
@@ -219,12 +219,17 @@ def _move(k, row, z, c, h, ik, tracker, b, native, push, loop, bal) -> bool:
         _balance(row, native, ik, bal)
         com[0] += bal.b.offset[0]
         com[1] += bal.b.offset[1]
+    saved = np.empty(2)
+    if bal.c.dcm:
+        raise_soles(row, bal.b, saved)
     if bal.c.dcm and bal.c.saturate:
         status, side, distance, _, _ = track_reachable(
             row, com, bal.b.offset, bal.b.offset_vel, ik, tracker, b
         )
     else:
         status, side, distance, _, _ = track_sample(row, com, ik, tracker, b)
+    if bal.c.dcm:
+        restore_soles(row, saved)
     if status != kernels.OK:
         loop.ik_status, loop.ik_side, loop.ik_distance = status, side, distance
         return False
@@ -475,7 +480,7 @@ def _balance_args(
                           spec.sim.control_period, foot.length, foot.width)  # fmt: skip
     step, d = handle.step, world.data
     return BalanceArgs(
-        c, new_balance(), np.zeros((2, 6, 3, 3)), np.zeros((2, 6, 3)), np.zeros(4), mg,
+        c, new_balance(), np.zeros((2, 6, 3, 3)), np.zeros(4), mg,
         step.fns, step.model, step.data, d.subtree_com, d.subtree_linvel, world.mj.torso,
     )  # fmt: skip
 

@@ -249,8 +249,14 @@ def _plan(state: WalkState) -> tuple[Sample, Vec, BodySolution] | None:
         if state.balance is not None:
             com[:2] += state.balance.shift(pattern.row, state.sensed)
             reach = state.balance.b if state.balance.c.saturate else None
-        sol = state.body.solve(pattern.row, com, reach)
-        if state.balance is not None:
+        if state.balance is None:
+            sol = state.body.solve(pattern.row, com, reach)
+        else:
+            state.balance.raise_soles(pattern.row)
+            try:
+                sol = state.body.solve(pattern.row, com, reach)
+            finally:
+                state.balance.restore_soles(pattern.row)
             state.balance.turn_ankles(sol.q)
     except InfeasibleCommandError as exc:
         end.error = str(exc)

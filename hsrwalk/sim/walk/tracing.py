@@ -35,10 +35,11 @@ _SCALARS = (
     "base_x", "base_y", "base_z", "base_qx", "base_qy", "base_qz", "base_qw",
     "stretch", "push_x", "push_y", "push_z",
     "dcm_x", "dcm_y", "dcm_ref_x", "dcm_ref_y", "zmp_des_x", "zmp_des_y", "com_est_x", "com_est_y",
-    "com_shift_x", "com_shift_y",
+    "com_shift_x", "com_shift_y", "sole_dz",
 )  # fmt: skip
 #: The stabilizer's columns (NaN open loop): the measured and reference DCM, the desired ZMP, the
-#: estimated COM and the COM reference's shift (x, y) [m] (:mod:`hsrwalk.balance`).
+#: estimated COM and the COM reference's shift (x, y) [m], and the soles' commanded height
+#: difference, left minus right [m] (:mod:`hsrwalk.balance`).
 BALANCE_TRACE = _SCALARS[_SCALARS.index("dcm_x") :]
 _NO_BALANCE = (np.nan,) * len(BALANCE_TRACE)
 _I_COM = _SCALARS.index("com_x")  # the measured COM's columns
@@ -122,7 +123,7 @@ class TraceWriter:
 
 def _balance_row(b: np.void) -> tuple[float, ...]:
     """The :data:`BALANCE_TRACE` values of a stabilizer's record."""
-    return (*b["xi"], *b["xi_ref"], *b["p_d"], *b["c"], *b["offset"])
+    return (*b["xi"], *b["xi_ref"], *b["p_d"], *b["c"], *b["offset"], b["dz"])
 
 
 def fill_measured_com(model: RobotModel, rows: Vec) -> None:
