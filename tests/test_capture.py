@@ -1,4 +1,5 @@
-"""The capture-point bound J₀ = m ω d of a push against the LIPM's closed form."""
+"""The capture-point bound J₀ = m ω d of a push against the LIPM's closed form, and the N-step
+bound (Koolen et al. 2012) against issue 39's figures."""
 
 from __future__ import annotations
 
@@ -9,7 +10,12 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from hsrwalk.sim.disturb.capture import capture_bound, normalised_impulse, sole_poses
+from hsrwalk.sim.disturb.capture import (
+    capture_bound,
+    n_step_bound,
+    normalised_impulse,
+    sole_poses,
+)
 from hsrwalk.spec.robot import FootSpec
 
 M, G, Z = 5.5, 9.81, 0.2395
@@ -74,3 +80,25 @@ def test_sole_poses_from_foot_frames():
 def test_normalised_impulse_of_hsr_ix():
     """m √(g Zc) = 8.43 N s for HSR-IX (issue 38): 8.43 N s normalises to 1."""
     assert normalised_impulse(8.43, M, G, Z) == pytest.approx(1.0, abs=1e-3)
+
+
+def test_n_step_bounds_of_hsr_ix_are_koolen_s():
+    """HSR-IX (5.5 kg, Zc 23.95 cm, 8 cm steps) pushed sagittally from its sole's centre
+    (J₀ = m ω 5 cm): the infinite-step bound is 2.00 N s with 0.4 s steps and 2.84 N s with
+    0.2 s steps (issue 39's figures); zero steps leave J₀, one step adds m ω l e^(-ω Δt)."""
+    m, w = 5.5, math.sqrt(9.81 / 0.2395)
+    j0 = m * w * 0.05
+    assert n_step_bound(j0, m, w, 0.08, 0.4, math.inf) == pytest.approx(2.00, abs=0.01)
+    assert n_step_bound(j0, m, w, 0.08, 0.2, math.inf) == pytest.approx(2.84, abs=0.01)
+    assert n_step_bound(j0, m, w, 0.08, 0.4, 0) == j0
+    assert n_step_bound(j0, m, w, 0.08, 0.4, 1) == pytest.approx(
+        j0 + m * w * 0.08 * math.exp(-w * 0.4)
+    )
+
+
+@given(st.integers(0, 30), st.floats(0.1, 1.0))
+def test_n_step_bounds_grow_to_the_infinite_one(n, dt):
+    """J_N grows with N and stays below J_∞ (the geometric series' limit)."""
+    m, w = 5.5, math.sqrt(9.81 / 0.2395)
+    jn, jn1 = (n_step_bound(1.0, m, w, 0.08, dt, k) for k in (n, n + 1))
+    assert jn <= jn1 <= n_step_bound(1.0, m, w, 0.08, dt, math.inf) + 1e-12

@@ -114,6 +114,36 @@ def capture_bound(
     return CaptureBound(com.copy(), com_vel.copy(), omega, capture, margin, bound)
 
 
+def n_step_bound(
+    ankle_bound: float, mass: float, omega: float, step: float, step_time: float, steps: float
+) -> float:
+    """The largest impulse the LIPM absorbs in ``steps`` steps (Koolen et al. 2012's N-step
+    capturability) [N s], from the ankle-only bound J₀ (:func:`capture_bound`).
+
+    Each step may land at most ``step`` [m] further along the push, at least ``step_time`` [s]
+    after the last (the first ``step_time`` after the push's start), on a sole like the last.
+    With the CoP held at the sole's edge, the capture point's distance beyond it grows by
+    e^(ω Δt) per step, so the N-step capturable region reaches
+
+        d_N = d_0 + l Σ_{k=1..N} e^(-k ω Δt),  and  J_N = J₀ + m ω l Σ_{k=1..N} e^(-k ω Δt),
+
+    (J₀ = m ω d_0); ``steps`` may be ``math.inf``: J_∞ = J₀ + m ω l e / (1 - e), e = e^(-ω Δt).
+    Readings: the step may go along the push at full length (the leg's reach, crossing-free for
+    an inward push), and the swing foot is free to step at once.
+
+    Args:
+        ankle_bound: J₀ [N s].
+        mass: m [kg].
+        omega: ω [1/s].
+        step: l, the largest step along the push [m].
+        step_time: Δt, the shortest step [s].
+        steps: N (>= 0, or ``math.inf``).
+    """
+    e = math.exp(-omega * step_time)
+    gain = e / (1.0 - e) if math.isinf(steps) else e * (1.0 - e**steps) / (1.0 - e)
+    return ankle_bound + mass * omega * step * gain
+
+
 def normalised_impulse(impulse: float, mass: float, gravity: float, com_height: float) -> float:
     """J / (m √(g Zc)) [1]: an impulse [N s] in units of a robot's own momentum scale (mass m
     [kg], nominal COM height Zc [m]), comparable between robots."""
