@@ -55,6 +55,10 @@ class IkConvergenceError(HsrwalkError):
     """The numeric leg IK did not converge within its step budget (the message names the leg)."""
 
 
+class StepAdjustmentError(HsrwalkError):
+    """A step adjustment's programme has no solution (:mod:`hsrwalk.balance.stepping`)."""
+
+
 class InfeasibleCommandError(HsrwalkError):
     """A command state cannot be realised even after replacing it by the nearest feasible one."""
 
